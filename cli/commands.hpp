@@ -1,0 +1,15 @@
+#pragma once
+// Subcommands of the `atelier` executable. Each registers its flags on the CLI11 app and returns
+// the function that runs it after parsing (returning an exit code or throwing atelier::Error).
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace atelier::cli {
+
+using Run = std::function<int()>;
+
+Run addRenderCommand(CLI::App& app);
+Run addInfoCommand(CLI::App& app);
+
+}  // namespace atelier::cli

@@ -1,0 +1,35 @@
+#pragma once
+// The CLI's documented exit statuses (README "Exit codes").
+#include "atelier/error.hpp"
+
+namespace atelier::cli {
+
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitInternal = 1,      // a bug or unexpected GL failure
+  kExitUsage = 2,         // bad flags or parameter values
+  kExitInvalidModel = 3,  // model missing, unreadable, malformed or empty
+  kExitNoGl = 4,          // no usable EGL/OpenGL 3.3 driver
+  kExitLimit = 5,         // size, samples or triangles beyond a limit
+  kExitIo = 6,            // the output file cannot be written
+};
+
+inline int exitCodeFor(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::kInvalidArgument:
+      return kExitUsage;
+    case ErrorCode::kInvalidModel:
+      return kExitInvalidModel;
+    case ErrorCode::kGlUnavailable:
+      return kExitNoGl;
+    case ErrorCode::kLimitExceeded:
+      return kExitLimit;
+    case ErrorCode::kIo:
+      return kExitIo;
+    case ErrorCode::kInternal:
+      return kExitInternal;
+  }
+  return kExitInternal;
+}
+
+}  // namespace atelier::cli

@@ -1,0 +1,129 @@
+// `atelier info MODEL` (what the importer sees) and `atelier info --gl` (the GL driver).
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "atelier/error.hpp"
+#include "atelier/gl_context.hpp"
+#include "atelier/scene.hpp"
+#include "commands.hpp"
+#include "exit_codes.hpp"
+
+namespace atelier::cli {
+
+namespace {
+
+struct InfoOptions {
+  std::string model;
+  bool gl = false;
+  bool json = false;
+  int gpu = -1;
+};
+
+nlohmann::json glJson(const GlInfo& g) {
+  return {{"platform", g.platform},
+          {"egl_version", g.eglVersion},
+          {"vendor", g.vendor},
+          {"renderer", g.renderer},
+          {"version", g.version},
+          {"glsl_version", g.glslVersion},
+          {"max_samples", g.maxSamples},
+          {"max_texture_size", g.maxTextureSize},
+          {"max_renderbuffer_size", g.maxRenderbufferSize},
+          {"max_viewport", {g.maxViewportWidth, g.maxViewportHeight}}};
+}
+
+nlohmann::json sceneJson(const Scene& s) {
+  nlohmann::json textures = nlohmann::json::array();
+  for (const TextureReport& t : s.textureReports)
+    textures.push_back({{"reference", t.reference}, {"resolved", t.resolved}, {"found", t.found}});
+  nlohmann::json materials = nlohmann::json::array();
+  for (const Material& m : s.materials)
+    materials.push_back(
+        {{"name", m.name},
+         {"base_color", {m.baseColor.r, m.baseColor.g, m.baseColor.b, m.baseColor.a}},
+         {"textured", m.texture >= 0}});
+  const Bounds& b = s.bounds;
+  return {{"file", s.source.string()},
+          {"format", s.stats.format},
+          {"meshes", s.stats.meshes},
+          {"instances", s.stats.instances},
+          {"triangles", s.stats.triangles},
+          {"skipped_primitives", s.stats.skippedPrimitives},
+          {"materials", materials},
+          {"textures", textures},
+          {"bounds",
+           {{"min", {b.min.x, b.min.y, b.min.z}},
+            {"max", {b.max.x, b.max.y, b.max.z}},
+            {"center", {b.center.x, b.center.y, b.center.z}},
+            {"radius", b.radius}}},
+          {"warnings", s.warnings}};
+}
+
+void printGl(const GlInfo& g) {
+  std::printf(
+      "platform:  %s (EGL %s)\nvendor:    %s\nrenderer:  %s\nversion:   %s\nGLSL:      %s\n"
+      "limits:    max samples %d, max texture %d, max renderbuffer %d, max viewport %dx%d\n",
+      g.platform.c_str(), g.eglVersion.c_str(), g.vendor.c_str(), g.renderer.c_str(),
+      g.version.c_str(), g.glslVersion.c_str(), g.maxSamples, g.maxTextureSize,
+      g.maxRenderbufferSize, g.maxViewportWidth, g.maxViewportHeight);
+}
+
+void printScene(const Scene& s) {
+  const Bounds& b = s.bounds;
+  size_t found = 0;
+  for (const TextureReport& t : s.textureReports) found += t.found;
+  std::printf(
+      "file:       %s\nformat:     %s\nmeshes:     %zu (%zu instances)\ntriangles:  %zu"
+      " (%zu points, lines or degenerate faces skipped)\nmaterials:  %zu\n"
+      "textures:   %zu found, %zu missing\n",
+      s.source.c_str(), s.stats.format.c_str(), s.stats.meshes, s.stats.instances,
+      s.stats.triangles, s.stats.skippedPrimitives, s.materials.size(), found,
+      s.textureReports.size() - found);
+  for (const TextureReport& t : s.textureReports)
+    std::printf("  %-7s %s%s%s\n", t.found ? "found" : "MISSING", t.reference.c_str(),
+                t.found && t.resolved != t.reference ? " -> " : "",
+                t.found && t.resolved != t.reference ? t.resolved.c_str() : "");
+  std::printf(
+      "bounds:     min (%g, %g, %g) max (%g, %g, %g)\nsphere:     centre (%g, %g, %g) radius %g\n",
+      b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z, b.center.x, b.center.y, b.center.z,
+      b.radius);
+  for (const std::string& w : s.warnings) std::printf("warning:    %s\n", w.c_str());
+}
+
+int run(const InfoOptions& o) {
+  if (o.gl == !o.model.empty())
+    throw Error(ErrorCode::kInvalidArgument, "info needs either a MODEL or --gl");
+  if (o.gl) {
+    GlContextOptions options;
+    if (o.gpu >= 0) options.device = o.gpu;
+    auto context = GlContext::create(options);
+    if (o.json)
+      std::puts(glJson(context->info()).dump(2).c_str());
+    else
+      printGl(context->info());
+    return kExitOk;
+  }
+  const auto scene = loadScene(o.model);
+  if (o.json)
+    std::puts(sceneJson(*scene).dump(2).c_str());
+  else
+    printScene(*scene);
+  return kExitOk;
+}
+
+}  // namespace
+
+Run addInfoCommand(CLI::App& app) {
+  auto o = std::make_shared<InfoOptions>();
+  CLI::App* cmd = app.add_subcommand("info", "Describe a model, or the OpenGL driver with --gl");
+  cmd->add_option("model", o->model, "Model file");
+  cmd->add_flag("--gl", o->gl, "Report the EGL platform, GL vendor, renderer, version and limits");
+  cmd->add_flag("--json", o->json, "Machine-readable output");
+  cmd->add_option("--gpu", o->gpu, "EGL device index for --gl");
+  return [o] { return run(*o); };
+}
+
+}  // namespace atelier::cli

@@ -1,0 +1,45 @@
+// `atelier`: render models in artistic styles from the command line.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "commands.hpp"
+#include "exit_codes.hpp"
+
+int main(int argc, char** argv) {
+  using namespace atelier::cli;
+  CLI::App app{"Atelier: renders 3D models into PNG images in artistic styles."};
+  app.name("atelier");
+  app.require_subcommand(1, 1);
+  app.set_version_flag("--version", "atelier 0.1.0");
+  const Run render = addRenderCommand(app);
+  const Run info = addInfoCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(app.help().c_str(), stdout);
+    return kExitOk;
+  } catch (const CLI::CallForAllHelp&) {
+    std::fputs(app.help("", CLI::AppFormatMode::All).c_str(), stdout);
+    return kExitOk;
+  } catch (const CLI::CallForVersion&) {
+    std::puts("atelier 0.1.0");
+    return kExitOk;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "atelier: error: %s (see atelier --help)\n", e.what());
+    return kExitUsage;
+  }
+  try {
+    if (app.got_subcommand("render")) return render();
+    return info();
+  } catch (const atelier::Error& e) {
+    std::fprintf(stderr, "atelier: error: %s\n", e.what());
+    return exitCodeFor(e.code());
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "atelier: error: out of memory\n");
+    return kExitLimit;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "atelier: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+}

@@ -1,0 +1,139 @@
+// `atelier render MODEL -o OUT.png ...`: one job from flags, one PNG written atomically.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "atelier/error.hpp"
+#include "atelier/gl_context.hpp"
+#include "atelier/png.hpp"
+#include "atelier/renderer.hpp"
+#include "atelier/scene.hpp"
+#include "commands.hpp"
+#include "exit_codes.hpp"
+
+namespace atelier::cli {
+
+namespace {
+
+struct RenderOptions {
+  std::string model;
+  std::string output;
+  std::string size = "800x600";
+  std::string background = "#ffffff";
+  std::string eye, target, up;
+  bool absoluteDistance = false;
+  int gpu = -1;
+  int pngLevel = PngOptions{}.compressionLevel;
+  bool timings = false;
+  bool quiet = false;
+  RenderJob job;
+};
+
+double msSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Flags to job: everything that can be checked before touching the model or GL.
+RenderJob buildJob(const RenderOptions& o) {
+  RenderJob job = o.job;
+  parseSize(o.size, job.width, job.height);
+  job.background = parseBackground(o.background);
+  job.camera.distanceIsAbsolute = o.absoluteDistance;
+  if (!o.eye.empty()) job.camera.eye = parseVec3(o.eye);
+  if (!o.target.empty()) job.camera.target = parseVec3(o.target);
+  if (!o.up.empty()) job.camera.up = parseVec3(o.up);
+  if (o.pngLevel < 0 || o.pngLevel > 9)
+    throw Error(ErrorCode::kInvalidArgument, "png-level must be in [0, 9]");
+  validateJob(job);
+  return job;
+}
+
+int run(const RenderOptions& o) {
+  const RenderJob job = buildJob(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::shared_ptr<const Scene> scene = loadScene(o.model);
+  const double importMs = msSince(t0);
+  if (!o.quiet)
+    for (const std::string& w : scene->warnings)
+      std::fprintf(stderr, "atelier: warning: %s: %s\n", o.model.c_str(), w.c_str());
+
+  const auto t1 = std::chrono::steady_clock::now();
+  GlContextOptions glOptions;
+  if (o.gpu >= 0) glOptions.device = o.gpu;
+  auto context = GlContext::create(glOptions);
+  const double contextMs = msSince(t1);
+  RenderResult result;
+  {
+    Renderer renderer(*context);
+    result = renderer.render(*scene, job);
+  }
+  if (!o.quiet && result.samplesUsed != job.samples)
+    std::fprintf(stderr, "atelier: warning: %d samples requested, the driver allows %d\n",
+                 job.samples, result.samplesUsed);
+
+  const auto t2 = std::chrono::steady_clock::now();
+  const std::vector<std::uint8_t> png = encodePng(result.image, {o.pngLevel});
+  const double encodeMs = msSince(t2);
+  writeFileAtomic(o.output, png);
+  if (o.timings)
+    std::fprintf(stderr,
+                 "timings: import %.1f ms, context %.1f ms, upload %.1f ms, draw %.1f ms, "
+                 "readback %.1f ms, encode %.1f ms, total %.1f ms\n",
+                 importMs, contextMs, result.timings.uploadMs, result.timings.drawMs,
+                 result.timings.readbackMs, encodeMs, msSince(t0));
+  return kExitOk;
+}
+
+}  // namespace
+
+Run addRenderCommand(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a model to a PNG image");
+  cmd->add_option("model", o->model, "Model file (any format Assimp reads)")->required();
+  cmd->add_option("-o,--output", o->output, "Output PNG file")->required();
+  cmd->add_option("--style", o->job.style, "Rendering style")->capture_default_str();
+  cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (max 8192 a side)")
+      ->capture_default_str();
+  cmd->add_option("--azimuth", o->job.camera.azimuth,
+                  "Orbit azimuth, degrees (0 = front, +90 = right side)")
+      ->capture_default_str();
+  cmd->add_option("--elevation", o->job.camera.elevation, "Orbit elevation, degrees in [-90, 90]")
+      ->capture_default_str();
+  cmd->add_option("--distance", o->job.camera.distance,
+                  "Distance: multiple of the framing distance (1 = model fits)")
+      ->capture_default_str();
+  cmd->add_flag("--absolute-distance", o->absoluteDistance, "--distance is in model units");
+  cmd->add_option("--eye", o->eye, "Explicit eye position x,y,z (overrides the orbit)");
+  cmd->add_option("--target", o->target, "Look-at target x,y,z (default: bounding-sphere centre)");
+  cmd->add_option("--up", o->up, "Up vector x,y,z (default 0,1,0)");
+  cmd->add_option("--fov", o->job.camera.fov, "Vertical field of view, degrees")
+      ->capture_default_str();
+  cmd->add_flag("--ortho", o->job.camera.orthographic, "Orthographic projection");
+  cmd->add_option("--background", o->background, "'#rrggbb' or 'transparent'")
+      ->capture_default_str();
+  cmd->add_option("--samples", o->job.samples,
+                  "MSAA samples per pixel (1 = off; clamped to the driver's maximum)")
+      ->capture_default_str();
+  cmd->add_option("--light-azimuth", o->job.light.azimuth,
+                  "Key light, degrees left(-)/right(+) of the view direction")
+      ->capture_default_str();
+  cmd->add_option("--light-elevation", o->job.light.elevation,
+                  "Key light, degrees above the view direction")
+      ->capture_default_str();
+  cmd->add_option("--light-intensity", o->job.light.intensity, "Key light intensity in [0, 10]")
+      ->capture_default_str();
+  cmd->add_option("--ambient", o->job.light.ambient, "Ambient light in [0, 1]")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->job.seed, "Seed for procedural textures")->capture_default_str();
+  cmd->add_option("--gpu", o->gpu,
+                  "EGL device index (default: ATELIER_EGL_DEVICE, else first GPU, else software)");
+  cmd->add_option("--png-level", o->pngLevel, "zlib compression level 0-9 (speed vs size)")
+      ->capture_default_str();
+  cmd->add_flag("--timings", o->timings, "Print per-stage timings to stderr");
+  cmd->add_flag("-q,--quiet", o->quiet, "No warnings on stderr");
+  return [o] { return run(*o); };
+}
+
+}  // namespace atelier::cli

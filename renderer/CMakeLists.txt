@@ -1,0 +1,26 @@
+file(GLOB ATELIER_SHADER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*)
+set(ATELIER_SHADERS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
+atelier_embed_shaders(${ATELIER_SHADERS_CPP} ${ATELIER_SHADER_FILES})
+
+# Pure logic (no GL): usable by unit tests under the sanitizers.
+add_library(atelier_core STATIC
+  src/error.cpp
+  src/camera.cpp
+  src/render_job.cpp
+  src/png_codec.cpp
+  src/texture_paths.cpp
+  src/scene_import.cpp)
+target_include_directories(atelier_core PUBLIC include PRIVATE src)
+target_link_libraries(atelier_core PUBLIC glm::glm PRIVATE assimp::assimp PNG::PNG PkgConfig::STB)
+
+# GL: EGL context, GPU resources, passes, readback.
+add_library(atelier_renderer STATIC
+  src/gl_context.cpp
+  src/gl_resources.cpp
+  src/gpu_scene.cpp
+  src/render_target.cpp
+  src/readback.cpp
+  src/renderer.cpp
+  ${ATELIER_SHADERS_CPP})
+target_include_directories(atelier_renderer PUBLIC include PRIVATE src)
+target_link_libraries(atelier_renderer PUBLIC atelier_core PRIVATE GLEW::GLEW OpenGL::OpenGL OpenGL::EGL)

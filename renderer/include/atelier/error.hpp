@@ -1,0 +1,30 @@
+#pragma once
+// Errors are values with a code and a one-line message. The library throws atelier::Error;
+// the CLI maps the code to an exit status and (later) the server maps it to an HTTP status.
+#include <stdexcept>
+#include <string>
+
+namespace atelier {
+
+enum class ErrorCode {
+  kInvalidArgument,  // a parameter is malformed or out of range (usage error)
+  kInvalidModel,     // the model file cannot be read, parsed or has nothing to draw
+  kGlUnavailable,    // no usable EGL display / OpenGL 3.3 context (missing or broken driver)
+  kLimitExceeded,    // a request is larger than the driver or a configured limit allows
+  kIo,               // a file could not be written
+  kInternal,         // a bug: GL error, failed invariant
+};
+
+// Short stable name of a code ("invalid_model", ...), used in messages and JSON.
+const char* errorCodeName(ErrorCode code);
+
+class Error : public std::runtime_error {
+ public:
+  Error(ErrorCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  ErrorCode code() const { return code_; }
+
+ private:
+  ErrorCode code_;
+};
+
+}  // namespace atelier

@@ -1,0 +1,53 @@
+#pragma once
+// A headless OpenGL 3.3+ core context on EGL: no X, no window system, no /dev/dri needed.
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace atelier {
+
+struct GlContextOptions {
+  // EGL device index (as listed by eglQueryDevicesEXT). Unset: the ATELIER_EGL_DEVICE
+  // environment variable, else the first hardware device, else Mesa's surfaceless platform.
+  std::optional<int> device;
+};
+
+struct GlInfo {
+  std::string platform;  // "device 0 (EGL_EXT_platform_device)" or "surfaceless (Mesa)"
+  std::string eglVersion;
+  std::string vendor;
+  std::string renderer;
+  std::string version;
+  std::string glslVersion;
+  int maxSamples = 0;
+  int maxTextureSize = 0;
+  int maxRenderbufferSize = 0;
+  int maxViewportWidth = 0;
+  int maxViewportHeight = 0;
+};
+
+class GlContext {
+ public:
+  // Opens an EGL display, creates a context and makes it current on the calling thread.
+  // Throws Error(kGlUnavailable) with a one-line reason when no EGL display, config, context
+  // or OpenGL 3.3 is available, and Error(kInvalidArgument) for a device index out of range.
+  static std::unique_ptr<GlContext> create(const GlContextOptions& options = {});
+  ~GlContext();
+  GlContext(const GlContext&) = delete;
+  GlContext& operator=(const GlContext&) = delete;
+
+  // Makes the context current on the calling thread (it must not be current elsewhere).
+  void makeCurrent();
+  // Releases the context from the calling thread.
+  void release();
+
+  const GlInfo& info() const { return info_; }
+
+ private:
+  GlContext() = default;
+  struct Egl;
+  std::unique_ptr<Egl> egl_;
+  GlInfo info_;
+};
+
+}  // namespace atelier

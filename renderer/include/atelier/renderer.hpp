@@ -1,0 +1,46 @@
+#pragma once
+// The renderer: draws a Scene for a RenderJob in the GL context current on the calling thread.
+#include <cstdint>
+#include <memory>
+
+#include "atelier/gl_context.hpp"
+#include "atelier/image.hpp"
+#include "atelier/render_job.hpp"
+#include "atelier/scene.hpp"
+
+namespace atelier {
+
+struct RenderTimings {
+  double uploadMs = 0;    // first use of a scene in this context: meshes and textures
+  double drawMs = 0;      // all passes, GPU finished
+  double readbackMs = 0;  // glReadPixels + un-premultiply/flip
+};
+
+struct RenderResult {
+  Image image;
+  int samplesUsed = 1;  // after clamping to the driver's GL_MAX_SAMPLES
+  RenderTimings timings;
+};
+
+class Renderer {
+ public:
+  // Must be constructed, used and destroyed on the thread where `context` is current.
+  explicit Renderer(GlContext& context);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Renders the scene. Uploads it to this context on first use (kept until forget()).
+  // Throws Error(kInvalidArgument) for an invalid job or unknown style, Error(kLimitExceeded)
+  // when the size exceeds the driver's limits, Error(kInternal) on a GL failure.
+  RenderResult render(const Scene& scene, const RenderJob& job);
+
+  // Drops this context's GPU copy of a scene.
+  void forget(std::uint64_t sceneId);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace atelier

@@ -1,0 +1,101 @@
+#pragma once
+// CPU-side scene data imported from a model file. Immutable after import: a Scene is shared as
+// std::shared_ptr<const Scene> across threads and uploaded to each GL context separately.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace atelier {
+
+struct Vertex {
+  glm::vec3 position;
+  glm::vec3 normal;
+  glm::vec2 uv;     // (0,0) = first texel of the first row of the texture image
+  glm::vec4 color;  // vertex colour, (1,1,1,1) when the file has none
+};
+
+enum class WrapMode { kRepeat, kMirroredRepeat, kClampToEdge };
+
+struct TextureImage {
+  std::string source;  // resolved file path or "embedded:N", for reports
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgba;  // rows top to bottom, sRGB-encoded colour
+};
+
+struct Material {
+  std::string name;
+  glm::vec4 baseColor{0.8f, 0.8f, 0.8f, 1.0f};  // linear; multiplies the texture
+  glm::vec3 specularColor{0.25f};
+  float shininess = 32.0f;
+  int texture = -1;  // index into Scene::textures, -1 = none
+  WrapMode wrapU = WrapMode::kRepeat;
+  WrapMode wrapV = WrapMode::kRepeat;
+};
+
+struct Mesh {
+  std::vector<Vertex> vertices;
+  std::vector<std::uint32_t> indices;  // triangles; every index < vertices.size()
+  int material = 0;                    // index into Scene::materials
+};
+
+// One placement of a mesh: file nodes that reference the same mesh give several instances.
+struct Instance {
+  int mesh = 0;
+  glm::dmat4 transform{1.0};  // mesh space -> world space (Y up), double for large offsets
+};
+
+struct Bounds {
+  glm::dvec3 min{0.0};
+  glm::dvec3 max{0.0};
+  glm::dvec3 center{0.0};  // bounding-sphere centre (centre of the box)
+  double radius = 0.0;     // smallest sphere around `center` holding every drawn vertex
+};
+
+// A texture reference the importer could not satisfy, or something it skipped.
+struct TextureReport {
+  std::string reference;  // as written in the file
+  std::string resolved;   // the file used, empty when missing
+  bool found = false;
+};
+
+struct SceneStats {
+  std::string format;  // file extension, lower case ("obj", "glb", ...)
+  std::size_t meshes = 0;
+  std::size_t instances = 0;
+  std::size_t triangles = 0;          // drawn triangles, instances counted
+  std::size_t skippedPrimitives = 0;  // points/lines/degenerate triangles dropped
+};
+
+struct Scene {
+  std::uint64_t id = 0;  // unique per import in this process; keys per-context GPU caches
+  std::filesystem::path source;
+  std::vector<Mesh> meshes;
+  std::vector<Instance> instances;
+  std::vector<Material> materials;  // never empty
+  std::vector<TextureImage> textures;
+  std::vector<TextureReport> textureReports;
+  std::vector<std::string> warnings;  // one line each: missing textures, skipped data
+  Bounds bounds;
+  SceneStats stats;
+};
+
+struct ImportOptions {
+  // Refuse models with more triangles than this (drawn, instances counted). 0 = unlimited.
+  std::size_t maxTriangles = 0;
+};
+
+// Imports a model file with Assimp: triangulates, generates smooth normals where missing, bakes
+// the node hierarchy into instances, converts to Y-up, loads textures (files inside the model's
+// directory tree, or embedded), and computes the bounds.
+// Throws Error(kInvalidModel) with a one-line reason when the file is missing, unreadable,
+// malformed, has no triangles or exceeds maxTriangles (kLimitExceeded). Missing textures are
+// warnings, not errors.
+std::shared_ptr<const Scene> loadScene(const std::filesystem::path& file,
+                                       const ImportOptions& options = {});
+
+}  // namespace atelier

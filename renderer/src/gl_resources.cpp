@@ -1,0 +1,141 @@
+#include "gl_resources.hpp"
+
+#include <vector>
+
+#include "atelier/error.hpp"
+#include "shader_sources.hpp"
+
+namespace atelier::gl {
+
+void deleteBuffer(GLuint id) {
+  glDeleteBuffers(1, &id);
+}
+void deleteVertexArray(GLuint id) {
+  glDeleteVertexArrays(1, &id);
+}
+void deleteTexture(GLuint id) {
+  glDeleteTextures(1, &id);
+}
+void deleteFramebuffer(GLuint id) {
+  glDeleteFramebuffers(1, &id);
+}
+void deleteRenderbuffer(GLuint id) {
+  glDeleteRenderbuffers(1, &id);
+}
+void deleteSampler(GLuint id) {
+  glDeleteSamplers(1, &id);
+}
+void deleteProgram(GLuint id) {
+  glDeleteProgram(id);
+}
+
+#define ATELIER_GL_MAKE(Type, gen) \
+  Type make##Type() {              \
+    GLuint id = 0;                 \
+    gen(1, &id);                   \
+    return Type(id);               \
+  }
+ATELIER_GL_MAKE(Buffer, glGenBuffers)
+ATELIER_GL_MAKE(VertexArray, glGenVertexArrays)
+ATELIER_GL_MAKE(Texture, glGenTextures)
+ATELIER_GL_MAKE(Framebuffer, glGenFramebuffers)
+ATELIER_GL_MAKE(Renderbuffer, glGenRenderbuffers)
+ATELIER_GL_MAKE(Sampler, glGenSamplers)
+#undef ATELIER_GL_MAKE
+
+namespace {
+
+std::string firstLine(std::string log) {
+  const auto nl = log.find('\n');
+  if (nl != std::string::npos) log.resize(nl);
+  return log;
+}
+
+// Source of an embedded shader with its `#include "file"` lines replaced by that file's text
+// (GLSL has no includes of its own).
+std::string expandIncludes(std::string_view file, int depth = 0) {
+  const std::string_view text = shaders::find(file);
+  if (text.empty() || depth > 8)
+    throw Error(ErrorCode::kInternal, "shader " + std::string(file) + " is not embedded");
+  std::string out;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view line = text.substr(pos, end - pos);
+    if (line.rfind("#include \"", 0) == 0 && line.size() > 11 && line.back() == '"')
+      out += expandIncludes(line.substr(10, line.size() - 11), depth + 1);
+    else
+      out += line;
+    out += '\n';
+    pos = end + 1;
+  }
+  return out;
+}
+
+GLuint compile(GLenum stage, std::string_view file) {
+  const std::string source = expandIncludes(file);
+  const GLuint shader = glCreateShader(stage);
+  const GLchar* text = source.data();
+  const GLint length = static_cast<GLint>(source.size());
+  glShaderSource(shader, 1, &text, &length);
+  glCompileShader(shader);
+  GLint ok = GL_FALSE;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    GLint size = 0;
+    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &size);
+    std::string log(static_cast<size_t>(std::max(size, 1)), '\0');
+    glGetShaderInfoLog(shader, size, nullptr, log.data());
+    glDeleteShader(shader);
+    throw Error(ErrorCode::kInternal, "shader " + std::string(file) + ": " + firstLine(log));
+  }
+  return shader;
+}
+
+}  // namespace
+
+Program::Program(std::string_view vertexFile, std::string_view fragmentFile) {
+  const GLuint vs = compile(GL_VERTEX_SHADER, vertexFile);
+  GLuint fs = 0;
+  try {
+    fs = compile(GL_FRAGMENT_SHADER, fragmentFile);
+  } catch (...) {
+    glDeleteShader(vs);
+    throw;
+  }
+  program_ = Handle<deleteProgram>(glCreateProgram());
+  glAttachShader(program_.id(), vs);
+  glAttachShader(program_.id(), fs);
+  glLinkProgram(program_.id());
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = GL_FALSE;
+  glGetProgramiv(program_.id(), GL_LINK_STATUS, &ok);
+  if (!ok) {
+    GLint size = 0;
+    glGetProgramiv(program_.id(), GL_INFO_LOG_LENGTH, &size);
+    std::string log(static_cast<size_t>(std::max(size, 1)), '\0');
+    glGetProgramInfoLog(program_.id(), size, nullptr, log.data());
+    throw Error(ErrorCode::kInternal, "program " + std::string(vertexFile) + "+" +
+                                          std::string(fragmentFile) + ": " + firstLine(log));
+  }
+}
+
+void checkError(const char* where) {
+  const GLenum e = glGetError();
+  if (e == GL_NO_ERROR) return;
+  while (glGetError() != GL_NO_ERROR) {
+  }
+  if (e == GL_OUT_OF_MEMORY)
+    throw Error(ErrorCode::kLimitExceeded,
+                std::string(where) + ": the GL driver ran out of memory");
+  throw Error(
+      ErrorCode::kInternal, std::string(where) + ": GL error 0x" + [&] {
+        char buf[16];
+        std::snprintf(buf, sizeof buf, "%04x", e);
+        return std::string(buf);
+      }());
+}
+
+}  // namespace atelier::gl

@@ -1,0 +1,81 @@
+#pragma once
+// RAII owners of GL objects. Each must be created and destroyed on the thread where its
+// context is current (the Renderer guarantees it).
+#include <GL/glew.h>
+
+#include <string>
+#include <string_view>
+#include <utility>
+
+namespace atelier::gl {
+
+// A GL object name with its delete function; movable, not copyable.
+template <void (*Delete)(GLuint)>
+class Handle {
+ public:
+  Handle() = default;
+  explicit Handle(GLuint id) : id_(id) {}
+  ~Handle() { reset(); }
+  Handle(Handle&& o) noexcept : id_(std::exchange(o.id_, 0)) {}
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = std::exchange(o.id_, 0);
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+
+  GLuint id() const { return id_; }
+  explicit operator bool() const { return id_ != 0; }
+  void reset() {
+    if (id_) Delete(id_);
+    id_ = 0;
+  }
+
+ private:
+  GLuint id_ = 0;
+};
+
+void deleteBuffer(GLuint id);
+void deleteVertexArray(GLuint id);
+void deleteTexture(GLuint id);
+void deleteFramebuffer(GLuint id);
+void deleteRenderbuffer(GLuint id);
+void deleteSampler(GLuint id);
+void deleteProgram(GLuint id);
+
+using Buffer = Handle<deleteBuffer>;
+using VertexArray = Handle<deleteVertexArray>;
+using Texture = Handle<deleteTexture>;
+using Framebuffer = Handle<deleteFramebuffer>;
+using Renderbuffer = Handle<deleteRenderbuffer>;
+using Sampler = Handle<deleteSampler>;
+
+Buffer makeBuffer();
+VertexArray makeVertexArray();
+Texture makeTexture();
+Framebuffer makeFramebuffer();
+Renderbuffer makeRenderbuffer();
+Sampler makeSampler();
+
+// A linked program built from embedded shader files (names as in shaders/).
+// Throws Error(kInternal) with the compiler's first log line when compiling or linking fails.
+class Program {
+ public:
+  Program() = default;
+  Program(std::string_view vertexFile, std::string_view fragmentFile);
+  GLuint id() const { return program_.id(); }
+  // Location of a uniform, -1 when unused (setting -1 is a no-op in GL).
+  GLint uniform(const char* name) const { return glGetUniformLocation(program_.id(), name); }
+
+ private:
+  Handle<deleteProgram> program_;
+};
+
+// Throws Error(kInternal) naming `where` and the GL error when one is pending;
+// GL_OUT_OF_MEMORY becomes Error(kLimitExceeded).
+void checkError(const char* where);
+
+}  // namespace atelier::gl

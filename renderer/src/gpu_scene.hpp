@@ -1,0 +1,35 @@
+#pragma once
+// A Scene's meshes and textures uploaded to one GL context.
+#include <vector>
+
+#include "atelier/scene.hpp"
+#include "gl_resources.hpp"
+
+namespace atelier {
+
+struct GpuMesh {
+  gl::VertexArray vao;
+  gl::Buffer vertices;
+  gl::Buffer indices;
+  GLsizei indexCount = 0;
+};
+
+class GpuScene {
+ public:
+  // Uploads every mesh and texture. Textures larger than the driver allows are dropped (their
+  // materials fall back to colour). Throws Error(kLimitExceeded) when GL runs out of memory.
+  GpuScene(const Scene& scene, int maxTextureSize);
+
+  // Draws every instance with `program`, which must use shaders/mesh.vert and material.glsl.
+  void draw(const gl::Program& program, const glm::dmat4& view) const;
+
+ private:
+  const gl::Sampler& sampler(WrapMode u, WrapMode v) const;
+
+  const Scene& scene_;
+  std::vector<GpuMesh> meshes_;
+  std::vector<gl::Texture> textures_;  // parallel to scene.textures; empty handle = dropped
+  gl::Sampler samplers_[3][3];
+};
+
+}  // namespace atelier

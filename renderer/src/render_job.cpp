@@ -1,0 +1,111 @@
+#include "atelier/render_job.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "atelier/error.hpp"
+
+namespace atelier {
+
+namespace {
+
+[[noreturn]] void invalid(const std::string& what) {
+  throw Error(ErrorCode::kInvalidArgument, what);
+}
+
+// Parses a whole string as a decimal integer; false on any junk.
+bool parseInt(const std::string& s, long& out) {
+  if (s.empty() || !(std::isdigit(static_cast<unsigned char>(s[0])) || s[0] == '-')) return false;
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtol(s.c_str(), &end, 10);
+  return errno == 0 && *end == '\0';
+}
+
+int hexDigit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  return -1;
+}
+
+void checkRange(const char* name, double v, double lo, double hi) {
+  if (!std::isfinite(v) || v < lo || v > hi)
+    invalid(std::string(name) + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+            "], got " + std::to_string(v));
+}
+
+}  // namespace
+
+void validateJob(const RenderJob& job) {
+  const std::string maxSide = std::to_string(kMaxImageSide);
+  if (job.width < 1 || job.width > kMaxImageSide)
+    invalid("width must be in [1, " + maxSide + "], got " + std::to_string(job.width));
+  if (job.height < 1 || job.height > kMaxImageSide)
+    invalid("height must be in [1, " + maxSide + "], got " + std::to_string(job.height));
+  if (job.samples < 1 || job.samples > kMaxSamples)
+    invalid("samples must be in [1, " + std::to_string(kMaxSamples) + "], got " +
+            std::to_string(job.samples));
+  checkRange("light intensity", job.light.intensity, 0.0, 10.0);
+  checkRange("light ambient", job.light.ambient, 0.0, 1.0);
+  checkRange("light azimuth", job.light.azimuth, -180.0, 180.0);
+  checkRange("light elevation", job.light.elevation, -90.0, 90.0);
+  checkRange("fov", job.camera.fov, 1.0, 150.0);
+  checkRange("elevation", job.camera.elevation, -90.0, 90.0);
+  checkRange("azimuth", job.camera.azimuth, -3600.0, 3600.0);
+  if (!(job.camera.distance > 0.0) || !std::isfinite(job.camera.distance))
+    invalid("distance must be a finite number > 0");
+}
+
+void parseSize(const std::string& text, int& width, int& height) {
+  const auto x = text.find_first_of("xX");
+  long w = 0, h = 0;
+  if (x == std::string::npos || !parseInt(text.substr(0, x), w) || !parseInt(text.substr(x + 1), h))
+    invalid("size must be WIDTHxHEIGHT (e.g. 800x600), got '" + text + "'");
+  if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide)
+    invalid("size sides must be in [1, " + std::to_string(kMaxImageSide) + "], got '" + text + "'");
+  width = static_cast<int>(w);
+  height = static_cast<int>(h);
+}
+
+Background parseBackground(const std::string& text) {
+  Background bg;
+  if (text == "transparent" || text == "none") {
+    bg.transparent = true;
+    return bg;
+  }
+  const bool shortForm = text.size() == 4, longForm = text.size() == 7;
+  if (text.empty() || text[0] != '#' || !(shortForm || longForm))
+    invalid("background must be '#rrggbb', '#rgb' or 'transparent', got '" + text + "'");
+  int channel[3];
+  for (int i = 0; i < 3; ++i) {
+    const int hi = hexDigit(text[1 + (longForm ? 2 * i : i)]);
+    const int lo = longForm ? hexDigit(text[2 + 2 * i]) : hi;
+    if (hi < 0 || lo < 0)
+      invalid("background must be '#rrggbb', '#rgb' or 'transparent', got '" + text + "'");
+    channel[i] = hi * 16 + lo;
+  }
+  bg.color = glm::vec3(channel[0], channel[1], channel[2]) / 255.0f;
+  return bg;
+}
+
+glm::dvec3 parseVec3(const std::string& text) {
+  glm::dvec3 v;
+  const char* p = text.c_str();
+  for (int i = 0; i < 3; ++i) {
+    char* end = nullptr;
+    v[i] = std::strtod(p, &end);
+    if (end == p || !std::isfinite(v[i])) invalid("expected x,y,z numbers, got '" + text + "'");
+    p = end;
+    if (i < 2) {
+      if (*p != ',') invalid("expected x,y,z numbers, got '" + text + "'");
+      ++p;
+    }
+  }
+  if (*p != '\0') invalid("expected x,y,z numbers, got '" + text + "'");
+  return v;
+}
+
+}  // namespace atelier

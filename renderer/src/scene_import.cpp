@@ -1,0 +1,366 @@
+// Model import with Assimp into the immutable CPU-side Scene.
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <stb/stb_image.h>
+#include <assimp/Importer.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <string>
+
+#include "atelier/error.hpp"
+#include "atelier/scene.hpp"
+#include "texture_paths.hpp"
+
+namespace atelier {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kMaxTextureSide = 16384;
+constexpr unsigned kMaxNodeDepth = 256;  // guards recursive (cyclic) node graphs
+
+std::atomic<std::uint64_t> nextSceneId{1};
+
+[[noreturn]] void invalidModel(const fs::path& file, const std::string& why) {
+  throw Error(ErrorCode::kInvalidModel, file.string() + ": " + why);
+}
+
+glm::dmat4 toGlm(const aiMatrix4x4& m) {
+  // Assimp matrices are row-major with the translation in the last column; glm is column-major.
+  glm::dmat4 r;
+  for (int row = 0; row < 4; ++row)
+    for (int col = 0; col < 4; ++col) r[col][row] = m[row][col];
+  return r;
+}
+
+bool finite(const aiVector3D& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// FBX declares its axes in GlobalSettings, which Assimp exposes as metadata but does not apply.
+// Returns the rotation taking the file's (right, up, front) axes to (+X, +Y, +Z).
+glm::dmat4 fbxAxisConversion(const aiScene& scene) {
+  const aiMetadata* meta = scene.mMetaData;
+  if (!meta) return glm::dmat4(1.0);
+  int up = 1, upSign = 1, front = 2, frontSign = 1, coord = 0, coordSign = 1;
+  meta->Get("UpAxis", up);
+  meta->Get("UpAxisSign", upSign);
+  meta->Get("FrontAxis", front);
+  meta->Get("FrontAxisSign", frontSign);
+  meta->Get("CoordAxis", coord);
+  meta->Get("CoordAxisSign", coordSign);
+  if (up < 0 || up > 2 || front < 0 || front > 2 || coord < 0 || coord > 2 || up == front ||
+      up == coord || front == coord)
+    return glm::dmat4(1.0);
+  glm::dmat4 m(0.0);
+  m[3][3] = 1.0;
+  m[coord][0] = coordSign < 0 ? -1.0 : 1.0;  // column = file axis, row = world axis
+  m[up][1] = upSign < 0 ? -1.0 : 1.0;
+  m[front][2] = frontSign < 0 ? -1.0 : 1.0;
+  return m;
+}
+
+WrapMode wrapFrom(int mode) {
+  switch (mode) {
+    case aiTextureMapMode_Mirror:
+      return WrapMode::kMirroredRepeat;
+    case aiTextureMapMode_Clamp:
+    case aiTextureMapMode_Decal:
+      return WrapMode::kClampToEdge;
+    default:
+      return WrapMode::kRepeat;
+  }
+}
+
+std::optional<TextureImage> decodeTexture(const unsigned char* bytes, size_t size,
+                                          const std::string& source, std::string& why) {
+  int w = 0, h = 0, n = 0;
+  if (size > static_cast<size_t>(INT32_MAX)) {
+    why = "file too large";
+    return std::nullopt;
+  }
+  if (!stbi_info_from_memory(bytes, static_cast<int>(size), &w, &h, &n)) {
+    why = stbi_failure_reason();
+    return std::nullopt;
+  }
+  if (w > kMaxTextureSide || h > kMaxTextureSide) {
+    why = "larger than " + std::to_string(kMaxTextureSide) + " pixels on a side";
+    return std::nullopt;
+  }
+  stbi_uc* data = stbi_load_from_memory(bytes, static_cast<int>(size), &w, &h, &n, 4);
+  if (!data) {
+    why = stbi_failure_reason();
+    return std::nullopt;
+  }
+  TextureImage t;
+  t.source = source;
+  t.width = w;
+  t.height = h;
+  t.rgba.assign(data, data + static_cast<size_t>(w) * h * 4);
+  stbi_image_free(data);
+  return t;
+}
+
+class Importer {
+ public:
+  Importer(const fs::path& file, const aiScene& ai, Scene& scene)
+      : file_(file), ai_(ai), scene_(scene), dir_(file.parent_path()) {}
+
+  void run() {
+    for (unsigned i = 0; i < ai_.mNumMaterials; ++i)
+      scene_.materials.push_back(material(*ai_.mMaterials[i]));
+    if (scene_.materials.empty()) scene_.materials.push_back(Material{});
+    meshIndex_.assign(ai_.mNumMeshes, -1);
+    for (unsigned i = 0; i < ai_.mNumMeshes; ++i) convertMesh(i);
+    glm::dmat4 root(1.0);
+    if (scene_.stats.format == "fbx") root = fbxAxisConversion(ai_);
+    if (ai_.mRootNode) walk(*ai_.mRootNode, root, 0);
+    computeBounds();
+  }
+
+ private:
+  Material material(const aiMaterial& m) {
+    Material out;
+    aiString name;
+    if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) out.name = name.C_Str();
+    aiColor4D c;
+    if (m.Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS ||
+        m.Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS)
+      out.baseColor = glm::vec4(c.r, c.g, c.b, 1.0f);
+    float opacity = 1.0f;
+    if (m.Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS && opacity > 0.0f && opacity <= 1.0f)
+      out.baseColor.a = opacity;
+    aiColor3D spec;
+    if (m.Get(AI_MATKEY_COLOR_SPECULAR, spec) == AI_SUCCESS)
+      out.specularColor = {spec.r, spec.g, spec.b};
+    float shininess = 0.0f;
+    if (m.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && shininess >= 1.0f)
+      out.shininess = std::min(shininess, 512.0f);
+    for (const glm::vec3& f : {glm::vec3(out.baseColor)})
+      if (!std::isfinite(f.x) || !std::isfinite(f.y) || !std::isfinite(f.z))
+        out.baseColor = {0.8f, 0.8f, 0.8f, 1.0f};
+
+    for (aiTextureType type : {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE}) {
+      if (m.GetTextureCount(type) == 0) continue;
+      aiString path;
+      if (m.GetTexture(type, 0, &path) != AI_SUCCESS || path.length == 0) continue;
+      int mode = aiTextureMapMode_Wrap;
+      if (m.Get(AI_MATKEY_MAPPINGMODE_U(type, 0), mode) == AI_SUCCESS) out.wrapU = wrapFrom(mode);
+      mode = aiTextureMapMode_Wrap;
+      if (m.Get(AI_MATKEY_MAPPINGMODE_V(type, 0), mode) == AI_SUCCESS) out.wrapV = wrapFrom(mode);
+      out.texture = texture(path.C_Str());
+      break;
+    }
+    return out;
+  }
+
+  // Loads (once) the texture a material references; -1 with a warning when it is missing.
+  int texture(const std::string& reference) {
+    if (auto it = textureByReference_.find(reference); it != textureByReference_.end())
+      return it->second;
+    TextureReport report{reference, "", false};
+    std::string why = "not found inside " + (dir_.empty() ? std::string(".") : dir_.string());
+    std::optional<TextureImage> image;
+    if (const aiTexture* embedded = ai_.GetEmbeddedTexture(reference.c_str())) {
+      report.resolved = "embedded";
+      if (embedded->mHeight == 0) {
+        image = decodeTexture(reinterpret_cast<const unsigned char*>(embedded->pcData),
+                              embedded->mWidth, "embedded:" + reference, why);
+      } else if (embedded->mWidth <= kMaxTextureSide && embedded->mHeight <= kMaxTextureSide) {
+        TextureImage t;
+        t.source = "embedded:" + reference;
+        t.width = static_cast<int>(embedded->mWidth);
+        t.height = static_cast<int>(embedded->mHeight);
+        t.rgba.reserve(static_cast<size_t>(t.width) * t.height * 4);
+        for (size_t i = 0; i < static_cast<size_t>(t.width) * t.height; ++i) {
+          const aiTexel& px = embedded->pcData[i];
+          t.rgba.insert(t.rgba.end(), {px.r, px.g, px.b, px.a});
+        }
+        image = std::move(t);
+      }
+    } else if (auto path = resolveTexturePath(dir_, reference)) {
+      report.resolved = path->string();
+      std::ifstream in(*path, std::ios::binary);
+      std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), {});
+      image = decodeTexture(bytes.data(), bytes.size(), path->string(), why);
+    }
+    int index = -1;
+    if (image) {
+      report.found = true;
+      index = static_cast<int>(scene_.textures.size());
+      scene_.textures.push_back(std::move(*image));
+    } else {
+      scene_.warnings.push_back("texture '" + reference + "': " + why +
+                                "; using the material colour");
+    }
+    scene_.textureReports.push_back(report);
+    textureByReference_[reference] = index;
+    return index;
+  }
+
+  void convertMesh(unsigned index) {
+    const aiMesh& m = *ai_.mMeshes[index];
+    if (!(m.mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || !m.mVertices) {
+      scene_.stats.skippedPrimitives += m.mNumFaces;
+      return;
+    }
+    Mesh mesh;
+    mesh.material =
+        m.mMaterialIndex < scene_.materials.size() ? static_cast<int>(m.mMaterialIndex) : 0;
+    mesh.vertices.resize(m.mNumVertices);
+    std::vector<bool> usable(m.mNumVertices);
+    for (unsigned v = 0; v < m.mNumVertices; ++v) {
+      Vertex& out = mesh.vertices[v];
+      usable[v] = finite(m.mVertices[v]);
+      out.position = usable[v] ? glm::vec3(m.mVertices[v].x, m.mVertices[v].y, m.mVertices[v].z)
+                               : glm::vec3(0.0f);
+      glm::vec3 n(0.0f, 1.0f, 0.0f);
+      if (m.mNormals && finite(m.mNormals[v])) {
+        const glm::vec3 raw(m.mNormals[v].x, m.mNormals[v].y, m.mNormals[v].z);
+        if (glm::length(raw) > 1e-12f) n = glm::normalize(raw);
+      }
+      out.normal = n;
+      out.uv = glm::vec2(0.0f);
+      if (m.mTextureCoords[0] && std::isfinite(m.mTextureCoords[0][v].x) &&
+          std::isfinite(m.mTextureCoords[0][v].y))
+        out.uv = glm::vec2(m.mTextureCoords[0][v].x, m.mTextureCoords[0][v].y);
+      out.color = glm::vec4(1.0f);
+      if (m.mColors[0]) {
+        const aiColor4D& c = m.mColors[0][v];
+        if (std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b) && std::isfinite(c.a))
+          out.color = glm::clamp(glm::vec4(c.r, c.g, c.b, c.a), 0.0f, 1.0f);
+      }
+    }
+    mesh.indices.reserve(static_cast<size_t>(m.mNumFaces) * 3);
+    for (unsigned f = 0; f < m.mNumFaces; ++f) {
+      const aiFace& face = m.mFaces[f];
+      if (face.mNumIndices != 3) {
+        ++scene_.stats.skippedPrimitives;
+        continue;
+      }
+      const unsigned a = face.mIndices[0], b = face.mIndices[1], c = face.mIndices[2];
+      if (a >= m.mNumVertices || b >= m.mNumVertices || c >= m.mNumVertices || !usable[a] ||
+          !usable[b] || !usable[c]) {
+        ++scene_.stats.skippedPrimitives;
+        continue;
+      }
+      const glm::vec3 e1 = mesh.vertices[b].position - mesh.vertices[a].position;
+      const glm::vec3 e2 = mesh.vertices[c].position - mesh.vertices[a].position;
+      if (glm::length(glm::cross(e1, e2)) == 0.0f) {  // zero area: nothing to draw
+        ++scene_.stats.skippedPrimitives;
+        continue;
+      }
+      mesh.indices.insert(mesh.indices.end(), {a, b, c});
+    }
+    if (mesh.indices.empty()) return;
+    meshIndex_[index] = static_cast<int>(scene_.meshes.size());
+    scene_.meshes.push_back(std::move(mesh));
+  }
+
+  void walk(const aiNode& node, const glm::dmat4& parent, unsigned depth) {
+    if (depth > kMaxNodeDepth)
+      invalidModel(file_, "node hierarchy deeper than " + std::to_string(kMaxNodeDepth) +
+                              " levels (cyclic?)");
+    const glm::dmat4 world = parent * toGlm(node.mTransformation);
+    for (unsigned i = 0; i < node.mNumMeshes; ++i) {
+      const unsigned m = node.mMeshes[i];
+      if (m >= meshIndex_.size() || meshIndex_[m] < 0) continue;
+      scene_.instances.push_back({meshIndex_[m], world});
+    }
+    for (unsigned i = 0; i < node.mNumChildren; ++i)
+      if (node.mChildren[i]) walk(*node.mChildren[i], world, depth + 1);
+  }
+
+  void computeBounds() {
+    Bounds& b = scene_.bounds;
+    b.min = glm::dvec3(std::numeric_limits<double>::infinity());
+    b.max = -b.min;
+    for (const Instance& inst : scene_.instances) {
+      const Mesh& mesh = scene_.meshes[inst.mesh];
+      scene_.stats.triangles += mesh.indices.size() / 3;
+      for (const Vertex& v : mesh.vertices) {
+        const glm::dvec3 p = glm::dvec3(inst.transform * glm::dvec4(glm::dvec3(v.position), 1.0));
+        b.min = glm::min(b.min, p);
+        b.max = glm::max(b.max, p);
+      }
+    }
+    if (scene_.instances.empty() || !std::isfinite(b.min.x) || !std::isfinite(b.max.x))
+      invalidModel(file_, scene_.stats.skippedPrimitives
+                              ? "no triangles to draw (" +
+                                    std::to_string(scene_.stats.skippedPrimitives) +
+                                    " points, lines or degenerate faces skipped)"
+                              : "no triangles to draw");
+    b.center = (b.min + b.max) * 0.5;
+    double r2 = 0.0;
+    for (const Instance& inst : scene_.instances)
+      for (const Vertex& v : scene_.meshes[inst.mesh].vertices) {
+        const glm::dvec3 p = glm::dvec3(inst.transform * glm::dvec4(glm::dvec3(v.position), 1.0));
+        const glm::dvec3 d = p - b.center;
+        r2 = std::max(r2, glm::dot(d, d));
+      }
+    b.radius = std::sqrt(r2);
+    if (!std::isfinite(b.radius)) invalidModel(file_, "vertex positions overflow");
+    scene_.stats.meshes = scene_.meshes.size();
+    scene_.stats.instances = scene_.instances.size();
+  }
+
+  const fs::path& file_;
+  const aiScene& ai_;
+  Scene& scene_;
+  fs::path dir_;
+  std::vector<int> meshIndex_;  // Assimp mesh -> Scene mesh, -1 when skipped
+  std::map<std::string, int> textureByReference_;
+};
+
+}  // namespace
+
+std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) invalidModel(file, "no such file");
+  if (!fs::is_regular_file(file, ec)) invalidModel(file, "not a regular file");
+
+  Assimp::Importer importer;
+  // Points and lines are kept apart by SortByPType and skipped, so they are counted.
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, 0);
+  importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
+  // Generated normals keep creases sharper than 80 degrees (hard-surface models stay crisp).
+  importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, 80.0f);
+  const unsigned flags = aiProcess_Triangulate | aiProcess_GenSmoothNormals |
+                         aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                         aiProcess_ValidateDataStructure | aiProcess_FindDegenerates |
+                         aiProcess_FindInvalidData | aiProcess_GenUVCoords |
+                         aiProcess_TransformUVCoords | aiProcess_FlipUVs;
+  const aiScene* ai = importer.ReadFile(file.string(), flags);
+  if (!ai) {
+    std::string why = importer.GetErrorString();
+    if (why.empty()) why = "Assimp could not import the file";
+    for (char& c : why)
+      if (c == '\n' || c == '\r') c = ' ';
+    invalidModel(file, why);
+  }
+  if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
+    invalidModel(file, "the file is incomplete (no geometry)");
+
+  auto scene = std::make_shared<Scene>();
+  scene->id = nextSceneId++;
+  scene->source = file;
+  std::string ext = file.extension().string();
+  if (!ext.empty()) ext.erase(0, 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  scene->stats.format = ext;
+  Importer(file, *ai, *scene).run();
+  if (options.maxTriangles && scene->stats.triangles > options.maxTriangles)
+    throw Error(ErrorCode::kLimitExceeded,
+                file.string() + ": " + std::to_string(scene->stats.triangles) +
+                    " triangles exceed the limit of " + std::to_string(options.maxTriangles));
+  return scene;
+}
+
+}  // namespace atelier

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The single list of Debian 12 packages Atelier needs to build, test and run.
+# Installs only what is missing (one apt-get update), as root or through sudo,
+# and prints what it installs. The Makefile, the Dockerfile and CI all call it.
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake pkg-config
+  # headless OpenGL: EGL + libOpenGL (GLVND), Mesa's llvmpipe, GLEW for entry points
+  libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri libglew-dev
+  # maths, scene import, image encode/decode, CLI parsing, JSON, HTTP
+  libglm-dev libassimp-dev libpng-dev libstb-dev libcli11-dev nlohmann-json3-dev
+  libcpp-httplib-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # real-world model corpus for the corpus test
+  assimp-testmodels
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then
+    SUDO="sudo"
+  else
+    echo "install-deps: need root or sudo to install: ${missing[*]}" >&2
+    exit 1
+  fi
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

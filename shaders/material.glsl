@@ -1,0 +1,34 @@
+// Shared by the lit fragment shaders: material inputs and the surface normal facing the viewer.
+uniform sampler2D uBaseTexture;
+uniform bool uHasTexture;
+uniform vec4 uBaseColor;     // linear
+uniform vec3 uSpecularColor;
+uniform float uShininess;
+uniform bool uOrthographic;
+
+in vec3 vPositionView;
+in vec3 vNormalView;
+in vec2 vUv;
+in vec4 vColor;
+
+// Base colour in linear space: factor x vertex colour x texture (textures are sRGB textures).
+vec4 albedo() {
+  vec4 c = uBaseColor * vColor;
+  if (uHasTexture) c *= texture(uBaseTexture, vUv);
+  return c;
+}
+
+vec3 viewDirection() {
+  return uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-vPositionView);
+}
+
+// Models often have inconsistent winding or normals: light the side the viewer sees.
+vec3 facingNormal(vec3 v) {
+  vec3 n = normalize(vNormalView);
+  return dot(n, v) < 0.0 ? -n : n;
+}
+
+vec3 encodeSrgb(vec3 linear) {
+  vec3 c = clamp(linear, 0.0, 1.0);
+  return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
+}
