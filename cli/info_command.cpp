@@ -10,6 +10,7 @@
 #include "atelier/scene.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "quiet_stderr.hpp"
 
 namespace atelier::cli {
 
@@ -106,7 +107,11 @@ int run(const InfoOptions& o) {
       printGl(context->info());
     return kExitOk;
   }
-  const auto scene = loadScene(o.model);
+  std::shared_ptr<const Scene> scene;
+  {
+    QuietStderr quiet;
+    scene = loadScene(o.model);
+  }
   if (o.json)
     std::puts(sceneJson(*scene).dump(2).c_str());
   else

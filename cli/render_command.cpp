@@ -12,6 +12,7 @@
 #include "atelier/scene.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "quiet_stderr.hpp"
 
 namespace atelier::cli {
 
@@ -53,7 +54,11 @@ RenderJob buildJob(const RenderOptions& o) {
 int run(const RenderOptions& o) {
   const RenderJob job = buildJob(o);
   const auto t0 = std::chrono::steady_clock::now();
-  const std::shared_ptr<const Scene> scene = loadScene(o.model);
+  std::shared_ptr<const Scene> scene;
+  {
+    QuietStderr quiet;
+    scene = loadScene(o.model);
+  }
   const double importMs = msSince(t0);
   if (!o.quiet)
     for (const std::string& w : scene->warnings)

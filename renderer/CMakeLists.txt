@@ -9,7 +9,8 @@ add_library(atelier_core STATIC
   src/render_job.cpp
   src/png_codec.cpp
   src/texture_paths.cpp
-  src/scene_import.cpp)
+  src/scene_import.cpp
+  src/allocation_budget.cpp)
 target_include_directories(atelier_core PUBLIC include PRIVATE src)
 target_link_libraries(atelier_core PUBLIC glm::glm PRIVATE assimp::assimp PNG::PNG PkgConfig::STB)
 

@@ -1,7 +1,9 @@
 #include "atelier/render_job.hpp"
 
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -31,10 +33,16 @@ int hexDigit(char c) {
   return -1;
 }
 
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 void checkRange(const char* name, double v, double lo, double hi) {
   if (!std::isfinite(v) || v < lo || v > hi)
-    invalid(std::string(name) + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-            "], got " + std::to_string(v));
+    invalid(std::string(name) + " must be in [" + number(lo) + ", " + number(hi) + "], got " +
+            number(v));
 }
 
 }  // namespace

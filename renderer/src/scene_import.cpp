@@ -5,6 +5,7 @@
 #include <stb/stb_image.h>
 #include <assimp/Importer.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include <map>
 #include <string>
 
+#include "allocation_budget.hpp"
 #include "atelier/error.hpp"
 #include "atelier/scene.hpp"
 #include "texture_paths.hpp"
@@ -143,6 +145,18 @@ class Importer {
     float shininess = 0.0f;
     if (m.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && shininess >= 1.0f)
       out.shininess = std::min(shininess, 512.0f);
+    // glTF's metallic-roughness: a dielectric reflects ~4% white, a metal its base colour;
+    // roughness maps to a Phong exponent (the usual Blinn-Phong equivalence).
+    float roughness = 0.0f, metallic = 0.0f;
+    if (m.Get(AI_MATKEY_ROUGHNESS_FACTOR, roughness) == AI_SUCCESS && roughness >= 0.0f &&
+        roughness <= 1.0f) {
+      if (m.Get(AI_MATKEY_METALLIC_FACTOR, metallic) != AI_SUCCESS || !(metallic >= 0.0f))
+        metallic = 0.0f;
+      metallic = std::min(metallic, 1.0f);
+      const float r4 = std::max(std::pow(roughness, 4.0f), 1e-4f);
+      out.shininess = std::clamp(2.0f / r4 - 2.0f, 2.0f, 512.0f);
+      out.specularColor = glm::mix(glm::vec3(0.04f), glm::vec3(out.baseColor), metallic);
+    }
     for (const glm::vec3& f : {glm::vec3(out.baseColor)})
       if (!std::isfinite(f.x) || !std::isfinite(f.y) || !std::isfinite(f.z))
         out.baseColor = {0.8f, 0.8f, 0.8f, 1.0f};
@@ -260,8 +274,24 @@ class Importer {
       mesh.indices.insert(mesh.indices.end(), {a, b, c});
     }
     if (mesh.indices.empty()) return;
+    compact(mesh);
     meshIndex_[index] = static_cast<int>(scene_.meshes.size());
     scene_.meshes.push_back(std::move(mesh));
+  }
+
+  // Keeps only vertices that kept triangles use, so skipped data never reaches the bounds.
+  static void compact(Mesh& mesh) {
+    std::vector<std::uint32_t> remap(mesh.vertices.size(), UINT32_MAX);
+    std::vector<Vertex> used;
+    used.reserve(mesh.vertices.size());
+    for (std::uint32_t& i : mesh.indices) {
+      if (remap[i] == UINT32_MAX) {
+        remap[i] = static_cast<std::uint32_t>(used.size());
+        used.push_back(mesh.vertices[i]);
+      }
+      i = remap[i];
+    }
+    mesh.vertices = std::move(used);
   }
 
   void walk(const aiNode& node, const glm::dmat4& parent, unsigned depth) {
@@ -326,18 +356,35 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   if (!fs::exists(file, ec)) invalidModel(file, "no such file");
   if (!fs::is_regular_file(file, ec)) invalidModel(file, "not a regular file");
 
+  const std::uintmax_t fileSize = fs::file_size(file, ec);
+  constexpr std::size_t kGiB = std::size_t{1} << 30;
+  const std::size_t memoryLimit = options.maxMemoryBytes
+                                      ? options.maxMemoryBytes
+                                      : std::clamp<std::size_t>(fileSize * 64, kGiB, 8 * kGiB);
+
   Assimp::Importer importer;
   // Points and lines are kept apart by SortByPType and skipped, so they are counted.
+  // Degenerate triangles are dropped by our own exact test: Assimp's FindDegenerates uses an
+  // absolute area threshold that deletes every triangle of a model made in small units.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, 0);
-  importer.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);
   // Generated normals keep creases sharper than 80 degrees (hard-surface models stay crisp).
   importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, 80.0f);
   const unsigned flags = aiProcess_Triangulate | aiProcess_GenSmoothNormals |
                          aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                         aiProcess_ValidateDataStructure | aiProcess_FindDegenerates |
-                         aiProcess_FindInvalidData | aiProcess_GenUVCoords |
+                         aiProcess_ValidateDataStructure | aiProcess_GenUVCoords |
                          aiProcess_TransformUVCoords | aiProcess_FlipUVs;
-  const aiScene* ai = importer.ReadFile(file.string(), flags);
+  const auto memoryExceeded = [&] {
+    invalidModel(file, "importing needs more than " + std::to_string(memoryLimit >> 20) +
+                           " MiB of memory (corrupt element counts?)");
+  };
+  AllocationBudget budget(memoryLimit);
+  const aiScene* ai = nullptr;
+  try {
+    ai = importer.ReadFile(file.string(), flags);
+  } catch (const std::bad_alloc&) {
+    memoryExceeded();
+  }
+  if (!ai && budget.exceeded()) memoryExceeded();
   if (!ai) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "Assimp could not import the file";
@@ -355,7 +402,11 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   if (!ext.empty()) ext.erase(0, 1);
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   scene->stats.format = ext;
-  Importer(file, *ai, *scene).run();
+  try {
+    Importer(file, *ai, *scene).run();
+  } catch (const std::bad_alloc&) {
+    memoryExceeded();
+  }
   if (options.maxTriangles && scene->stats.triangles > options.maxTriangles)
     throw Error(ErrorCode::kLimitExceeded,
                 file.string() + ": " + std::to_string(scene->stats.triangles) +

@@ -87,13 +87,18 @@ struct Scene {
 struct ImportOptions {
   // Refuse models with more triangles than this (drawn, instances counted). 0 = unlimited.
   std::size_t maxTriangles = 0;
+  // Heap the import may hold (Assimp's data and ours). 0 = automatic: 64x the file size,
+  // at least 1 GiB and at most 8 GiB. Corrupt files that declare billions of elements fail
+  // with kInvalidModel instead of exhausting memory.
+  std::size_t maxMemoryBytes = 0;
 };
 
 // Imports a model file with Assimp: triangulates, generates smooth normals where missing, bakes
 // the node hierarchy into instances, converts to Y-up, loads textures (files inside the model's
 // directory tree, or embedded), and computes the bounds.
 // Throws Error(kInvalidModel) with a one-line reason when the file is missing, unreadable,
-// malformed, has no triangles or exceeds maxTriangles (kLimitExceeded). Missing textures are
+// malformed, has no triangles or needs more than maxMemoryBytes, and Error(kLimitExceeded)
+// when it has more than maxTriangles. Missing textures are
 // warnings, not errors.
 std::shared_ptr<const Scene> loadScene(const std::filesystem::path& file,
                                        const ImportOptions& options = {});

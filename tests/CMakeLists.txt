@@ -1,0 +1,48 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(ATELIER_TEST_OUTPUT ${PROJECT_BINARY_DIR}/test-output)
+set(ATELIER_TEST_DEFINES
+  ATELIER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ATELIER_TEST_OUTPUT="${ATELIER_TEST_OUTPUT}"
+  ATELIER_BINARY="$<TARGET_FILE:atelier>")
+
+add_library(atelier_test_support STATIC support/image_compare.cpp support/test_paths.cpp support/run_process.cpp)
+target_include_directories(atelier_test_support PUBLIC support)
+target_compile_definitions(atelier_test_support PUBLIC ${ATELIER_TEST_DEFINES})
+target_link_libraries(atelier_test_support PUBLIC atelier_core GTest::gtest)
+
+# Pure logic: no GL context, safe under the sanitizers.
+add_executable(atelier_unit_tests
+  unit/camera_test.cpp
+  unit/render_job_test.cpp
+  unit/png_test.cpp
+  unit/texture_paths_test.cpp
+  unit/scene_import_test.cpp
+  unit/allocation_budget_test.cpp
+  unit/readback_test.cpp)
+target_include_directories(atelier_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)
+target_link_libraries(atelier_unit_tests PRIVATE atelier_renderer atelier_test_support GTest::gtest_main)
+gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+
+# Offscreen renders on llvmpipe (or a GPU): golden images and image properties.
+add_executable(atelier_gl_tests
+  gl/gl_test_environment.cpp
+  gl/golden_test.cpp
+  gl/render_properties_test.cpp)
+target_link_libraries(atelier_gl_tests PRIVATE atelier_renderer atelier_test_support GTest::gtest)
+gtest_discover_tests(atelier_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The atelier executable as users run it: exit codes, messages, output files.
+add_executable(atelier_cli_tests cli/cli_test.cpp)
+target_link_libraries(atelier_cli_tests PRIVATE atelier_test_support GTest::gtest_main)
+add_dependencies(atelier_cli_tests atelier)
+gtest_discover_tests(atelier_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Every file of Debian's assimp-testmodels: renders or fails cleanly, never crashes or hangs.
+add_executable(atelier_corpus_sweep corpus/corpus_sweep.cpp)
+target_link_libraries(atelier_corpus_sweep PRIVATE atelier_test_support)
+add_dependencies(atelier_corpus_sweep atelier)
+add_test(NAME corpus.assimp_testmodels
+  COMMAND atelier_corpus_sweep /usr/share/assimp/models ${ATELIER_TEST_OUTPUT}/corpus)
+set_tests_properties(corpus.assimp_testmodels PROPERTIES TIMEOUT 1200)

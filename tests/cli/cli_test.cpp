@@ -1,0 +1,159 @@
+// The `atelier` executable as a user runs it: exit codes, one-line errors, no partial output.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "image_compare.hpp"
+#include "run_process.hpp"
+#include "test_paths.hpp"
+
+namespace atelier::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Cli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // Headless means headless: no window system may be needed.
+    unsetenv("DISPLAY");
+    unsetenv("WAYLAND_DISPLAY");
+  }
+  void SetUp() override {
+    dir = outputDir("cli") / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ProcessResult atelier(std::vector<std::string> args, const std::vector<std::string>& env = {}) {
+    args.insert(args.begin(), atelierBinary().string());
+    return runProcess(args, 120, env);
+  }
+  // A failure prints exactly one line on stderr, prefixed, and no output file exists.
+  void expectCleanFailure(const ProcessResult& r, int code, const std::string& mentions,
+                          const fs::path& output) {
+    EXPECT_FALSE(r.signaled) << "crashed with signal " << r.signal;
+    EXPECT_EQ(r.exitCode, code) << r.err;
+    EXPECT_EQ(r.err.rfind("atelier: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(mentions), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(output)) << "output left behind";
+    for (const auto& e : fs::directory_iterator(output.parent_path()))
+      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+  fs::path dir;
+};
+
+TEST_F(Cli, HelpEverywhere) {
+  ProcessResult r = atelier({"--help"});
+  EXPECT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.out.find("render"), std::string::npos);
+  EXPECT_NE(r.out.find("info"), std::string::npos);
+  r = atelier({"render", "--help"});
+  EXPECT_EQ(r.exitCode, 0);
+  for (const char* flag : {"--size", "--azimuth", "--elevation", "--distance", "--eye", "--target",
+                           "--up", "--fov", "--ortho", "--background", "--samples", "--style"})
+    EXPECT_NE(r.out.find(flag), std::string::npos) << flag;
+  r = atelier({"info", "--help"});
+  EXPECT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.out.find("--gl"), std::string::npos);
+}
+
+TEST_F(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(atelier({}).exitCode, 2);
+  EXPECT_EQ(atelier({"paint"}).exitCode, 2);
+  const fs::path out = dir / "out.png";
+  const std::string model = samplePath("knot.obj").string();
+  expectCleanFailure(atelier({"render", model}), 2, "--output", dir / "none.png");
+  expectCleanFailure(atelier({"render", model, "-o", out.string(), "--size", "800"}), 2, "size",
+                     out);
+  expectCleanFailure(atelier({"render", model, "-o", out.string(), "--size", "9000x10"}), 2, "8192",
+                     out);
+  expectCleanFailure(atelier({"render", model, "-o", out.string(), "--samples", "0"}), 2, "samples",
+                     out);
+  expectCleanFailure(atelier({"render", model, "-o", out.string(), "--fov", "0"}), 2, "fov", out);
+  expectCleanFailure(atelier({"render", model, "-o", out.string(), "--background", "teal"}), 2,
+                     "background", out);
+  expectCleanFailure(atelier({"render", model, "-o", out.string(), "--eye", "1,2"}), 2, "x,y,z",
+                     out);
+  expectCleanFailure(atelier({"render", model, "-o", out.string(), "--style", "cubism"}), 2,
+                     "unknown style 'cubism'", out);
+  expectCleanFailure(atelier({"render", model, "-o", out.string(), "--gpu", "99"}), 2,
+                     "device 99 does not exist", out);
+  expectCleanFailure(atelier({"render", model, "-o", out.string()}, {"ATELIER_EGL_DEVICE=abc"}), 2,
+                     "ATELIER_EGL_DEVICE", out);
+}
+
+TEST_F(Cli, RendersAPngOfTheRequestedSize) {
+  const fs::path out = dir / "knot.png";
+  const ProcessResult r =
+      atelier({"render", samplePath("knot.obj").string(), "-o", out.string(), "--size", "300x200",
+               "--azimuth", "45", "--background", "#202040"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const Image img = readPng(out);
+  EXPECT_EQ(img.width, 300);
+  EXPECT_EQ(img.height, 200);
+  EXPECT_EQ(img.pixel(0, 0)[2], 0x40);  // background colour in the corner
+  EXPECT_EQ(img.pixel(0, 0)[3], 255);
+}
+
+TEST_F(Cli, BadModelsExitThreeAndLeaveNothing) {
+  const fs::path out = dir / "out.png";
+  expectCleanFailure(atelier({"render", (dir / "missing.obj").string(), "-o", out.string()}), 3,
+                     "missing.obj: no such file", out);
+  const fs::path corrupt = dir / "corrupt.glb";
+  std::ofstream(corrupt) << "glTF\x02garbage that is not a binary glTF";
+  expectCleanFailure(atelier({"render", corrupt.string(), "-o", out.string()}), 3, "corrupt.glb",
+                     out);
+  const fs::path empty = dir / "empty.obj";
+  std::ofstream(empty) << "";
+  expectCleanFailure(atelier({"render", empty.string(), "-o", out.string()}), 3, "empty.obj", out);
+}
+
+TEST_F(Cli, FailureKeepsAnExistingOutputFile) {
+  const fs::path out = dir / "keep.png";
+  std::ofstream(out) << "previous";
+  const ProcessResult r = atelier({"render", (dir / "missing.obj").string(), "-o", out.string()});
+  EXPECT_EQ(r.exitCode, 3);
+  std::ifstream in(out);
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "previous");
+}
+
+TEST_F(Cli, UnwritableOutputExitsSix) {
+  const fs::path out = dir / "no-such-dir" / "out.png";
+  const ProcessResult r =
+      atelier({"render", samplePath("knot.obj").string(), "-o", out.string(), "--size", "64x64"});
+  EXPECT_EQ(r.exitCode, 6) << r.err;
+  EXPECT_NE(r.err.find("no-such-dir/out.png"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, InfoDescribesModelAndDriver) {
+  ProcessResult r = atelier({"info", samplePath("crate.gltf").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("triangles:  12"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 found, 0 missing"), std::string::npos) << r.out;
+  r = atelier({"info", "--json", samplePath("gear.obj").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("\"triangles\":"), std::string::npos);
+  r = atelier({"info", "--gl"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("renderer:"), std::string::npos);
+  EXPECT_NE(r.out.find("Core Profile"), std::string::npos) << r.out;
+  EXPECT_EQ(atelier({"info"}).exitCode, 2);
+}
+
+// spider.obj (assimp-testmodels) names its textures ".\\SpiderTex.jpg": all must resolve.
+TEST_F(Cli, BackslashTexturePathsResolve) {
+  const fs::path spider = "/usr/share/assimp/models/OBJ/spider.obj";
+  if (!fs::exists(spider))
+    GTEST_SKIP() << "assimp-testmodels not installed (scripts/install-deps.sh)";
+  const ProcessResult r = atelier({"info", spider.string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("5 found, 0 missing"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace atelier::test

@@ -1,0 +1,166 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "atelier/camera.hpp"
+#include "atelier/error.hpp"
+
+namespace atelier {
+namespace {
+
+Bounds sphereBounds(glm::dvec3 center, double radius) {
+  Bounds b;
+  b.center = center;
+  b.radius = radius;
+  b.min = center - glm::dvec3(radius);
+  b.max = center + glm::dvec3(radius);
+  return b;
+}
+
+// Largest |x| or |y| in NDC over points sampled on the bounding sphere's silhouette-ish surface.
+double maxNdcExtent(const View& v, const Bounds& b, bool* allInside) {
+  double extent = 0;
+  *allInside = true;
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j <= 32; ++j) {
+      const double theta = 2 * M_PI * i / 64, phi = M_PI * j / 32;
+      const glm::dvec3 p =
+          b.center + b.radius * glm::dvec3(std::sin(phi) * std::cos(theta), std::cos(phi),
+                                           std::sin(phi) * std::sin(theta));
+      const glm::dvec4 clip = v.projection * v.view * glm::dvec4(p, 1.0);
+      const glm::dvec3 ndc = glm::dvec3(clip) / clip.w;
+      extent = std::max({extent, std::abs(ndc.x), std::abs(ndc.y)});
+      if (std::abs(ndc.x) > 1.0 + 1e-9 || std::abs(ndc.y) > 1.0 + 1e-9 || ndc.z < -1 - 1e-9 ||
+          ndc.z > 1 + 1e-9)
+        *allInside = false;
+    }
+  return extent;
+}
+
+TEST(Camera, FramingDistanceFitsSphereInNarrowerSide) {
+  EXPECT_NEAR(framingDistance(1.0, 90.0, 1.0), 1.0 / std::sin(M_PI / 4), 1e-12);
+  // Portrait: the horizontal field of view is the narrower one and decides.
+  const double halfH = std::atan(std::tan(M_PI / 4) * 0.5);
+  EXPECT_NEAR(framingDistance(2.0, 90.0, 0.5), 2.0 / std::sin(halfH), 1e-12);
+}
+
+class CameraScale : public ::testing::TestWithParam<double> {};
+
+TEST_P(CameraScale, BoundingSphereFitsTheViewAtAnyScale) {
+  const double scale = GetParam();
+  const Bounds b = sphereBounds(glm::dvec3(3.0, -2.0, 5.0) * scale, 1.7 * scale);
+  for (double aspect : {0.5, 1.0, 16.0 / 9.0})
+    for (bool ortho : {false, true}) {
+      CameraSpec c;
+      c.orthographic = ortho;
+      const View v = computeView(c, LightSpec{}, b, aspect);
+      bool inside = false;
+      const double extent = maxNdcExtent(v, b, &inside);
+      EXPECT_TRUE(inside) << "scale " << scale << " aspect " << aspect << " ortho " << ortho;
+      EXPECT_GT(extent, 0.85) << "framing too loose at scale " << scale << " aspect " << aspect;
+      EXPECT_GT(v.nearPlane, ortho ? -1e300 : 0.0);
+      EXPECT_LT(v.nearPlane, v.farPlane);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scales, CameraScale, ::testing::Values(1e-4, 1e-2, 1.0, 1e3, 1e6));
+
+TEST(Camera, OrbitAnglesPlaceTheEye) {
+  const Bounds b = sphereBounds({0, 0, 0}, 1.0);
+  CameraSpec c;
+  c.azimuth = 0;
+  c.elevation = 0;
+  c.distance = 10;
+  c.distanceIsAbsolute = true;
+  View v = computeView(c, LightSpec{}, b, 1.0);
+  EXPECT_NEAR(v.eye.x, 0, 1e-9);
+  EXPECT_NEAR(v.eye.y, 0, 1e-9);
+  EXPECT_NEAR(v.eye.z, 10, 1e-9);
+  c.azimuth = 90;
+  v = computeView(c, LightSpec{}, b, 1.0);
+  EXPECT_NEAR(v.eye.x, 10, 1e-9);
+  EXPECT_NEAR(v.eye.z, 0, 1e-9);
+  c.azimuth = 0;
+  c.elevation = 90;  // clamped just short of the pole so "up" stays usable
+  v = computeView(c, LightSpec{}, b, 1.0);
+  EXPECT_GT(v.eye.y, 9.99);
+  EXPECT_TRUE(std::isfinite(v.view[0][0]));
+}
+
+TEST(Camera, DistanceMultipleScalesFramingDistance) {
+  const Bounds b = sphereBounds({1, 2, 3}, 2.0);
+  CameraSpec c;
+  c.distance = 2.0;
+  const View v = computeView(c, LightSpec{}, b, 1.0);
+  EXPECT_NEAR(glm::length(v.eye - b.center), 2.0 * framingDistance(2.0, c.fov, 1.0), 1e-9);
+}
+
+TEST(Camera, ExplicitEyeTargetUp) {
+  const Bounds b = sphereBounds({0, 0, 0}, 1.0);
+  CameraSpec c;
+  c.eye = glm::dvec3(0, 0, -5);
+  c.target = glm::dvec3(0, 0, 0);
+  c.up = glm::dvec3(0, 0, 1) + glm::dvec3(0, 1, 0);
+  const View v = computeView(c, LightSpec{}, b, 1.0);
+  const glm::dvec4 origin = v.view * glm::dvec4(0, 0, 0, 1);
+  EXPECT_NEAR(origin.x, 0, 1e-9);
+  EXPECT_NEAR(origin.y, 0, 1e-9);
+  EXPECT_NEAR(origin.z, -5, 1e-9);  // straight ahead of the eye
+}
+
+TEST(Camera, RejectsInvalidParameters) {
+  const Bounds b = sphereBounds({0, 0, 0}, 1.0);
+  const auto expectInvalid = [&](CameraSpec c, const char* what) {
+    try {
+      computeView(c, LightSpec{}, b, 1.0);
+      ADD_FAILURE() << "accepted " << what;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument) << what;
+    }
+  };
+  CameraSpec c;
+  c.fov = 0.5;
+  expectInvalid(c, "fov 0.5");
+  c = {};
+  c.fov = 179;
+  expectInvalid(c, "fov 179");
+  c = {};
+  c.distance = 0;
+  expectInvalid(c, "distance 0");
+  c = {};
+  c.azimuth = NAN;
+  expectInvalid(c, "NaN azimuth");
+  c = {};
+  c.eye = glm::dvec3(0);
+  c.target = glm::dvec3(0);
+  expectInvalid(c, "eye == target");
+  c = {};
+  c.eye = glm::dvec3(0, 5, 0);
+  c.target = glm::dvec3(0);
+  expectInvalid(c, "up parallel to view");
+  c = {};
+  c.up = glm::dvec3(0);
+  expectInvalid(c, "zero up");
+}
+
+TEST(Camera, KeyLightIsRelativeToTheCamera) {
+  const Bounds b = sphereBounds({0, 0, 0}, 1.0);
+  LightSpec l;
+  l.azimuth = 0;
+  l.elevation = 0;
+  const View front = computeView(CameraSpec{}, l, b, 1.0);
+  EXPECT_NEAR(front.lightDirView.z, 1.0, 1e-12);  // straight from the viewer
+  l.azimuth = -35;
+  l.elevation = 40;
+  CameraSpec other;
+  other.azimuth = 200;
+  const View v = computeView(other, l, b, 1.0);
+  EXPECT_LT(v.lightDirView.x, 0);  // from the left
+  EXPECT_GT(v.lightDirView.y, 0);  // from above
+  EXPECT_GT(v.lightDirView.z, 0);  // in front, whatever the orbit
+}
+
+}  // namespace
+}  // namespace atelier

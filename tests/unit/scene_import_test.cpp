@@ -1,0 +1,149 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "atelier/error.hpp"
+#include "atelier/scene.hpp"
+#include "test_paths.hpp"
+
+namespace atelier {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path writeModel(const std::string& name, const std::string& text) {
+  const fs::path p = test::outputDir("scene-import") / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+ErrorCode importError(const fs::path& file, std::string* message = nullptr) {
+  try {
+    loadScene(file);
+  } catch (const Error& e) {
+    if (message) *message = e.what();
+    return e.code();
+  }
+  ADD_FAILURE() << file << " imported without error";
+  return ErrorCode::kInternal;
+}
+
+TEST(SceneImport, TriangulatesAndGeneratesNormals) {
+  const auto scene =
+      loadScene(writeModel("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
+  EXPECT_EQ(scene->stats.triangles, 2u);
+  ASSERT_EQ(scene->meshes.size(), 1u);
+  for (const Vertex& v : scene->meshes[0].vertices) EXPECT_NEAR(std::abs(v.normal.z), 1.0f, 1e-5);
+  EXPECT_NEAR(scene->bounds.center.x, 0.5, 1e-9);
+  EXPECT_NEAR(scene->bounds.radius, std::sqrt(0.5), 1e-6);
+  EXPECT_EQ(scene->stats.format, "obj");
+}
+
+TEST(SceneImport, KeepsVertexColours) {
+  const auto scene = loadScene(
+      writeModel("colours.obj", "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\n"));
+  ASSERT_EQ(scene->meshes.size(), 1u);
+  bool red = false;
+  for (const Vertex& v : scene->meshes[0].vertices) red |= v.color.r > 0.99f && v.color.g < 0.01f;
+  EXPECT_TRUE(red);
+}
+
+TEST(SceneImport, BoundsHoldAtExtremeScales) {
+  for (double s : {1e-4, 1e6}) {
+    const std::string v = std::to_string(s);
+    const auto scene =
+        loadScene(writeModel("scale.obj", "v 0 0 0\nv " + v + " 0 0\nv 0 " + v + " 0\nf 1 2 3\n"));
+    EXPECT_NEAR(scene->bounds.radius / s, std::sqrt(0.5), 1e-4) << s;
+  }
+}
+
+TEST(SceneImport, SkipsNonFiniteAndZeroAreaTriangles) {
+  const auto scene = loadScene(
+      writeModel("mixed.obj",
+                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 0\nv 2 0 0\n"
+                 "f 1 2 3\nf 1 2 4\nf 1 2 5\n"));  // good, NaN vertex, collinear (zero area)
+  EXPECT_EQ(scene->stats.triangles, 1u);
+  EXPECT_TRUE(std::isfinite(scene->bounds.radius));
+  EXPECT_LT(scene->bounds.max.x, 1.5) << "a vertex of a skipped triangle counted in the bounds";
+}
+
+TEST(SceneImport, RejectsWhatCannotBeDrawn) {
+  std::string msg;
+  EXPECT_EQ(importError(writeModel("empty.obj", ""), &msg), ErrorCode::kInvalidModel);
+  EXPECT_NE(msg.find("empty.obj"), std::string::npos) << msg;
+  EXPECT_EQ(importError(writeModel("points.obj", "v 0 0 0\nv 1 0 0\np 1\np 2\nl 1 2\n"), &msg),
+            ErrorCode::kInvalidModel);
+  EXPECT_NE(msg.find("no triangles"), std::string::npos) << msg;
+  EXPECT_EQ(importError(writeModel("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n")),
+            ErrorCode::kInvalidModel);
+  EXPECT_EQ(importError(writeModel("badindex.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n")),
+            ErrorCode::kInvalidModel);
+  EXPECT_EQ(importError(writeModel("binary.obj", std::string("\x00\xff\x13garbage\x00", 11))),
+            ErrorCode::kInvalidModel);
+  EXPECT_EQ(importError(test::outputDir("scene-import") / "does-not-exist.obj", &msg),
+            ErrorCode::kInvalidModel);
+  EXPECT_NE(msg.find("no such file"), std::string::npos);
+  EXPECT_EQ(importError(test::outputDir("scene-import")), ErrorCode::kInvalidModel);
+}
+
+TEST(SceneImport, TriangleLimit) {
+  ImportOptions options;
+  options.maxTriangles = 1;
+  try {
+    loadScene(writeModel("two.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"), options);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kLimitExceeded);
+  }
+}
+
+TEST(SceneImport, MissingTextureIsAWarningNotAFailure) {
+  writeModel("missing.mtl", "newmtl m\nKd 0.5 0.2 0.1\nmap_Kd nowhere/missing.png\n");
+  const auto scene = loadScene(writeModel("missing-tex.obj",
+                                          "mtllib missing.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 "
+                                          "0\nvt 1 0\nvt 0 1\nusemtl m\nf 1/1 2/2 3/3\n"));
+  ASSERT_EQ(scene->textureReports.size(), 1u);
+  EXPECT_FALSE(scene->textureReports[0].found);
+  ASSERT_FALSE(scene->warnings.empty());
+  EXPECT_NE(scene->warnings[0].find("missing.png"), std::string::npos);
+  const Material& m = scene->materials[scene->meshes[0].material];
+  EXPECT_EQ(m.texture, -1);
+  EXPECT_NEAR(m.baseColor.r, 0.5f, 1e-6);  // falls back to the material colour
+}
+
+// glTF with one mesh referenced by two nodes, buffer embedded as a data URI.
+TEST(SceneImport, InstancedMeshesAreDrawnAtEachInstance) {
+  // 3 float3 positions + 3 uint16 indices (+2 pad) = 44 bytes.
+  const std::string buffer = "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAIAAAA=";
+  const std::string gltf = R"({
+    "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+    "nodes": [{"mesh": 0, "translation": [-2, 0, 0]}, {"mesh": 0, "translation": [2, 0, 0]}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+    "buffers": [{"byteLength": 44, "uri": "data:application/octet-stream;base64,)" +
+                           buffer + R"("}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36},
+                    {"buffer": 0, "byteOffset": 36, "byteLength": 6}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                   "min": [0, 0, 0], "max": [1, 1, 0]},
+                  {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}]})";
+  const auto scene = loadScene(writeModel("instanced.gltf", gltf));
+  EXPECT_EQ(scene->meshes.size(), 1u);
+  EXPECT_EQ(scene->instances.size(), 2u);
+  EXPECT_EQ(scene->stats.triangles, 2u);
+  EXPECT_NEAR(scene->bounds.min.x, -2.0, 1e-9);
+  EXPECT_NEAR(scene->bounds.max.x, 3.0, 1e-9);
+}
+
+TEST(SceneImport, SampleCrateHasItsTextureAndMirroredWrap) {
+  const auto scene = loadScene(test::samplePath("crate.gltf"));
+  ASSERT_EQ(scene->textures.size(), 1u);
+  EXPECT_EQ(scene->textures[0].width, 256);
+  EXPECT_TRUE(scene->warnings.empty());
+  const Material& m = scene->materials[scene->meshes[0].material];
+  EXPECT_EQ(m.texture, 0);
+  EXPECT_EQ(m.wrapU, WrapMode::kRepeat);
+  EXPECT_EQ(m.wrapV, WrapMode::kMirroredRepeat);
+}
+
+}  // namespace
+}  // namespace atelier
