@@ -11,8 +11,8 @@ namespace atelier {
 
 struct PngOptions {
   // zlib level 0-9. Encoding dominates a small model's render cost, so the default favours
-  // speed: level 1 with the SUB filter is ~5x faster than libpng's default (level 6, adaptive
-  // filters) and within a few percent of its size on rendered images (docs/PERFORMANCE.md).
+  // speed: level 1 + SUB takes ~10 ms for a 1024x1024 render here, level 6 + SUB 26-42 ms and
+  // libpng's default (level 6, adaptive filters) ~53 ms; files are 15-60% larger than level 6.
   int compressionLevel = 1;
   bool subFilter = true;  // false: no filter (fastest, larger files)
 };
