@@ -11,5 +11,6 @@ using Run = std::function<int()>;
 
 Run addRenderCommand(CLI::App& app);
 Run addInfoCommand(CLI::App& app);
+Run addStylesCommand(CLI::App& app);
 
 }  // namespace atelier::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "atelier 0.1.0");
   const Run render = addRenderCommand(app);
   const Run info = addInfoCommand(app);
+  const Run styles = addStylesCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("render")) return render();
+    if (app.got_subcommand("styles")) return styles();
     return info();
   } catch (const atelier::Error& e) {
     std::fprintf(stderr, "atelier: error: %s\n", e.what());

@@ -1,6 +1,8 @@
 // `atelier render MODEL -o OUT.png ...`: one job from flags, one PNG written atomically.
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -9,7 +11,10 @@
 #include "atelier/gl_context.hpp"
 #include "atelier/png.hpp"
 #include "atelier/renderer.hpp"
+#include "atelier/param_json.hpp"
 #include "atelier/scene.hpp"
+#include "atelier/sheet.hpp"
+#include "atelier/styles.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "quiet_stderr.hpp"
@@ -29,8 +34,53 @@ struct RenderOptions {
   int pngLevel = PngOptions{}.compressionLevel;
   bool timings = false;
   bool quiet = false;
+  std::vector<std::string> params;  // key=value
+  std::string paramsFile;
+  bool sheet = false;
+  std::string sheetStyles;  // comma-separated; empty = every style and preset
+  int columns = 0;
   RenderJob job;
 };
+
+std::vector<std::string> splitCommas(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// --params file.json first, then each --param key=value on top (as text, parsed by type).
+std::map<std::string, ParamInput> collectParams(const RenderOptions& o) {
+  std::map<std::string, ParamInput> params;
+  if (!o.paramsFile.empty()) {
+    std::ifstream in(o.paramsFile);
+    if (!in) throw Error(ErrorCode::kInvalidArgument, "cannot read --params file " + o.paramsFile);
+    nlohmann::json j;
+    try {
+      in >> j;
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(ErrorCode::kInvalidArgument, o.paramsFile + ": not valid JSON (" + e.what() + ")");
+    }
+    params = paramInputsFromJson(j);
+  }
+  for (const std::string& kv : o.params) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw Error(ErrorCode::kInvalidArgument, "--param must be key=value, got '" + kv + "'");
+    params[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  return params;
+}
+
+// The styles a sheet shows: the --styles list, or every style and preset.
+std::vector<std::string> sheetStyleNames(const RenderOptions& o) {
+  if (!o.sheetStyles.empty()) return splitCommas(o.sheetStyles);
+  std::vector<std::string> names;
+  for (const StyleInfo& s : styleCatalogue()) names.push_back(s.name);
+  for (const Preset& p : presetCatalogue()) names.push_back(p.name);
+  return names;
+}
 
 double msSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -47,7 +97,13 @@ RenderJob buildJob(const RenderOptions& o) {
   if (!o.up.empty()) job.camera.up = parseVec3(o.up);
   if (o.pngLevel < 0 || o.pngLevel > 9)
     throw Error(ErrorCode::kInvalidArgument, "png-level must be in [0, 9]");
+  job.params = collectParams(o);
   validateJob(job);
+  if (o.sheet) {
+    for (const std::string& name : sheetStyleNames(o)) resolveStyle(name, {});
+  } else {
+    resolveStyle(job.style, job.params);  // bad style or parameter: fail before any work
+  }
   return job;
 }
 
@@ -72,7 +128,19 @@ int run(const RenderOptions& o) {
   RenderResult result;
   {
     Renderer renderer(*context);
-    result = renderer.render(*scene, job);
+    if (o.sheet) {
+      std::vector<SheetCell> cells;
+      for (const std::string& name : sheetStyleNames(o)) {
+        RenderJob styleJob = job;
+        styleJob.style = name;
+        styleJob.params = {};  // --param applies to single renders only: names differ per style
+        result = renderer.render(*scene, styleJob);
+        cells.push_back({name, std::move(result.image)});
+      }
+      result.image = composeSheet(cells, o.columns, job.background);
+    } else {
+      result = renderer.render(*scene, job);
+    }
   }
   if (!o.quiet && result.samplesUsed != job.samples)
     std::fprintf(stderr, "atelier: warning: %d samples requested, the driver allows %d\n",
@@ -98,8 +166,13 @@ Run addRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("render", "Render a model to a PNG image");
   cmd->add_option("model", o->model, "Model file (any format Assimp reads)")->required();
   cmd->add_option("-o,--output", o->output, "Output PNG file")->required();
-  cmd->add_option("--style", o->job.style, "Rendering style")->capture_default_str();
-  cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (max 8192 a side)")
+  cmd->add_option("--style", o->job.style, "Style or preset (atelier styles lists them)")->capture_default_str();
+  cmd->add_option("--param", o->params, "Style parameter key=value (repeatable; atelier styles --json lists them)");
+  cmd->add_option("--params", o->paramsFile, "JSON file of style parameters {\"name\": value}");
+  cmd->add_flag("--sheet", o->sheet, "One labelled image with the view in every style (or --styles)");
+  cmd->add_option("--styles", o->sheetStyles, "Comma-separated styles/presets for --sheet");
+  cmd->add_option("--columns", o->columns, "Columns of the --sheet grid (default: as square as possible)");
+  cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (max 8192 a side; per cell with --sheet)")
       ->capture_default_str();
   cmd->add_option("--azimuth", o->job.camera.azimuth,
                   "Orbit azimuth, degrees (0 = front, +90 = right side)")

@@ -1,11 +1,12 @@
-# Embeds every GLSL file of shaders/ into a generated C++ source so the binary runs from any
-# directory. atelier_embed_shaders(<out.cpp> <files...>) defines
-# atelier::shaders::find(name) -> std::string_view (see renderer/src/shader_sources.hpp).
-function(atelier_embed_shaders out)
+# Embeds files into a generated C++ source so the binary runs from any directory.
+# atelier_embed_files(<out.cpp> <namespace> <files...>) defines, in that namespace,
+#   std::string_view find(std::string_view name)      // text of the file with that name, or {}
+#   std::vector<std::string_view> names()              // every embedded file name, sorted
+function(atelier_embed_files out ns)
   add_custom_command(
     OUTPUT ${out}
-    COMMAND ${CMAKE_COMMAND} -DOUT=${out} "-DFILES=${ARGN}" -P ${PROJECT_SOURCE_DIR}/cmake/EmbedShadersScript.cmake
+    COMMAND ${CMAKE_COMMAND} -DOUT=${out} -DNS=${ns} "-DFILES=${ARGN}" -P ${PROJECT_SOURCE_DIR}/cmake/EmbedShadersScript.cmake
     DEPENDS ${ARGN} ${PROJECT_SOURCE_DIR}/cmake/EmbedShadersScript.cmake
-    COMMENT "Embedding shaders"
+    COMMENT "Embedding ${ns} files"
     VERBATIM)
 endfunction()

@@ -1,6 +1,9 @@
 file(GLOB ATELIER_SHADER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*)
 set(ATELIER_SHADERS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
-atelier_embed_shaders(${ATELIER_SHADERS_CPP} ${ATELIER_SHADER_FILES})
+atelier_embed_files(${ATELIER_SHADERS_CPP} atelier::shaders ${ATELIER_SHADER_FILES})
+file(GLOB ATELIER_PRESET_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/styles/*.json)
+set(ATELIER_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_presets.cpp)
+atelier_embed_files(${ATELIER_PRESETS_CPP} atelier::presets ${ATELIER_PRESET_FILES})
 
 # Pure logic (no GL): usable by unit tests under the sanitizers.
 add_library(atelier_core STATIC
@@ -10,7 +13,11 @@ add_library(atelier_core STATIC
   src/png_codec.cpp
   src/texture_paths.cpp
   src/scene_import.cpp
-  src/allocation_budget.cpp)
+  src/allocation_budget.cpp
+  src/style_params.cpp
+  src/bands.cpp
+  src/procedural.cpp
+  src/sheet.cpp)
 target_include_directories(atelier_core PUBLIC include PRIVATE src)
 target_link_libraries(atelier_core PUBLIC glm::glm PRIVATE assimp::assimp PNG::PNG PkgConfig::STB)
 
@@ -22,6 +29,14 @@ add_library(atelier_renderer STATIC
   src/render_target.cpp
   src/readback.cpp
   src/renderer.cpp
-  ${ATELIER_SHADERS_CPP})
+  src/procedural_textures.cpp
+  src/outline_pass.cpp
+  src/style_catalogue.cpp
+  src/style_registry.cpp
+  src/styles/phong_style.cpp
+  src/styles/cel_style.cpp
+  ${ATELIER_SHADERS_CPP}
+  ${ATELIER_PRESETS_CPP})
 target_include_directories(atelier_renderer PUBLIC include PRIVATE src)
-target_link_libraries(atelier_renderer PUBLIC atelier_core PRIVATE GLEW::GLEW OpenGL::OpenGL OpenGL::EGL)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+target_link_libraries(atelier_renderer PUBLIC atelier_core nlohmann_json::nlohmann_json PRIVATE GLEW::GLEW OpenGL::OpenGL OpenGL::EGL)

@@ -32,3 +32,23 @@ vec3 encodeSrgb(vec3 linear) {
   vec3 c = clamp(linear, 0.0, 1.0);
   return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
 }
+
+// The base colour with the texture box-blurred over (2r+1)^2 texels (the thesis strips
+// texture detail this way before banded lighting).
+vec4 albedoBlurred(int radius) {
+  vec4 c = uBaseColor * vColor;
+  if (!uHasTexture || radius <= 0) return uHasTexture ? c * texture(uBaseTexture, vUv) : c;
+  vec2 texel = 1.0 / vec2(textureSize(uBaseTexture, 0));
+  vec4 sum = vec4(0.0);
+  for (int y = -radius; y <= radius; ++y)
+    for (int x = -radius; x <= radius; ++x) sum += texture(uBaseTexture, vUv + vec2(x, y) * texel);
+  return c * sum / float((2 * radius + 1) * (2 * radius + 1));
+}
+
+// The triangle's own normal (constant over it), facing the viewer.
+vec3 flatNormal(vec3 v) {
+  vec3 n = normalize(cross(dFdx(vPositionView), dFdy(vPositionView)));
+  return dot(n, v) < 0.0 ? -n : n;
+}
+
+float luminance(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }

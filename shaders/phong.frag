@@ -2,21 +2,19 @@
 // F1, the reference look: ambient + Lambert diffuse + Phong specular from a camera-relative
 // key light, lit in linear space and written sRGB-encoded.
 #include "material.glsl"
+#include "lighting.glsl"
+#include "gbuffer.glsl"
 
-uniform vec3 uLightDir;  // towards the light, view space, unit
-uniform float uLightIntensity;
-uniform float uAmbient;
-
-layout(location = 0) out vec4 outColor;
+uniform float uSpecular;  // multiplies the material's specular colour
+uniform bool uUseTexture;
 
 void main() {
   vec3 v = viewDirection();
   vec3 n = facingNormal(v);
-  vec4 base = albedo();
-  float diffuse = max(dot(n, uLightDir), 0.0);
-  vec3 r = reflect(-uLightDir, n);
-  float specular = diffuse > 0.0 ? pow(max(dot(r, v), 0.0), uShininess) : 0.0;
+  vec4 base = uUseTexture ? albedo() : uBaseColor * vColor;
+  float diffuse = lambert(n);
+  float specular = phongSpecular(n, v, uShininess);
   vec3 lit = base.rgb * (uAmbient + uLightIntensity * diffuse) +
-             uSpecularColor * specular * uLightIntensity;
-  outColor = vec4(encodeSrgb(lit), 1.0);
+             uSpecularColor * specular * uLightIntensity * uSpecular;
+  writeGBuffer(lit, base.rgb, n, diffuse, diffuse);
 }

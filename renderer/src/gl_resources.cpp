@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "atelier/error.hpp"
-#include "shader_sources.hpp"
+#include "embedded_files.hpp"
 
 namespace atelier::gl {
 
@@ -120,6 +120,12 @@ Program::Program(std::string_view vertexFile, std::string_view fragmentFile) {
     throw Error(ErrorCode::kInternal, "program " + std::string(vertexFile) + "+" +
                                           std::string(fragmentFile) + ": " + firstLine(log));
   }
+}
+
+void Program::setArray(const char* name, const std::vector<double>& v, int size, float pad) const {
+  std::vector<float> values(static_cast<size_t>(size), pad);
+  for (size_t i = 0; i < v.size() && i < values.size(); ++i) values[i] = static_cast<float>(v[i]);
+  glUniform1fv(uniform(name), size, values.data());
 }
 
 void checkError(const char* where) {

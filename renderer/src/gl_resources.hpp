@@ -6,6 +6,9 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
+
+#include <glm/glm.hpp>
 
 namespace atelier::gl {
 
@@ -69,6 +72,22 @@ class Program {
   GLuint id() const { return program_.id(); }
   // Location of a uniform, -1 when unused (setting -1 is a no-op in GL).
   GLint uniform(const char* name) const { return glGetUniformLocation(program_.id(), name); }
+
+  // Uniform setters for the currently bound program (unknown names are ignored by GL).
+  void set(const char* name, float v) const { glUniform1f(uniform(name), v); }
+  void set(const char* name, double v) const { glUniform1f(uniform(name), static_cast<float>(v)); }
+  void set(const char* name, int v) const { glUniform1i(uniform(name), v); }
+  void set(const char* name, bool v) const { glUniform1i(uniform(name), v ? 1 : 0); }
+  void set(const char* name, const glm::vec2& v) const { glUniform2f(uniform(name), v.x, v.y); }
+  void set(const char* name, const glm::vec3& v) const { glUniform3f(uniform(name), v.x, v.y, v.z); }
+  void set(const char* name, const glm::vec4& v) const {
+    glUniform4f(uniform(name), v.x, v.y, v.z, v.w);
+  }
+  void set(const char* name, const glm::mat4& m) const {
+    glUniformMatrix4fv(uniform(name), 1, GL_FALSE, &m[0][0]);
+  }
+  // A float array uniform `name[...]`, padded with `pad` up to `size` elements.
+  void setArray(const char* name, const std::vector<double>& v, int size, float pad = 0) const;
 
  private:
   Handle<deleteProgram> program_;

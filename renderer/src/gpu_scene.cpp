@@ -87,11 +87,15 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view) const {
   const GLint baseColor = program.uniform("uBaseColor");
   const GLint specularColor = program.uniform("uSpecularColor");
   const GLint shininess = program.uniform("uShininess");
+  const GLint objectId = program.uniform("uObjectId");
+  const GLint materialId = program.uniform("uMaterialId");
   glUniform1i(program.uniform("uBaseTexture"), 0);
   glActiveTexture(GL_TEXTURE0);
 
   int boundMaterial = -1;
+  int instanceIndex = 0;
   for (const Instance& inst : scene_.instances) {
+    glUniform1f(objectId, static_cast<float>(instanceIndex++ % 255 + 1) / 255.0f);
     // view * model in double precision: models far from the origin keep their precision.
     const glm::dmat4 mv = view * inst.transform;
     const glm::dmat3 linear(mv);
@@ -113,6 +117,7 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view) const {
       glUniform4fv(baseColor, 1, glm::value_ptr(m.baseColor));
       glUniform3fv(specularColor, 1, glm::value_ptr(m.specularColor));
       glUniform1f(shininess, m.shininess);
+      glUniform1f(materialId, static_cast<float>(mesh.material % 255 + 1) / 255.0f);
       boundMaterial = mesh.material;
     }
     const GpuMesh& gpu = meshes_[inst.mesh];

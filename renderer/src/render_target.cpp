@@ -12,45 +12,85 @@ void checkComplete(const char* what) {
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   gl::checkError(what);
   if (status != GL_FRAMEBUFFER_COMPLETE)
-    throw Error(
-        ErrorCode::kLimitExceeded,
-        std::string(what) + ": framebuffer incomplete (status 0x" + std::to_string(status) + ")");
+    throw Error(ErrorCode::kLimitExceeded,
+                std::string(what) + ": framebuffer incomplete (status " + std::to_string(status) + ")");
+}
+
+double bytesPerPixel(GLenum format) {
+  switch (format) {
+    case GL_RGBA16F: return 8;
+    case GL_RGBA32F: return 16;
+    case GL_R8: return 1;
+    default: return 4;
+  }
+}
+
+std::vector<GLenum> drawBuffers(size_t n) {
+  std::vector<GLenum> b;
+  for (size_t i = 0; i < n; ++i) b.push_back(GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i));
+  return b;
 }
 
 }  // namespace
 
-RenderTarget::RenderTarget(int width, int height, int samples)
-    : width_(width), height_(height), samples_(samples) {
+double RenderTarget::bytesNeeded(int width, int height, int samples,
+                                 const std::vector<GLenum>& formats) {
+  double perSample = 4;  // depth 24 + padding
+  double resolved = 0;
+  for (GLenum f : formats) {
+    perSample += bytesPerPixel(f);
+    resolved += bytesPerPixel(f);
+  }
+  const double pixels = static_cast<double>(width) * height;
+  return pixels * (perSample * samples + (samples > 1 ? resolved : 0));
+}
+
+RenderTarget::RenderTarget(int width, int height, int samples, std::vector<GLenum> formats)
+    : width_(width), height_(height), samples_(samples), formats_(std::move(formats)) {
+  depth_ = gl::makeRenderbuffer();
+  glBindRenderbuffer(GL_RENDERBUFFER, depth_.id());
   if (samples > 1) {
     msaaFbo_ = gl::makeFramebuffer();
-    msaaColor_ = gl::makeRenderbuffer();
-    msaaDepth_ = gl::makeRenderbuffer();
     glBindFramebuffer(GL_FRAMEBUFFER, msaaFbo_.id());
-    glBindRenderbuffer(GL_RENDERBUFFER, msaaColor_.id());
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                              msaaColor_.id());
-    glBindRenderbuffer(GL_RENDERBUFFER, msaaDepth_.id());
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
-                              msaaDepth_.id());
-    checkComplete("multisampled framebuffer");
-  }
-  fbo_ = gl::makeFramebuffer();
-  color_ = gl::makeTexture();
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
-  glBindTexture(GL_TEXTURE_2D, color_.id());
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glBindTexture(GL_TEXTURE_2D, 0);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_.id(), 0);
-  if (samples <= 1) {
-    depth_ = gl::makeRenderbuffer();
+    for (size_t i = 0; i < formats_.size(); ++i) {
+      gl::Renderbuffer rb = gl::makeRenderbuffer();
+      glBindRenderbuffer(GL_RENDERBUFFER, rb.id());
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, formats_[i], width, height);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i),
+                                GL_RENDERBUFFER, rb.id());
+      msaaColors_.push_back(std::move(rb));
+    }
     glBindRenderbuffer(GL_RENDERBUFFER, depth_.id());
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
+    const auto buffers = drawBuffers(formats_.size());
+    glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
+    checkComplete("multisampled framebuffer");
+  } else {
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
   }
+
+  fbo_ = gl::makeFramebuffer();
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+  for (size_t i = 0; i < formats_.size(); ++i) {
+    gl::Texture tex = gl::makeTexture();
+    glBindTexture(GL_TEXTURE_2D, tex.id());
+    const bool isFloat = formats_[i] == GL_RGBA16F || formats_[i] == GL_RGBA32F;
+    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(formats_[i]), width, height, 0, GL_RGBA,
+                 isFloat ? GL_FLOAT : GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i),
+                           GL_TEXTURE_2D, tex.id(), 0);
+    textures_.push_back(std::move(tex));
+  }
+  glBindTexture(GL_TEXTURE_2D, 0);
+  if (samples <= 1)
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
+  const auto buffers = drawBuffers(formats_.size());
+  glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
   checkComplete("framebuffer");
   glBindRenderbuffer(GL_RENDERBUFFER, 0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -61,14 +101,21 @@ void RenderTarget::bindForDrawing() const {
   glViewport(0, 0, width_, height_);
 }
 
-void RenderTarget::resolve() const {
-  if (samples_ > 1) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, msaaFbo_.id());
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_.id());
-    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
+void RenderTarget::resolve(unsigned mask) const {
+  if (samples_ <= 1) return;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, msaaFbo_.id());
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_.id());
+  for (size_t i = 0; i < formats_.size(); ++i) {
+    if (!(mask & (1u << i))) continue;
+    const GLenum attachment = GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i);
+    glReadBuffer(attachment);
+    glDrawBuffers(1, &attachment);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+  const auto buffers = drawBuffers(formats_.size());
+  glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 }  // namespace atelier

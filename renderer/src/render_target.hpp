@@ -1,6 +1,9 @@
 #pragma once
-// Offscreen framebuffers for one output size: an optional multisampled colour+depth target and
-// a single-sampled target that is drawn into (samples = 1) or resolved into (samples > 1).
+// The framebuffer the scene is drawn into: colour attachments of given formats plus depth,
+// multisampled (then resolved into single-sampled textures) or drawn into the textures
+// directly when samples = 1.
+#include <vector>
+
 #include "gl_resources.hpp"
 
 namespace atelier {
@@ -9,24 +12,29 @@ class RenderTarget {
  public:
   // Allocates the framebuffers. Throws Error(kLimitExceeded) when the driver cannot allocate
   // them (out of memory, incomplete framebuffer).
-  RenderTarget(int width, int height, int samples);
+  RenderTarget(int width, int height, int samples, std::vector<GLenum> formats);
 
-  bool matches(int width, int height, int samples) const {
-    return width == width_ && height == height_ && samples == samples_;
+  bool matches(int width, int height, int samples, const std::vector<GLenum>& formats) const {
+    return width == width_ && height == height_ && samples == samples_ && formats == formats_;
   }
-  // Binds the framebuffer to draw the scene into and sets the viewport.
+  // Bytes of GPU memory a target of this shape takes (colour samples + depth + resolve copies).
+  static double bytesNeeded(int width, int height, int samples, const std::vector<GLenum>& formats);
+
+  // Binds the framebuffer to draw into, enables every attachment, sets the viewport.
   void bindForDrawing() const;
-  // Resolves the multisampled image (if any) into the single-sampled one and binds it for
-  // reading.
-  void resolve() const;
+  // Resolves the multisampled attachments selected by `mask` (bit i = attachment i).
+  void resolve(unsigned mask) const;
+  // The single-sampled texture of attachment i.
+  GLuint texture(int i) const { return textures_[i].id(); }
 
  private:
   int width_, height_, samples_;
+  std::vector<GLenum> formats_;
   gl::Framebuffer msaaFbo_;
-  gl::Renderbuffer msaaColor_, msaaDepth_;
-  gl::Framebuffer fbo_;
-  gl::Texture color_;
+  std::vector<gl::Renderbuffer> msaaColors_;
   gl::Renderbuffer depth_;
+  gl::Framebuffer fbo_;  // the textures; drawn into directly when samples == 1
+  std::vector<gl::Texture> textures_;
 };
 
 }  // namespace atelier

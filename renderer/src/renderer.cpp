@@ -2,36 +2,62 @@
 
 #include <algorithm>
 #include <chrono>
+#include <list>
 #include <map>
 #include <optional>
 #include <string>
 
-#include <glm/gtc/type_ptr.hpp>
-
 #include "atelier/error.hpp"
 #include "gl_resources.hpp"
 #include "gpu_scene.hpp"
+#include "procedural_textures.hpp"
 #include "readback.hpp"
 #include "render_target.hpp"
+#include "style.hpp"
 
 namespace atelier {
 
 namespace {
 
 double msSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
+
+// The scene framebuffer may take at most this much memory; above it MSAA is reduced, and a
+// size that does not fit even without MSAA is refused (kLimitExceeded).
+constexpr double kMaxTargetBytes = 2.5 * (1ull << 30);
+
+// G-buffer attachment formats by output index (see GBufferOutput).
+const GLenum kGBufferFormats[] = {GL_RGBA8, GL_RGBA8, GL_RGBA16F, GL_RGBA8};
+
+struct PooledTexture {
+  gl::Texture texture;
+  gl::Framebuffer fbo;
+  int width, height;
+  GLenum format;
+  bool busy = false;
+};
 
 }  // namespace
 
 struct Renderer::Impl {
   GlContext& context;
-  gl::Program phong;
+  std::map<std::string, gl::Program> programs;
   std::map<std::uint64_t, GpuScene> scenes;
   std::optional<RenderTarget> target;
+  std::list<PooledTexture> pool;
+  std::list<std::pair<std::uint64_t, ProceduralSet>> procedural;  // most recent first
+  gl::VertexArray emptyVao;
+  gl::Framebuffer readFbo;
 
-  explicit Impl(GlContext& c) : context(c), phong("mesh.vert", "phong.frag") {}
+  explicit Impl(GlContext& c) : context(c), emptyVao(gl::makeVertexArray()), readFbo(gl::makeFramebuffer()) {}
+
+  const gl::Program& program(const std::string& vertex, const std::string& fragment) {
+    const std::string key = vertex + "+" + fragment;
+    auto it = programs.find(key);
+    if (it == programs.end()) it = programs.emplace(key, gl::Program(vertex, fragment)).first;
+    return it->second;
+  }
 
   const GpuScene& upload(const Scene& scene, RenderTimings& timings) {
     auto it = scenes.find(scene.id);
@@ -42,74 +68,212 @@ struct Renderer::Impl {
     return pos->second;
   }
 
+  const ProceduralSet& proceduralFor(std::uint64_t seed) {
+    for (auto it = procedural.begin(); it != procedural.end(); ++it)
+      if (it->first == seed) {
+        procedural.splice(procedural.begin(), procedural, it);
+        return procedural.front().second;
+      }
+    procedural.emplace_front(seed, makeProceduralSet(seed));
+    if (procedural.size() > 4) procedural.pop_back();
+    return procedural.front().second;
+  }
+
+  PooledTexture& acquire(int w, int h, GLenum format) {
+    for (PooledTexture& p : pool)
+      if (!p.busy && p.width == w && p.height == h && p.format == format) {
+        p.busy = true;
+        return p;
+      }
+    // Drop idle textures of other sizes before allocating: large ones are hundreds of MB.
+    pool.remove_if([&](const PooledTexture& p) { return !p.busy && (p.width != w || p.height != h); });
+    PooledTexture& p = pool.emplace_back(PooledTexture{gl::makeTexture(), gl::makeFramebuffer(), w, h, format, true});
+    glBindTexture(GL_TEXTURE_2D, p.texture.id());
+    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(format), w, h, 0, GL_RGBA,
+                 format == GL_RGBA16F ? GL_FLOAT : GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glBindFramebuffer(GL_FRAMEBUFFER, p.fbo.id());
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, p.texture.id(), 0);
+    gl::checkError("allocating a pass texture");
+    return p;
+  }
+
   void checkSize(const RenderJob& job) const {
     const GlInfo& info = context.info();
-    const int maxW =
-        std::min({info.maxRenderbufferSize, info.maxTextureSize, info.maxViewportWidth});
-    const int maxH =
-        std::min({info.maxRenderbufferSize, info.maxTextureSize, info.maxViewportHeight});
+    const int maxW = std::min({info.maxRenderbufferSize, info.maxTextureSize, info.maxViewportWidth});
+    const int maxH = std::min({info.maxRenderbufferSize, info.maxTextureSize, info.maxViewportHeight});
     if (job.width > maxW || job.height > maxH)
-      throw Error(ErrorCode::kLimitExceeded, "size " + std::to_string(job.width) + "x" +
-                                                 std::to_string(job.height) +
-                                                 " exceeds this GL driver's limit of " +
-                                                 std::to_string(maxW) + "x" + std::to_string(maxH));
+      throw Error(ErrorCode::kLimitExceeded,
+                  "size " + std::to_string(job.width) + "x" + std::to_string(job.height) +
+                      " exceeds this GL driver's limit of " + std::to_string(maxW) + "x" +
+                      std::to_string(maxH));
   }
 };
+
+namespace {
+
+class Frame final : public StyleContext {
+ public:
+  Frame(Renderer::Impl& r, const RenderJob& job, const Scene& scene, const GpuScene& gpu,
+        const View& view, int samples)
+      : StyleContext(job, scene), r_(r), gpu_(gpu), view_(view), samples_(samples) {}
+
+  int samplesUsed() const { return samples_; }
+  GLuint presented() const { return presented_; }
+
+  GBuffer drawScene(const std::string& fragmentShader, unsigned outputs, const Uniforms& uniforms) override {
+    int count = 0;
+    for (int i = 0; i < 4; ++i)
+      if (outputs & (1u << i)) count = i + 1;
+    const std::vector<GLenum> formats(kGBufferFormats, kGBufferFormats + std::max(count, 1));
+    while (samples_ > 1 && RenderTarget::bytesNeeded(width(), height(), samples_, formats) > kMaxTargetBytes)
+      samples_ /= 2;
+    if (RenderTarget::bytesNeeded(width(), height(), samples_, formats) > kMaxTargetBytes)
+      throw Error(ErrorCode::kLimitExceeded, "size " + std::to_string(width()) + "x" +
+                                                 std::to_string(height()) + " needs more framebuffer memory than the " +
+                                                 std::to_string(static_cast<int>(kMaxTargetBytes / (1 << 20))) + " MiB allowed");
+    if (!r_.target || !r_.target->matches(width(), height(), samples_, formats)) {
+      r_.target.reset();  // free the old one first
+      r_.target.emplace(width(), height(), samples_, formats);
+    }
+    const RenderTarget& target = *r_.target;
+    target.bindForDrawing();
+    glClearColor(0, 0, 0, 0);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDisable(GL_CULL_FACE);  // many models are open or inconsistently wound
+    glDisable(GL_BLEND);
+
+    const gl::Program& program = r_.program("mesh.vert", fragmentShader);
+    glUseProgram(program.id());
+    program.set("uProjection", glm::mat4(view_.projection));
+    program.set("uLightDir", glm::vec3(view_.lightDirView));
+    program.set("uLightIntensity", job_.light.intensity);
+    program.set("uAmbient", job_.light.ambient);
+    program.set("uOrthographic", job_.camera.orthographic);
+    program.set("uDepthScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
+    program.set("uSize", glm::vec2(width(), height()));
+    if (uniforms) uniforms(program);
+    gpu_.draw(program, view_.view);
+    target.resolve(outputs);
+    gl::checkError(fragmentShader.c_str());
+
+    GBuffer g;
+    const auto tex = [&](int i) { return (outputs & (1u << i)) ? target.texture(i) : 0u; };
+    g.color = tex(0);
+    g.albedo = tex(1);
+    g.normalDepth = tex(2);
+    g.surface = tex(3);
+    return g;
+  }
+
+  GLuint pass(const std::string& fragmentShader, Inputs inputs, GLenum format, const Uniforms& uniforms) override {
+    PooledTexture& out = r_.acquire(width(), height(), format);
+    glBindFramebuffer(GL_FRAMEBUFFER, out.fbo.id());
+    glViewport(0, 0, width(), height());
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    const gl::Program& program = r_.program("fullscreen.vert", fragmentShader);
+    glUseProgram(program.id());
+    int unit = 0;
+    for (const auto& [name, texture] : inputs) {
+      glActiveTexture(GL_TEXTURE0 + unit);
+      glBindTexture(GL_TEXTURE_2D, texture);
+      program.set(name, unit);
+      ++unit;
+    }
+    program.set("uTexel", glm::vec2(1.0f / width(), 1.0f / height()));
+    program.set("uSize", glm::vec2(width(), height()));
+    program.set("uDepthScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
+    setBackground(program);
+    nextUnit_ = unit;
+    if (uniforms) uniforms(program);
+    glBindVertexArray(r_.emptyVao.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+    glActiveTexture(GL_TEXTURE0);
+    gl::checkError(fragmentShader.c_str());
+    return out.texture.id();
+  }
+
+  void bindProcedural(const gl::Program& program, int firstUnit) override {
+    const ProceduralSet& set = r_.proceduralFor(job_.seed);
+    const std::pair<const char*, const gl::Texture*> textures[] = {
+        {"uPaper", &set.paper}, {"uNoiseLow", &set.noiseLow}, {"uNoiseHigh", &set.noiseHigh}};
+    int unit = std::max(firstUnit, nextUnit_);
+    for (const auto& [name, tex] : textures) {
+      glActiveTexture(GL_TEXTURE0 + unit);
+      glBindTexture(GL_TEXTURE_2D, tex->id());
+      program.set(name, unit++);
+    }
+    glActiveTexture(GL_TEXTURE0 + unit);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, set.hatching.id());
+    program.set("uHatching", unit++);
+    program.set("uHatchingLevels", set.hatchingLevels);
+    glActiveTexture(GL_TEXTURE0);
+  }
+
+  void present(GLuint texture) override { presented_ = texture; }
+
+ private:
+  Renderer::Impl& r_;
+  const GpuScene& gpu_;
+  const View& view_;
+  int samples_;
+  int nextUnit_ = 1;  // first texture unit free for bindProcedural in a scene draw
+  GLuint presented_ = 0;
+};
+
+}  // namespace
+
+double StyleContext::scaledPixels(double atReference, double minimum) const {
+  return std::max(minimum, atReference * height() / 1080.0);
+}
+
+void StyleContext::setBackground(const gl::Program& program) const {
+  const Background& bg = job_.background;
+  program.set("uBackground", glm::vec4(bg.color, bg.transparent ? 0.0f : 1.0f));
+}
 
 Renderer::Renderer(GlContext& context) : impl_(std::make_unique<Impl>(context)) {}
 Renderer::~Renderer() = default;
 
-void Renderer::forget(std::uint64_t sceneId) {
-  impl_->scenes.erase(sceneId);
-}
+void Renderer::forget(std::uint64_t sceneId) { impl_->scenes.erase(sceneId); }
 
 RenderResult Renderer::render(const Scene& scene, const RenderJob& job) {
   validateJob(job);
-  if (job.style != "phong")
-    throw Error(ErrorCode::kInvalidArgument,
-                "unknown style '" + job.style + "' (available: phong)");
+  const ResolvedStyle style = resolveStyle(job.style, job.params);
   impl_->checkSize(job);
 
   RenderResult result;
   const GpuScene& gpu = impl_->upload(scene, result.timings);
-  result.samplesUsed = std::clamp(job.samples, 1, std::max(1, impl_->context.info().maxSamples));
+  const int samples = std::clamp(job.samples, 1, std::max(1, impl_->context.info().maxSamples));
+  const View view = computeView(job.camera, job.light, scene.bounds,
+                                static_cast<double>(job.width) / job.height);
 
   const auto drawStart = std::chrono::steady_clock::now();
-  if (!impl_->target || !impl_->target->matches(job.width, job.height, result.samplesUsed)) {
-    impl_->target.reset();  // free the old one first: large targets are hundreds of MB
-    impl_->target.emplace(job.width, job.height, result.samplesUsed);
-  }
-  const View view =
-      computeView(job.camera, job.light, scene.bounds, static_cast<double>(job.width) / job.height);
-
-  impl_->target->bindForDrawing();
-  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
-  glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-  glDisable(GL_CULL_FACE);  // many models are open or inconsistently wound
-  glDisable(GL_BLEND);
-
-  const gl::Program& program = impl_->phong;
-  glUseProgram(program.id());
-  glUniformMatrix4fv(program.uniform("uProjection"), 1, GL_FALSE,
-                     glm::value_ptr(glm::mat4(view.projection)));
-  glUniform3fv(program.uniform("uLightDir"), 1, glm::value_ptr(glm::vec3(view.lightDirView)));
-  glUniform1f(program.uniform("uLightIntensity"), static_cast<float>(job.light.intensity));
-  glUniform1f(program.uniform("uAmbient"), static_cast<float>(job.light.ambient));
-  glUniform1i(program.uniform("uOrthographic"), job.camera.orthographic);
-  gpu.draw(program, view.view);
-  impl_->target->resolve();
-  gl::checkError("drawing");
+  for (PooledTexture& p : impl_->pool) p.busy = false;
+  Frame frame(*impl_, job, scene, gpu, view, samples);
+  findStyle(style.style)->render(frame, style.params);
+  if (!frame.presented()) throw Error(ErrorCode::kInternal, "style '" + style.style + "' presented no image");
   glFinish();
   result.timings.drawMs = msSince(drawStart);
+  result.samplesUsed = frame.samplesUsed();
 
   const auto readStart = std::chrono::steady_clock::now();
+  glBindFramebuffer(GL_FRAMEBUFFER, impl_->readFbo.id());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, frame.presented(), 0);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
   result.image = readBack(job.width, job.height, job.background);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, 0, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
   gl::checkError("reading back");
   result.timings.readbackMs = msSince(readStart);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
   return result;
 }
 

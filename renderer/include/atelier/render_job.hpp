@@ -2,11 +2,13 @@
 // RenderJob: the single plain-value description of one render, shared by the CLI, the server
 // and the tests.
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include <glm/glm.hpp>
 
 #include "atelier/camera.hpp"
+#include "atelier/style_params.hpp"
 
 namespace atelier {
 
@@ -16,7 +18,8 @@ struct Background {
 };
 
 struct RenderJob {
-  std::string style = "phong";
+  std::string style = "phong";  // a style or a preset name (atelier styles)
+  std::map<std::string, ParamInput> params;  // overrides of the style's parameters
   int width = 800;
   int height = 600;
   CameraSpec camera;

@@ -38,8 +38,9 @@ class Renderer {
   // Drops this context's GPU copy of a scene.
   void forget(std::uint64_t sceneId);
 
+  struct Impl;  // implementation detail (renderer.cpp)
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

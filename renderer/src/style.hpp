@@ -1,0 +1,103 @@
+#pragma once
+// A style is a technique: it declares its parameters and renders a frame through a
+// StyleContext (G-buffer pass, then post passes). Adding a style = its shaders in shaders/,
+// one C++ file defining a Style, one line in style_registry.cpp.
+#include <functional>
+#include <initializer_list>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "atelier/render_job.hpp"
+#include "atelier/scene.hpp"
+#include "atelier/styles.hpp"
+#include "gl_resources.hpp"
+
+namespace atelier {
+
+// G-buffer outputs, written by shaders/gbuffer.glsl (fragment outputs 0-3).
+enum GBufferOutput : unsigned {
+  kGColor = 1,        // RGBA8: the style's shaded colour (sRGB), alpha = coverage after resolve
+  kGAlbedo = 2,       // RGBA8: surface colour (sRGB) before lighting
+  kGNormalDepth = 4,  // RGBA16F: view-space normal, view depth in bounding radii
+  kGSurface = 8,      // RGBA8: object id, material id (mod 256), N.L, the style's band value
+  kGAll = 15,
+};
+
+struct GBuffer {
+  GLuint color = 0, albedo = 0, normalDepth = 0, surface = 0;
+};
+
+struct ProceduralSet;  // GPU textures for one seed (procedural_textures.hpp)
+
+using Uniforms = std::function<void(const gl::Program&)>;
+using Inputs = std::initializer_list<std::pair<const char*, GLuint>>;
+
+class StyleContext {
+ public:
+  virtual ~StyleContext() = default;
+  const RenderJob& job() const { return job_; }
+  const Scene& scene() const { return scene_; }
+  int width() const { return job_.width; }
+  int height() const { return job_.height; }
+
+  // A length given in pixels at a 1080-pixel-high reference, scaled to the output height and
+  // never below `minimum` pixels (so lines never vanish on small images).
+  double scaledPixels(double atReference, double minimum) const;
+
+  // Draws the scene with shaders/mesh.vert + `fragmentShader` into the G-buffer outputs in
+  // `outputs` (a GBufferOutput mask) and returns the resolved textures. Light, camera and
+  // material uniforms are set; `uniforms` sets the style's own.
+  virtual GBuffer drawScene(const std::string& fragmentShader, unsigned outputs,
+                            const Uniforms& uniforms) = 0;
+
+  // A full-screen pass: shaders/fullscreen.vert + `fragmentShader`, each input texture bound
+  // to its sampler uniform, writing a new texture of `format` (GL_RGBA8, GL_RGBA16F) at the
+  // output size. uTexel (1/size) and uSize are set. Returns the texture, valid until the
+  // frame ends.
+  virtual GLuint pass(const std::string& fragmentShader, Inputs inputs, GLenum format,
+                      const Uniforms& uniforms = {}) = 0;
+
+  // Paper, noise and hatching textures for the job's seed (bound by name by bindProcedural).
+  virtual void bindProcedural(const gl::Program& program, int firstUnit) = 0;
+
+  // Background uniforms for final passes that composite themselves (uBackground: rgb + 1 when
+  // opaque, 0 when transparent).
+  void setBackground(const gl::Program& program) const;
+
+  // The frame's result: a premultiplied RGBA8 texture (alpha = coverage). An opaque image
+  // (alpha 1 everywhere) is read back as is; otherwise it is composited over the background.
+  virtual void present(GLuint texture) = 0;
+
+ protected:
+  StyleContext(const RenderJob& job, const Scene& scene) : job_(job), scene_(scene) {}
+  const RenderJob& job_;
+  const Scene& scene_;
+};
+
+class Style {
+ public:
+  virtual ~Style() = default;
+  virtual const StyleInfo& info() const = 0;
+  virtual void render(StyleContext& context, const ParamSet& params) const = 0;
+};
+
+// Every registered style (style_registry.cpp), in display order.
+const std::vector<std::unique_ptr<Style>>& registeredStyles();
+// The style of that name, or nullptr.
+const Style* findStyle(const std::string& name);
+
+// Helpers for declaring parameters.
+ParamSpec numberParam(std::string name, double def, double min, double max, std::string unit,
+                      std::string description);
+ParamSpec integerParam(std::string name, int def, int min, int max, std::string unit,
+                       std::string description);
+ParamSpec boolParam(std::string name, bool def, std::string description);
+ParamSpec colorParam(std::string name, glm::vec3 def, std::string description);
+ParamSpec enumParam(std::string name, std::string def, std::vector<std::string> choices,
+                    std::string description);
+ParamSpec listParam(std::string name, std::vector<double> def, double min, double max,
+                    std::size_t minItems, std::size_t maxItems, std::string description);
+
+}  // namespace atelier
