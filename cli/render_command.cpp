@@ -2,16 +2,16 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "atelier/error.hpp"
 #include "atelier/gl_context.hpp"
+#include "atelier/param_json.hpp"
 #include "atelier/png.hpp"
 #include "atelier/renderer.hpp"
-#include "atelier/param_json.hpp"
 #include "atelier/scene.hpp"
 #include "atelier/sheet.hpp"
 #include "atelier/styles.hpp"
@@ -60,7 +60,8 @@ std::map<std::string, ParamInput> collectParams(const RenderOptions& o) {
     try {
       in >> j;
     } catch (const nlohmann::json::exception& e) {
-      throw Error(ErrorCode::kInvalidArgument, o.paramsFile + ": not valid JSON (" + e.what() + ")");
+      throw Error(ErrorCode::kInvalidArgument,
+                  o.paramsFile + ": not valid JSON (" + e.what() + ")");
     }
     params = paramInputsFromJson(j);
   }
@@ -166,13 +167,18 @@ Run addRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("render", "Render a model to a PNG image");
   cmd->add_option("model", o->model, "Model file (any format Assimp reads)")->required();
   cmd->add_option("-o,--output", o->output, "Output PNG file")->required();
-  cmd->add_option("--style", o->job.style, "Style or preset (atelier styles lists them)")->capture_default_str();
-  cmd->add_option("--param", o->params, "Style parameter key=value (repeatable; atelier styles --json lists them)");
+  cmd->add_option("--style", o->job.style, "Style or preset (atelier styles lists them)")
+      ->capture_default_str();
+  cmd->add_option("--param", o->params,
+                  "Style parameter key=value (repeatable; atelier styles --json lists them)");
   cmd->add_option("--params", o->paramsFile, "JSON file of style parameters {\"name\": value}");
-  cmd->add_flag("--sheet", o->sheet, "One labelled image with the view in every style (or --styles)");
+  cmd->add_flag("--sheet", o->sheet,
+                "One labelled image with the view in every style (or --styles)");
   cmd->add_option("--styles", o->sheetStyles, "Comma-separated styles/presets for --sheet");
-  cmd->add_option("--columns", o->columns, "Columns of the --sheet grid (default: as square as possible)");
-  cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT (max 8192 a side; per cell with --sheet)")
+  cmd->add_option("--columns", o->columns,
+                  "Columns of the --sheet grid (default: as square as possible)");
+  cmd->add_option("--size", o->size,
+                  "Image size WIDTHxHEIGHT (max 8192 a side; per cell with --sheet)")
       ->capture_default_str();
   cmd->add_option("--azimuth", o->job.camera.azimuth,
                   "Orbit azimuth, degrees (0 = front, +90 = right side)")

@@ -36,8 +36,8 @@ int run(bool json) {
   for (const StyleInfo& s : styleCatalogue()) {
     std::printf("\n  %s: %s\n    %s\n", s.name.c_str(), s.title.c_str(), s.description.c_str());
     for (const ParamSpec& p : s.params)
-      std::printf("      %-18s %-8s %s\n        %s\n", p.name.c_str(), paramTypeName(p.type), describe(p).c_str(),
-                  p.description.c_str());
+      std::printf("      %-18s %-8s %s\n        %s\n", p.name.c_str(), paramTypeName(p.type),
+                  describe(p).c_str(), p.description.c_str());
   }
   std::puts("\nPresets (atelier render --style PRESET):");
   for (const Preset& p : presetCatalogue())
@@ -50,7 +50,8 @@ int run(bool json) {
 Run addStylesCommand(CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("styles", "List the styles, their parameters and the presets");
-  cmd->add_flag("--json", *json, "The full machine-readable schema (the server publishes the same)");
+  cmd->add_flag("--json", *json,
+                "The full machine-readable schema (the server publishes the same)");
   return [json] { return run(*json); };
 }
 

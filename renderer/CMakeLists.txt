@@ -35,6 +35,9 @@ add_library(atelier_renderer STATIC
   src/style_registry.cpp
   src/styles/phong_style.cpp
   src/styles/cel_style.cpp
+  src/styles/pencil_style.cpp
+  src/styles/watercolor_style.cpp
+  src/styles/gooch_style.cpp
   ${ATELIER_SHADERS_CPP}
   ${ATELIER_PRESETS_CPP})
 target_include_directories(atelier_renderer PUBLIC include PRIVATE src)

@@ -10,6 +10,8 @@ in vec3 vPositionView;
 in vec3 vNormalView;
 in vec2 vUv;
 in vec4 vColor;
+in vec3 vModelPosition;
+in vec3 vModelNormal;
 
 // Base colour in linear space: factor x vertex colour x texture (textures are sRGB textures).
 vec4 albedo() {

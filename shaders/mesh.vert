@@ -13,6 +13,8 @@ out vec3 vPositionView;
 out vec3 vNormalView;
 out vec2 vUv;
 out vec4 vColor;
+out vec3 vModelPosition;  // mesh space, for textures fixed to the surface
+out vec3 vModelNormal;
 
 void main() {
   vec4 p = uModelView * vec4(aPosition, 1.0);
@@ -20,5 +22,7 @@ void main() {
   vNormalView = uNormalMatrix * aNormal;
   vUv = aUv;
   vColor = aColor;
+  vModelPosition = aPosition;
+  vModelNormal = aNormal;
   gl_Position = uProjection * p;
 }

@@ -20,7 +20,8 @@ add_executable(atelier_unit_tests
   unit/texture_paths_test.cpp
   unit/scene_import_test.cpp
   unit/allocation_budget_test.cpp
-  unit/readback_test.cpp)
+  unit/readback_test.cpp
+  unit/styles_test.cpp)
 target_include_directories(atelier_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)
 target_link_libraries(atelier_unit_tests PRIVATE atelier_renderer atelier_test_support GTest::gtest_main)
 gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
@@ -29,7 +30,8 @@ gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60
 add_executable(atelier_gl_tests
   gl/gl_test_environment.cpp
   gl/golden_test.cpp
-  gl/render_properties_test.cpp)
+  gl/render_properties_test.cpp
+  gl/style_properties_test.cpp)
 target_link_libraries(atelier_gl_tests PRIVATE atelier_renderer atelier_test_support GTest::gtest)
 gtest_discover_tests(atelier_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

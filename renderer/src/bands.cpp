@@ -16,7 +16,8 @@ double smoothstep(double a, double b, double x) {
 double bandValue(const BandTable& t, double i) {
   double value = t.values.at(0);
   for (size_t k = 1; k < t.values.size(); ++k) {
-    const double e = t.mode == BandMode::kNearest ? 0.5 * (t.values[k - 1] + t.values[k]) : t.edges.at(k - 1);
+    const double e =
+        t.mode == BandMode::kNearest ? 0.5 * (t.values[k - 1] + t.values[k]) : t.edges.at(k - 1);
     double s;
     if (t.feather > 0)
       s = smoothstep(e - 0.5 * t.feather, e + 0.5 * t.feather, i);

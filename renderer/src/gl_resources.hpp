@@ -79,7 +79,9 @@ class Program {
   void set(const char* name, int v) const { glUniform1i(uniform(name), v); }
   void set(const char* name, bool v) const { glUniform1i(uniform(name), v ? 1 : 0); }
   void set(const char* name, const glm::vec2& v) const { glUniform2f(uniform(name), v.x, v.y); }
-  void set(const char* name, const glm::vec3& v) const { glUniform3f(uniform(name), v.x, v.y, v.z); }
+  void set(const char* name, const glm::vec3& v) const {
+    glUniform3f(uniform(name), v.x, v.y, v.z);
+  }
   void set(const char* name, const glm::vec4& v) const {
     glUniform4f(uniform(name), v.x, v.y, v.z, v.w);
   }

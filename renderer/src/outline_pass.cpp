@@ -5,7 +5,8 @@
 namespace atelier {
 
 GLuint detectEdges(StyleContext& c, const GBuffer& g, const EdgeSettings& e) {
-  return c.pass("edges.frag", {{"uColor", g.color}, {"uNormalDepth", g.normalDepth}, {"uSurface", g.surface}},
+  return c.pass("edges.frag",
+                {{"uColor", g.color}, {"uNormalDepth", g.normalDepth}, {"uSurface", g.surface}},
                 GL_RGBA8, [&](const gl::Program& p) {
                   p.set("uSource", static_cast<int>(e.source));
                   p.set("uMethod", static_cast<int>(e.method));
@@ -16,25 +17,30 @@ GLuint detectEdges(StyleContext& c, const GBuffer& g, const EdgeSettings& e) {
 }
 
 GLuint drawLines(StyleContext& c, GLuint color, GLuint edgeMask, const LineSettings& l) {
-  return c.pass("outline.frag", {{"uColor", color}, {"uEdges", edgeMask}}, GL_RGBA8, [&](const gl::Program& p) {
-    p.set("uWidth", l.widthPx);
-    p.set("uLineColor", l.color);
-    p.set("uDarkerShade", l.darkerShade);
-    p.set("uDarken", l.darken);
-    p.set("uOpacity", l.opacity);
-  });
+  return c.pass("outline.frag", {{"uColor", color}, {"uEdges", edgeMask}}, GL_RGBA8,
+                [&](const gl::Program& p) {
+                  p.set("uWidth", l.widthPx);
+                  p.set("uLineColor", l.color);
+                  p.set("uDarkerShade", l.darkerShade);
+                  p.set("uDarken", l.darken);
+                  p.set("uOpacity", l.opacity);
+                });
 }
 
-void addLineParams(std::vector<ParamSpec>& params, double width, const std::string& mode, glm::vec3 color) {
-  params.push_back(numberParam("line_width", width, 0, 24, "px",
-                               "Line width in pixels at a 1080-pixel-high image; scales with the output height"));
+void addLineParams(std::vector<ParamSpec>& params, double width, const std::string& mode,
+                   glm::vec3 color) {
+  params.push_back(numberParam(
+      "line_width", width, 0, 24, "px",
+      "Line width in pixels at a 1080-pixel-high image; scales with the output height"));
   params.push_back(numberParam("line_min_width", 1.0, 0.5, 8, "px",
                                "Lines are never thinner than this, however small the image"));
-  params.push_back(enumParam("line_mode", mode, {"color", "darker"},
-                             "color: lines in line_color; darker: a darker shade of the region they border"));
+  params.push_back(
+      enumParam("line_mode", mode, {"color", "darker"},
+                "color: lines in line_color; darker: a darker shade of the region they border"));
   params.push_back(colorParam("line_color", color, "Line colour (line_mode color)"));
-  params.push_back(numberParam("line_darken", 0.35, 0, 1, "",
-                               "Brightness of the darker shade relative to the region (line_mode darker)"));
+  params.push_back(
+      numberParam("line_darken", 0.35, 0, 1, "",
+                  "Brightness of the darker shade relative to the region (line_mode darker)"));
 }
 
 LineSettings lineSettings(const StyleContext& c, const ParamSet& p) {

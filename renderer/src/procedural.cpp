@@ -12,7 +12,9 @@ std::uint64_t Random::next() {
   return z ^ (z >> 31);
 }
 
-double Random::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+double Random::uniform() {
+  return static_cast<double>(next() >> 11) * 0x1.0p-53;
+}
 
 double GreyTexture::mean() const {
   double sum = 0;
@@ -56,20 +58,23 @@ void drawStroke(std::vector<float>& graphite, int size, double x0, double y0, do
   const double dx = std::cos(angle), dy = std::sin(angle);
   const double nx = -dy, ny = dx;
   const double reach = length / 2 + width + std::abs(bend) + 2;
-  const int minX = static_cast<int>(std::floor(x0 - reach)), maxX = static_cast<int>(std::ceil(x0 + reach));
-  const int minY = static_cast<int>(std::floor(y0 - reach)), maxY = static_cast<int>(std::ceil(y0 + reach));
+  const int minX = static_cast<int>(std::floor(x0 - reach)),
+            maxX = static_cast<int>(std::ceil(x0 + reach));
+  const int minY = static_cast<int>(std::floor(y0 - reach)),
+            maxY = static_cast<int>(std::ceil(y0 + reach));
   for (int y = minY; y <= maxY; ++y)
     for (int x = minX; x <= maxX; ++x) {
       const double px = x + 0.5 - x0, py = y + 0.5 - y0;
       const double along = px * dx + py * dy;
       if (std::abs(along) > length / 2) continue;
-      const double t = along / (length / 2);  // -1..1
+      const double t = along / (length / 2);     // -1..1
       const double centre = bend * (1 - t * t);  // a slight arc, as a hand draws
       const double across = std::abs(px * nx + py * ny - centre);
       const double taper = 1 - t * t * t * t;  // pressure fades at both ends
       const double coverage = std::clamp(width * 0.5 * taper + 0.5 - across, 0.0, 1.0);
       if (coverage <= 0) continue;
-      float& g = graphite[static_cast<size_t>(((y % size) + size) % size) * size + ((x % size) + size) % size];
+      float& g = graphite[static_cast<size_t>(((y % size) + size) % size) * size +
+                          ((x % size) + size) % size];
       g = static_cast<float>(1 - (1 - g) * (1 - coverage * darkness * taper));
     }
 }
@@ -114,7 +119,7 @@ std::vector<GreyTexture> makeTonalArtMap(std::uint64_t seed, int size, int level
   Random rng(seed ^ 0x68617463680ull);
   std::vector<float> graphite(static_cast<size_t>(size) * size, 0.0f);
   std::vector<GreyTexture> out;
-  const double baseAngle = 0.78;  // ~45 degrees, as a right hand hatches
+  const double baseAngle = 0.0;  // along the texture rows; stroke_angle turns them on screen
   for (int level = 0; level < levels; ++level) {
     // Target mean darkness grows with the level; crosses start in the darker half.
     const double target = 0.08 + 0.62 * (level + 1) / levels;

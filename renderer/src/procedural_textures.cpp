@@ -18,7 +18,8 @@ gl::Texture upload(const GreyTexture& t) {
   gl::Texture tex = gl::makeTexture();
   glBindTexture(GL_TEXTURE_2D, tex.id());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, t.size, t.size, 0, GL_RED, GL_UNSIGNED_BYTE, t.texels.data());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, t.size, t.size, 0, GL_RED, GL_UNSIGNED_BYTE,
+               t.texels.data());
   setSampling(GL_TEXTURE_2D);
   return tex;
 }

@@ -12,16 +12,20 @@ void checkComplete(const char* what) {
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   gl::checkError(what);
   if (status != GL_FRAMEBUFFER_COMPLETE)
-    throw Error(ErrorCode::kLimitExceeded,
-                std::string(what) + ": framebuffer incomplete (status " + std::to_string(status) + ")");
+    throw Error(ErrorCode::kLimitExceeded, std::string(what) + ": framebuffer incomplete (status " +
+                                               std::to_string(status) + ")");
 }
 
 double bytesPerPixel(GLenum format) {
   switch (format) {
-    case GL_RGBA16F: return 8;
-    case GL_RGBA32F: return 16;
-    case GL_R8: return 1;
-    default: return 4;
+    case GL_RGBA16F:
+      return 8;
+    case GL_RGBA32F:
+      return 16;
+    case GL_R8:
+      return 1;
+    default:
+      return 4;
   }
 }
 
@@ -110,7 +114,8 @@ void RenderTarget::resolve(unsigned mask) const {
     const GLenum attachment = GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i);
     glReadBuffer(attachment);
     glDrawBuffers(1, &attachment);
-    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
   }
   const auto buffers = drawBuffers(formats_.size());
   glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());

@@ -20,12 +20,16 @@ namespace atelier {
 namespace {
 
 double msSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
 }
 
 // The scene framebuffer may take at most this much memory; above it MSAA is reduced, and a
 // size that does not fit even without MSAA is refused (kLimitExceeded).
 constexpr double kMaxTargetBytes = 2.5 * (1ull << 30);
+
+// Texture uploads in the middle of a pass happen on this unit (GL 3.3 guarantees 16).
+constexpr int kScratchTextureUnit = 15;
 
 // G-buffer attachment formats by output index (see GBufferOutput).
 const GLenum kGBufferFormats[] = {GL_RGBA8, GL_RGBA8, GL_RGBA16F, GL_RGBA8};
@@ -50,7 +54,8 @@ struct Renderer::Impl {
   gl::VertexArray emptyVao;
   gl::Framebuffer readFbo;
 
-  explicit Impl(GlContext& c) : context(c), emptyVao(gl::makeVertexArray()), readFbo(gl::makeFramebuffer()) {}
+  explicit Impl(GlContext& c)
+      : context(c), emptyVao(gl::makeVertexArray()), readFbo(gl::makeFramebuffer()) {}
 
   const gl::Program& program(const std::string& vertex, const std::string& fragment) {
     const std::string key = vertex + "+" + fragment;
@@ -74,7 +79,12 @@ struct Renderer::Impl {
         procedural.splice(procedural.begin(), procedural, it);
         return procedural.front().second;
       }
+    // Uploading binds textures; do it on a scratch unit so the pass's bound inputs survive.
+    GLint active = GL_TEXTURE0;
+    glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
+    glActiveTexture(GL_TEXTURE0 + kScratchTextureUnit);
     procedural.emplace_front(seed, makeProceduralSet(seed));
+    glActiveTexture(static_cast<GLenum>(active));
     if (procedural.size() > 4) procedural.pop_back();
     return procedural.front().second;
   }
@@ -86,8 +96,10 @@ struct Renderer::Impl {
         return p;
       }
     // Drop idle textures of other sizes before allocating: large ones are hundreds of MB.
-    pool.remove_if([&](const PooledTexture& p) { return !p.busy && (p.width != w || p.height != h); });
-    PooledTexture& p = pool.emplace_back(PooledTexture{gl::makeTexture(), gl::makeFramebuffer(), w, h, format, true});
+    pool.remove_if(
+        [&](const PooledTexture& p) { return !p.busy && (p.width != w || p.height != h); });
+    PooledTexture& p = pool.emplace_back(
+        PooledTexture{gl::makeTexture(), gl::makeFramebuffer(), w, h, format, true});
     glBindTexture(GL_TEXTURE_2D, p.texture.id());
     glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(format), w, h, 0, GL_RGBA,
                  format == GL_RGBA16F ? GL_FLOAT : GL_UNSIGNED_BYTE, nullptr);
@@ -103,13 +115,15 @@ struct Renderer::Impl {
 
   void checkSize(const RenderJob& job) const {
     const GlInfo& info = context.info();
-    const int maxW = std::min({info.maxRenderbufferSize, info.maxTextureSize, info.maxViewportWidth});
-    const int maxH = std::min({info.maxRenderbufferSize, info.maxTextureSize, info.maxViewportHeight});
+    const int maxW =
+        std::min({info.maxRenderbufferSize, info.maxTextureSize, info.maxViewportWidth});
+    const int maxH =
+        std::min({info.maxRenderbufferSize, info.maxTextureSize, info.maxViewportHeight});
     if (job.width > maxW || job.height > maxH)
-      throw Error(ErrorCode::kLimitExceeded,
-                  "size " + std::to_string(job.width) + "x" + std::to_string(job.height) +
-                      " exceeds this GL driver's limit of " + std::to_string(maxW) + "x" +
-                      std::to_string(maxH));
+      throw Error(ErrorCode::kLimitExceeded, "size " + std::to_string(job.width) + "x" +
+                                                 std::to_string(job.height) +
+                                                 " exceeds this GL driver's limit of " +
+                                                 std::to_string(maxW) + "x" + std::to_string(maxH));
   }
 };
 
@@ -124,17 +138,21 @@ class Frame final : public StyleContext {
   int samplesUsed() const { return samples_; }
   GLuint presented() const { return presented_; }
 
-  GBuffer drawScene(const std::string& fragmentShader, unsigned outputs, const Uniforms& uniforms) override {
+  GBuffer drawScene(const std::string& fragmentShader, unsigned outputs,
+                    const Uniforms& uniforms) override {
     int count = 0;
     for (int i = 0; i < 4; ++i)
       if (outputs & (1u << i)) count = i + 1;
     const std::vector<GLenum> formats(kGBufferFormats, kGBufferFormats + std::max(count, 1));
-    while (samples_ > 1 && RenderTarget::bytesNeeded(width(), height(), samples_, formats) > kMaxTargetBytes)
+    while (samples_ > 1 &&
+           RenderTarget::bytesNeeded(width(), height(), samples_, formats) > kMaxTargetBytes)
       samples_ /= 2;
     if (RenderTarget::bytesNeeded(width(), height(), samples_, formats) > kMaxTargetBytes)
-      throw Error(ErrorCode::kLimitExceeded, "size " + std::to_string(width()) + "x" +
-                                                 std::to_string(height()) + " needs more framebuffer memory than the " +
-                                                 std::to_string(static_cast<int>(kMaxTargetBytes / (1 << 20))) + " MiB allowed");
+      throw Error(ErrorCode::kLimitExceeded,
+                  "size " + std::to_string(width()) + "x" + std::to_string(height()) +
+                      " needs more framebuffer memory than the " +
+                      std::to_string(static_cast<int>(kMaxTargetBytes / (1 << 20))) +
+                      " MiB allowed");
     if (!r_.target || !r_.target->matches(width(), height(), samples_, formats)) {
       r_.target.reset();  // free the old one first
       r_.target.emplace(width(), height(), samples_, formats);
@@ -158,6 +176,9 @@ class Frame final : public StyleContext {
     program.set("uOrthographic", job_.camera.orthographic);
     program.set("uDepthScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
     program.set("uSize", glm::vec2(width(), height()));
+    program.set("uGrainScale", height() / 1080.0);
+    program.set("uModelScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
+    nextUnit_ = 1;  // unit 0 is the material texture
     if (uniforms) uniforms(program);
     gpu_.draw(program, view_.view);
     target.resolve(outputs);
@@ -172,7 +193,8 @@ class Frame final : public StyleContext {
     return g;
   }
 
-  GLuint pass(const std::string& fragmentShader, Inputs inputs, GLenum format, const Uniforms& uniforms) override {
+  GLuint pass(const std::string& fragmentShader, Inputs inputs, GLenum format,
+              const Uniforms& uniforms) override {
     PooledTexture& out = r_.acquire(width(), height(), format);
     glBindFramebuffer(GL_FRAMEBUFFER, out.fbo.id());
     glViewport(0, 0, width(), height());
@@ -190,6 +212,7 @@ class Frame final : public StyleContext {
     program.set("uTexel", glm::vec2(1.0f / width(), 1.0f / height()));
     program.set("uSize", glm::vec2(width(), height()));
     program.set("uDepthScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
+    program.set("uGrainScale", height() / 1080.0);
     setBackground(program);
     nextUnit_ = unit;
     if (uniforms) uniforms(program);
@@ -243,7 +266,9 @@ void StyleContext::setBackground(const gl::Program& program) const {
 Renderer::Renderer(GlContext& context) : impl_(std::make_unique<Impl>(context)) {}
 Renderer::~Renderer() = default;
 
-void Renderer::forget(std::uint64_t sceneId) { impl_->scenes.erase(sceneId); }
+void Renderer::forget(std::uint64_t sceneId) {
+  impl_->scenes.erase(sceneId);
+}
 
 RenderResult Renderer::render(const Scene& scene, const RenderJob& job) {
   validateJob(job);
@@ -253,14 +278,15 @@ RenderResult Renderer::render(const Scene& scene, const RenderJob& job) {
   RenderResult result;
   const GpuScene& gpu = impl_->upload(scene, result.timings);
   const int samples = std::clamp(job.samples, 1, std::max(1, impl_->context.info().maxSamples));
-  const View view = computeView(job.camera, job.light, scene.bounds,
-                                static_cast<double>(job.width) / job.height);
+  const View view =
+      computeView(job.camera, job.light, scene.bounds, static_cast<double>(job.width) / job.height);
 
   const auto drawStart = std::chrono::steady_clock::now();
   for (PooledTexture& p : impl_->pool) p.busy = false;
   Frame frame(*impl_, job, scene, gpu, view, samples);
   findStyle(style.style)->render(frame, style.params);
-  if (!frame.presented()) throw Error(ErrorCode::kInternal, "style '" + style.style + "' presented no image");
+  if (!frame.presented())
+    throw Error(ErrorCode::kInternal, "style '" + style.style + "' presented no image");
   glFinish();
   result.timings.drawMs = msSince(drawStart);
   result.samplesUsed = frame.samplesUsed();

@@ -18,8 +18,8 @@ constexpr int kTextScale = 2;  // stb_easy_font glyphs are ~7 px high; doubled f
 // Fills stb_easy_font's quads (scaled) into the image in `ink`.
 void drawText(Image& img, int x0, int y0, const std::string& text, const std::uint8_t ink[4]) {
   std::vector<char> buffer(text.size() * 270 + 64);
-  const int quads = stb_easy_font_print(0, 0, const_cast<char*>(text.c_str()), nullptr, buffer.data(),
-                                        static_cast<int>(buffer.size()));
+  const int quads = stb_easy_font_print(0, 0, const_cast<char*>(text.c_str()), nullptr,
+                                        buffer.data(), static_cast<int>(buffer.size()));
   struct V {
     float x, y, z;
     unsigned char c[4];
@@ -27,10 +27,13 @@ void drawText(Image& img, int x0, int y0, const std::string& text, const std::ui
   const V* v = reinterpret_cast<const V*>(buffer.data());
   for (int q = 0; q < quads; ++q) {
     const V* quad = v + q * 4;
-    const int qx0 = x0 + static_cast<int>(quad[0].x) * kTextScale, qy0 = y0 + static_cast<int>(quad[0].y) * kTextScale;
-    const int qx1 = x0 + static_cast<int>(quad[2].x) * kTextScale, qy1 = y0 + static_cast<int>(quad[2].y) * kTextScale;
+    const int qx0 = x0 + static_cast<int>(quad[0].x) * kTextScale,
+              qy0 = y0 + static_cast<int>(quad[0].y) * kTextScale;
+    const int qx1 = x0 + static_cast<int>(quad[2].x) * kTextScale,
+              qy1 = y0 + static_cast<int>(quad[2].y) * kTextScale;
     for (int y = std::max(qy0, 0); y < std::min(qy1, img.height); ++y)
-      for (int x = std::max(qx0, 0); x < std::min(qx1, img.width); ++x) std::copy(ink, ink + 4, img.pixel(x, y));
+      for (int x = std::max(qx0, 0); x < std::min(qx1, img.width); ++x)
+        std::copy(ink, ink + 4, img.pixel(x, y));
   }
 }
 
@@ -48,7 +51,9 @@ Image composeSheet(const std::vector<SheetCell>& cells, int columns, const Backg
   const int cellH = h + kLabelHeight;
   if (static_cast<long long>(cols) * (w + kGap) > kMaxImageSide * 2LL ||
       static_cast<long long>(rows) * (cellH + kGap) > kMaxImageSide * 2LL)
-    throw Error(ErrorCode::kLimitExceeded, "the sheet would be larger than " + std::to_string(kMaxImageSide * 2) + " pixels a side");
+    throw Error(
+        ErrorCode::kLimitExceeded,
+        "the sheet would be larger than " + std::to_string(kMaxImageSide * 2) + " pixels a side");
   Image sheet(cols * w + (cols + 1) * kGap, rows * cellH + (rows + 1) * kGap);
   const std::uint8_t paper[4] = {static_cast<std::uint8_t>(std::lround(bg.color.r * 255)),
                                  static_cast<std::uint8_t>(std::lround(bg.color.g * 255)),
@@ -59,12 +64,15 @@ Image composeSheet(const std::vector<SheetCell>& cells, int columns, const Backg
   const double luma = 0.2126 * bg.color.r + 0.7152 * bg.color.g + 0.0722 * bg.color.b;
   const std::uint8_t ink[4] = {static_cast<std::uint8_t>(luma > 0.5 || bg.transparent ? 30 : 235),
                                static_cast<std::uint8_t>(luma > 0.5 || bg.transparent ? 30 : 235),
-                               static_cast<std::uint8_t>(luma > 0.5 || bg.transparent ? 30 : 235), 255};
+                               static_cast<std::uint8_t>(luma > 0.5 || bg.transparent ? 30 : 235),
+                               255};
   for (int i = 0; i < n; ++i) {
     const int cx = kGap + (i % cols) * (w + kGap), cy = kGap + (i / cols) * (cellH + kGap);
     const Image& img = cells[i].image;
-    for (int y = 0; y < h; ++y) std::copy(img.pixel(0, y), img.pixel(0, y) + w * 4, sheet.pixel(cx, cy + y));
-    const int textWidth = stb_easy_font_width(const_cast<char*>(cells[i].label.c_str())) * kTextScale;
+    for (int y = 0; y < h; ++y)
+      std::copy(img.pixel(0, y), img.pixel(0, y) + w * 4, sheet.pixel(cx, cy + y));
+    const int textWidth =
+        stb_easy_font_width(const_cast<char*>(cells[i].label.c_str())) * kTextScale;
     drawText(sheet, cx + std::max(0, (w - textWidth) / 2), cy + h + 4, cells[i].label, ink);
   }
   return sheet;

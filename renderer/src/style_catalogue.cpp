@@ -15,13 +15,15 @@ using nlohmann::json;
 
 ParamSpec numberParam(std::string name, double def, double min, double max, std::string unit,
                       std::string description) {
-  ParamSpec s{std::move(name), ParamType::kNumber, def, min, max, std::move(unit), std::move(description), {}, 0, 0};
+  ParamSpec s{std::move(name), ParamType::kNumber,     def, min, max,
+              std::move(unit), std::move(description), {},  0,   0};
   return s;
 }
 
 ParamSpec integerParam(std::string name, int def, int min, int max, std::string unit,
                        std::string description) {
-  ParamSpec s = numberParam(std::move(name), def, min, max, std::move(unit), std::move(description));
+  ParamSpec s =
+      numberParam(std::move(name), def, min, max, std::move(unit), std::move(description));
   s.type = ParamType::kInteger;
   return s;
 }
@@ -36,12 +38,30 @@ ParamSpec colorParam(std::string name, glm::vec3 def, std::string description) {
 
 ParamSpec enumParam(std::string name, std::string def, std::vector<std::string> choices,
                     std::string description) {
-  return {std::move(name), ParamType::kEnum, std::move(def), 0, 0, "", std::move(description), std::move(choices), 0, 0};
+  return {std::move(name),
+          ParamType::kEnum,
+          std::move(def),
+          0,
+          0,
+          "",
+          std::move(description),
+          std::move(choices),
+          0,
+          0};
 }
 
 ParamSpec listParam(std::string name, std::vector<double> def, double min, double max,
                     std::size_t minItems, std::size_t maxItems, std::string description) {
-  return {std::move(name), ParamType::kNumberList, std::move(def), min, max, "", std::move(description), {}, minItems, maxItems};
+  return {std::move(name),
+          ParamType::kNumberList,
+          std::move(def),
+          min,
+          max,
+          "",
+          std::move(description),
+          {},
+          minItems,
+          maxItems};
 }
 
 const Style* findStyle(const std::string& name) {
@@ -58,7 +78,8 @@ ParamInput paramInputFromJson(const std::string& name, const json& v) {
     std::vector<double> out;
     for (const json& item : v) {
       if (!item.is_number())
-        throw Error(ErrorCode::kInvalidArgument, "parameter '" + name + "' must be a list of numbers");
+        throw Error(ErrorCode::kInvalidArgument,
+                    "parameter '" + name + "' must be a list of numbers");
       out.push_back(item.get<double>());
     }
     return out;
@@ -82,7 +103,8 @@ json paramValueToJson(const ParamValue& value) {
         if constexpr (std::is_same_v<T, glm::vec3>) {
           char buf[8];
           std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(std::lround(v.r * 255)),
-                        static_cast<int>(std::lround(v.g * 255)), static_cast<int>(std::lround(v.b * 255)));
+                        static_cast<int>(std::lround(v.g * 255)),
+                        static_cast<int>(std::lround(v.b * 255)));
           return std::string(buf);
         } else {
           return v;
@@ -92,9 +114,12 @@ json paramValueToJson(const ParamValue& value) {
 }
 
 json paramSpecToJson(const ParamSpec& s) {
-  json j = {{"name", s.name}, {"type", paramTypeName(s.type)}, {"default", paramValueToJson(s.defaultValue)},
+  json j = {{"name", s.name},
+            {"type", paramTypeName(s.type)},
+            {"default", paramValueToJson(s.defaultValue)},
             {"description", s.description}};
-  if (s.type == ParamType::kNumber || s.type == ParamType::kInteger || s.type == ParamType::kNumberList) {
+  if (s.type == ParamType::kNumber || s.type == ParamType::kInteger ||
+      s.type == ParamType::kNumberList) {
     j["min"] = s.min;
     j["max"] = s.max;
   }
@@ -127,7 +152,8 @@ const std::vector<Preset>& presetCatalogue() {
       p.description = j.at("description").get<std::string>();
       p.params = paramInputsFromJson(j.value("params", json::object()));
       if (p.name + ".json" != file)
-        throw Error(ErrorCode::kInternal, "preset " + std::string(file) + " is named '" + p.name + "'");
+        throw Error(ErrorCode::kInternal,
+                    "preset " + std::string(file) + " is named '" + p.name + "'");
       out.push_back(std::move(p));
     }
     // Display order: by style (catalogue order), then name.
@@ -145,7 +171,8 @@ const std::vector<Preset>& presetCatalogue() {
   return catalogue;
 }
 
-ResolvedStyle resolveStyle(const std::string& name, const std::map<std::string, ParamInput>& overrides) {
+ResolvedStyle resolveStyle(const std::string& name,
+                           const std::map<std::string, ParamInput>& overrides) {
   ResolvedStyle r;
   std::map<std::string, ParamInput> inputs;
   if (findStyle(name)) {
@@ -163,7 +190,8 @@ ResolvedStyle resolveStyle(const std::string& name, const std::map<std::string, 
     std::string known;
     for (const StyleInfo& s : styleCatalogue()) known += (known.empty() ? "" : ", ") + s.name;
     for (const Preset& p : presetCatalogue()) known += ", " + p.name;
-    throw Error(ErrorCode::kInvalidArgument, "unknown style '" + name + "' (available: " + known + ")");
+    throw Error(ErrorCode::kInvalidArgument,
+                "unknown style '" + name + "' (available: " + known + ")");
   }
   for (const auto& [k, v] : overrides) inputs[k] = v;
   r.params = validateParams(r.style, style->info().params, inputs);
@@ -175,14 +203,16 @@ std::string styleSchemaJson() {
   for (const StyleInfo& s : styleCatalogue()) {
     json params = json::array();
     for (const ParamSpec& p : s.params) params.push_back(paramSpecToJson(p));
-    styles.push_back({{"name", s.name}, {"title", s.title}, {"description", s.description}, {"params", params}});
+    styles.push_back(
+        {{"name", s.name}, {"title", s.title}, {"description", s.description}, {"params", params}});
   }
   json presets = json::array();
   for (const Preset& p : presetCatalogue()) {
     json values = json::object();
     const ResolvedStyle r = resolveStyle(p.name, {});
     for (const auto& [k, v] : p.params) values[k] = paramValueToJson(r.params.values.at(k));
-    presets.push_back({{"name", p.name}, {"style", p.style}, {"description", p.description}, {"params", values}});
+    presets.push_back(
+        {{"name", p.name}, {"style", p.style}, {"description", p.description}, {"params", values}});
   }
   return json{{"version", 1}, {"styles", styles}, {"presets", presets}}.dump(2);
 }

@@ -17,7 +17,8 @@ std::string number(double v) {
   return buf;
 }
 
-[[noreturn]] void invalid(const std::string& style, const ParamSpec& spec, const std::string& what) {
+[[noreturn]] void invalid(const std::string& style, const ParamSpec& spec,
+                          const std::string& what) {
   throw Error(ErrorCode::kInvalidArgument,
               "style '" + style + "' parameter '" + spec.name + "' " + what);
 }
@@ -49,7 +50,8 @@ double checkedNumber(const std::string& style, const ParamSpec& spec, const Para
 ParamValue convert(const std::string& style, const ParamSpec& spec, const ParamInput& in) {
   switch (spec.type) {
     case ParamType::kNumber:
-    case ParamType::kInteger: return checkedNumber(style, spec, in);
+    case ParamType::kInteger:
+      return checkedNumber(style, spec, in);
     case ParamType::kBoolean: {
       if (const bool* b = std::get_if<bool>(&in)) return *b;
       if (const std::string* s = std::get_if<std::string>(&in)) {
@@ -86,7 +88,8 @@ ParamValue convert(const std::string& style, const ParamSpec& spec, const ParamI
         size_t pos = 0;
         while (pos <= s->size()) {
           const size_t comma = s->find(',', pos);
-          const std::string item = s->substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+          const std::string item =
+              s->substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
           double d = 0;
           if (!parseDouble(item, d)) invalid(style, spec, "must be a list of numbers like 0.2,0.5");
           values.push_back(d);
@@ -99,9 +102,10 @@ ParamValue convert(const std::string& style, const ParamSpec& spec, const ParamI
         invalid(style, spec, "must be a list of numbers");
       }
       if (values.size() < spec.minItems || values.size() > spec.maxItems)
-        invalid(style, spec, "must have " + std::to_string(spec.minItems) + " to " +
-                                 std::to_string(spec.maxItems) + " numbers, got " +
-                                 std::to_string(values.size()));
+        invalid(style, spec,
+                "must have " + std::to_string(spec.minItems) + " to " +
+                    std::to_string(spec.maxItems) + " numbers, got " +
+                    std::to_string(values.size()));
       for (double d : values)
         if (!std::isfinite(d) || d < spec.min || d > spec.max)
           invalid(style, spec, "items must be in " + rangeText(spec) + ", got " + number(d));
@@ -123,21 +127,37 @@ const T& get(const std::map<std::string, ParamValue>& values, const std::string&
 
 const char* paramTypeName(ParamType type) {
   switch (type) {
-    case ParamType::kNumber: return "number";
-    case ParamType::kInteger: return "integer";
-    case ParamType::kBoolean: return "boolean";
-    case ParamType::kColor: return "color";
-    case ParamType::kEnum: return "enum";
-    case ParamType::kNumberList: return "number_list";
+    case ParamType::kNumber:
+      return "number";
+    case ParamType::kInteger:
+      return "integer";
+    case ParamType::kBoolean:
+      return "boolean";
+    case ParamType::kColor:
+      return "color";
+    case ParamType::kEnum:
+      return "enum";
+    case ParamType::kNumberList:
+      return "number_list";
   }
   return "number";
 }
 
-double ParamSet::number(const std::string& name) const { return get<double>(values, name); }
-int ParamSet::integer(const std::string& name) const { return static_cast<int>(get<double>(values, name)); }
-bool ParamSet::boolean(const std::string& name) const { return get<bool>(values, name); }
-glm::vec3 ParamSet::color(const std::string& name) const { return get<glm::vec3>(values, name); }
-const std::string& ParamSet::choice(const std::string& name) const { return get<std::string>(values, name); }
+double ParamSet::number(const std::string& name) const {
+  return get<double>(values, name);
+}
+int ParamSet::integer(const std::string& name) const {
+  return static_cast<int>(get<double>(values, name));
+}
+bool ParamSet::boolean(const std::string& name) const {
+  return get<bool>(values, name);
+}
+glm::vec3 ParamSet::color(const std::string& name) const {
+  return get<glm::vec3>(values, name);
+}
+const std::string& ParamSet::choice(const std::string& name) const {
+  return get<std::string>(values, name);
+}
 const std::vector<double>& ParamSet::list(const std::string& name) const {
   return get<std::vector<double>>(values, name);
 }

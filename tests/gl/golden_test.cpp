@@ -1,6 +1,7 @@
 // Golden images: each render is compared with tests/golden/<name>.png (reviewed by eye).
 #include <gtest/gtest.h>
 
+#include "atelier/styles.hpp"
 #include "gl_test_environment.hpp"
 #include "image_compare.hpp"
 
@@ -47,6 +48,28 @@ TEST_P(Golden, MatchesReviewedImage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Phong, Golden, ::testing::ValuesIn(cases()),
+                         [](const auto& info) { return info.param.name; });
+
+// Every style and preset on an untextured organic model and a textured hard one.
+std::vector<GoldenCase> styleCases() {
+  std::vector<std::string> names;
+  for (const StyleInfo& s : styleCatalogue()) names.push_back(s.name);
+  for (const Preset& p : presetCatalogue()) names.push_back(p.name);
+  std::vector<GoldenCase> c;
+  for (const std::string& name : names)
+    for (const char* model : {"knot.obj", "crate.gltf"}) {
+      GoldenCase g{
+          "style_" + name + "_" + std::string(model).substr(0, std::string(model).find('.')), model,
+          job(192, 144, 30, 20)};
+      g.job.style = name;
+      for (char& ch : g.name)
+        if (ch == '-') ch = '_';
+      c.push_back(g);
+    }
+  return c;
+}
+
+INSTANTIATE_TEST_SUITE_P(Styles, Golden, ::testing::ValuesIn(styleCases()),
                          [](const auto& info) { return info.param.name; });
 
 }  // namespace

@@ -28,10 +28,10 @@ struct ParamSpec {
   std::string name;
   ParamType type = ParamType::kNumber;
   ParamValue defaultValue;
-  double min = 0, max = 1;            // numbers, integers, list elements
-  std::string unit;                   // "px", "deg", "", ...
+  double min = 0, max = 1;  // numbers, integers, list elements
+  std::string unit;         // "px", "deg", "", ...
   std::string description;
-  std::vector<std::string> choices;   // enums
+  std::vector<std::string> choices;        // enums
   std::size_t minItems = 0, maxItems = 0;  // lists
 };
 

@@ -11,7 +11,7 @@ namespace atelier {
 
 struct StyleInfo {
   std::string name;
-  std::string title;        // for people: "Cel / toon"
+  std::string title;  // for people: "Cel / toon"
   std::string description;
   std::vector<ParamSpec> params;
 };
@@ -37,7 +37,8 @@ const std::vector<Preset>& presetCatalogue();
 // Resolves a style or preset name: the preset's values first, then `overrides` on top, all
 // validated against the style's schema. Throws Error(kInvalidArgument) for an unknown name
 // (listing the known ones) or an invalid parameter.
-ResolvedStyle resolveStyle(const std::string& name, const std::map<std::string, ParamInput>& overrides);
+ResolvedStyle resolveStyle(const std::string& name,
+                           const std::map<std::string, ParamInput>& overrides);
 
 // The machine-readable catalogue: {"styles": [...], "presets": [...]} with every parameter's
 // name, type, default, range, unit, description and choices. Stable key order.

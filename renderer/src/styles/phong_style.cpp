@@ -8,8 +8,12 @@ namespace {
 class PhongStyle final : public Style {
  public:
   PhongStyle() {
-    info_ = {"phong", "Phong", "Ambient + Lambert diffuse + Phong specular (the thesis's F1 reference look)", {}};
-    info_.params.push_back(numberParam("specular", 1.0, 0, 4, "", "Multiplies the material's specular colour"));
+    info_ = {"phong",
+             "Phong",
+             "Ambient + Lambert diffuse + Phong specular (the thesis's F1 reference look)",
+             {}};
+    info_.params.push_back(
+        numberParam("specular", 1.0, 0, 4, "", "Multiplies the material's specular colour"));
     info_.params.push_back(boolParam("texture", true, "Use the model's base-colour textures"));
   }
   const StyleInfo& info() const override { return info_; }
@@ -28,6 +32,8 @@ class PhongStyle final : public Style {
 
 }  // namespace
 
-std::unique_ptr<Style> makePhongStyle() { return std::make_unique<PhongStyle>(); }
+std::unique_ptr<Style> makePhongStyle() {
+  return std::make_unique<PhongStyle>();
+}
 
 }  // namespace atelier

@@ -1,0 +1,63 @@
+#version 330 core
+// Pencil. uMode 0: hatching with a tonal art map, continuous tone from the lighting, strokes
+// fixed on screen or on the surface (triplanar in model space), graphite catching on the
+// paper's tooth, greyscale or tinted. uMode 1: the thesis's F5: a stroke texture replaces the
+// diffuse texture, a dark stroke texture replaces black areas, the original texture comes back
+// greyscale and lightened.
+#include "material.glsl"
+#include "lighting.glsl"
+#include "procedural.glsl"
+#include "gbuffer.glsl"
+
+uniform int uMode;
+uniform bool uSurfaceStrokes;
+uniform float uStrokeScale;   // texels of the hatching texture per pixel (screen) or per radius
+uniform float uStrokeAngle;   // radians, screen strokes
+uniform float uContrast;
+uniform float uGrain;         // 0-1: how much the paper tooth breaks the graphite
+uniform float uTint;          // 0 greyscale .. 1 model colours
+uniform float uDarkest;       // darkest graphite value (never pure black)
+uniform float uModelScale;    // 1 / bounding radius
+
+vec2 rotate(vec2 p, float a) { return mat2(cos(a), sin(a), -sin(a), cos(a)) * p; }
+
+float hatching(float t) {
+  if (!uSurfaceStrokes) {
+    vec2 uv = rotate(gl_FragCoord.xy, uStrokeAngle) / (256.0 * max(uGrainScale, 0.2) * uStrokeScale);
+    return hatchTone(uv, t);
+  }
+  // Triplanar: three planar projections blended by the normal, so strokes stay on the form.
+  vec3 p = vModelPosition * uModelScale * 2.0 / uStrokeScale;
+  vec3 w = pow(abs(normalize(vModelNormal)), vec3(4.0));
+  w /= w.x + w.y + w.z;
+  return hatchTone(p.yz, t) * w.x + hatchTone(p.zx, t) * w.y + hatchTone(p.xy, t) * w.z;
+}
+
+void main() {
+  vec3 v = viewDirection();
+  vec3 n = facingNormal(v);
+  vec3 base = albedo().rgb;
+  float lum = luminance(encodeSrgb(base));
+  float diffuse = lambert(n) * uLightIntensity;
+  float paper = paperAt(gl_FragCoord.xy);
+  float value;
+  if (uMode == 0) {
+    // Tone from light and the model's own lightness; contrast pushes the midtones apart.
+    float light = clamp(uAmbient + diffuse, 0.0, 1.0) * mix(0.55, 1.0, lum);
+    float t = clamp(pow(1.0 - light, 1.0 / max(uContrast, 0.05)), 0.0, 1.0);
+    float graphite = hatching(t);
+    graphite *= mix(1.0, smoothstep(0.15, 0.75, paper) * 1.4, uGrain);
+    value = 1.0 - clamp(graphite, 0.0, 1.0) * (1.0 - uDarkest);
+  } else {
+    vec2 uv = gl_FragCoord.xy / (256.0 * max(uGrainScale, 0.2));
+    float stroke = 1.0 - texture(uHatching, vec3(uv, 2.0)).r;
+    float dark = 1.0 - texture(uHatching, vec3(uv, float(uHatchingLevels - 1))).r;
+    float spec = phongSpecular(n, v, uShininess) * 0.3;
+    value = uAmbient * lum + diffuse * stroke + spec;
+    value = mix(max(dark, uDarkest), value, smoothstep(0.05, 0.25, value));  // no black areas
+    value += 0.35 * (0.5 + 0.5 * lum) * diffuse;  // the greyscale texture, lightened
+    value = clamp(value, uDarkest, 1.0);
+  }
+  vec3 graphiteColor = mix(vec3(value), base * value / max(lum, 0.05), uTint * (1.0 - value));
+  writeGBuffer(pow(clamp(graphiteColor, 0.0, 1.0), vec3(2.2)), base, n, diffuse, 1.0 - value);
+}

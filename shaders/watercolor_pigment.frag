@@ -1,0 +1,62 @@
+#version 330 core
+// Watercolor, the paint (after Bousseau et al., NPAR 2006, and Montesdeoca et al., 2017):
+// wobbling by the paper's gradient, colour bleeding across band borders, pigment density
+// variation C' = C - (C - C^2)(d - 1) from turbulence and dispersion noise, edge darkening,
+// granulation into the paper's valleys, and the paper itself under and over everything.
+#include "procedural.glsl"
+
+in vec2 vUv;
+out vec4 outColor;
+
+uniform sampler2D uInput;    // abstracted colour, premultiplied
+uniform sampler2D uBlurred;  // the same, box-blurred (bleeding and edge darkening)
+uniform vec2 uTexel;
+uniform vec2 uSize;
+uniform vec4 uBackground;
+uniform vec3 uPaperColor;    // sRGB
+uniform float uWobble;       // pixels
+uniform float uBleed;        // 0-1
+uniform float uTurbulence;   // 0-1
+uniform float uDispersion;   // 0-1
+uniform float uEdgeDarkening;
+uniform float uGranulation;
+uniform float uPaperStrength;
+uniform float uDilution;     // 0-1: water in the wash; paper shows through the pigment
+
+vec3 density(vec3 c, float d) { return c - (c - c * c) * (d - 1.0); }
+
+void main() {
+  vec2 frag = vUv * uSize;
+  float paper = paperAt(frag);
+  vec2 e = vec2(1.5, 0.0);
+  vec2 grad = vec2(paperAt(frag + e.xy) - paperAt(frag - e.xy), paperAt(frag + e.yx) - paperAt(frag - e.yx));
+  vec2 uv = vUv + grad * uWobble * 4.0 * uTexel;
+
+  vec4 p = texture(uInput, uv);
+  vec4 b = texture(uBlurred, uv);
+  // Bleeding: near a colour border, paint runs into its neighbour (within the painted area).
+  vec3 c = p.a > 0.0 ? p.rgb / p.a : vec3(1.0);
+  vec3 cb = b.a > 0.0 ? b.rgb / b.a : c;
+  float border = smoothstep(0.02, 0.12, length(c - cb));
+  c = mix(c, cb, uBleed * border);
+  float alpha = mix(p.a, max(p.a, b.a * 0.85), uBleed * smoothstep(0.05, 0.4, b.a - p.a));
+
+  // Pigment density: low-frequency turbulence and high-frequency dispersion.
+  float turb = texture(uNoiseLow, screenTexCoord(frag, 700.0)).r - 0.5;
+  float disp = texture(uNoiseHigh, screenTexCoord(frag, 512.0)).r - 0.5;
+  float d = 1.0 + uTurbulence * turb * 2.4 + uDispersion * disp * 1.6;
+  // Edge darkening: pigment gathers where the wash ends (alpha falls off) or changes colour.
+  float rim = clamp((p.a - b.a) * 4.0, 0.0, 1.0) + border * 0.6;
+  d += uEdgeDarkening * rim;
+  c = 1.0 - (1.0 - c) * (1.0 - uDilution);  // a transparent wash, lighter than the body colour
+  c = clamp(density(c, d), 0.0, 1.0);
+  // Granulation: pigment settles into the paper's valleys.
+  c = pow(c, vec3(1.0 + uGranulation * (1.0 - paper) * 1.5));
+
+  float sheet = mix(1.0, 0.82 + 0.18 * paper, uPaperStrength);
+  vec3 paperRgb = uPaperColor * sheet;
+  vec4 painted = vec4(c * paperRgb, 1.0) * alpha;
+  vec4 result = uBackground.a > 0.5 ? painted + vec4(uBackground.rgb * paperRgb, 1.0) * (1.0 - alpha) : painted;
+  result.rgb = max(result.rgb, vec3(0.06) * result.a);  // watercolor is never pure black
+  outColor = result;
+}

@@ -1,0 +1,168 @@
+// Properties every driver must reproduce for the styles: band levels, greyscale pencil, paper
+// grain, dark outlines, seeds and transparency.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include "atelier/png.hpp"
+#include "atelier/styles.hpp"
+#include "gl_test_environment.hpp"
+#include "test_paths.hpp"
+
+namespace atelier::test {
+namespace {
+
+// A finely tessellated, uniformly grey sphere (Kd 0.8, no texture).
+const Scene& sphere() {
+  static std::shared_ptr<const Scene> scene = [] {
+    const auto dir = outputDir("styles");
+    std::ofstream(dir / "sphere.mtl") << "newmtl grey\nKd 0.8 0.8 0.8\nKs 0 0 0\n";
+    std::ofstream obj(dir / "sphere.obj");
+    obj << "mtllib sphere.mtl\nusemtl grey\n";
+    const int rings = 96, segments = 192;
+    for (int r = 0; r <= rings; ++r)
+      for (int s = 0; s < segments; ++s) {
+        const double t = M_PI * r / rings, p = 2 * M_PI * s / segments;
+        obj << "v " << std::sin(t) * std::cos(p) << " " << std::cos(t) << " "
+            << std::sin(t) * std::sin(p) << "\n";
+      }
+    for (int r = 0; r < rings; ++r)
+      for (int s = 0; s < segments; ++s) {
+        const int a = r * segments + s + 1, b = r * segments + (s + 1) % segments + 1;
+        obj << "f " << a << " " << b << " " << b + segments << " " << a + segments << "\n";
+      }
+    obj.close();
+    return loadScene(dir / "sphere.obj");
+  }();
+  return *scene;
+}
+
+RenderJob job(const std::string& style, int size, int samples = 4, bool transparent = false) {
+  RenderJob j;
+  j.style = style;
+  j.width = j.height = size;
+  j.samples = samples;
+  j.background.transparent = transparent;
+  return j;
+}
+
+Image renderSphere(const RenderJob& j) {
+  return sharedRenderer().render(sphere(), j).image;
+}
+
+TEST(CelThesis3, UniformSphereShowsExactlyFourShadeLevels) {
+  // One sample per pixel: no anti-aliased pixels; lines and band 0 are both black.
+  const Image img = renderSphere(job("cel-thesis-3", 256, 1));
+  std::map<int, size_t> histogram;
+  size_t object = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const std::uint8_t* p = img.pixel(x, y);
+      if (p[0] == 255 && p[1] == 255 && p[2] == 255) continue;  // background
+      ++object;
+      ++histogram[p[0]];
+      ASSERT_EQ(p[0], p[1]);
+      ASSERT_EQ(p[1], p[2]);
+    }
+  std::vector<int> levels;
+  for (auto [value, count] : histogram)
+    if (count > object / 200) levels.push_back(value);  // ignore stray pixels (<0.5%)
+  ASSERT_EQ(levels.size(), 4u) << "levels found: " << ::testing::PrintToString(levels);
+  EXPECT_EQ(levels[0], 0);  // band 0 (and the outline)
+  // 0.8 x {0.35, 0.7, 1} in sRGB: 146, 197, 231 (+-2 for driver rounding).
+  EXPECT_NEAR(levels[1], 146, 2);
+  EXPECT_NEAR(levels[2], 197, 2);
+  EXPECT_NEAR(levels[3], 231, 2);
+}
+
+TEST(Pencil, IsGreyscaleAndNeverBlack) {
+  for (const std::string style : {"pencil", "pencil-thesis", "pencil-crosshatch"}) {
+    const Image img = renderSphere(job(style, 192));
+    int darkest = 255;
+    for (size_t i = 0; i < img.rgba.size(); i += 4) {
+      const int r = img.rgba[i], g = img.rgba[i + 1], b = img.rgba[i + 2];
+      ASSERT_LE(std::abs(r - g), 1) << style;
+      ASSERT_LE(std::abs(g - b), 1) << style;
+      darkest = std::min(darkest, r);
+    }
+    EXPECT_GT(darkest, 25) << style << ": pencil reached black";
+    EXPECT_LT(darkest, 140) << style << ": no dark graphite at all";
+  }
+}
+
+double patchStdDev(const Image& img, int x0, int y0, int size) {
+  double sum = 0, sq = 0;
+  for (int y = y0; y < y0 + size; ++y)
+    for (int x = x0; x < x0 + size; ++x) {
+      const std::uint8_t* p = img.pixel(x, y);
+      const double l = 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+      sum += l;
+      sq += l * l;
+    }
+  const double n = size * size;
+  return std::sqrt(std::max(0.0, sq / n - (sum / n) * (sum / n)));
+}
+
+TEST(Watercolor, NoPureBlackAndPaperGrainInFlatAreas) {
+  for (const std::string style : {"watercolor", "watercolor-thesis"}) {
+    const Image img = renderSphere(job(style, 192));
+    for (size_t i = 0; i < img.rgba.size(); i += 4)
+      ASSERT_GT(std::max({img.rgba[i], img.rgba[i + 1], img.rgba[i + 2]}), 8)
+          << style << ": pure black";
+    // The empty corner is flat paper: its grain must show (a plain render's corner is 0).
+    EXPECT_GT(patchStdDev(img, 2, 2, 24), 1.0) << style;
+  }
+  EXPECT_LT(patchStdDev(renderSphere(job("phong", 192)), 2, 2, 24), 0.01);
+}
+
+TEST(Outlines, SilhouetteRingIsDarkerThanJustInside) {
+  for (const std::string style : {"cel", "cel-comic", "gooch"}) {
+    const Image img = renderSphere(job(style, 200, 4, true));
+    // Distance (in pixels, up to 8) from each covered pixel to the nearest empty one.
+    double ring = 0, inside = 0;
+    int ringCount = 0, insideCount = 0;
+    for (int y = 8; y < img.height - 8; ++y)
+      for (int x = 8; x < img.width - 8; ++x) {
+        if (img.pixel(x, y)[3] < 255) continue;
+        double d = 99;
+        for (int dy = -8; dy <= 8; ++dy)
+          for (int dx = -8; dx <= 8; ++dx)
+            if (img.pixel(x + dx, y + dy)[3] == 0) d = std::min(d, std::hypot(dx, dy));
+        const std::uint8_t* p = img.pixel(x, y);
+        const double l = 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+        if (d <= 1.5) ring += l, ++ringCount;
+        if (d >= 5 && d <= 7) inside += l, ++insideCount;
+      }
+    ASSERT_GT(ringCount, 100) << style;
+    ASSERT_GT(insideCount, 100) << style;
+    EXPECT_LT(ring / ringCount, 0.6 * inside / insideCount) << style;
+  }
+}
+
+TEST(Seeds, SameJobSameBytesDifferentSeedDifferentBytes) {
+  for (const std::string style : {"pencil", "watercolor"}) {
+    RenderJob j = job(style, 128);
+    const auto a = encodePng(renderSphere(j));
+    const auto b = encodePng(renderSphere(j));
+    EXPECT_EQ(a, b) << style;
+    j.seed = 2;
+    EXPECT_NE(encodePng(renderSphere(j)), a) << style;
+  }
+}
+
+TEST(Transparency, EveryStyleLeavesTheBackgroundEmpty) {
+  std::vector<std::string> names;
+  for (const StyleInfo& s : styleCatalogue()) names.push_back(s.name);
+  for (const Preset& p : presetCatalogue()) names.push_back(p.name);
+  for (const std::string& name : names) {
+    const Image img = renderSphere(job(name, 96, 4, true));
+    EXPECT_EQ(img.pixel(1, 1)[3], 0) << name;
+    EXPECT_EQ(img.pixel(94, 94)[3], 0) << name;
+    EXPECT_EQ(img.pixel(48, 48)[3], 255) << name;
+  }
+}
+
+}  // namespace
+}  // namespace atelier::test

@@ -1,0 +1,176 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <set>
+
+#include "atelier/error.hpp"
+#include "atelier/styles.hpp"
+#include "bands.hpp"
+#include "procedural.hpp"
+
+namespace atelier {
+namespace {
+
+BandTable presetBands(const std::string& preset) {
+  const ResolvedStyle r = resolveStyle(preset, {});
+  EXPECT_EQ(r.style, "cel");
+  BandTable t;
+  t.mode = bandModeFromName(r.params.choice("band_mode"));
+  t.values = r.params.list("bands");
+  t.edges = r.params.list("band_edges");
+  t.feather = r.params.number("band_feather");
+  return t;
+}
+
+// Thesis variant 1: if (i < .25) 0; else if (i < .5) .25; else if (i < .75) .5; else .75
+TEST(Bands, ThesisVariant1RoundsDown) {
+  const BandTable t = presetBands("cel-thesis-1");
+  const std::pair<double, double> cases[] = {{0.0, 0.0},     {0.2499, 0.0}, {0.25, 0.25},
+                                             {0.4999, 0.25}, {0.5, 0.5},    {0.7499, 0.5},
+                                             {0.75, 0.75},   {1.0, 0.75}};
+  for (auto [i, expected] : cases) EXPECT_DOUBLE_EQ(bandValue(t, i), expected) << "i = " << i;
+}
+
+// Thesis variant 2: the nearest of {0, .33, .66, 1} ("0.2 becomes 0.33").
+TEST(Bands, ThesisVariant2SnapsToNearest) {
+  const BandTable t = presetBands("cel-thesis-2");
+  const std::pair<double, double> cases[] = {{0.0, 0.0},  {0.16, 0.0},  {0.2, 0.33}, {0.49, 0.33},
+                                             {0.5, 0.66}, {0.82, 0.66}, {0.84, 1.0}, {1.0, 1.0}};
+  for (auto [i, expected] : cases) EXPECT_DOUBLE_EQ(bandValue(t, i), expected) << "i = " << i;
+}
+
+// Thesis variant 3: if (i > .85) 1; else if (i > .5) .7; else if (i > .15) .35; else 0
+TEST(Bands, ThesisVariant3StrictThresholds) {
+  const BandTable t = presetBands("cel-thesis-3");
+  const std::pair<double, double> cases[] = {{0.0, 0.0},    {0.15, 0.0},   {0.1501, 0.35},
+                                             {0.5, 0.35},   {0.5001, 0.7}, {0.85, 0.7},
+                                             {0.8501, 1.0}, {1.0, 1.0}};
+  for (auto [i, expected] : cases) EXPECT_DOUBLE_EQ(bandValue(t, i), expected) << "i = " << i;
+}
+
+TEST(Bands, FeatherBlendsMonotonicallyAcrossEdges) {
+  BandTable t{BandMode::kFloor, {0.2, 1.0}, {0.5}, 0.1};
+  EXPECT_DOUBLE_EQ(bandValue(t, 0.44), 0.2);
+  EXPECT_DOUBLE_EQ(bandValue(t, 0.56), 1.0);
+  EXPECT_NEAR(bandValue(t, 0.5), 0.6, 1e-12);
+  double last = 0;
+  for (double i = 0.4; i <= 0.6; i += 0.01) {
+    EXPECT_GE(bandValue(t, i), last);
+    last = bandValue(t, i);
+  }
+}
+
+std::string errorOf(const std::string& style, const std::map<std::string, ParamInput>& params) {
+  try {
+    resolveStyle(style, params);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted";
+  return "";
+}
+
+TEST(StyleSchema, ValidationNamesTheParameterAndWhatItAccepts) {
+  EXPECT_NE(
+      errorOf("cel", {{"line_width", 99.0}}).find("'line_width' must be in [0, 24] px, got 99"),
+      std::string::npos);
+  EXPECT_NE(errorOf("cel", {{"line_width", std::string("wide")}}).find("line_width"),
+            std::string::npos);
+  EXPECT_NE(errorOf("cel", {{"outline", std::string("glow")}})
+                .find("must be one of: none, facing, band, depth, gbuffer"),
+            std::string::npos);
+  EXPECT_NE(errorOf("cel", {{"texture_blur", 1.5}}).find("integer"), std::string::npos);
+  EXPECT_NE(errorOf("cel", {{"bands", std::vector<double>{}}}).find("1 to 8 numbers"),
+            std::string::npos);
+  EXPECT_NE(
+      errorOf("cel", {{"bands", std::vector<double>{0.5, 2.0}}}).find("items must be in [0, 1]"),
+      std::string::npos);
+  EXPECT_NE(errorOf("cel", {{"shade_color", std::string("blue")}}).find("'#rrggbb'"),
+            std::string::npos);
+  EXPECT_NE(errorOf("cel", {{"glow", 1.0}}).find("has no parameter 'glow' (it has: bands"),
+            std::string::npos);
+  EXPECT_NE(errorOf("cubism", {}).find("unknown style 'cubism' (available: phong, cel"),
+            std::string::npos);
+  EXPECT_NE(errorOf("pencil", {{"texture", true}}).find("no parameter"), std::string::npos);
+}
+
+TEST(StyleSchema, TextInputsAreParsedByType) {
+  const ResolvedStyle r = resolveStyle("cel", {{"line_width", std::string("3.5")},
+                                               {"bands", std::string("0.2,0.6,1")},
+                                               {"band_edges", std::string("0.3,0.7")},
+                                               {"rim_color", std::string("#ff0000")},
+                                               {"outline", std::string("depth")}});
+  EXPECT_DOUBLE_EQ(r.params.number("line_width"), 3.5);
+  EXPECT_EQ(r.params.list("bands"), (std::vector<double>{0.2, 0.6, 1.0}));
+  EXPECT_FLOAT_EQ(r.params.color("rim_color").r, 1.0f);
+  EXPECT_EQ(r.params.choice("outline"), "depth");
+  EXPECT_TRUE(
+      resolveStyle("phong", {{"texture", std::string("off")}}).params.values.count("texture"));
+  EXPECT_FALSE(resolveStyle("phong", {{"texture", std::string("off")}}).params.boolean("texture"));
+}
+
+TEST(StyleSchema, PresetsAreDataOverStylesAndOverridable) {
+  ASSERT_FALSE(presetCatalogue().empty());
+  for (const Preset& p : presetCatalogue()) {
+    const ResolvedStyle r = resolveStyle(p.name, {});  // every preset validates
+    EXPECT_EQ(r.style, p.style);
+    EXPECT_EQ(r.preset, p.name);
+    EXPECT_FALSE(p.description.empty()) << p.name;
+  }
+  const ResolvedStyle r = resolveStyle("cel-thesis-3", {{"edge_threshold", 0.3}});
+  EXPECT_DOUBLE_EQ(r.params.number("edge_threshold"), 0.3);
+  EXPECT_EQ(r.params.choice("outline"), "depth");  // the rest of the preset stays
+  for (const char* name :
+       {"cel-thesis-1", "cel-thesis-2", "cel-thesis-3", "pencil-thesis", "watercolor-thesis"})
+    EXPECT_NO_THROW(resolveStyle(name, {})) << name;
+}
+
+TEST(StyleSchema, PublishedJsonDescribesEveryParameter) {
+  const nlohmann::json doc = nlohmann::json::parse(styleSchemaJson());
+  ASSERT_EQ(doc["styles"].size(), styleCatalogue().size());
+  std::set<std::string> names;
+  for (const auto& s : doc["styles"]) {
+    names.insert(s["name"].get<std::string>());
+    for (const auto& p : s["params"]) {
+      EXPECT_TRUE(p.contains("type") && p.contains("default") && p.contains("description"))
+          << p.dump();
+      if (p["type"] == "number") {
+        EXPECT_TRUE(p.contains("min") && p.contains("max")) << p.dump();
+      }
+      if (p["type"] == "enum") {
+        EXPECT_FALSE(p["choices"].empty()) << p.dump();
+      }
+    }
+  }
+  for (const char* style : {"phong", "cel", "pencil", "watercolor", "gooch"})
+    EXPECT_TRUE(names.count(style)) << style;
+  EXPECT_EQ(doc["presets"].size(), presetCatalogue().size());
+  EXPECT_EQ(styleSchemaJson(), styleSchemaJson());  // stable
+}
+
+TEST(Procedural, SeededAndDeterministic) {
+  EXPECT_EQ(makePaper(7).texels, makePaper(7).texels);
+  EXPECT_NE(makePaper(7).texels, makePaper(8).texels);
+  EXPECT_EQ(makeNoise(3, 128, 4, 2).texels, makeNoise(3, 128, 4, 2).texels);
+  Random a(42), b(42);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(a.next(), b.next());
+}
+
+TEST(Procedural, TonalArtMapIsNestedAndDarkens) {
+  const std::vector<GreyTexture> tam = makeTonalArtMap(5, 128, 6);
+  ASSERT_EQ(tam.size(), 6u);
+  for (size_t level = 1; level < tam.size(); ++level) {
+    EXPECT_GT(tam[level].mean(), tam[level - 1].mean() + 0.03) << level;
+    // Nested: every stroke of the lighter level is still there.
+    for (size_t i = 0; i < tam[level].texels.size(); ++i)
+      ASSERT_GE(tam[level].texels[i], tam[level - 1].texels[i])
+          << "level " << level << " texel " << i;
+  }
+  EXPECT_LT(tam[0].mean(), 0.25);
+  EXPECT_GT(tam.back().mean(), 0.55);
+}
+
+}  // namespace
+}  // namespace atelier
