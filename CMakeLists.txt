@@ -33,7 +33,12 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 include(cmake/EmbedShaders.cmake)
 
 add_subdirectory(renderer)
+add_subdirectory(server)
 add_subdirectory(cli)
+
+if(ATELIER_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(ATELIER_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
   enable_testing()

@@ -12,5 +12,6 @@ using Run = std::function<int()>;
 Run addRenderCommand(CLI::App& app);
 Run addInfoCommand(CLI::App& app);
 Run addStylesCommand(CLI::App& app);
+Run addServeCommand(CLI::App& app);
 
 }  // namespace atelier::cli

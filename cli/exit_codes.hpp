@@ -24,6 +24,8 @@ inline int exitCodeFor(ErrorCode code) {
       return kExitNoGl;
     case ErrorCode::kLimitExceeded:
       return kExitLimit;
+    case ErrorCode::kNotFound:
+      return kExitUsage;
     case ErrorCode::kIo:
       return kExitIo;
     case ErrorCode::kInternal:

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   const Run render = addRenderCommand(app);
   const Run info = addInfoCommand(app);
   const Run styles = addStylesCommand(app);
+  const Run serve = addServeCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("render")) return render();
     if (app.got_subcommand("styles")) return styles();
+    if (app.got_subcommand("serve")) return serve();
     return info();
   } catch (const atelier::Error& e) {
     std::fprintf(stderr, "atelier: error: %s\n", e.what());

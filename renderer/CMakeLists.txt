@@ -33,6 +33,7 @@ add_library(atelier_renderer STATIC
   src/outline_pass.cpp
   src/style_catalogue.cpp
   src/style_registry.cpp
+  src/job_json.cpp
   src/styles/phong_style.cpp
   src/styles/cel_style.cpp
   src/styles/pencil_style.cpp

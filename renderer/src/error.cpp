@@ -4,18 +4,13 @@ namespace atelier {
 
 const char* errorCodeName(ErrorCode code) {
   switch (code) {
-    case ErrorCode::kInvalidArgument:
-      return "invalid_argument";
-    case ErrorCode::kInvalidModel:
-      return "invalid_model";
-    case ErrorCode::kGlUnavailable:
-      return "gl_unavailable";
-    case ErrorCode::kLimitExceeded:
-      return "limit_exceeded";
-    case ErrorCode::kIo:
-      return "io";
-    case ErrorCode::kInternal:
-      return "internal";
+    case ErrorCode::kInvalidArgument: return "invalid_argument";
+    case ErrorCode::kInvalidModel: return "invalid_model";
+    case ErrorCode::kGlUnavailable: return "gl_unavailable";
+    case ErrorCode::kLimitExceeded: return "limit_exceeded";
+    case ErrorCode::kNotFound: return "not_found";
+    case ErrorCode::kIo: return "io";
+    case ErrorCode::kInternal: return "internal";
   }
   return "internal";
 }

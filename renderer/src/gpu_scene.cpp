@@ -10,18 +10,15 @@ namespace {
 
 GLint glWrap(WrapMode m) {
   switch (m) {
-    case WrapMode::kMirroredRepeat:
-      return GL_MIRRORED_REPEAT;
-    case WrapMode::kClampToEdge:
-      return GL_CLAMP_TO_EDGE;
-    default:
-      return GL_REPEAT;
+    case WrapMode::kMirroredRepeat: return GL_MIRRORED_REPEAT;
+    case WrapMode::kClampToEdge: return GL_CLAMP_TO_EDGE;
+    default: return GL_REPEAT;
   }
 }
 
 }  // namespace
 
-GpuScene::GpuScene(const Scene& scene, int maxTextureSize) : scene_(scene) {
+GpuScene::GpuScene(const Scene& scene, int maxTextureSize) {
   for (const Mesh& mesh : scene.meshes) {
     GpuMesh gpu;
     gpu.vao = gl::makeVertexArray();
@@ -80,7 +77,7 @@ const gl::Sampler& GpuScene::sampler(WrapMode u, WrapMode v) const {
   return samplers_[static_cast<int>(u)][static_cast<int>(v)];
 }
 
-void GpuScene::draw(const gl::Program& program, const glm::dmat4& view) const {
+void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Scene& scene) const {
   const GLint modelView = program.uniform("uModelView");
   const GLint normalMatrix = program.uniform("uNormalMatrix");
   const GLint hasTexture = program.uniform("uHasTexture");
@@ -94,7 +91,7 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view) const {
 
   int boundMaterial = -1;
   int instanceIndex = 0;
-  for (const Instance& inst : scene_.instances) {
+  for (const Instance& inst : scene.instances) {
     glUniform1f(objectId, static_cast<float>(instanceIndex++ % 255 + 1) / 255.0f);
     // view * model in double precision: models far from the origin keep their precision.
     const glm::dmat4 mv = view * inst.transform;
@@ -105,9 +102,9 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view) const {
     glUniformMatrix4fv(modelView, 1, GL_FALSE, glm::value_ptr(mvf));
     glUniformMatrix3fv(normalMatrix, 1, GL_FALSE, glm::value_ptr(nf));
 
-    const Mesh& mesh = scene_.meshes[inst.mesh];
+    const Mesh& mesh = scene.meshes[inst.mesh];
     if (mesh.material != boundMaterial) {
-      const Material& m = scene_.materials[mesh.material];
+      const Material& m = scene.materials[mesh.material];
       const bool textured = m.texture >= 0 && textures_[m.texture];
       glUniform1i(hasTexture, textured);
       if (textured) {

@@ -21,12 +21,12 @@ class GpuScene {
   GpuScene(const Scene& scene, int maxTextureSize);
 
   // Draws every instance with `program`, which must use shaders/mesh.vert and material.glsl.
-  void draw(const gl::Program& program, const glm::dmat4& view) const;
+  // `scene` must be the Scene this was built from.
+  void draw(const gl::Program& program, const glm::dmat4& view, const Scene& scene) const;
 
  private:
   const gl::Sampler& sampler(WrapMode u, WrapMode v) const;
 
-  const Scene& scene_;
   std::vector<GpuMesh> meshes_;
   std::vector<gl::Texture> textures_;  // parallel to scene.textures; empty handle = dropped
   gl::Sampler samplers_[3][3];

@@ -18,14 +18,10 @@ void checkComplete(const char* what) {
 
 double bytesPerPixel(GLenum format) {
   switch (format) {
-    case GL_RGBA16F:
-      return 8;
-    case GL_RGBA32F:
-      return 16;
-    case GL_R8:
-      return 1;
-    default:
-      return 4;
+    case GL_RGBA16F: return 8;
+    case GL_RGBA32F: return 16;
+    case GL_R8: return 1;
+    default: return 4;
   }
 }
 

@@ -180,7 +180,7 @@ class Frame final : public StyleContext {
     program.set("uModelScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
     nextUnit_ = 1;  // unit 0 is the material texture
     if (uniforms) uniforms(program);
-    gpu_.draw(program, view_.view);
+    gpu_.draw(program, view_.view, scene_);
     target.resolve(outputs);
     gl::checkError(fragmentShader.c_str());
 

@@ -71,13 +71,10 @@ glm::dmat4 fbxAxisConversion(const aiScene& scene) {
 
 WrapMode wrapFrom(int mode) {
   switch (mode) {
-    case aiTextureMapMode_Mirror:
-      return WrapMode::kMirroredRepeat;
+    case aiTextureMapMode_Mirror: return WrapMode::kMirroredRepeat;
     case aiTextureMapMode_Clamp:
-    case aiTextureMapMode_Decal:
-      return WrapMode::kClampToEdge;
-    default:
-      return WrapMode::kRepeat;
+    case aiTextureMapMode_Decal: return WrapMode::kClampToEdge;
+    default: return WrapMode::kRepeat;
   }
 }
 

@@ -50,8 +50,7 @@ double checkedNumber(const std::string& style, const ParamSpec& spec, const Para
 ParamValue convert(const std::string& style, const ParamSpec& spec, const ParamInput& in) {
   switch (spec.type) {
     case ParamType::kNumber:
-    case ParamType::kInteger:
-      return checkedNumber(style, spec, in);
+    case ParamType::kInteger: return checkedNumber(style, spec, in);
     case ParamType::kBoolean: {
       if (const bool* b = std::get_if<bool>(&in)) return *b;
       if (const std::string* s = std::get_if<std::string>(&in)) {
@@ -127,18 +126,12 @@ const T& get(const std::map<std::string, ParamValue>& values, const std::string&
 
 const char* paramTypeName(ParamType type) {
   switch (type) {
-    case ParamType::kNumber:
-      return "number";
-    case ParamType::kInteger:
-      return "integer";
-    case ParamType::kBoolean:
-      return "boolean";
-    case ParamType::kColor:
-      return "color";
-    case ParamType::kEnum:
-      return "enum";
-    case ParamType::kNumberList:
-      return "number_list";
+    case ParamType::kNumber: return "number";
+    case ParamType::kInteger: return "integer";
+    case ParamType::kBoolean: return "boolean";
+    case ParamType::kColor: return "color";
+    case ParamType::kEnum: return "enum";
+    case ParamType::kNumberList: return "number_list";
   }
   return "number";
 }

@@ -11,6 +11,7 @@ enum class ErrorCode {
   kInvalidModel,     // the model file cannot be read, parsed or has nothing to draw
   kGlUnavailable,    // no usable EGL display / OpenGL 3.3 context (missing or broken driver)
   kLimitExceeded,    // a request is larger than the driver or a configured limit allows
+  kNotFound,         // a named model or style does not exist
   kIo,               // a file could not be written
   kInternal,         // a bug: GL error, failed invariant
 };
@@ -20,11 +21,15 @@ const char* errorCodeName(ErrorCode code);
 
 class Error : public std::runtime_error {
  public:
-  Error(ErrorCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
+  Error(ErrorCode code, const std::string& message, std::string field = {})
+      : std::runtime_error(message), code_(code), field_(std::move(field)) {}
   ErrorCode code() const { return code_; }
+  // The request field at fault ("width", "params.line_width", ...), empty when none.
+  const std::string& field() const { return field_; }
 
  private:
   ErrorCode code_;
+  std::string field_;
 };
 
 }  // namespace atelier

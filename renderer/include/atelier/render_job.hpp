@@ -18,7 +18,8 @@ struct Background {
 };
 
 struct RenderJob {
-  std::string style = "phong";               // a style or a preset name (atelier styles)
+  std::string model;            // what to render: a file path (CLI) or a model id (server)
+  std::string style = "phong";  // a style or a preset name (atelier styles)
   std::map<std::string, ParamInput> params;  // overrides of the style's parameters
   int width = 800;
   int height = 600;

@@ -1,0 +1,115 @@
+// In-process renderer benchmark (Google Benchmark). One GL context for the process; each case
+// renders the same job repeatedly (warm: programs compiled, scene uploaded) and reports draw
+// (all passes, GPU finished), readback and PNG encode separately as counters in ms.
+//
+//   build/bench/atelier_render_bench [--benchmark_filter=cel/.*/1024]
+//
+// Models: samples/knot.obj (11.5k triangles), WusonOBJ.obj and 2CylinderEngine.glb from
+// assimp-testmodels when installed, and a generated ~1M-triangle sphere.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include "atelier/gl_context.hpp"
+#include "atelier/png.hpp"
+#include "atelier/renderer.hpp"
+#include "atelier/styles.hpp"
+
+namespace {
+
+using namespace atelier;
+
+struct Shared {
+  std::unique_ptr<GlContext> context = GlContext::create();
+  std::unique_ptr<Renderer> renderer = std::make_unique<Renderer>(*context);
+  std::map<std::string, std::shared_ptr<const Scene>> scenes;
+};
+
+Shared& shared() {
+  static Shared s;
+  return s;
+}
+
+std::filesystem::path millionSphere() {
+  const auto path = std::filesystem::temp_directory_path() / "atelier-bench-sphere-1m.obj";
+  if (std::filesystem::exists(path)) return path;
+  std::ofstream obj(path);
+  const int rings = 500, segments = 1000;  // 2 * 500 * 1000 = 1M triangles
+  for (int r = 0; r <= rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const double t = M_PI * r / rings, p = 2 * M_PI * s / segments;
+      obj << "v " << std::sin(t) * std::cos(p) << ' ' << std::cos(t) << ' ' << std::sin(t) * std::sin(p) << '\n';
+    }
+  for (int r = 0; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const int a = r * segments + s + 1, b = r * segments + (s + 1) % segments + 1;
+      obj << "f " << a << ' ' << b << ' ' << b + segments << '\n' << "f " << a << ' ' << b + segments << ' ' << a + segments << '\n';
+    }
+  return path;
+}
+
+std::filesystem::path modelPath(const std::string& name) {
+  if (name == "knot") return std::filesystem::path(ATELIER_SOURCE_DIR) / "samples/knot.obj";
+  if (name == "wuson") return "/usr/share/assimp/models/OBJ/WusonOBJ.obj";
+  if (name == "engine") return "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+  return millionSphere();
+}
+
+void renderCase(benchmark::State& state, const std::string& style, const std::string& model, int size) {
+  Shared& s = shared();
+  auto& scene = s.scenes[model];
+  if (!scene) {
+    const auto path = modelPath(model);
+    if (!std::filesystem::exists(path)) {
+      state.SkipWithError(("missing " + path.string()).c_str());
+      return;
+    }
+    scene = loadScene(path);
+  }
+  RenderJob job;
+  job.style = style;
+  job.width = job.height = size;
+  s.renderer->render(*scene, job);  // warm: compile, upload, allocate
+  double draw = 0, readback = 0, encode = 0;
+  for (auto _ : state) {
+    const RenderResult r = s.renderer->render(*scene, job);
+    const auto t = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(encodePng(r.image));
+    encode += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    draw += r.timings.drawMs;
+    readback += r.timings.readbackMs;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["draw_ms"] = draw / n;
+  state.counters["readback_ms"] = readback / n;
+  state.counters["encode_ms"] = encode / n;
+  state.counters["triangles"] = static_cast<double>(scene->stats.triangles);
+}
+
+// The limit: only draw + read back the same job (phong, no encode), in the same run.
+void registerAll() {
+  std::vector<std::string> styles;
+  for (const StyleInfo& s : styleCatalogue()) styles.push_back(s.name);
+  for (const std::string& style : styles)
+    for (const char* model : {"knot", "wuson", "engine", "sphere1m"})
+      for (int size : {512, 1024, 2048})
+        benchmark::RegisterBenchmark((style + "/" + model + "/" + std::to_string(size)).c_str(),
+                                     [=](benchmark::State& st) { renderCase(st, style, model, size); })
+            ->Unit(benchmark::kMillisecond)
+            ->MinTime(0.3);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  registerAll();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

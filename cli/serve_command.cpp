@@ -1,0 +1,135 @@
+// `atelier serve`: the HTTP render server. Every flag is also an ATELIER_* environment variable.
+#include <pthread.h>
+#include <signal.h>
+
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include "api_server.hpp"
+#include "atelier/error.hpp"
+#include "commands.hpp"
+#include "exit_codes.hpp"
+
+namespace atelier::cli {
+
+namespace {
+
+struct ServeOptions {
+  server::ServerOptions s;
+  int gpu = -1;
+};
+
+bool isLoopback(const std::string& host) {
+  return host == "127.0.0.1" || host == "localhost" || host == "::1";
+}
+
+int run(ServeOptions& o) {
+  if (o.gpu >= 0) o.s.gpu = o.gpu;
+  if (o.s.allowUpload && o.s.token.empty() && !isLoopback(o.s.host))
+    throw Error(ErrorCode::kInvalidArgument,
+                "--allow-upload on a non-loopback --host needs --token");
+  if (o.s.workers < 1 || o.s.workers > 64)
+    throw Error(ErrorCode::kInvalidArgument, "--workers must be in [1, 64]");
+  if (o.s.port < 0 || o.s.port > 65535)
+    throw Error(ErrorCode::kInvalidArgument, "--port must be in [0, 65535]");
+
+  // SIGTERM/SIGINT are taken by one thread (sigwait); every other thread inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  server::ApiServer api(o.s);
+  const int port = api.bind();
+  std::printf("atelier: serving %s on http://%s:%d/ (%d worker%s, GL ready)\n", o.s.models.c_str(),
+              o.s.host.c_str(), port, o.s.workers, o.s.workers == 1 ? "" : "s");
+  std::fflush(stdout);
+
+  std::thread waiter([&] {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    std::fprintf(stderr, "atelier: signal %d, draining in-flight requests\n", sig);
+    api.stop();
+  });
+  const bool ok = api.listen();
+  pthread_kill(waiter.native_handle(), SIGTERM);  // wakes the waiter if listen ended by itself
+  waiter.join();
+  api.stop();
+  std::fprintf(stderr, "atelier: stopped\n");
+  return ok ? kExitOk : kExitIo;
+}
+
+}  // namespace
+
+Run addServeCommand(CLI::App& app) {
+  auto o = std::make_shared<ServeOptions>();
+  server::ServerOptions& s = o->s;
+  CLI::App* cmd =
+      app.add_subcommand("serve", "Serve renders over HTTP (REST API, web client, metrics)");
+  cmd->add_option("--host", s.host, "Address to bind (127.0.0.1 = this machine only)")
+      ->envname("ATELIER_HOST")
+      ->capture_default_str();
+  cmd->add_option("--port", s.port, "TCP port (0 = any free port)")
+      ->envname("ATELIER_PORT")
+      ->capture_default_str();
+  cmd->add_option("--models", s.models, "Directory of models to serve")
+      ->envname("ATELIER_MODELS")
+      ->capture_default_str();
+  cmd->add_option("--data-dir", s.dataDir, "Where uploads are stored")
+      ->envname("ATELIER_DATA_DIR")
+      ->capture_default_str();
+  cmd->add_option("--workers", s.workers, "Render threads, each with its own GL context")
+      ->envname("ATELIER_WORKERS")
+      ->capture_default_str();
+  cmd->add_option("--encoders", s.encoders, "PNG encoder threads")
+      ->envname("ATELIER_ENCODERS")
+      ->capture_default_str();
+  cmd->add_option("--queue", s.queue, "Jobs waiting for a worker before 429")
+      ->envname("ATELIER_QUEUE")
+      ->capture_default_str();
+  cmd->add_option("--cache-mb", s.cacheMb, "Memory for imported models (LRU)")
+      ->envname("ATELIER_CACHE_MB")
+      ->capture_default_str();
+  cmd->add_option("--response-cache-mb", s.responseCacheMb,
+                  "Memory for encoded PNGs of repeated jobs")
+      ->envname("ATELIER_RESPONSE_CACHE_MB")
+      ->capture_default_str();
+  cmd->add_flag("--allow-upload", s.allowUpload, "Accept POST /api/v1/models")
+      ->envname("ATELIER_ALLOW_UPLOAD");
+  cmd->add_option("--max-upload-mb", s.maxUploadMb, "Largest upload")
+      ->envname("ATELIER_MAX_UPLOAD_MB")
+      ->capture_default_str();
+  cmd->add_option("--token", s.token, "Bearer token required for every request")
+      ->envname("ATELIER_TOKEN");
+  cmd->add_option("--max-side", s.maxSide, "Largest width or height")
+      ->envname("ATELIER_MAX_SIDE")
+      ->capture_default_str();
+  cmd->add_option("--max-pixels", s.maxPixels, "Largest width x height")
+      ->envname("ATELIER_MAX_PIXELS")
+      ->capture_default_str();
+  cmd->add_option("--max-samples", s.maxSamples, "Largest MSAA sample count")
+      ->envname("ATELIER_MAX_SAMPLES")
+      ->capture_default_str();
+  cmd->add_option("--max-body-kb", s.maxBodyKb, "Largest JSON request body")
+      ->envname("ATELIER_MAX_BODY_KB")
+      ->capture_default_str();
+  cmd->add_option("--max-triangles", s.maxTriangles, "Largest model")
+      ->envname("ATELIER_MAX_TRIANGLES")
+      ->capture_default_str();
+  cmd->add_option("--timeout-ms", s.timeoutMs, "Per-request deadline")
+      ->envname("ATELIER_TIMEOUT_MS")
+      ->capture_default_str();
+  cmd->add_option("--threads", s.threads, "HTTP connection threads")
+      ->envname("ATELIER_THREADS")
+      ->capture_default_str();
+  cmd->add_option("--keep-alive", s.keepAliveSeconds, "Idle keep-alive timeout, seconds")
+      ->envname("ATELIER_KEEP_ALIVE")
+      ->capture_default_str();
+  cmd->add_option("--gpu", o->gpu, "EGL device index")->envname("ATELIER_EGL_DEVICE");
+  cmd->add_flag("-q,--quiet", s.quiet, "No per-request log lines")->envname("ATELIER_QUIET");
+  return [o] { return run(*o); };
+}
+
+}  // namespace atelier::cli

@@ -1,0 +1,38 @@
+#pragma once
+// Prometheus metrics: request counts by route and status, render/encode duration histograms by
+// style, cache hits and misses. Thread-safe; gauges are read at scrape time.
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace atelier::server {
+
+class Metrics {
+ public:
+  void countRequest(const std::string& route, int status);
+  void observeRender(const std::string& style, double renderSeconds, double encodeSeconds);
+  void countCache(bool hit);
+  // Adds a gauge computed when /metrics is scraped.
+  void addGauge(const std::string& name, const std::string& help, std::function<double()> value);
+  // The Prometheus text exposition format (version 0.0.4).
+  std::string render() const;
+
+ private:
+  struct Histogram {
+    std::vector<double> counts;  // per bucket (cumulative at render time)
+    double sum = 0;
+    double count = 0;
+  };
+  static const std::vector<double>& buckets();
+  static void observe(Histogram& h, double v);
+
+  mutable std::mutex mutex_;
+  std::map<std::pair<std::string, int>, double> requests_;
+  std::map<std::string, Histogram> render_, encode_;
+  double hits_ = 0, misses_ = 0;
+  std::vector<std::tuple<std::string, std::string, std::function<double()>>> gauges_;
+};
+
+}  // namespace atelier::server

@@ -1,0 +1,60 @@
+#pragma once
+// The models a server can render: files under --models (and uploads under the data
+// directory), imported once and kept in an LRU of CPU-side scenes, re-imported when the file
+// changes on disk.
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "atelier/scene.hpp"
+#include "lru_cache.hpp"
+
+namespace atelier::server {
+
+struct ModelRef {
+  std::string id;              // relative path with '/', e.g. "knot.obj", "uploads/ab12.../x.glb"
+  std::filesystem::path file;  // canonical path inside a root
+  std::string version;         // changes when the file changes (size + mtime)
+};
+
+class ModelStore {
+ public:
+  // Throws Error(kInvalidArgument) when `modelsDir` is not a directory.
+  ModelStore(std::filesystem::path modelsDir, std::filesystem::path uploadsDir,
+             std::size_t cacheBytes, ImportOptions options);
+
+  // Every model file under the roots (formats Assimp reads), sorted by id.
+  std::vector<ModelRef> list() const;
+
+  // Resolves an id to a file inside a root. Throws Error(kNotFound) for ids that are absolute,
+  // contain "..", backslashes or NUL, leave the root through a symlink, or do not exist.
+  ModelRef resolve(const std::string& id) const;
+
+  // The imported scene (imported once per version; concurrent callers share one import).
+  // Throws Error(kInvalidModel) / Error(kLimitExceeded) from the import.
+  std::shared_ptr<const Scene> scene(const ModelRef& ref, double* importMs = nullptr);
+
+  // Stores uploaded bytes content-addressed: uploads/<sha256 prefix>/<sanitised name>; the
+  // model is imported to check it (a rejected upload is removed). Returns its ref.
+  ModelRef storeUpload(const std::string& filename, const std::string& bytes);
+
+  // {id, format, bytes, triangles, meshes, materials, bounds, textures found/missing} (imports).
+  nlohmann::json describe(const ModelRef& ref);
+
+  std::size_t loaded() const { return cache_.size(); }
+
+ private:
+  struct Pending;
+  std::filesystem::path modelsDir_, uploadsDir_;
+  ImportOptions options_;
+  LruCache<std::string, std::shared_ptr<const Scene>> cache_;  // key: id + version
+  std::mutex pendingMutex_;
+  std::map<std::string, std::shared_ptr<Pending>> pending_;
+};
+
+}  // namespace atelier::server

@@ -1,0 +1,37 @@
+#pragma once
+// Settings of `atelier serve` (flags, each also an ATELIER_* environment variable).
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace atelier::server {
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;  // 0 = any free port (tests)
+  std::filesystem::path models = "samples";
+  std::filesystem::path dataDir = "atelier-data";  // uploads live here
+  std::filesystem::path webRoot;      // static client files; empty = built-in default (web/)
+  int workers = 1;                    // render threads, each with its own GL context
+  int encoders = 2;                   // PNG encoder threads
+  std::size_t queue = 64;             // jobs waiting for a worker before 429
+  std::size_t cacheMb = 512;          // imported models kept in memory
+  std::size_t responseCacheMb = 128;  // encoded PNGs kept for repeated jobs
+  bool allowUpload = false;
+  std::size_t maxUploadMb = 64;
+  std::string token;                 // bearer token; empty = none
+  int maxSide = 4096;                // largest width or height a request may ask for
+  long long maxPixels = 16LL << 20;  // largest width x height
+  int maxSamples = 8;
+  std::size_t maxBodyKb = 256;  // JSON request bodies
+  std::size_t maxTriangles = 5'000'000;
+  int timeoutMs = 30000;  // per-request deadline (queue + render + encode)
+  int threads = 16;       // HTTP connection threads
+  int keepAliveSeconds = 5;
+  int drainSeconds = 20;   // SIGTERM: time given to in-flight requests
+  std::optional<int> gpu;  // EGL device
+  bool quiet = false;      // no per-request log lines
+};
+
+}  // namespace atelier::server
