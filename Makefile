@@ -4,7 +4,7 @@ ASAN_BUILD ?= build-asan
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-sanitize demo clean format
+.PHONY: all deps configure build test test-sanitize demo serve bench clean format
 
 all: build
 
@@ -39,3 +39,8 @@ format:
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD) $(BUILD).configure.log $(ASAN_BUILD).configure.log
+
+# The product's main job: the server on the bundled samples at http://127.0.0.1:8080/.
+serve: build
+	@echo "Atelier: http://127.0.0.1:$${ATELIER_PORT:-8080}/  (Ctrl-C stops)"
+	@$(BUILD)/cli/atelier serve --models samples --port $${ATELIER_PORT:-8080}

@@ -68,11 +68,19 @@ json jobDocumentFromQuery(const httplib::Request& req) {
                   field);
     return v;
   };
+  const auto integer = [](const std::string& field, const std::string& text) {
+    char* end = nullptr;
+    const long long v = std::strtoll(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0')
+      throw Error(ErrorCode::kInvalidArgument, field + " must be an integer, got '" + text + "'",
+                  field);
+    return v;
+  };
   for (const auto& [key, value] : req.params) {
     if (key == "model" || key == "style" || key == "background")
       d[key] = value;
     else if (key == "width" || key == "height" || key == "samples" || key == "seed")
-      d[key] = number(key, value);
+      d[key] = integer(key, value);
     else if (key == "azimuth" || key == "elevation" || key == "distance" || key == "fov")
       camera[key] = number(key, value);
     else if (key == "ortho")

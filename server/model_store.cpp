@@ -90,6 +90,9 @@ std::vector<ModelRef> ModelStore::list() const {
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
       if (++seen > 20000) break;
       if (!it->is_regular_file() || !isModelFile(it->path())) continue;
+      std::error_code real;
+      if (!inside(root, fs::canonical(it->path(), real)) || real)
+        continue;  // symlinks out are not served
       const fs::path rel = it->path().lexically_relative(root);
       out.push_back({prefix + rel.generic_string(), it->path(), versionOf(it->path())});
     }

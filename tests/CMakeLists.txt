@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 include(GoogleTest)
 
 set(ATELIER_TEST_OUTPUT ${PROJECT_BINARY_DIR}/test-output)
@@ -7,7 +8,8 @@ set(ATELIER_TEST_DEFINES
   ATELIER_TEST_OUTPUT="${ATELIER_TEST_OUTPUT}"
   ATELIER_BINARY="$<TARGET_FILE:atelier>")
 
-add_library(atelier_test_support STATIC support/image_compare.cpp support/test_paths.cpp support/run_process.cpp)
+add_library(atelier_test_support STATIC support/image_compare.cpp support/test_paths.cpp support/run_process.cpp
+  support/server_process.cpp)
 target_include_directories(atelier_test_support PUBLIC support)
 target_compile_definitions(atelier_test_support PUBLIC ${ATELIER_TEST_DEFINES})
 target_link_libraries(atelier_test_support PUBLIC atelier_core GTest::gtest)
@@ -40,6 +42,14 @@ add_executable(atelier_cli_tests cli/cli_test.cpp)
 target_link_libraries(atelier_cli_tests PRIVATE atelier_test_support GTest::gtest_main)
 add_dependencies(atelier_cli_tests atelier)
 gtest_discover_tests(atelier_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The HTTP API against a real `atelier serve` on a loopback port.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+add_executable(atelier_http_tests http/http_test.cpp)
+target_link_libraries(atelier_http_tests PRIVATE atelier_test_support PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(atelier_http_tests atelier)
+gtest_discover_tests(atelier_http_tests TEST_PREFIX "http." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Every file of Debian's assimp-testmodels: renders or fails cleanly, never crashes or hangs.
 add_executable(atelier_corpus_sweep corpus/corpus_sweep.cpp)

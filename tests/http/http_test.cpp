@@ -1,0 +1,390 @@
+// The HTTP API against a real `atelier serve` on an ephemeral loopback port.
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <signal.h>
+
+#include <atomic>
+#include <fstream>
+#include <future>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "atelier/png.hpp"
+#include "image_compare.hpp"
+#include "run_process.hpp"
+#include "server_process.hpp"
+#include "test_paths.hpp"
+
+namespace atelier::test {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string sample(const std::string& name) {
+  return samplePath(name).string();
+}
+
+// A models directory with the samples, a corrupt model and a symlink pointing out of it.
+fs::path modelsDir() {
+  static fs::path dir = [] {
+    fs::path d = outputDir("http-models");
+    fs::remove_all(d);
+    fs::create_directories(d / "sub");
+    for (const char* f : {"knot.obj", "gear.obj", "crate.gltf", "crate.bin", "crate.png"})
+      fs::copy_file(sample(f), d / f);
+    fs::copy_file(sample("gear.obj"), d / "sub" / "gear-copy.obj");
+    std::ofstream(d / "corrupt.glb") << "glTF\x02 this is not a binary glTF";
+    std::ofstream(outputDir("http-outside") / "secret.obj")
+        << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    fs::create_symlink(outputDir("http-outside") / "secret.obj", d / "escape.obj");
+    return d;
+  }();
+  return dir;
+}
+
+class Http : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    server = new ServerProcess({"--models", modelsDir().string(), "-q"});
+  }
+  static void TearDownTestSuite() {
+    delete server;
+    server = nullptr;
+  }
+  static httplib::Client client() {
+    httplib::Client c("127.0.0.1", server->port());
+    c.set_read_timeout(120, 0);
+    return c;
+  }
+  static json errorOf(const httplib::Result& r, int status, const std::string& code) {
+    EXPECT_TRUE(r) << "no response";
+    if (!r) return {};
+    EXPECT_EQ(r->status, status) << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+    const json j = json::parse(r->body, nullptr, false);
+    EXPECT_TRUE(j.contains("error")) << r->body;
+    EXPECT_EQ(j["error"]["code"], code) << r->body;
+    EXPECT_FALSE(j["error"]["message"].get<std::string>().empty());
+    return j["error"];
+  }
+  static void expectHealthy() {
+    auto c = client();
+    auto h = c.Get("/api/v1/health");
+    ASSERT_TRUE(h);
+    EXPECT_EQ(h->status, 200);
+    auto r = c.Get("/api/v1/render?model=knot.obj&width=64&height=48&seed=" +
+                   std::to_string(++healthSeed));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200);
+  }
+  static inline ServerProcess* server = nullptr;
+  static inline int healthSeed = 1000;
+};
+
+TEST_F(Http, HealthStylesModelsOpenapiMetrics) {
+  auto c = client();
+  auto h = c.Get("/api/v1/health");
+  ASSERT_TRUE(h);
+  const json health = json::parse(h->body);
+  EXPECT_EQ(health["status"], "ok");
+  EXPECT_FALSE(health["gl"]["renderer"].get<std::string>().empty());
+  EXPECT_GE(health["workers"].get<int>(), 1);
+  EXPECT_TRUE(health.contains("queue_depth"));
+
+  auto s = c.Get("/api/v1/styles");
+  ASSERT_TRUE(s);
+  const ProcessResult cli = runProcess({atelierBinary().string(), "styles", "--json"});
+  EXPECT_EQ(json::parse(s->body), json::parse(cli.out))
+      << "server and CLI publish different schemas";
+
+  auto m = c.Get("/api/v1/models");
+  ASSERT_TRUE(m);
+  std::set<std::string> ids;
+  const json models = json::parse(m->body);
+  for (const json& e : models["models"]) ids.insert(e["id"].get<std::string>());
+  for (const char* id : {"knot.obj", "gear.obj", "crate.gltf", "sub/gear-copy.obj"})
+    EXPECT_TRUE(ids.count(id)) << id;
+  EXPECT_FALSE(ids.count("crate.bin"));
+  EXPECT_FALSE(ids.count("escape.obj")) << "a symlink out of the models directory is listed";
+
+  auto d = c.Get("/api/v1/models/crate.gltf");
+  ASSERT_TRUE(d);
+  ASSERT_EQ(d->status, 200) << d->body;
+  const json crate = json::parse(d->body);
+  EXPECT_EQ(crate["triangles"], 12);
+  EXPECT_EQ(crate["textures"]["found"], 1);
+  EXPECT_EQ(crate["textures"]["missing"], 0);
+
+  auto o = c.Get("/api/v1/openapi.json");
+  ASSERT_TRUE(o);
+  EXPECT_EQ(json::parse(o->body)["openapi"], "3.0.3");
+
+  c.Get("/api/v1/render?model=knot.obj&width=32&height=32&style=cel");
+  auto metrics = c.Get("/metrics");
+  ASSERT_TRUE(metrics);
+  for (const char* name : {"atelier_http_requests_total", "atelier_render_duration_seconds_bucket",
+                           "atelier_encode_duration_seconds", "atelier_queue_depth",
+                           "atelier_response_cache_hits_total", "atelier_models_loaded"})
+    EXPECT_NE(metrics->body.find(name), std::string::npos) << name;
+}
+
+TEST_F(Http, PostRenderIsByteIdenticalToTheCli) {
+  const fs::path out = outputDir("http") / "cli.png";
+  const ProcessResult cli = runProcess(
+      {atelierBinary().string(), "render", (modelsDir() / "knot.obj").string(), "-o", out.string(),
+       "--style", "cel", "--size", "320x240", "--azimuth", "45", "--elevation", "10", "--param",
+       "line_width=4", "--background", "transparent", "--seed", "7"});
+  ASSERT_EQ(cli.exitCode, 0) << cli.err;
+  std::ifstream in(out, std::ios::binary);
+  const std::string expected((std::istreambuf_iterator<char>(in)), {});
+  const json job = {{"model", "knot.obj"},
+                    {"style", "cel"},
+                    {"params", {{"line_width", 4}}},
+                    {"camera", {{"azimuth", 45}, {"elevation", 10}}},
+                    {"width", 320},
+                    {"height", 240},
+                    {"background", "transparent"},
+                    {"seed", 7}};
+  auto c = client();
+  auto r = c.Post("/api/v1/render", job.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "image/png");
+  EXPECT_TRUE(r->body == expected) << "server PNG differs from atelier render";
+  EXPECT_NE(r->get_header_value("Server-Timing").find("render;dur="), std::string::npos);
+  // The GET form of the same job: same bytes, same ETag.
+  auto g = c.Get(
+      "/api/v1/"
+      "render?model=knot.obj&style=cel&p.line_width=4&azimuth=45&elevation=10&width=320&height=240&"
+      "background=transparent&seed=7");
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->status, 200) << g->body;
+  EXPECT_TRUE(g->body == expected);
+  EXPECT_EQ(g->get_header_value("ETag"), r->get_header_value("ETag"));
+}
+
+TEST_F(Http, EtagRevalidationAndResponseCache) {
+  auto c = client();
+  const std::string url = "/api/v1/render?model=gear.obj&width=120&height=90&style=gooch";
+  auto first = c.Get(url);
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status, 200);
+  const std::string etag = first->get_header_value("ETag");
+  ASSERT_FALSE(etag.empty());
+  EXPECT_NE(first->get_header_value("Cache-Control").find("max-age"), std::string::npos);
+  auto again = c.Get(url);
+  EXPECT_EQ(again->get_header_value("X-Atelier-Cache"), "hit");
+  EXPECT_EQ(again->body, first->body);
+  auto revalidate = c.Get(url, {{"If-None-Match", etag}});
+  ASSERT_TRUE(revalidate);
+  EXPECT_EQ(revalidate->status, 304);
+  EXPECT_TRUE(revalidate->body.empty());
+  auto other = c.Get(url + "&seed=5&azimuth=10");
+  EXPECT_NE(other->get_header_value("ETag"), etag);
+}
+
+TEST_F(Http, SheetsInSeveralStyles) {
+  auto c = client();
+  const json job = {{"model", "knot.obj"},
+                    {"width", 100},
+                    {"height", 80},
+                    {"styles", {"phong", "cel", "pencil"}},
+                    {"columns", 3}};
+  auto r = c.Post("/api/v1/sheet", job.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const Image sheet =
+      decodeImage(std::span(reinterpret_cast<const std::uint8_t*>(r->body.data()), r->body.size()));
+  EXPECT_GT(sheet.width, 300);
+  EXPECT_LT(sheet.height, 2 * 80);
+  auto g = c.Get("/api/v1/sheet?model=gear.obj&width=64&height=48&styles=cel,gooch");
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->status, 200) << g->body;
+  errorOf(c.Get("/api/v1/sheet?model=gear.obj&styles=cel,cubism"), 404, "not_found");
+}
+
+TEST_F(Http, ErrorsAreJsonWithTheRightStatus) {
+  auto c = client();
+  json e = errorOf(
+      c.Post("/api/v1/render", R"({"model": "knot.obj", "width": "wide"})", "application/json"),
+      400, "invalid_argument");
+  EXPECT_EQ(e["field"], "width");
+  e = errorOf(c.Post("/api/v1/render",
+                     R"({"model": "knot.obj", "style": "cel", "params": {"line_width": 99}})",
+                     "application/json"),
+              400, "invalid_argument");
+  EXPECT_EQ(e["field"], "params.line_width");
+  EXPECT_NE(e["message"].get<std::string>().find("[0, 24]"), std::string::npos);
+  e = errorOf(c.Get("/api/v1/render?model=knot.obj&samples=64"), 400, "invalid_argument");
+  EXPECT_EQ(e["field"], "samples");
+  errorOf(c.Get("/api/v1/render?model=knot.obj&zoom=2"), 400, "invalid_argument");
+  errorOf(c.Post("/api/v1/render", "{not json", "application/json"), 400, "invalid_json");
+  errorOf(c.Post("/api/v1/render", R"({"style": "cel"})", "application/json"), 400,
+          "invalid_argument");
+  errorOf(c.Get("/api/v1/render?model=nope.obj"), 404, "not_found");
+  e = errorOf(c.Get("/api/v1/render?model=knot.obj&style=cubism"), 404, "not_found");
+  EXPECT_EQ(e["field"], "style");
+  errorOf(c.Get("/api/v1/nothing-here"), 404, "not_found");
+  e = errorOf(c.Get("/api/v1/render?model=knot.obj&width=5000&height=10"), 413, "limit_exceeded");
+  EXPECT_NE(e["message"].get<std::string>().find("--max-side"), std::string::npos);
+  errorOf(c.Post("/api/v1/render", std::string(300 * 1024, ' '), "application/json"), 413,
+          "too_large");
+  errorOf(c.Get("/api/v1/render?model=corrupt.glb"), 422, "invalid_model");
+  errorOf(c.Post("/api/v1/models?filename=x.obj", "v 0 0 0", "text/plain"), 403,
+          "uploads_disabled");
+  expectHealthy();
+}
+
+TEST_F(Http, PathTraversalIsRefused) {
+  auto c = client();
+  for (const char* id : {"../knot.obj", "..%2Fhttp-outside%2Fsecret.obj", "%2Fetc%2Fpasswd",
+                         "sub/../../x.obj", "escape.obj", "sub%5C..%5Cknot.obj", "./knot.obj"})
+    errorOf(c.Get(std::string("/api/v1/render?model=") + id), 404, "not_found");
+  errorOf(c.Get("/api/v1/models/..%2F..%2Fetc%2Fpasswd"), 404, "not_found");
+  expectHealthy();
+}
+
+// 32 concurrent mixed requests against a server without a response cache (so every answer is
+// a real render), two workers: each must equal the same job rendered alone.
+TEST(HttpServer, ConcurrentMixedRequestsAllGetTheirImage) {
+  ServerProcess s(
+      {"--models", modelsDir().string(), "--response-cache-mb", "0", "--workers", "2", "-q"});
+  const auto get = [&](const std::string& url) {
+    httplib::Client c("127.0.0.1", s.port());
+    c.set_read_timeout(120, 0);
+    auto r = c.Get(url);
+    return r ? std::make_pair(r->status, r->body) : std::make_pair(-1, std::string());
+  };
+  std::vector<std::string> urls;
+  const char* styles[] = {"phong", "cel", "pencil", "watercolor", "gooch", "cel-thesis-3"};
+  const char* models[] = {"knot.obj", "gear.obj", "crate.gltf"};
+  for (int i = 0; i < 32; ++i)
+    urls.push_back("/api/v1/render?model=" + std::string(models[i % 3]) + "&style=" +
+                   styles[i % 6] + "&width=96&height=72&azimuth=" + std::to_string(i * 11) +
+                   "&seed=" + std::to_string(100 + i));
+  std::vector<std::string> alone;
+  for (const std::string& url : urls) {
+    auto [status, body] = get(url);
+    ASSERT_EQ(status, 200) << url << " " << body;
+    alone.push_back(body);
+  }
+  std::vector<std::future<std::pair<int, std::string>>> results;
+  for (const std::string& url : urls) results.push_back(std::async(std::launch::async, get, url));
+  for (size_t i = 0; i < urls.size(); ++i) {
+    auto [status, body] = results[i].get();
+    EXPECT_EQ(status, 200) << body;
+    EXPECT_TRUE(body == alone[i]) << "concurrent answer differs for " << urls[i];
+  }
+}
+
+TEST(HttpServer, UploadsWhenAllowed) {
+  ServerProcess s({"--models", modelsDir().string(), "--allow-upload", "--data-dir",
+                   outputDir("http-data").string(), "-q"});
+  httplib::Client c("127.0.0.1", s.port());
+  c.set_read_timeout(60, 0);
+  std::ifstream in(sample("gear.obj"));
+  const std::string gear((std::istreambuf_iterator<char>(in)), {});
+  httplib::MultipartFormDataItems items = {{"file", gear, "my gear.obj", "text/plain"}};
+  auto up = c.Post("/api/v1/models", items);
+  ASSERT_TRUE(up);
+  ASSERT_EQ(up->status, 201) << up->body;
+  const json model = json::parse(up->body);
+  const std::string id = model["id"];
+  EXPECT_EQ(id.rfind("uploads/", 0), 0u);
+  EXPECT_GT(model["triangles"].get<int>(), 100);
+  auto r = c.Get("/api/v1/render?width=64&height=64&model=" + id);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << r->body;
+  auto again = c.Post("/api/v1/models?filename=gear.obj", gear, "text/plain");  // content-addressed
+  ASSERT_TRUE(again);
+  EXPECT_EQ(json::parse(again->body)["id"].get<std::string>().substr(0, 40), id.substr(0, 40));
+  auto bad = c.Post("/api/v1/models?filename=broken.glb", std::string("glTF\x02garbage", 12),
+                    "application/octet-stream");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 422) << bad->body;
+  auto wrongType = c.Post("/api/v1/models?filename=notes.txt", std::string("hello"), "text/plain");
+  ASSERT_TRUE(wrongType);
+  EXPECT_EQ(wrongType->status, 400) << wrongType->body;
+  EXPECT_EQ(c.Get("/api/v1/health")->status, 200);
+}
+
+TEST(HttpServer, TokenGuardsEverything) {
+  ServerProcess s({"--models", modelsDir().string(), "--token", "s3cret", "-q"});
+  httplib::Client c("127.0.0.1", s.port());
+  auto denied = c.Get("/api/v1/health");
+  ASSERT_TRUE(denied);
+  EXPECT_EQ(denied->status, 401);
+  EXPECT_EQ(json::parse(denied->body)["error"]["code"], "unauthorized");
+  EXPECT_EQ(c.Get("/api/v1/health", {{"Authorization", "Bearer wrong"}})->status, 401);
+  EXPECT_EQ(c.Get("/api/v1/health", {{"Authorization", "Bearer s3cret"}})->status, 200);
+  EXPECT_EQ(c.Get("/api/v1/render?model=knot.obj&width=32&height=32",
+                  {{"Authorization", "Bearer s3cret"}})
+                ->status,
+            200);
+}
+
+TEST(HttpServer, QueueFullGives429AndTimeoutsGive504) {
+  ServerProcess s({"--models", modelsDir().string(), "--queue", "1", "--workers", "1", "-q"});
+  std::vector<std::future<int>> statuses;
+  for (int i = 0; i < 8; ++i)
+    statuses.push_back(std::async(std::launch::async, [&, i] {
+      httplib::Client c("127.0.0.1", s.port());
+      c.set_read_timeout(120, 0);
+      auto r = c.Get("/api/v1/render?model=knot.obj&style=watercolor&width=1024&height=1024&seed=" +
+                     std::to_string(i));
+      if (r && r->status == 429) {
+        EXPECT_EQ(r->get_header_value("Retry-After"), "1");
+      }
+      return r ? r->status : -1;
+    }));
+  int ok = 0, full = 0;
+  for (auto& f : statuses) {
+    const int st = f.get();
+    ok += st == 200;
+    full += st == 429;
+    EXPECT_TRUE(st == 200 || st == 429) << st;
+  }
+  EXPECT_GE(ok, 1);
+  EXPECT_GE(full, 1) << "a queue of 1 never filled with 8 concurrent slow renders";
+  httplib::Client c("127.0.0.1", s.port());
+  EXPECT_EQ(c.Get("/api/v1/health")->status, 200);
+
+  ServerProcess slow({"--models", modelsDir().string(), "--timeout-ms", "5", "-q"});
+  httplib::Client d("127.0.0.1", slow.port());
+  d.set_read_timeout(60, 0);
+  auto r = d.Get("/api/v1/render?model=gear.obj&style=pencil&width=1024&height=1024");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 504) << r->body;
+  EXPECT_EQ(json::parse(r->body)["error"]["code"], "timeout");
+}
+
+TEST(HttpServer, SigtermDuringLoadDrainsAndExitsZero) {
+  ServerProcess s({"--models", modelsDir().string(), "-q"});
+  std::atomic<int> started{0};
+  std::vector<std::future<int>> statuses;
+  for (int i = 0; i < 6; ++i)
+    statuses.push_back(std::async(std::launch::async, [&, i] {
+      httplib::Client c("127.0.0.1", s.port());
+      c.set_read_timeout(120, 0);
+      ++started;
+      auto r = c.Get("/api/v1/render?model=gear.obj&style=cel&width=768&height=768&seed=" +
+                     std::to_string(i));
+      return r ? r->status : -1;
+    }));
+  while (started < 6) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));  // requests are in flight
+  const int exitCode = s.terminate(60);
+  EXPECT_EQ(exitCode, 0) << s.log();
+  int completed = 0;
+  for (auto& f : statuses) {
+    const int st = f.get();
+    EXPECT_TRUE(st == 200 || st == 503 || st == -1) << st;  // in flight: 200; too late: refused
+    completed += st == 200;
+  }
+  EXPECT_GE(completed, 1) << "no in-flight request finished";
+}
+
+}  // namespace
+}  // namespace atelier::test
