@@ -127,7 +127,8 @@ Run addServeCommand(CLI::App& app) {
   cmd->add_option("--keep-alive", s.keepAliveSeconds, "Idle keep-alive timeout, seconds")
       ->envname("ATELIER_KEEP_ALIVE")
       ->capture_default_str();
-  cmd->add_option("--gpu", o->gpu, "EGL device index")->envname("ATELIER_EGL_DEVICE");
+  // ATELIER_EGL_DEVICE is read by the GL layer itself (for every command).
+  cmd->add_option("--gpu", o->gpu, "EGL device index (default: ATELIER_EGL_DEVICE, else the first GPU)");
   cmd->add_flag("-q,--quiet", s.quiet, "No per-request log lines")->envname("ATELIER_QUIET");
   return [o] { return run(*o); };
 }
