@@ -13,26 +13,30 @@ uniform bool uDarkerShade;
 uniform float uDarken;     // darker shade = region colour * uDarken
 uniform float uOpacity;
 
+uniform vec2 uSize;
+
 void main() {
   float radius = 0.5 * uWidth;
-  int reach = int(ceil(radius));
+  int reach = int(ceil(radius - 0.5));  // farther taps have zero weight
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  ivec2 last = ivec2(uSize) - 1;
   float coverage = 0.0;
-  vec2 source = vUv;
+  ivec2 source = p;
   for (int y = -reach; y <= reach; ++y)
     for (int x = -reach; x <= reach; ++x) {
-      vec2 o = vec2(x, y);
-      float w = clamp(radius + 0.5 - length(o), 0.0, 1.0);
-      float e = texture(uEdges, vUv + o * uTexel).r * w;
+      float w = clamp(radius + 0.5 - length(vec2(x, y)), 0.0, 1.0);
+      ivec2 q = clamp(p + ivec2(x, y), ivec2(0), last);
+      float e = texelFetch(uEdges, q, 0).r * w;
       if (e > coverage) {
         coverage = e;
-        source = vUv + o * uTexel;
+        source = q;
       }
     }
   coverage *= uOpacity;
-  vec4 base = texture(uColor, vUv);
+  vec4 base = texelFetch(uColor, p, 0);
   vec3 line = uLineColor;
   if (uDarkerShade) {
-    vec4 region = texture(uColor, source);
+    vec4 region = texelFetch(uColor, source, 0);
     line = region.a > 0.0 ? region.rgb / region.a * uDarken : uLineColor;
   }
   outColor = vec4(line, 1.0) * coverage + base * (1.0 - coverage);

@@ -43,15 +43,15 @@ void main() {
   float value;
   if (uMode == 0) {
     // Tone from light and the model's own lightness; contrast pushes the midtones apart.
-    float light = clamp(uAmbient + diffuse, 0.0, 1.0) * mix(0.55, 1.0, lum);
+    float light = clamp(uAmbient + diffuse, 0.0, 1.0) * mix(0.3, 1.0, lum);
     float t = clamp(pow(1.0 - light, 1.0 / max(uContrast, 0.05)), 0.0, 1.0);
     float graphite = hatching(t);
     graphite *= mix(1.0, smoothstep(0.15, 0.75, paper) * 1.4, uGrain);
     value = 1.0 - clamp(graphite, 0.0, 1.0) * (1.0 - uDarkest);
   } else {
     vec2 uv = gl_FragCoord.xy / (256.0 * max(uGrainScale, 0.2));
-    float stroke = 1.0 - texture(uHatching, vec3(uv, 2.0)).r;
-    float dark = 1.0 - texture(uHatching, vec3(uv, float(uHatchingLevels - 1))).r;
+    float stroke = 1.0 - hatchLevel2(uv);
+    float dark = 1.0 - hatchDarkest(uv);
     float spec = phongSpecular(n, v, uShininess) * 0.3;
     value = uAmbient * lum + diffuse * stroke + spec;
     value = mix(max(dark, uDarkest), value, smoothstep(0.05, 0.25, value));  // no black areas

@@ -50,7 +50,7 @@ void main() {
   float lineValue = uDarkest;
   if (uDarkStrokes) {
     vec2 uv = frag / (256.0 * max(uGrainScale, 0.2));
-    lineValue = max(uDarkest, 1.0 - texture(uHatching, vec3(uv, float(uHatchingLevels - 1))).r);
+    lineValue = max(uDarkest, 1.0 - hatchDarkest(uv));
   }
 
   vec4 drawing = texture(uColor, vUv);

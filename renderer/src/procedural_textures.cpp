@@ -31,18 +31,21 @@ ProceduralSet makeProceduralSet(std::uint64_t seed) {
   set.paper = upload(makePaper(seed));
   set.noiseLow = upload(makeNoise(seed, 512, 4, 3));
   set.noiseHigh = upload(makeNoise(seed + 1, 512, 64, 2));
-  const std::vector<GreyTexture> tam = makeTonalArtMap(seed);
-  set.hatchingLevels = static_cast<int>(tam.size());
-  set.hatching = gl::makeTexture();
-  glBindTexture(GL_TEXTURE_2D_ARRAY, set.hatching.id());
-  const int size = tam[0].size;
-  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_R8, size, size, set.hatchingLevels, 0, GL_RED,
-               GL_UNSIGNED_BYTE, nullptr);
-  for (int i = 0; i < set.hatchingLevels; ++i)
-    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, size, size, 1, GL_RED, GL_UNSIGNED_BYTE,
-                    tam[i].texels.data());
-  setSampling(GL_TEXTURE_2D_ARRAY);
-  glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+  const std::vector<GreyTexture> tam = makeTonalArtMap(seed, 256, 6);
+  const auto pack = [&](int first, int count) {
+    const size_t n = tam[0].texels.size();
+    std::vector<std::uint8_t> rgba(n * 4, 0);
+    for (int c = 0; c < count; ++c)
+      for (size_t i = 0; i < n; ++i) rgba[i * 4 + c] = tam[first + c].texels[i];
+    gl::Texture tex = gl::makeTexture();
+    glBindTexture(GL_TEXTURE_2D, tex.id());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tam[0].size, tam[0].size, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 rgba.data());
+    setSampling(GL_TEXTURE_2D);
+    return tex;
+  };
+  set.hatchA = pack(0, 4);
+  set.hatchB = pack(4, 2);
   glBindTexture(GL_TEXTURE_2D, 0);
   gl::checkError("uploading procedural textures");
   return set;

@@ -10,8 +10,8 @@ struct ProceduralSet {
   gl::Texture paper;      // R8 512x512, tileable paper height
   gl::Texture noiseLow;   // R8 512x512, low-frequency turbulence
   gl::Texture noiseHigh;  // R8 512x512, high-frequency dispersion
-  gl::Texture hatching;   // R8 2D array 256x256 x 6 levels, nested tonal art map
-  int hatchingLevels = 0;
+  gl::Texture hatchA;     // RGBA8 256x256: tonal art map levels 0-3 (one per channel)
+  gl::Texture hatchB;     // RGBA8 256x256: levels 4-5 in r, g
 };
 
 // Generates (CPU, deterministic per seed) and uploads the set. Mipmapped, repeat-wrapped.

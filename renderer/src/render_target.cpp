@@ -18,6 +18,7 @@ void checkComplete(const char* what) {
 
 double bytesPerPixel(GLenum format) {
   switch (format) {
+    case GL_NONE: return 0;
     case GL_RGBA16F: return 8;
     case GL_RGBA32F: return 16;
     case GL_R8: return 1;
@@ -25,9 +26,11 @@ double bytesPerPixel(GLenum format) {
   }
 }
 
-std::vector<GLenum> drawBuffers(size_t n) {
+// Fragment output i goes to attachment i; GL_NONE formats are outputs nobody reads.
+std::vector<GLenum> drawBuffers(const std::vector<GLenum>& formats) {
   std::vector<GLenum> b;
-  for (size_t i = 0; i < n; ++i) b.push_back(GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i));
+  for (size_t i = 0; i < formats.size(); ++i)
+    b.push_back(formats[i] == GL_NONE ? GL_NONE : GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i));
   return b;
 }
 
@@ -53,6 +56,10 @@ RenderTarget::RenderTarget(int width, int height, int samples, std::vector<GLenu
     msaaFbo_ = gl::makeFramebuffer();
     glBindFramebuffer(GL_FRAMEBUFFER, msaaFbo_.id());
     for (size_t i = 0; i < formats_.size(); ++i) {
+      if (formats_[i] == GL_NONE) {
+        msaaColors_.emplace_back();
+        continue;
+      }
       gl::Renderbuffer rb = gl::makeRenderbuffer();
       glBindRenderbuffer(GL_RENDERBUFFER, rb.id());
       glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, formats_[i], width, height);
@@ -63,7 +70,7 @@ RenderTarget::RenderTarget(int width, int height, int samples, std::vector<GLenu
     glBindRenderbuffer(GL_RENDERBUFFER, depth_.id());
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
-    const auto buffers = drawBuffers(formats_.size());
+    const auto buffers = drawBuffers(formats_);
     glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
     checkComplete("multisampled framebuffer");
   } else {
@@ -73,6 +80,10 @@ RenderTarget::RenderTarget(int width, int height, int samples, std::vector<GLenu
   fbo_ = gl::makeFramebuffer();
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   for (size_t i = 0; i < formats_.size(); ++i) {
+    if (formats_[i] == GL_NONE) {
+      textures_.emplace_back();
+      continue;
+    }
     gl::Texture tex = gl::makeTexture();
     glBindTexture(GL_TEXTURE_2D, tex.id());
     const bool isFloat = formats_[i] == GL_RGBA16F || formats_[i] == GL_RGBA32F;
@@ -89,7 +100,7 @@ RenderTarget::RenderTarget(int width, int height, int samples, std::vector<GLenu
   glBindTexture(GL_TEXTURE_2D, 0);
   if (samples <= 1)
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
-  const auto buffers = drawBuffers(formats_.size());
+  const auto buffers = drawBuffers(formats_);
   glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
   checkComplete("framebuffer");
   glBindRenderbuffer(GL_RENDERBUFFER, 0);
@@ -106,14 +117,14 @@ void RenderTarget::resolve(unsigned mask) const {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, msaaFbo_.id());
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_.id());
   for (size_t i = 0; i < formats_.size(); ++i) {
-    if (!(mask & (1u << i))) continue;
+    if (!(mask & (1u << i)) || formats_[i] == GL_NONE) continue;
     const GLenum attachment = GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i);
     glReadBuffer(attachment);
     glDrawBuffers(1, &attachment);
     glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
                       GL_NEAREST);
   }
-  const auto buffers = drawBuffers(formats_.size());
+  const auto buffers = drawBuffers(formats_);
   glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);

@@ -10,6 +10,7 @@ namespace atelier {
 
 class RenderTarget {
  public:
+  // formats[i] is the format of fragment output i, GL_NONE for outputs not kept.
   // Allocates the framebuffers. Throws Error(kLimitExceeded) when the driver cannot allocate
   // them (out of memory, incomplete framebuffer).
   RenderTarget(int width, int height, int samples, std::vector<GLenum> formats);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <list>
 #include <map>
 #include <optional>
@@ -129,6 +131,32 @@ struct Renderer::Impl {
 
 namespace {
 
+// ATELIER_PROFILE=1 prints each pass's time (with a glFinish after it) to stderr.
+bool profiling() {
+  static const bool on = [] {
+    const char* v = std::getenv("ATELIER_PROFILE");
+    return v && std::string(v) == "1";
+  }();
+  return on;
+}
+
+class PassTimer {
+ public:
+  explicit PassTimer(const std::string& name)
+      : name_(name), start_(std::chrono::steady_clock::now()) {
+    if (profiling()) glFinish();
+  }
+  ~PassTimer() {
+    if (!profiling()) return;
+    glFinish();
+    std::fprintf(stderr, "pass %-28s %7.2f ms\n", name_.c_str(), msSince(start_));
+  }
+
+ private:
+  std::string name_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 class Frame final : public StyleContext {
  public:
   Frame(Renderer::Impl& r, const RenderJob& job, const Scene& scene, const GpuScene& gpu,
@@ -140,10 +168,11 @@ class Frame final : public StyleContext {
 
   GBuffer drawScene(const std::string& fragmentShader, unsigned outputs,
                     const Uniforms& uniforms) override {
-    int count = 0;
+    PassTimer timer(fragmentShader);
+    outputs |= kGColor;  // coverage lives in the colour's alpha
+    std::vector<GLenum> formats;
     for (int i = 0; i < 4; ++i)
-      if (outputs & (1u << i)) count = i + 1;
-    const std::vector<GLenum> formats(kGBufferFormats, kGBufferFormats + std::max(count, 1));
+      if (outputs >> i) formats.push_back((outputs & (1u << i)) ? kGBufferFormats[i] : GL_NONE);
     while (samples_ > 1 &&
            RenderTarget::bytesNeeded(width(), height(), samples_, formats) > kMaxTargetBytes)
       samples_ /= 2;
@@ -195,6 +224,7 @@ class Frame final : public StyleContext {
 
   GLuint pass(const std::string& fragmentShader, Inputs inputs, GLenum format,
               const Uniforms& uniforms) override {
+    PassTimer timer(fragmentShader);
     PooledTexture& out = r_.acquire(width(), height(), format);
     glBindFramebuffer(GL_FRAMEBUFFER, out.fbo.id());
     glViewport(0, 0, width(), height());
@@ -226,18 +256,17 @@ class Frame final : public StyleContext {
 
   void bindProcedural(const gl::Program& program, int firstUnit) override {
     const ProceduralSet& set = r_.proceduralFor(job_.seed);
-    const std::pair<const char*, const gl::Texture*> textures[] = {
-        {"uPaper", &set.paper}, {"uNoiseLow", &set.noiseLow}, {"uNoiseHigh", &set.noiseHigh}};
+    const std::pair<const char*, const gl::Texture*> textures[] = {{"uPaper", &set.paper},
+                                                                   {"uNoiseLow", &set.noiseLow},
+                                                                   {"uNoiseHigh", &set.noiseHigh},
+                                                                   {"uHatchA", &set.hatchA},
+                                                                   {"uHatchB", &set.hatchB}};
     int unit = std::max(firstUnit, nextUnit_);
     for (const auto& [name, tex] : textures) {
       glActiveTexture(GL_TEXTURE0 + unit);
       glBindTexture(GL_TEXTURE_2D, tex->id());
       program.set(name, unit++);
     }
-    glActiveTexture(GL_TEXTURE0 + unit);
-    glBindTexture(GL_TEXTURE_2D_ARRAY, set.hatching.id());
-    program.set("uHatching", unit++);
-    program.set("uHatchingLevels", set.hatchingLevels);
     glActiveTexture(GL_TEXTURE0);
   }
 

@@ -81,7 +81,7 @@ class CelStyle final : public Style {
                                                    " numbers (one fewer than bands)");
     const std::string outline = p.choice("outline");
     const std::string spec = p.choice("specular");
-    const unsigned outputs = (outline == "none" || outline == "facing") ? kGColor : kGAll;
+    const unsigned outputs = (outline == "none" || outline == "facing") ? kGColor : kGColor | kGNormalDepth | kGSurface;
     const GBuffer g = c.drawScene("cel.frag", outputs, [&](const gl::Program& prog) {
       prog.set("uBandMode", static_cast<int>(bandModeFromName(mode)));
       prog.set("uBandCount", static_cast<int>(bands.size()));

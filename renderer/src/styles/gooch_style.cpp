@@ -30,7 +30,7 @@ class GoochStyle final : public Style {
   const StyleInfo& info() const override { return info_; }
 
   void render(StyleContext& c, const ParamSet& p) const override {
-    const GBuffer g = c.drawScene("gooch.frag", kGAll, [&](const gl::Program& prog) {
+    const GBuffer g = c.drawScene("gooch.frag", kGColor | kGNormalDepth | kGSurface, [&](const gl::Program& prog) {
       prog.set("uCool", p.color("cool"));
       prog.set("uWarm", p.color("warm"));
       prog.set("uAlpha", p.number("alpha"));

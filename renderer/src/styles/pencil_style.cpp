@@ -49,7 +49,7 @@ class PencilStyle final : public Style {
 
   void render(StyleContext& c, const ParamSet& p) const override {
     const bool thesis = p.choice("shading") == "thesis";
-    const GBuffer g = c.drawScene("pencil.frag", kGAll, [&](const gl::Program& prog) {
+    const GBuffer g = c.drawScene("pencil.frag", kGColor | kGNormalDepth | kGSurface, [&](const gl::Program& prog) {
       c.bindProcedural(prog, 1);
       prog.set("uMode", thesis ? 1 : 0);
       prog.set("uSurfaceStrokes", p.choice("stroke_space") == "surface");
