@@ -4,7 +4,7 @@ ASAN_BUILD ?= build-asan
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build test test-sanitize demo serve bench clean format
+.PHONY: all deps configure build browser-deps test test-sanitize demo serve bench clean format
 
 all: build
 
@@ -17,8 +17,13 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
 
-# The whole suite: unit, GL, CLI and corpus tests, then the non-GL tests under ASan+UBSan.
-test: build
+# playwright-core for the browser tests, exactly as package-lock.json pins it.
+browser-deps:
+	@cd tests/browser && { [ -d node_modules/playwright-core ] && [ node_modules/.package-lock.json -nt package-lock.json ] || npm ci --no-audit --no-fund; }
+
+# The whole suite: unit, GL, CLI, HTTP, browser and corpus tests, then the non-GL tests under
+# ASan+UBSan.
+test: build browser-deps
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 	@$(MAKE) --no-print-directory test-sanitize
 

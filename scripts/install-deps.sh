@@ -16,7 +16,13 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # real-world model corpus for the corpus test
   assimp-testmodels
+  # browser tests: Debian's Chromium, driven by npm's playwright-core
+  chromium
 )
+# Node.js and npm run the browser tests; machines of this kind may already have them from
+# another source, so Debian's are added only when there are none.
+command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -51,6 +51,12 @@ target_link_libraries(atelier_http_tests PRIVATE atelier_test_support PkgConfig:
 add_dependencies(atelier_http_tests atelier)
 gtest_discover_tests(atelier_http_tests TEST_PREFIX "http." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
+# The web client in Debian's chromium (playwright-core from tests/browser/node_modules).
+find_program(NODE node REQUIRED)
+add_test(NAME browser.client
+  COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/client.test.mjs $<TARGET_FILE:atelier> ${PROJECT_SOURCE_DIR}/samples ${ATELIER_TEST_OUTPUT}/browser)
+set_tests_properties(browser.client PROPERTIES TIMEOUT 600)
+
 # Every file of Debian's assimp-testmodels: renders or fails cleanly, never crashes or hangs.
 add_executable(atelier_corpus_sweep corpus/corpus_sweep.cpp)
 target_link_libraries(atelier_corpus_sweep PRIVATE atelier_test_support)

@@ -1,0 +1,252 @@
+// Browser tests of the web client: a real `atelier serve` on a loopback port, Debian's
+// chromium driven by playwright-core. Screenshots go to OUTPUT_DIR.
+//
+//   node client.test.mjs ATELIER_BINARY MODELS_DIR OUTPUT_DIR
+import { spawn, execFileSync } from 'node:child_process';
+import { mkdirSync, readFileSync, rmSync } from 'node:fs';
+import { join } from 'node:path';
+import assert from 'node:assert/strict';
+import { chromium } from 'playwright-core';
+
+const [binary, modelsDir, outputDir] = process.argv.slice(2);
+if (!binary || !modelsDir || !outputDir) {
+  console.error('usage: node client.test.mjs ATELIER_BINARY MODELS_DIR OUTPUT_DIR');
+  process.exit(2);
+}
+mkdirSync(outputDir, { recursive: true });
+
+function startServer() {
+  return new Promise((resolve, reject) => {
+    const child = spawn(binary, ['serve', '--port', '0', '--models', modelsDir, '-q'], { stdio: ['ignore', 'pipe', 'inherit'] });
+    let out = '';
+    const timer = setTimeout(() => reject(new Error('server did not start: ' + out)), 60000);
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/http:\/\/127\.0\.0\.1:(\d+)\//);
+      if (m) {
+        clearTimeout(timer);
+        resolve({ child, url: `http://127.0.0.1:${m[1]}` });
+      }
+    });
+    child.on('exit', (code) => reject(new Error(`server exited with ${code}: ${out}`)));
+  });
+}
+
+const results = [];
+async function test(name, fn) {
+  const start = Date.now();
+  try {
+    await fn();
+    results.push({ name, ok: true });
+    console.log(`ok    ${name} (${Date.now() - start} ms)`);
+  } catch (e) {
+    results.push({ name, ok: false });
+    console.log(`FAIL  ${name}: ${e.stack || e}`);
+  }
+}
+
+// Waits for the next full-size render request (samples > 1 or not a preview) and its response.
+async function nextRender(page, trigger, predicate = () => true) {
+  const response = page.waitForResponse((r) => {
+    if (!r.url().endsWith('/api/v1/render') || r.request().method() !== 'POST') return false;
+    const body = JSON.parse(r.request().postData());
+    return body.samples !== 1 && predicate(body);
+  }, { timeout: 60000 });
+  await trigger();
+  const r = await response;
+  return { job: JSON.parse(r.request().postData()), response: r };
+}
+
+// Decodes the displayed image in the page and reports colour statistics.
+async function imageStats(page) {
+  await page.waitForFunction(() => document.getElementById('render').complete && document.getElementById('render').naturalWidth > 0);
+  return page.evaluate(() => {
+    const img = document.getElementById('render');
+    const c = document.createElement('canvas');
+    c.width = img.naturalWidth;
+    c.height = img.naturalHeight;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    let maxChroma = 0, dark = 255, distinct = new Set();
+    for (let i = 0; i < d.length; i += 4) {
+      maxChroma = Math.max(maxChroma, Math.max(d[i], d[i + 1], d[i + 2]) - Math.min(d[i], d[i + 1], d[i + 2]));
+      dark = Math.min(dark, d[i]);
+      if (distinct.size < 5000) distinct.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+    }
+    return { width: c.width, height: c.height, maxChroma, dark, colours: distinct.size };
+  });
+}
+
+const { child: server, url } = await startServer();
+const browser = await chromium.launch({
+  executablePath: '/usr/bin/chromium',
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+         '--disable-component-update', '--disable-sync'],
+});
+const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+const page = await context.newPage();
+const consoleErrors = [];
+page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+page.on('pageerror', (e) => consoleErrors.push(e.message));
+
+try {
+  let first;
+  await test('page loads, lists styles and models, renders, no console errors', async () => {
+    first = await nextRender(page, () => page.goto(url + '/'));
+    assert.equal(first.response.status(), 200);
+    const styles = await page.$$eval('#style option', (o) => o.map((x) => x.value));
+    const schema = await (await fetch(url + '/api/v1/styles')).json();
+    for (const s of [...schema.styles, ...schema.presets]) assert.ok(styles.includes(s.name), `style ${s.name} missing`);
+    const models = await page.$$eval('#model option', (o) => o.map((x) => x.value));
+    for (const m of ['knot.obj', 'gear.obj', 'crate.gltf']) assert.ok(models.includes(m), `model ${m} missing`);
+    const controls = await page.$$eval('#params .param', (p) => p.length);
+    assert.equal(controls, schema.styles.find((s) => s.name === 'cel').params.length);
+    await page.waitForFunction(() => document.getElementById('render').naturalWidth > 0);
+    assert.deepEqual(consoleErrors, []);
+    await page.screenshot({ path: join(outputDir, 'desktop.png') });
+  });
+
+  await test('choosing a style renders in that style (request and decoded image)', async () => {
+    const { job, response } = await nextRender(page, () => page.selectOption('#style', 'pencil'), (b) => b.style === 'pencil');
+    assert.equal(response.status(), 200);
+    assert.equal(response.headers()['content-type'], 'image/png');
+    await page.waitForFunction(() => document.getElementById('render').dataset.style === 'pencil');
+    const stats = await imageStats(page);
+    assert.equal(stats.width, job.width);
+    assert.ok(stats.maxChroma <= 2, `pencil image is not greyscale (chroma ${stats.maxChroma})`);
+    assert.ok(stats.dark > 20 && stats.dark < 160, `pencil darkest value ${stats.dark}`);
+    const cel = await nextRender(page, () => page.selectOption('#style', 'gooch'), (b) => b.style === 'gooch');
+    assert.equal(cel.response.status(), 200);
+    await page.waitForFunction(() => document.getElementById('render').dataset.style === 'gooch');
+    assert.ok((await imageStats(page)).maxChroma > 60, 'gooch image has no warm/cool colour');
+  });
+
+  await test('dragging orbits the camera; previews while dragging, full size after', async () => {
+    const before = JSON.parse(await page.textContent('#json')).camera;
+    const box = await page.locator('#viewport').boundingBox();
+    const previews = [];
+    const listener = (r) => { if (r.url().endsWith('/api/v1/render')) previews.push(JSON.parse(r.postData())); };
+    page.on('request', listener);
+    const { job } = await nextRender(page, async () => {
+      await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+      await page.mouse.down();
+      for (let i = 1; i <= 8; ++i) await page.mouse.move(box.x + box.width / 2 + i * 15, box.y + box.height / 2 + i * 4);
+      await page.mouse.up();
+    });
+    page.off('request', listener);
+    assert.notEqual(job.camera.azimuth, before.azimuth, 'azimuth unchanged by dragging');
+    assert.notEqual(job.camera.elevation, before.elevation, 'elevation unchanged by dragging');
+    const small = previews.filter((p) => p.samples === 1);
+    assert.ok(small.length >= 1, 'no preview requests while dragging');
+    assert.ok(small[0].width < job.width, 'previews are not smaller than the final image');
+  });
+
+  await test('keyboard and wheel change the camera', async () => {
+    await page.focus('#viewport');
+    const before = JSON.parse(await page.textContent('#json')).camera;
+    const { job } = await nextRender(page, () => page.keyboard.press('ArrowRight'));
+    assert.equal(job.camera.azimuth, before.azimuth + 5);
+    const box = await page.locator('#viewport').boundingBox();
+    await page.mouse.move(box.x + 20, box.y + 20);
+    const zoomed = await nextRender(page, () => page.mouse.wheel(0, 200));
+    assert.ok(zoomed.job.camera.distance > job.camera.distance, 'wheel did not zoom out');
+  });
+
+  await test('stale responses never overwrite newer ones', async () => {
+    // Three style switches in a row: the image must end in the last one.
+    const last = nextRender(page, async () => {
+      await page.selectOption('#style', 'watercolor');
+      await page.selectOption('#style', 'cel-thesis-2');
+      await page.selectOption('#style', 'phong');
+    }, (b) => b.style === 'phong');
+    await last;
+    await page.waitForTimeout(1500);  // let any older response arrive
+    assert.equal(await page.getAttribute('#render', 'data-style'), 'phong');
+  });
+
+  await test('an invalid parameter shows the server message, not a broken image', async () => {
+    await nextRender(page, () => page.selectOption('#style', 'cel'), (b) => b.style === 'cel');
+    const { response } = await nextRender(page, async () => {
+      await page.fill('#param-line_width', '99');
+      await page.dispatchEvent('#param-line_width', 'change');
+    }, (b) => b.params && b.params.line_width === 99);
+    assert.equal(response.status(), 400);
+    await page.waitForSelector('#error:not([hidden])');
+    const message = await page.textContent('#error');
+    assert.match(message, /line_width/);
+    assert.match(message, /\[0, 24\]/);
+    assert.ok(await page.evaluate(() => document.getElementById('render').naturalWidth > 0), 'the previous image was lost');
+    await page.screenshot({ path: join(outputDir, 'error.png') });
+    await nextRender(page, () => page.click('#reset'));
+    await page.waitForSelector('#error[hidden]', { state: 'attached' });
+  });
+
+  await test('the copied curl command reproduces the same PNG bytes', async () => {
+    const { response } = await nextRender(page, async () => {
+      await page.fill('#seed', '7');
+      await page.dispatchEvent('#seed', 'change');
+    });
+    assert.equal(response.status(), 200);
+    await page.waitForFunction(() => JSON.parse(document.getElementById('json').textContent).seed === 7);
+    await page.waitForSelector('#spinner[hidden]', { state: 'attached' });
+    // The bytes the page holds (the blob behind the image and the download link).
+    const shown = Buffer.from(await page.evaluate(async () => {
+      const blob = await (await fetch(document.getElementById('download').href)).blob();
+      return [...new Uint8Array(await blob.arrayBuffer())];
+    }));
+    const curl = await page.textContent('#curl');
+    assert.match(curl, /^curl -s -X POST http:\/\/127\.0\.0\.1:\d+\/api\/v1\/render/);
+    const file = join(outputDir, 'curl.png');
+    rmSync(file, { force: true });
+    execFileSync('bash', ['-c', curl.replace('-o atelier.png', `-o ${file}`)]);
+    assert.ok(readFileSync(file).equals(shown), `curl output (${readFileSync(file).length} bytes) differs from the image in the page (${shown.length} bytes): ${curl}`);
+    const json = JSON.parse(await page.textContent('#json'));
+    assert.equal(json.seed, 7);
+  });
+
+  await test('compare mode shows one labelled image per chosen style; clicking picks it', async () => {
+    const chosen = await page.$$eval('#compare-styles input:checked', (x) => x.map((i) => i.value));
+    await page.click('#compare');
+    await page.waitForFunction((n) => {
+      const imgs = [...document.querySelectorAll('#compare-grid img')];
+      return imgs.length === n && imgs.every((i) => i.complete && i.naturalWidth > 0);
+    }, chosen.length, { timeout: 120000 });
+    const labels = await page.$$eval('#compare-grid figcaption', (c) => c.map((x) => x.textContent));
+    assert.deepEqual(labels, chosen);
+    await page.screenshot({ path: join(outputDir, 'compare.png'), fullPage: true });
+    const { job } = await nextRender(page, () => page.click('#compare-grid figure[data-style="watercolor"]'), (b) => b.style === 'watercolor');
+    assert.equal(await page.inputValue('#style'), 'watercolor');
+    assert.equal(job.style, 'watercolor');
+  });
+
+  await test('transparent background shows the checkerboard; download link is the PNG', async () => {
+    const { job } = await nextRender(page, () => page.check('#transparent'));
+    assert.equal(job.background, 'transparent');
+    const href = await page.getAttribute('#download', 'href');
+    assert.match(href, /^blob:/);
+    assert.match(await page.getAttribute('#download', 'download'), /\.png$/);
+  });
+
+  await test('phone width: no horizontal scrolling, controls usable', async () => {
+    const phone = await context.newPage();
+    await phone.setViewportSize({ width: 390, height: 844 });
+    await nextRender(phone, () => phone.goto(url + '/'));
+    const overflow = await phone.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+    assert.ok(overflow <= 1, `page is ${overflow}px wider than the phone`);
+    await phone.screenshot({ path: join(outputDir, 'phone.png'), fullPage: true });
+    await phone.close();
+  });
+
+  await test('no console errors during the whole session', async () => {
+    const real = consoleErrors.filter((e) => !/status of 400/.test(e));  // the deliberate invalid parameter
+    assert.deepEqual(real, []);
+  });
+} finally {
+  await browser.close();
+  server.kill('SIGTERM');
+}
+
+const failed = results.filter((r) => !r.ok);
+console.log(`${results.length - failed.length}/${results.length} browser tests passed; screenshots in ${outputDir}`);
+process.exit(failed.length ? 1 : 0);

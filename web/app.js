@@ -1,0 +1,365 @@
+// Atelier web client: picks a model and a style, builds parameter controls from the published
+// schema, orbits the camera with small previews while dragging, compares styles side by side,
+// and shows the exact request as curl and JSON. No build step; talks only to this server.
+'use strict';
+
+const $ = (id) => document.getElementById(id);
+const state = {
+  schema: null,          // GET /api/v1/styles
+  params: {},            // current values of the selected style's parameters
+  camera: { azimuth: 30, elevation: 20, distance: 1 },
+  generation: 0,         // increases with every request; older responses are dropped
+  controller: null,      // AbortController of the request in flight
+  objectUrl: null,
+  settleTimer: null,
+  lastJob: null,
+};
+
+function styleInfo(name) {
+  const s = state.schema.styles.find((x) => x.name === name);
+  if (s) return { style: s, preset: null };
+  const p = state.schema.presets.find((x) => x.name === name);
+  return p ? { style: state.schema.styles.find((x) => x.name === p.style), preset: p } : null;
+}
+
+function defaultsFor(name) {
+  const { style, preset } = styleInfo(name);
+  const values = {};
+  for (const p of style.params) values[p.name] = p.default;
+  if (preset) Object.assign(values, preset.params);
+  return values;
+}
+
+function buildParamControls() {
+  const name = $('style').value;
+  const { style, preset } = styleInfo(name);
+  $('style-description').textContent = (preset ? preset.description : style.description) || '';
+  state.params = defaultsFor(name);
+  const box = $('params');
+  box.replaceChildren();
+  for (const p of style.params) {
+    const row = document.createElement('div');
+    row.className = 'param';
+    const id = 'param-' + p.name;
+    const label = document.createElement('label');
+    label.htmlFor = id;
+    label.textContent = p.name.replaceAll('_', ' ') + (p.unit ? ` (${p.unit})` : '');
+    label.title = p.description;
+    row.append(label);
+    const value = document.createElement('div');
+    value.className = 'value';
+    const current = state.params[p.name];
+    const set = (v) => { state.params[p.name] = v; scheduleRender(false); };
+    if (p.type === 'number' || p.type === 'integer') {
+      const range = document.createElement('input');
+      range.type = 'range';
+      range.min = p.min; range.max = p.max;
+      range.step = p.type === 'integer' ? 1 : (p.max - p.min) / 200;
+      range.value = current;
+      range.setAttribute('aria-label', p.name);
+      const num = document.createElement('input');
+      num.type = 'number'; num.className = 'num'; num.id = id;
+      num.step = p.type === 'integer' ? 1 : 'any';
+      num.value = current;
+      range.addEventListener('input', () => { num.value = range.value; set(Number(range.value)); });
+      // The number box accepts anything: the server's validation message is what users see.
+      num.addEventListener('change', () => { range.value = num.value; set(num.value === '' ? num.value : Number(num.value)); });
+      value.append(range, num);
+    } else if (p.type === 'boolean') {
+      const box = document.createElement('input');
+      box.type = 'checkbox'; box.id = id; box.checked = !!current;
+      box.addEventListener('change', () => set(box.checked));
+      value.append(box);
+    } else if (p.type === 'color') {
+      const c = document.createElement('input');
+      c.type = 'color'; c.id = id; c.value = current;
+      c.addEventListener('input', () => set(c.value));
+      value.append(c);
+    } else if (p.type === 'enum') {
+      const sel = document.createElement('select');
+      sel.id = id;
+      for (const choice of p.choices) sel.append(new Option(choice, choice, false, choice === current));
+      sel.addEventListener('change', () => set(sel.value));
+      value.append(sel);
+    } else {  // number_list
+      const t = document.createElement('input');
+      t.type = 'text'; t.id = id; t.value = current.join(', ');
+      t.addEventListener('change', () => {
+        const items = t.value.split(',').map((x) => x.trim()).filter((x) => x !== '');
+        set(items.every((x) => !Number.isNaN(Number(x))) ? items.map(Number) : t.value);
+      });
+      value.append(t);
+    }
+    row.append(value);
+    box.append(row);
+  }
+}
+
+function job(preview) {
+  const width = Number($('width').value) || 640, height = Number($('height').value) || 480;
+  const scale = preview ? 0.35 : 1;
+  const { style, preset } = styleInfo($('style').value);
+  // Only parameters that differ from the style/preset defaults are sent: short, readable jobs.
+  const defaults = defaultsFor($('style').value), params = {};
+  for (const [k, v] of Object.entries(state.params))
+    if (JSON.stringify(v) !== JSON.stringify(defaults[k])) params[k] = v;
+  const j = {
+    model: $('model').value,
+    style: preset ? preset.name : style.name,
+    camera: { ...state.camera },
+    width: Math.max(16, Math.round(width * scale)),
+    height: Math.max(16, Math.round(height * scale)),
+    background: $('transparent').checked ? 'transparent' : $('background').value,
+    samples: preview ? 1 : Number($('samples').value),
+    seed: Number($('seed').value),
+  };
+  if (Object.keys(params).length) j.params = params;
+  return j;
+}
+
+function showRequest(j) {
+  state.lastJob = j;
+  const body = JSON.stringify(j);
+  $('json').textContent = JSON.stringify(j, null, 2);
+  $('curl').textContent = `curl -s -X POST ${location.origin}/api/v1/render -H 'Content-Type: application/json' -d '${body}' -o atelier.png`;
+}
+
+async function errorMessage(response) {
+  try {
+    const e = (await response.json()).error;
+    return e.field ? `${e.message}` : e.message;
+  } catch {
+    return `HTTP ${response.status}`;
+  }
+}
+
+async function render(preview) {
+  const generation = ++state.generation;
+  if (state.controller) state.controller.abort();
+  const controller = new AbortController();
+  state.controller = controller;
+  const j = job(preview);
+  if (!preview) showRequest(j);
+  $('spinner').hidden = false;
+  try {
+    const response = await fetch('/api/v1/render', {
+      method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(j), signal: controller.signal,
+    });
+    if (generation !== state.generation) return;  // a newer request owns the view
+    if (!response.ok) {
+      $('error').textContent = await errorMessage(response);
+      $('error').hidden = false;
+      return;
+    }
+    const blob = await response.blob();
+    if (generation !== state.generation) return;
+    if (state.objectUrl) URL.revokeObjectURL(state.objectUrl);
+    state.objectUrl = URL.createObjectURL(blob);
+    $('render').src = state.objectUrl;
+    $('render').dataset.style = j.style;
+    $('render').dataset.generation = String(generation);
+    $('download').href = state.objectUrl;
+    $('download').download = `${j.model.replace(/[^a-z0-9]+/gi, '-')}-${j.style}.png`;
+    $('error').hidden = true;
+    const timing = response.headers.get('Server-Timing') || '';
+    const total = [...timing.matchAll(/dur=([0-9.]+)/g)].reduce((a, m) => a + Number(m[1]), 0);
+    $('timing').textContent = `${preview ? 'preview' : `${j.width}x${j.height}`} in ${total.toFixed(0)} ms` +
+      (response.headers.get('X-Atelier-Cache') === 'hit' ? ' (cached)' : '');
+  } catch (e) {
+    if (e.name !== 'AbortError' && generation === state.generation) {
+      $('error').textContent = `Request failed: ${e.message}`;
+      $('error').hidden = false;
+    }
+  } finally {
+    if (generation === state.generation) $('spinner').hidden = true;
+  }
+}
+
+// Small previews while something changes continuously; the full image once it settles.
+function scheduleRender(continuous) {
+  updateCameraReadout();
+  clearTimeout(state.settleTimer);
+  if (continuous) render(true);
+  state.settleTimer = setTimeout(() => render(false), continuous ? 250 : 120);
+}
+
+function updateCameraReadout() {
+  const c = state.camera;
+  $('camera-readout').textContent = `azimuth ${c.azimuth.toFixed(0)}°, elevation ${c.elevation.toFixed(0)}°, distance ${c.distance.toFixed(2)}`;
+}
+
+function orbit(dAzimuth, dElevation) {
+  const c = state.camera;
+  c.azimuth = ((c.azimuth + dAzimuth) % 360 + 540) % 360 - 180;
+  c.elevation = Math.max(-89, Math.min(89, c.elevation + dElevation));
+}
+
+function zoom(factor) {
+  state.camera.distance = Math.max(0.2, Math.min(5, state.camera.distance * factor));
+}
+
+function setupViewport() {
+  const v = $('viewport');
+  const pointers = new Map();
+  let pinch = 0;
+  v.addEventListener('pointerdown', (e) => {
+    v.setPointerCapture(e.pointerId);
+    pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
+    v.classList.add('dragging');
+    v.focus();
+  });
+  v.addEventListener('pointermove', (e) => {
+    const last = pointers.get(e.pointerId);
+    if (!last) return;
+    if (pointers.size === 2) {
+      const [a, b] = [...pointers.values()];
+      const before = Math.hypot(a.x - b.x, a.y - b.y);
+      pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
+      const [c, d] = [...pointers.values()];
+      const after = Math.hypot(c.x - d.x, c.y - d.y);
+      if (pinch && before > 0) zoom(before / after);
+      pinch = after;
+    } else {
+      orbit(-(e.clientX - last.x) * 0.5, (e.clientY - last.y) * 0.5);
+      pointers.set(e.pointerId, { x: e.clientX, y: e.clientY });
+    }
+    scheduleRender(true);
+  });
+  const end = (e) => {
+    pointers.delete(e.pointerId);
+    pinch = 0;
+    if (!pointers.size) v.classList.remove('dragging');
+  };
+  v.addEventListener('pointerup', end);
+  v.addEventListener('pointercancel', end);
+  v.addEventListener('wheel', (e) => {
+    e.preventDefault();
+    zoom(e.deltaY > 0 ? 1.1 : 1 / 1.1);
+    scheduleRender(true);
+  }, { passive: false });
+  v.addEventListener('keydown', (e) => {
+    const step = e.shiftKey ? 15 : 5;
+    const keys = { ArrowLeft: () => orbit(-step, 0), ArrowRight: () => orbit(step, 0), ArrowUp: () => orbit(0, step),
+                   ArrowDown: () => orbit(0, -step), '+': () => zoom(1 / 1.1), '=': () => zoom(1 / 1.1), '-': () => zoom(1.1) };
+    if (keys[e.key]) {
+      e.preventDefault();
+      keys[e.key]();
+      scheduleRender(false);
+    }
+  });
+}
+
+async function compare() {
+  const names = [...document.querySelectorAll('#compare-styles input:checked')].map((x) => x.value);
+  const grid = $('compare-grid');
+  grid.replaceChildren();
+  grid.hidden = names.length === 0;
+  const base = job(false);
+  delete base.params;
+  base.width = Math.round(base.width / 2);
+  base.height = Math.round(base.height / 2);
+  await Promise.all(names.map(async (name) => {
+    const fig = document.createElement('figure');
+    fig.tabIndex = 0;
+    fig.dataset.style = name;
+    const img = document.createElement('img');
+    img.alt = `${name} render`;
+    const cap = document.createElement('figcaption');
+    cap.textContent = name;
+    fig.append(img, cap);
+    grid.append(fig);
+    const choose = () => { $('style').value = name; buildParamControls(); render(false); };
+    fig.addEventListener('click', choose);
+    fig.addEventListener('keydown', (e) => { if (e.key === 'Enter') choose(); });
+    const r = await fetch('/api/v1/render', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ ...base, style: name }) });
+    if (r.ok) img.src = URL.createObjectURL(await r.blob());
+    else cap.textContent = `${name}: ${await errorMessage(r)}`;
+  }));
+}
+
+async function upload(file) {
+  const bar = $('upload-progress');
+  bar.hidden = false;
+  bar.value = 0;
+  const form = new FormData();
+  form.append('file', file);
+  const xhr = new XMLHttpRequest();
+  xhr.open('POST', '/api/v1/models');
+  xhr.upload.onprogress = (e) => { if (e.lengthComputable) bar.value = (100 * e.loaded) / e.total; };
+  xhr.onload = async () => {
+    bar.hidden = true;
+    if (xhr.status === 201) {
+      const model = JSON.parse(xhr.responseText);
+      await loadModels(model.id);
+      render(false);
+    } else {
+      let message = `upload failed (HTTP ${xhr.status})`;
+      try { message = JSON.parse(xhr.responseText).error.message; } catch {}
+      $('error').textContent = message;
+      $('error').hidden = false;
+    }
+  };
+  xhr.onerror = () => { bar.hidden = true; $('error').textContent = 'upload failed'; $('error').hidden = false; };
+  xhr.send(form);
+}
+
+async function loadModels(select) {
+  const models = await (await fetch('/api/v1/models')).json();
+  const sel = $('model');
+  sel.replaceChildren(...models.models.map((m) => new Option(m.id, m.id)));
+  if (select) sel.value = select;
+  $('upload-box').hidden = !models.uploads;
+}
+
+async function copy(text, button) {
+  try {
+    await navigator.clipboard.writeText(text);
+    button.textContent = 'Copied';
+  } catch {
+    button.textContent = 'Select the text below';
+    $('curl').closest('details').open = true;
+  }
+  setTimeout(() => { button.textContent = button.id === 'copy-curl' ? 'Copy curl' : 'Copy JSON'; }, 1500);
+}
+
+async function main() {
+  const [health, schema] = await Promise.all([fetch('/api/v1/health').then((r) => r.json()), fetch('/api/v1/styles').then((r) => r.json())]);
+  state.schema = schema;
+  $('gl-info').textContent = `${health.gl.renderer} · ${health.workers} worker(s)`;
+  await loadModels();
+  const styleSel = $('style');
+  const styles = document.createElement('optgroup');
+  styles.label = 'Styles';
+  for (const s of schema.styles) styles.append(new Option(s.title || s.name, s.name));
+  const presets = document.createElement('optgroup');
+  presets.label = 'Presets';
+  for (const p of schema.presets) presets.append(new Option(p.name, p.name));
+  styleSel.append(styles, presets);
+  styleSel.value = schema.styles.some((s) => s.name === 'cel') ? 'cel' : schema.styles[0].name;
+  for (const name of [...schema.styles.map((s) => s.name), ...schema.presets.map((p) => p.name)]) {
+    const label = document.createElement('label');
+    const box = document.createElement('input');
+    box.type = 'checkbox';
+    box.value = name;
+    box.checked = schema.styles.some((s) => s.name === name);
+    label.append(box, ' ' + name);
+    $('compare-styles').append(label);
+  }
+  buildParamControls();
+  setupViewport();
+  styleSel.addEventListener('change', () => { buildParamControls(); render(false); });
+  $('model').addEventListener('change', () => render(false));
+  for (const id of ['width', 'height', 'background', 'transparent', 'samples', 'seed']) $(id).addEventListener('change', () => render(false));
+  $('reset').addEventListener('click', () => { buildParamControls(); render(false); });
+  $('compare').addEventListener('click', compare);
+  $('upload').addEventListener('change', (e) => { if (e.target.files[0]) upload(e.target.files[0]); });
+  $('copy-curl').addEventListener('click', (e) => copy($('curl').textContent, e.target));
+  $('copy-json').addEventListener('click', (e) => copy($('json').textContent, e.target));
+  updateCameraReadout();
+  render(false);
+}
+
+main().catch((e) => {
+  $('error').textContent = `Cannot reach the server: ${e.message}`;
+  $('error').hidden = false;
+});
