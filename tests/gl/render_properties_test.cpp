@@ -141,7 +141,7 @@ TEST(Framing, ImageIsTheSameAtAnyModelScale) {
       }
       scaled << line << "\n";
     }
-    const auto file = outputDir("framing") / ("gear-scaled.obj");
+    const auto file = processOutputDir("framing") / ("gear-scaled.obj");
     std::ofstream(file) << scaled.str();
     const auto scene = loadScene(file);
     const Image img = sharedRenderer().render(*scene, j).image;

@@ -17,7 +17,7 @@ namespace {
 // A finely tessellated, uniformly grey sphere (Kd 0.8, no texture).
 const Scene& sphere() {
   static std::shared_ptr<const Scene> scene = [] {
-    const auto dir = outputDir("styles");
+    const auto dir = processOutputDir("styles");
     std::ofstream(dir / "sphere.mtl") << "newmtl grey\nKd 0.8 0.8 0.8\nKs 0 0 0\n";
     std::ofstream obj(dir / "sphere.obj");
     obj << "mtllib sphere.mtl\nusemtl grey\n";

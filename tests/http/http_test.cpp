@@ -29,16 +29,16 @@ std::string sample(const std::string& name) {
 // A models directory with the samples, a corrupt model and a symlink pointing out of it.
 fs::path modelsDir() {
   static fs::path dir = [] {
-    fs::path d = outputDir("http-models");
+    fs::path d = processOutputDir("http-models");
     fs::remove_all(d);
     fs::create_directories(d / "sub");
     for (const char* f : {"knot.obj", "gear.obj", "crate.gltf", "crate.bin", "crate.png"})
       fs::copy_file(sample(f), d / f);
     fs::copy_file(sample("gear.obj"), d / "sub" / "gear-copy.obj");
     std::ofstream(d / "corrupt.glb") << "glTF\x02 this is not a binary glTF";
-    std::ofstream(outputDir("http-outside") / "secret.obj")
+    std::ofstream(processOutputDir("http-outside") / "secret.obj")
         << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
-    fs::create_symlink(outputDir("http-outside") / "secret.obj", d / "escape.obj");
+    fs::create_symlink(processOutputDir("http-outside") / "secret.obj", d / "escape.obj");
     return d;
   }();
   return dir;
@@ -131,7 +131,7 @@ TEST_F(Http, HealthStylesModelsOpenapiMetrics) {
 }
 
 TEST_F(Http, PostRenderIsByteIdenticalToTheCli) {
-  const fs::path out = outputDir("http") / "cli.png";
+  const fs::path out = processOutputDir("http") / "cli.png";
   const ProcessResult cli = runProcess(
       {atelierBinary().string(), "render", (modelsDir() / "knot.obj").string(), "-o", out.string(),
        "--style", "cel", "--size", "320x240", "--azimuth", "45", "--elevation", "10", "--param",
@@ -281,7 +281,7 @@ TEST(HttpServer, ConcurrentMixedRequestsAllGetTheirImage) {
 
 TEST(HttpServer, UploadsWhenAllowed) {
   ServerProcess s({"--models", modelsDir().string(), "--allow-upload", "--data-dir",
-                   outputDir("http-data").string(), "-q"});
+                   processOutputDir("http-data").string(), "-q"});
   httplib::Client c("127.0.0.1", s.port());
   c.set_read_timeout(60, 0);
   std::ifstream in(sample("gear.obj"));

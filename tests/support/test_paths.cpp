@@ -1,5 +1,9 @@
 #include "test_paths.hpp"
 
+#include <unistd.h>
+
+#include <string>
+
 namespace atelier::test {
 
 std::filesystem::path sourceDir() {
@@ -15,6 +19,9 @@ std::filesystem::path outputDir(const std::string& sub) {
   std::filesystem::path p = std::filesystem::path(ATELIER_TEST_OUTPUT) / sub;
   std::filesystem::create_directories(p);
   return p;
+}
+std::filesystem::path processOutputDir(const std::string& sub) {
+  return outputDir(sub + "-" + std::to_string(getpid()));
 }
 std::filesystem::path atelierBinary() {
   return ATELIER_BINARY;

@@ -48,7 +48,7 @@ TEST(Png, RejectsEmptyImageAndGarbage) {
 }
 
 TEST(WriteFileAtomic, WritesAndReplaces) {
-  const auto dir = test::outputDir("atomic");
+  const auto dir = test::processOutputDir("atomic");
   const auto file = dir / "out.bin";
   const std::vector<std::uint8_t> a = {1, 2, 3}, b = {4, 5};
   writeFileAtomic(file, a);

@@ -12,7 +12,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path writeModel(const std::string& name, const std::string& text) {
-  const fs::path p = test::outputDir("scene-import") / name;
+  const fs::path p = test::processOutputDir("scene-import") / name;
   std::ofstream(p, std::ios::binary) << text;
   return p;
 }
@@ -80,10 +80,10 @@ TEST(SceneImport, RejectsWhatCannotBeDrawn) {
             ErrorCode::kInvalidModel);
   EXPECT_EQ(importError(writeModel("binary.obj", std::string("\x00\xff\x13garbage\x00", 11))),
             ErrorCode::kInvalidModel);
-  EXPECT_EQ(importError(test::outputDir("scene-import") / "does-not-exist.obj", &msg),
+  EXPECT_EQ(importError(test::processOutputDir("scene-import") / "does-not-exist.obj", &msg),
             ErrorCode::kInvalidModel);
   EXPECT_NE(msg.find("no such file"), std::string::npos);
-  EXPECT_EQ(importError(test::outputDir("scene-import")), ErrorCode::kInvalidModel);
+  EXPECT_EQ(importError(test::processOutputDir("scene-import")), ErrorCode::kInvalidModel);
 }
 
 TEST(SceneImport, TriangleLimit) {

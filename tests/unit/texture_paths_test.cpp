@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 class TexturePaths : public ::testing::Test {
  protected:
   void SetUp() override {
-    base = test::outputDir("texture-paths");
+    base = test::processOutputDir("texture-paths");
     fs::remove_all(base);
     model = base / "model";
     fs::create_directories(model / "sub" / "deeper");
