@@ -29,7 +29,7 @@ echo "query: $query; $duration s per run; $(nproc) cores"
 printf "%-12s %10s %10s %10s %10s %10s\n" connections "req/s" "p50 ms" "p90 ms" "p99 ms" "errors"
 for c in "${connections[@]}"; do
   t=$(( c < 2 ? 1 : 2 ))
-  out=$(ATELIER_QUERY="$query" wrk -t"$t" -c"$c" -d"${duration}s" --latency --timeout 30s -s "$here/vary.lua" "http://127.0.0.1:$port" 2>&1)
+  out=$(ATELIER_SEED_BASE=$((c * 100000000)) ATELIER_QUERY="$query" wrk -t"$t" -c"$c" -d"${duration}s" --latency --timeout 30s -s "$here/vary.lua" "http://127.0.0.1:$port" 2>&1)
   rps=$(awk '/Requests\/sec/ {print $2}' <<<"$out")
   ms() { awk -v p="$1" '$1==p {v=$2; if (v ~ /us$/) {sub(/us/,"",v); v/=1000} else if (v ~ /ms$/) {sub(/ms/,"",v)} else if (v ~ /s$/) {sub(/s/,"",v); v*=1000}; printf "%.1f", v}' <<<"$out"; }
   errors=$(awk '/Non-2xx|Socket errors/ {print}' <<<"$out" | tr '\n' ' ')

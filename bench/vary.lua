@@ -1,5 +1,5 @@
 -- wrk script: every request a different camera/seed, so the response cache never answers and
--- each request is a real render. Threads get disjoint seed ranges.
+-- each request is a real render. Threads get disjoint seed ranges, runs disjoint ATELIER_SEED_BASEs.
 local threads = {}
 local next_id = 0
 
@@ -10,7 +10,7 @@ function setup(thread)
 end
 
 function init(args)
-  n = id * 10000000
+  n = (tonumber(os.getenv("ATELIER_SEED_BASE")) or 0) + id * 10000000
   base = os.getenv("ATELIER_QUERY") or "model=knot.obj&style=cel&width=512&height=512"
 end
 

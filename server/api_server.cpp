@@ -175,6 +175,9 @@ void ApiServer::routes() {
   s.new_task_queue = [threads = o.threads] {
     return new httplib::ThreadPool(static_cast<size_t>(threads));
   };
+  // Headers and body go out in separate writes; with Nagle on, the body waits for the
+  // client's delayed ACK (~40 ms per keep-alive request, measured with wrk).
+  s.set_tcp_nodelay(true);
   s.set_keep_alive_max_count(100);
   s.set_keep_alive_timeout(o.keepAliveSeconds);  // idle connections give their thread back
   s.set_read_timeout(5, 0);                      // slow clients are cut off

@@ -23,7 +23,9 @@ RenderPool::RenderPool(int workers, int encoders, std::size_t queueCapacity, GlC
   for (int i = 0; i < std::max(1, workers); ++i) {
     std::promise<GlInfo> ready;
     std::future<GlInfo> info = ready.get_future();
-    workers_.emplace_back(&RenderPool::workerLoop, this, std::move(ready), gl);
+    GlContextOptions mine = gl;
+    mine.slot = i;  // distinct software displays render in parallel
+    workers_.emplace_back(&RenderPool::workerLoop, this, std::move(ready), mine);
     try {
       glInfo_ = info.get();
     } catch (...) {

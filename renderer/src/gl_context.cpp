@@ -6,6 +6,7 @@
 #include <EGL/eglext.h>
 #include <GL/glew.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -89,7 +90,7 @@ bool isSoftwareDevice(EGLDeviceEXT device) {
 }
 
 // Display candidates in order of preference for the requested device.
-std::vector<Candidate> candidates(std::optional<int> requested) {
+std::vector<Candidate> candidates(std::optional<int> requested, int slot) {
   std::vector<Candidate> out;
   const std::vector<EGLDeviceEXT> devices = queryDevices();
   if (requested) {
@@ -116,6 +117,10 @@ std::vector<Candidate> candidates(std::optional<int> requested) {
     out.push_back({eglGetPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr),
                    "device " + std::to_string(i) + " (EGL_EXT_platform_device, software)"});
   }
+  const bool hardware = std::any_of(devices.begin(), devices.end(),
+                                    [](EGLDeviceEXT d) { return !isSoftwareDevice(d); });
+  if (!hardware && !out.empty() && slot > 0)
+    std::rotate(out.begin(), out.begin() + slot % static_cast<int>(out.size()), out.end());
   return out;
 }
 
@@ -139,7 +144,7 @@ std::unique_ptr<GlContext> GlContext::create(const GlContextOptions& options) {
   Egl& egl = *self->egl_;
 
   std::string lastError = "no EGL platform (need EGL_EXT_platform_device or Mesa surfaceless)";
-  for (const Candidate& c : candidates(requested)) {
+  for (const Candidate& c : candidates(requested, options.slot)) {
     EGLint major = 0, minor = 0;
     if (c.display == EGL_NO_DISPLAY || !eglInitialize(c.display, &major, &minor)) {
       lastError = "eglInitialize failed on " + c.platform + ": " + eglErrorName(eglGetError());

@@ -10,6 +10,11 @@ struct GlContextOptions {
   // EGL device index (as listed by eglQueryDevicesEXT). Unset: the ATELIER_EGL_DEVICE
   // environment variable, else the first hardware device, else Mesa's surfaceless platform.
   std::optional<int> device;
+  // Without a GPU, contexts on one EGL display share one llvmpipe rasteriser and serialise;
+  // slot N picks the N-th software display (surfaceless, then software devices, wrapping) so
+  // that several workers render in parallel (+17% with two, docs/PERFORMANCE.md). Ignored
+  // when a device is requested or a hardware device exists.
+  int slot = 0;
 };
 
 struct GlInfo {
