@@ -32,6 +32,19 @@ test-sanitize: deps
 	@cmake --build $(ASAN_BUILD) -j$(JOBS) --target atelier_unit_tests
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 $(ASAN_BUILD)/tests/atelier_unit_tests --gtest_brief=1
 
+# Benchmarks (not part of make test): the in-process renderer per style x model x size, the
+# server under load, its memory, and the peers when installed. Tables in build/bench/*.txt;
+# docs/PERFORMANCE.md holds the figures with the machine they came from.
+bench: deps
+	@scripts/install-bench-deps.sh
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DATELIER_BUILD_BENCH=ON $(CMAKE_FLAGS) > $(BUILD).configure.log || (cat $(BUILD).configure.log; exit 1)
+	@cmake --build $(BUILD) -j$(JOBS)
+	@mkdir -p $(BUILD)/bench
+	$(BUILD)/bench/atelier_render_bench --benchmark_out=$(BUILD)/bench/render.json --benchmark_out_format=json | tee $(BUILD)/bench/render.txt
+	bench/server_load.sh $(BUILD) 1 4 16 64 | tee $(BUILD)/bench/server.txt
+	bench/server_rss.sh $(BUILD) | tee $(BUILD)/bench/rss.txt
+	bench/peers.sh $(BUILD) | tee $(BUILD)/bench/peers.txt
+
 # Renders the bundled samples into build/samples/ (a first look without the server).
 demo: build
 	@mkdir -p $(BUILD)/samples

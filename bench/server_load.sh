@@ -4,7 +4,8 @@
 # requests. Needs wrk (apt-get install wrk; scripts/install-bench-deps.sh).
 #
 #   bench/server_load.sh [BUILD_DIR] [CONNECTIONS...]      e.g. bench/server_load.sh build 1 4 16 64
-# Environment: ATELIER_QUERY (default "model=knot.obj&style=cel&width=512&height=512"),
+# Environment: MODELS (directory served, default samples/), ATELIER_QUERY (default
+#              "model=knot.obj&style=cel&width=512&height=512"),
 #              DURATION (seconds per run, default 15), WORKERS (default: the server's default).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -16,7 +17,7 @@ duration=${DURATION:-15}
 command -v wrk >/dev/null || { echo "server_load: wrk is not installed (scripts/install-bench-deps.sh)" >&2; exit 1; }
 
 port=$((20000 + RANDOM % 20000))
-args=(serve --models "$here/../samples" --port "$port" --quiet)
+args=(serve --models "${MODELS:-$here/../samples}" --port "$port" --quiet)
 [ -n "${WORKERS:-}" ] && args+=(--workers "$WORKERS")
 "$build/cli/atelier" "${args[@]}" > /tmp/atelier-load-$port.log 2>&1 &
 pid=$!

@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "atelier/error.hpp"
 #include "atelier/gl_context.hpp"
@@ -111,21 +112,36 @@ RenderJob buildJob(const RenderOptions& o) {
 int run(const RenderOptions& o) {
   const RenderJob job = buildJob(o);
   const auto t0 = std::chrono::steady_clock::now();
+  GlContextOptions glOptions;
+  if (o.gpu >= 0) glOptions.device = o.gpu;
+  // The import (CPU only) and the EGL/GL start-up overlap: each takes tens of milliseconds.
   std::shared_ptr<const Scene> scene;
+  std::unique_ptr<GlContext> context;
+  double importMs = 0, contextMs = 0;
   {
     QuietStderr quiet;
-    scene = loadScene(o.model);
+    std::exception_ptr importError, glError;
+    std::thread importer([&] {
+      try {
+        scene = loadScene(o.model);
+      } catch (...) {
+        importError = std::current_exception();
+      }
+      importMs = msSince(t0);
+    });
+    try {
+      context = GlContext::create(glOptions);
+    } catch (...) {
+      glError = std::current_exception();
+    }
+    contextMs = msSince(t0);
+    importer.join();
+    if (importError) std::rethrow_exception(importError);  // a bad model is reported first
+    if (glError) std::rethrow_exception(glError);
   }
-  const double importMs = msSince(t0);
   if (!o.quiet)
     for (const std::string& w : scene->warnings)
       std::fprintf(stderr, "atelier: warning: %s: %s\n", o.model.c_str(), w.c_str());
-
-  const auto t1 = std::chrono::steady_clock::now();
-  GlContextOptions glOptions;
-  if (o.gpu >= 0) glOptions.device = o.gpu;
-  auto context = GlContext::create(glOptions);
-  const double contextMs = msSince(t1);
   RenderResult result;
   {
     Renderer renderer(*context);
