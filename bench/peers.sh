@@ -40,9 +40,14 @@ printf "%-44s %8.3f s\n" "warm atelier serve, one cel request (miss)" "$warm"
 hit=$(for i in $(seq 20); do curl -sf -o /dev/null -w '%{time_total}\n' "http://127.0.0.1:$port/api/v1/render?model=$id&style=cel&width=800&height=600&seed=1"; done | median)
 printf "%-44s %8.3f s\n" "warm atelier serve, repeated request (hit)" "$hit"
 
-if command -v f3d >/dev/null && command -v xvfb-run >/dev/null; then
-  f3d=$(measure f3d xvfb-run -a f3d --output "$out/f.png" --resolution 800,600 "$model")
-  printf "%-44s %8.3f s\n" "f3d --output (xvfb-run)" "$f3d"
+if command -v f3d >/dev/null && command -v Xvfb >/dev/null; then
+  # One X server for every run, started beforehand: f3d's own time, not Xvfb's start-up.
+  Xvfb :97 -screen 0 1024x768x24 >/dev/null 2>&1 &
+  xvfb=$!
+  sleep 1
+  f3d=$(DISPLAY=:97 measure f3d f3d --output "$out/f.png" --resolution 800,600 "$model")
+  kill $xvfb 2>/dev/null
+  printf "%-44s %8.3f s\n" "f3d --output (running Xvfb)" "$f3d"
   printf "  ratios: atelier cold / f3d = %.2f; f3d / warm request = %.1fx\n" "$(echo "$atelier / $f3d" | bc -l)" "$(echo "$f3d / $warm" | bc -l)"
 else
   echo "f3d: not installed (apt-get install f3d xvfb)"
