@@ -31,6 +31,7 @@ add_library(atelier_renderer STATIC
   src/renderer.cpp
   src/procedural_textures.cpp
   src/outline_pass.cpp
+  src/band_uniforms.cpp
   src/style_catalogue.cpp
   src/style_registry.cpp
   src/job_json.cpp

@@ -6,7 +6,7 @@
 
 #include "atelier/error.hpp"
 #include "atelier/styles.hpp"
-#include "bands.hpp"
+#include "band_uniforms.hpp"
 #include "procedural.hpp"
 
 namespace atelier {
@@ -15,12 +15,7 @@ namespace {
 BandTable presetBands(const std::string& preset) {
   const ResolvedStyle r = resolveStyle(preset, {});
   EXPECT_EQ(r.style, "cel");
-  BandTable t;
-  t.mode = bandModeFromName(r.params.choice("band_mode"));
-  t.values = r.params.list("bands");
-  t.edges = r.params.list("band_edges");
-  t.feather = r.params.number("band_feather");
-  return t;
+  return bandTableFromParams(r.style, r.params);
 }
 
 // Thesis variant 1: if (i < .25) 0; else if (i < .5) .25; else if (i < .75) .5; else .75

@@ -1,17 +1,13 @@
 // cel: toon shading with a band table and lines. The thesis's three cel variants are presets
 // of it (styles/cel-thesis-*.json); the defaults are the improved look.
 #include "atelier/error.hpp"
-#include "bands.hpp"
+#include "band_uniforms.hpp"
 #include "outline_pass.hpp"
 #include "style.hpp"
 
 namespace atelier {
 
 namespace {
-
-glm::vec3 linear(glm::vec3 srgb) {
-  return glm::pow(srgb, glm::vec3(2.2f));
-}
 
 class CelStyle final : public Style {
  public:
@@ -72,26 +68,17 @@ class CelStyle final : public Style {
   const StyleInfo& info() const override { return info_; }
 
   void render(StyleContext& c, const ParamSet& p) const override {
-    const std::vector<double>& bands = p.list("bands");
-    std::vector<double> edges = p.list("band_edges");
-    const std::string mode = p.choice("band_mode");
-    if (mode != "nearest" && edges.size() + 1 != bands.size())
-      throw Error(ErrorCode::kInvalidArgument, "style 'cel' parameter 'band_edges' must have " +
-                                                   std::to_string(bands.size() - 1) +
-                                                   " numbers (one fewer than bands)");
+    const BandTable bands = bandTableFromParams("cel", p);
     const std::string outline = p.choice("outline");
     const std::string spec = p.choice("specular");
-    const unsigned outputs = (outline == "none" || outline == "facing") ? kGColor : kGColor | kGNormalDepth | kGSurface;
+    const unsigned outputs =
+        (outline == "none" || outline == "facing") ? kGColor : kGColor | kGNormalDepth | kGSurface;
     const GBuffer g = c.drawScene("cel.frag", outputs, [&](const gl::Program& prog) {
-      prog.set("uBandMode", static_cast<int>(bandModeFromName(mode)));
-      prog.set("uBandCount", static_cast<int>(bands.size()));
-      prog.setArray("uBandValues", bands, 8);
-      prog.setArray("uBandEdges", edges, 8, 2.0f);
-      prog.set("uBandFeather", p.number("band_feather"));
+      setBandUniforms(prog, bands);
       prog.set("uTextureBlur", p.integer("texture_blur"));
       prog.set("uCelAmbient", p.number("ambient"));
       prog.set("uShading", p.choice("shading") == "tint" ? 1 : 0);
-      prog.set("uShadeColor", linear(p.color("shade_color")));
+      prog.set("uShadeColor", srgbToLinear(p.color("shade_color")));
       prog.set("uSpecularMode", spec == "none"           ? 0
                                 : spec == "phong"        ? 1
                                 : spec == "phong_banded" ? 2
@@ -101,10 +88,10 @@ class CelStyle final : public Style {
       prog.set("uSpecularHardness", p.number("specular_hardness"));
       prog.set("uRim", p.number("rim"));
       prog.set("uRimWidth", p.number("rim_width"));
-      prog.set("uRimColor", linear(p.color("rim_color")));
+      prog.set("uRimColor", srgbToLinear(p.color("rim_color")));
       prog.set("uFacingOutline", outline == "facing");
       prog.set("uFacingThreshold", p.number("facing_threshold"));
-      prog.set("uFacingColor", linear(p.color("line_color")));
+      prog.set("uFacingColor", srgbToLinear(p.color("line_color")));
     });
     if (outputs == kGColor) {
       c.present(g.color);

@@ -49,17 +49,18 @@ class PencilStyle final : public Style {
 
   void render(StyleContext& c, const ParamSet& p) const override {
     const bool thesis = p.choice("shading") == "thesis";
-    const GBuffer g = c.drawScene("pencil.frag", kGColor | kGNormalDepth | kGSurface, [&](const gl::Program& prog) {
-      c.bindProcedural(prog, 1);
-      prog.set("uMode", thesis ? 1 : 0);
-      prog.set("uSurfaceStrokes", p.choice("stroke_space") == "surface");
-      prog.set("uStrokeAngle", p.number("stroke_angle") * M_PI / 180.0);
-      prog.set("uStrokeScale", p.number("stroke_scale"));
-      prog.set("uContrast", p.number("contrast"));
-      prog.set("uGrain", p.number("grain"));
-      prog.set("uTint", p.number("tint"));
-      prog.set("uDarkest", p.number("darkest"));
-    });
+    const GBuffer g = c.drawScene(
+        "pencil.frag", kGColor | kGNormalDepth | kGSurface, [&](const gl::Program& prog) {
+          c.bindProcedural(prog, 1);
+          prog.set("uMode", thesis ? 1 : 0);
+          prog.set("uSurfaceStrokes", p.choice("stroke_space") == "surface");
+          prog.set("uStrokeAngle", p.number("stroke_angle") * M_PI / 180.0);
+          prog.set("uStrokeScale", p.number("stroke_scale"));
+          prog.set("uContrast", p.number("contrast"));
+          prog.set("uGrain", p.number("grain"));
+          prog.set("uTint", p.number("tint"));
+          prog.set("uDarkest", p.number("darkest"));
+        });
     EdgeSettings e;
     e.creaseDegrees = p.number("crease_angle");
     const GLuint edges = detectEdges(c, g, e);

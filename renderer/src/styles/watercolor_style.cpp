@@ -4,15 +4,12 @@
 #include <cmath>
 
 #include "atelier/error.hpp"
+#include "band_uniforms.hpp"
 #include "style.hpp"
 
 namespace atelier {
 
 namespace {
-
-glm::vec3 linear(glm::vec3 srgb) {
-  return glm::pow(srgb, glm::vec3(2.2f));
-}
 
 class WatercolorStyle final : public Style {
  public:
@@ -58,20 +55,11 @@ class WatercolorStyle final : public Style {
   const StyleInfo& info() const override { return info_; }
 
   void render(StyleContext& c, const ParamSet& p) const override {
-    const std::vector<double>& bands = p.list("bands");
-    const std::vector<double>& edges = p.list("band_edges");
-    if (edges.size() + 1 != bands.size())
-      throw Error(ErrorCode::kInvalidArgument,
-                  "style 'watercolor' parameter 'band_edges' must have " +
-                      std::to_string(bands.size() - 1) + " numbers (one fewer than bands)");
+    const BandTable bands = bandTableFromParams("watercolor", p);
     const GBuffer g = c.drawScene("watercolor.frag", kGColor, [&](const gl::Program& prog) {
-      prog.set("uBandMode", 0);
-      prog.set("uBandCount", static_cast<int>(bands.size()));
-      prog.setArray("uBandValues", bands, 8);
-      prog.setArray("uBandEdges", edges, 8, 2.0f);
-      prog.set("uBandFeather", p.number("band_feather"));
+      setBandUniforms(prog, bands);
       prog.set("uTextureBlur", p.integer("texture_blur"));
-      prog.set("uShadeColor", linear(p.color("shade_color")));
+      prog.set("uShadeColor", srgbToLinear(p.color("shade_color")));
       prog.set("uShadeMix", p.number("shade_mix"));
     });
     GLuint color = g.color;
