@@ -43,12 +43,14 @@ std::filesystem::path millionSphere() {
   for (int r = 0; r <= rings; ++r)
     for (int s = 0; s < segments; ++s) {
       const double t = M_PI * r / rings, p = 2 * M_PI * s / segments;
-      obj << "v " << std::sin(t) * std::cos(p) << ' ' << std::cos(t) << ' ' << std::sin(t) * std::sin(p) << '\n';
+      obj << "v " << std::sin(t) * std::cos(p) << ' ' << std::cos(t) << ' '
+          << std::sin(t) * std::sin(p) << '\n';
     }
   for (int r = 0; r < rings; ++r)
     for (int s = 0; s < segments; ++s) {
       const int a = r * segments + s + 1, b = r * segments + (s + 1) % segments + 1;
-      obj << "f " << a << ' ' << b << ' ' << b + segments << '\n' << "f " << a << ' ' << b + segments << ' ' << a + segments << '\n';
+      obj << "f " << a << ' ' << b << ' ' << b + segments << '\n'
+          << "f " << a << ' ' << b + segments << ' ' << a + segments << '\n';
     }
   return path;
 }
@@ -56,11 +58,13 @@ std::filesystem::path millionSphere() {
 std::filesystem::path modelPath(const std::string& name) {
   if (name == "knot") return std::filesystem::path(ATELIER_SOURCE_DIR) / "samples/knot.obj";
   if (name == "wuson") return "/usr/share/assimp/models/OBJ/WusonOBJ.obj";
-  if (name == "engine") return "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+  if (name == "engine")
+    return "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
   return millionSphere();
 }
 
-void renderCase(benchmark::State& state, const std::string& style, const std::string& model, int size) {
+void renderCase(benchmark::State& state, const std::string& style, const std::string& model,
+                int size) {
   Shared& s = shared();
   auto& scene = s.scenes[model];
   if (!scene) {
@@ -80,7 +84,8 @@ void renderCase(benchmark::State& state, const std::string& style, const std::st
     const RenderResult r = s.renderer->render(*scene, job);
     const auto t = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(encodePng(r.image));
-    encode += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    encode +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
     draw += r.timings.drawMs;
     readback += r.timings.readbackMs;
   }
@@ -98,8 +103,9 @@ void registerAll() {
   for (const std::string& style : styles)
     for (const char* model : {"knot", "wuson", "engine", "sphere1m"})
       for (int size : {512, 1024, 2048})
-        benchmark::RegisterBenchmark((style + "/" + model + "/" + std::to_string(size)).c_str(),
-                                     [=](benchmark::State& st) { renderCase(st, style, model, size); })
+        benchmark::RegisterBenchmark(
+            (style + "/" + model + "/" + std::to_string(size)).c_str(),
+            [=](benchmark::State& st) { renderCase(st, style, model, size); })
             ->Unit(benchmark::kMillisecond)
             ->MinTime(0.3);
 }

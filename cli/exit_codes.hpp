@@ -16,20 +16,13 @@ enum ExitCode : int {
 
 inline int exitCodeFor(ErrorCode code) {
   switch (code) {
-    case ErrorCode::kInvalidArgument:
-      return kExitUsage;
-    case ErrorCode::kInvalidModel:
-      return kExitInvalidModel;
-    case ErrorCode::kGlUnavailable:
-      return kExitNoGl;
-    case ErrorCode::kLimitExceeded:
-      return kExitLimit;
-    case ErrorCode::kNotFound:
-      return kExitUsage;
-    case ErrorCode::kIo:
-      return kExitIo;
-    case ErrorCode::kInternal:
-      return kExitInternal;
+    case ErrorCode::kInvalidArgument: return kExitUsage;
+    case ErrorCode::kInvalidModel: return kExitInvalidModel;
+    case ErrorCode::kGlUnavailable: return kExitNoGl;
+    case ErrorCode::kLimitExceeded: return kExitLimit;
+    case ErrorCode::kNotFound: return kExitUsage;
+    case ErrorCode::kIo: return kExitIo;
+    case ErrorCode::kInternal: return kExitInternal;
   }
   return kExitInternal;
 }

@@ -128,7 +128,8 @@ Run addServeCommand(CLI::App& app) {
       ->envname("ATELIER_KEEP_ALIVE")
       ->capture_default_str();
   // ATELIER_EGL_DEVICE is read by the GL layer itself (for every command).
-  cmd->add_option("--gpu", o->gpu, "EGL device index (default: ATELIER_EGL_DEVICE, else the first GPU)");
+  cmd->add_option("--gpu", o->gpu,
+                  "EGL device index (default: ATELIER_EGL_DEVICE, else the first GPU)");
   cmd->add_flag("-q,--quiet", s.quiet, "No per-request log lines")->envname("ATELIER_QUIET");
   return [o] { return run(*o); };
 }
