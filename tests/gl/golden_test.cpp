@@ -14,6 +14,11 @@ struct GoldenCase {
   RenderJob job;
 };
 
+// Test names and failure messages show the case's name, not its bytes.
+void PrintTo(const GoldenCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
 RenderJob job(int w, int h, double azimuth, double elevation) {
   RenderJob j;
   j.width = w;
