@@ -2,7 +2,11 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <fstream>
@@ -358,6 +362,34 @@ TEST(HttpServer, QueueFullGives429AndTimeoutsGive504) {
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 504) << r->body;
   EXPECT_EQ(json::parse(r->body)["error"]["code"], "timeout");
+}
+
+// Idle connections (opened, never sending a request) hold HTTP threads only until the read
+// timeout: with more of them than threads, a real client is still served.
+TEST(HttpServer, IdleConnectionsDoNotStarveTheServer) {
+  ServerProcess s({"--models", modelsDir().string(), "--threads", "4", "--keep-alive", "2", "-q"});
+  std::vector<int> idle;
+  for (int i = 0; i < 12; ++i) {
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(s.port()));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    idle.push_back(fd);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  httplib::Client c("127.0.0.1", s.port());
+  c.set_connection_timeout(30, 0);
+  c.set_read_timeout(30, 0);
+  auto r = c.Get("/api/v1/health");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(r) << "no answer while 12 idle connections hold 4 threads";
+  EXPECT_EQ(r->status, 200);
+  // Three rounds of 4 idle connections, each cut after the 5 s read timeout, at most.
+  EXPECT_LT(seconds, 20.0);
+  for (int fd : idle) close(fd);
 }
 
 TEST(HttpServer, SigtermDuringLoadDrainsAndExitsZero) {
