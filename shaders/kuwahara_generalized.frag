@@ -10,6 +10,7 @@ out vec4 outColor;
 uniform sampler2D uInput;  // premultiplied colour
 uniform vec2 uSize;
 uniform int uRadius;
+uniform int uStep;         // tap spacing: large radii sample a sparse grid (cost stays ~81 taps)
 uniform float uSharpness;  // q
 
 const float PI = 3.14159265;
@@ -26,12 +27,13 @@ void main() {
   ivec2 p = ivec2(gl_FragCoord.xy), last = ivec2(uSize) - 1;
   float r = float(uRadius);
   const vec4 ka = vec4(0.0, 1.0, 2.0, 3.0), kb = vec4(4.0, 5.0, 6.0, 7.0);
-  for (int y = -uRadius; y <= uRadius; ++y)
-    for (int x = -uRadius; x <= uRadius; ++x) {
-      vec2 o = vec2(x, y);
+  int n = uRadius / uStep;
+  for (int y = -n; y <= n; ++y)
+    for (int x = -n; x <= n; ++x) {
+      vec2 o = vec2(x, y) * float(uStep);
       float d2 = dot(o, o);
       if (d2 > (r + 0.5) * (r + 0.5)) continue;
-      vec4 c = texelFetch(uInput, clamp(p + ivec2(x, y), ivec2(0), last), 0);
+      vec4 c = texelFetch(uInput, clamp(p + ivec2(o), ivec2(0), last), 0);
       vec3 c2 = c.rgb * c.rgb;
       float g = exp(-2.0 * d2 / (r * r));
       vec4 wa, wb;

@@ -73,6 +73,9 @@ class WatercolorStyle final : public Style {
       color = c.pass("kuwahara_generalized.frag", {{"uInput", color}}, GL_RGBA8,
                      [&](const gl::Program& prog) {
                        prog.set("uRadius", radius);
+                       // Past 4 px the window is sampled on a sparse grid: 2048-pixel images
+                       // went from 529 taps per pixel (10.6 s) to at most 81.
+                       prog.set("uStep", std::max(1, (radius + 3) / 4));
                        prog.set("uSharpness", 8.0);
                      });
     }
