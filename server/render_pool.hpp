@@ -72,9 +72,6 @@ class RenderPool {
   std::deque<Item> queue_;
   bool stopping_ = false;
 
-  struct Encode {
-    std::function<void()> work;
-  };
   std::mutex encodeMutex_;
   std::condition_variable encodeWake_;
   std::deque<std::function<void()>> encodeQueue_;
