@@ -1,6 +1,14 @@
 #include "atelier/error.hpp"
 
+#include <cstdio>
+
 namespace atelier {
+
+std::string numberText(double value) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", value);
+  return buf;
+}
 
 const char* errorCodeName(ErrorCode code) {
   switch (code) {

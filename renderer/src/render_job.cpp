@@ -33,16 +33,10 @@ int hexDigit(char c) {
   return -1;
 }
 
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 void checkRange(const char* name, double v, double lo, double hi) {
   if (!std::isfinite(v) || v < lo || v > hi)
-    invalid(std::string(name) + " must be in [" + number(lo) + ", " + number(hi) + "], got " +
-            number(v));
+    invalid(std::string(name) + " must be in [" + numberText(lo) + ", " + numberText(hi) +
+            "], got " + numberText(v));
 }
 
 }  // namespace

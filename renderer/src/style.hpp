@@ -79,8 +79,12 @@ class StyleContext {
 class Style {
  public:
   virtual ~Style() = default;
-  virtual const StyleInfo& info() const = 0;
+  // Name, description and parameter schema; set by the style's constructor.
+  const StyleInfo& info() const { return info_; }
   virtual void render(StyleContext& context, const ParamSet& params) const = 0;
+
+ protected:
+  StyleInfo info_;
 };
 
 // Every registered style (style_registry.cpp), in display order.

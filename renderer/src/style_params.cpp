@@ -11,12 +11,6 @@ namespace atelier {
 
 namespace {
 
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 [[noreturn]] void invalid(const std::string& style, const ParamSpec& spec,
                           const std::string& what) {
   throw Error(ErrorCode::kInvalidArgument,
@@ -24,7 +18,8 @@ std::string number(double v) {
 }
 
 std::string rangeText(const ParamSpec& s) {
-  return "[" + number(s.min) + ", " + number(s.max) + "]" + (s.unit.empty() ? "" : " " + s.unit);
+  return "[" + numberText(s.min) + ", " + numberText(s.max) + "]" +
+         (s.unit.empty() ? "" : " " + s.unit);
 }
 
 bool parseDouble(const std::string& text, double& out) {
@@ -41,9 +36,9 @@ double checkedNumber(const std::string& style, const ParamSpec& spec, const Para
     invalid(style, spec, "must be a number in " + rangeText(spec));
   }
   if (!std::isfinite(v) || v < spec.min || v > spec.max)
-    invalid(style, spec, "must be in " + rangeText(spec) + ", got " + number(v));
+    invalid(style, spec, "must be in " + rangeText(spec) + ", got " + numberText(v));
   if (spec.type == ParamType::kInteger && v != std::floor(v))
-    invalid(style, spec, "must be an integer in " + rangeText(spec) + ", got " + number(v));
+    invalid(style, spec, "must be an integer in " + rangeText(spec) + ", got " + numberText(v));
   return v;
 }
 
@@ -107,7 +102,7 @@ ParamValue convert(const std::string& style, const ParamSpec& spec, const ParamI
                     std::to_string(values.size()));
       for (double d : values)
         if (!std::isfinite(d) || d < spec.min || d > spec.max)
-          invalid(style, spec, "items must be in " + rangeText(spec) + ", got " + number(d));
+          invalid(style, spec, "items must be in " + rangeText(spec) + ", got " + numberText(d));
       return values;
     }
   }

@@ -16,6 +16,9 @@ enum class ErrorCode {
   kInternal,         // a bug: GL error, failed invariant
 };
 
+// A number as error messages show it ("%g": 8192, 0.25, 1e-06).
+std::string numberText(double value);
+
 // Short stable name of a code ("invalid_model", ...), used in messages and JSON.
 const char* errorCodeName(ErrorCode code);
 

@@ -65,7 +65,6 @@ class CelStyle final : public Style {
                     "facing outlines: faces with N.V below this are painted in line_color"));
     addLineParams(p, 2.5, "darker", {0.0f, 0.0f, 0.0f});
   }
-  const StyleInfo& info() const override { return info_; }
 
   void render(StyleContext& c, const ParamSet& p) const override {
     const BandTable bands = bandTableFromParams("cel", p);
@@ -107,9 +106,6 @@ class CelStyle final : public Style {
     e.hard = e.source != EdgeSource::kGBuffer;  // the thesis's detectors threshold hard
     c.present(drawLines(c, g.color, detectEdges(c, g, e), lineSettings(c, p)));
   }
-
- private:
-  StyleInfo info_;
 };
 
 }  // namespace

@@ -27,7 +27,6 @@ class GoochStyle final : public Style {
                             "Normals turning by more than this draw a crease line"));
     addLineParams(p, 2.0, "color", {0.0f, 0.0f, 0.0f});
   }
-  const StyleInfo& info() const override { return info_; }
 
   void render(StyleContext& c, const ParamSet& p) const override {
     const GBuffer g = c.drawScene("gooch.frag", kGColor | kGNormalDepth | kGSurface,
@@ -42,9 +41,6 @@ class GoochStyle final : public Style {
     e.creaseDegrees = p.number("crease_angle");
     c.present(drawLines(c, g.color, detectEdges(c, g, e), lineSettings(c, p)));
   }
-
- private:
-  StyleInfo info_;
 };
 
 }  // namespace

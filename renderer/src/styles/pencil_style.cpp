@@ -45,7 +45,6 @@ class PencilStyle final : public Style {
                             "Normals turning by more than this draw a line"));
     p.push_back(numberParam("paper", 0.6, 0, 1, "", "How much the paper's grain shades the sheet"));
   }
-  const StyleInfo& info() const override { return info_; }
 
   void render(StyleContext& c, const ParamSet& p) const override {
     const bool thesis = p.choice("shading") == "thesis";
@@ -77,9 +76,6 @@ class PencilStyle final : public Style {
                        prog.set("uPaperTone", p.number("paper"));
                      }));
   }
-
- private:
-  StyleInfo info_;
 };
 
 }  // namespace

@@ -16,7 +16,6 @@ class PhongStyle final : public Style {
         numberParam("specular", 1.0, 0, 4, "", "Multiplies the material's specular colour"));
     info_.params.push_back(boolParam("texture", true, "Use the model's base-colour textures"));
   }
-  const StyleInfo& info() const override { return info_; }
 
   void render(StyleContext& c, const ParamSet& p) const override {
     const GBuffer g = c.drawScene("phong.frag", kGColor, [&](const gl::Program& prog) {
@@ -25,9 +24,6 @@ class PhongStyle final : public Style {
     });
     c.present(g.color);
   }
-
- private:
-  StyleInfo info_;
 };
 
 }  // namespace

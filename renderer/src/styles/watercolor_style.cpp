@@ -52,7 +52,6 @@ class WatercolorStyle final : public Style {
     p.push_back(colorParam("paper_color", {0.98f, 0.96f, 0.9f},
                            "Paper colour (multiplies the background)"));
   }
-  const StyleInfo& info() const override { return info_; }
 
   void render(StyleContext& c, const ParamSet& p) const override {
     const BandTable bands = bandTableFromParams("watercolor", p);
@@ -105,9 +104,6 @@ class WatercolorStyle final : public Style {
                        prog.set("uDilution", p.number("dilution"));
                      }));
   }
-
- private:
-  StyleInfo info_;
 };
 
 }  // namespace
