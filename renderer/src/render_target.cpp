@@ -60,13 +60,15 @@ RenderTarget::RenderTarget(int width, int height, int samples, std::vector<GLenu
         msaaColors_.emplace_back();
         continue;
       }
-      gl::Renderbuffer rb = gl::makeRenderbuffer();
-      glBindRenderbuffer(GL_RENDERBUFFER, rb.id());
-      glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, formats_[i], width, height);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i),
-                                GL_RENDERBUFFER, rb.id());
-      msaaColors_.push_back(std::move(rb));
+      gl::Texture tex = gl::makeTexture();
+      glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, tex.id());
+      glTexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, formats_[i], width, height,
+                              GL_TRUE);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i),
+                             GL_TEXTURE_2D_MULTISAMPLE, tex.id(), 0);
+      msaaColors_.push_back(std::move(tex));
     }
+    glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
     glBindRenderbuffer(GL_RENDERBUFFER, depth_.id());
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_.id());
@@ -112,21 +114,40 @@ void RenderTarget::bindForDrawing() const {
   glViewport(0, 0, width_, height_);
 }
 
-void RenderTarget::resolve(unsigned mask) const {
+void RenderTarget::resolve(unsigned mask, const gl::Program& resolver, GLuint emptyVao) const {
   if (samples_ <= 1) return;
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, msaaFbo_.id());
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_.id());
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
+  glViewport(0, 0, width_, height_);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  std::vector<GLenum> buffers = drawBuffers(formats_);
+  unsigned present = 0;
   for (size_t i = 0; i < formats_.size(); ++i) {
-    if (!(mask & (1u << i)) || formats_[i] == GL_NONE) continue;
-    const GLenum attachment = GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i);
-    glReadBuffer(attachment);
-    glDrawBuffers(1, &attachment);
-    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
-                      GL_NEAREST);
+    if (formats_[i] == GL_NONE || !(mask & (1u << i))) {
+      buffers[i] = GL_NONE;  // left as it was
+      continue;
+    }
+    present |= 1u << i;
+    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+    glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, msaaColors_[i].id());
   }
-  const auto buffers = drawBuffers(formats_);
   glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glUseProgram(resolver.id());
+  const char* names[] = {"uSamples0", "uSamples1", "uSamples2", "uSamples3"};
+  for (int i = 0; i < 4; ++i) resolver.set(names[i], i);
+  resolver.set("uSampleCount", samples_);
+  resolver.set("uMask", static_cast<int>(present));
+  glBindVertexArray(emptyVao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  for (size_t i = 0; i < formats_.size(); ++i) {
+    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+    glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
+  }
+  glActiveTexture(GL_TEXTURE0);
+  const auto all = drawBuffers(formats_);
+  glDrawBuffers(static_cast<GLsizei>(all.size()), all.data());
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // The framebuffer the scene is drawn into: colour attachments of given formats plus depth,
-// multisampled (then resolved into single-sampled textures) or drawn into the textures
-// directly when samples = 1.
+// multisampled (then resolved into single-sampled textures by a shader pass) or drawn into the
+// textures directly when samples = 1.
 #include <vector>
 
 #include "gl_resources.hpp"
@@ -23,8 +23,10 @@ class RenderTarget {
 
   // Binds the framebuffer to draw into, enables every attachment, sets the viewport.
   void bindForDrawing() const;
-  // Resolves the multisampled attachments selected by `mask` (bit i = attachment i).
-  void resolve(unsigned mask) const;
+  // Resolves the multisampled attachments selected by `mask` (bit i = attachment i) with
+  // `resolver` (shaders/resolve.frag, drawn as one triangle from `emptyVao`). Leaves the
+  // program, vertex array and framebuffer unbound and texture unit 0 active.
+  void resolve(unsigned mask, const gl::Program& resolver, GLuint emptyVao) const;
   // The single-sampled texture of attachment i.
   GLuint texture(int i) const { return textures_[i].id(); }
 
@@ -32,7 +34,7 @@ class RenderTarget {
   int width_, height_, samples_;
   std::vector<GLenum> formats_;
   gl::Framebuffer msaaFbo_;
-  std::vector<gl::Renderbuffer> msaaColors_;
+  std::vector<gl::Texture> msaaColors_;  // GL_TEXTURE_2D_MULTISAMPLE
   gl::Renderbuffer depth_;
   gl::Framebuffer fbo_;  // the textures; drawn into directly when samples == 1
   std::vector<gl::Texture> textures_;

@@ -210,7 +210,7 @@ class Frame final : public StyleContext {
     nextUnit_ = 1;  // unit 0 is the material texture
     if (uniforms) uniforms(program);
     gpu_.draw(program, view_.view, scene_);
-    target.resolve(outputs);
+    target.resolve(outputs, r_.program("fullscreen.vert", "resolve.frag"), r_.emptyVao.id());
     gl::checkError(fragmentShader.c_str());
 
     GBuffer g;
