@@ -18,11 +18,16 @@ BandTable bandTableFromParams(const std::string& style, const ParamSet& p) {
   return t;
 }
 
+gl::ShaderSource::Defines bandDefines(const BandTable& t) {
+  return {{"BAND_MODE", static_cast<int>(t.mode)},
+          {"BAND_COUNT", static_cast<int>(t.values.size())},
+          {"BAND_FEATHERED", t.feather > 0 ? 1 : 0}};
+}
+
 void setBandUniforms(const gl::Program& program, const BandTable& t) {
-  program.set("uBandMode", static_cast<int>(t.mode));
-  program.set("uBandCount", static_cast<int>(t.values.size()));
-  program.setArray("uBandValues", t.values, 8);
-  program.setArray("uBandEdges", t.edges, 8, 2.0f);  // padding edges above any intensity
+  const int count = static_cast<int>(t.values.size());
+  program.setArray("uBandValues", t.values, count);
+  program.setArray("uBandEdges", t.edges, count, 2.0f);  // padding edges above any intensity
   program.set("uBandFeather", t.feather);
 }
 

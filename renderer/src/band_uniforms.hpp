@@ -13,7 +13,10 @@ namespace atelier {
 // Throws Error(kInvalidArgument) naming `style` when band_edges is not one shorter than bands.
 BandTable bandTableFromParams(const std::string& style, const ParamSet& params);
 
-// uBandMode, uBandCount, uBandValues, uBandEdges, uBandFeather.
+// BAND_MODE, BAND_COUNT and BAND_FEATHERED for a shader including bands.glsl.
+gl::ShaderSource::Defines bandDefines(const BandTable& table);
+
+// uBandValues, uBandEdges, uBandFeather (the program must be built with bandDefines(table)).
 void setBandUniforms(const gl::Program& program, const BandTable& table);
 
 // A colour parameter (sRGB) as the linear value shaders light with.

@@ -73,8 +73,19 @@ std::string expandIncludes(std::string_view file, int depth = 0) {
   return out;
 }
 
-GLuint compile(GLenum stage, std::string_view file) {
-  const std::string source = expandIncludes(file);
+// Inserts the defines after the first line (GLSL requires #version to come first).
+std::string withDefines(std::string source, const ShaderSource::Defines& defines) {
+  if (defines.empty()) return source;
+  std::string lines;
+  for (const auto& [name, value] : defines)
+    lines += "#define " + name + " " + std::to_string(value) + "\n";
+  const size_t firstLineEnd = source.find('\n');
+  source.insert(firstLineEnd == std::string::npos ? source.size() : firstLineEnd + 1, lines);
+  return source;
+}
+
+GLuint compile(GLenum stage, std::string_view file, const ShaderSource::Defines& defines = {}) {
+  const std::string source = withDefines(expandIncludes(file), defines);
   const GLuint shader = glCreateShader(stage);
   const GLchar* text = source.data();
   const GLint length = static_cast<GLint>(source.size());
@@ -95,11 +106,19 @@ GLuint compile(GLenum stage, std::string_view file) {
 
 }  // namespace
 
-Program::Program(std::string_view vertexFile, std::string_view fragmentFile) {
+std::string ShaderSource::key() const {
+  if (defines.empty()) return file;
+  std::string k = file + "[";
+  for (size_t i = 0; i < defines.size(); ++i)
+    k += (i ? "," : "") + defines[i].first + "=" + std::to_string(defines[i].second);
+  return k + "]";
+}
+
+Program::Program(std::string_view vertexFile, const ShaderSource& fragment) {
   const GLuint vs = compile(GL_VERTEX_SHADER, vertexFile);
   GLuint fs = 0;
   try {
-    fs = compile(GL_FRAGMENT_SHADER, fragmentFile);
+    fs = compile(GL_FRAGMENT_SHADER, fragment.file, fragment.defines);
   } catch (...) {
     glDeleteShader(vs);
     throw;
@@ -117,8 +136,8 @@ Program::Program(std::string_view vertexFile, std::string_view fragmentFile) {
     glGetProgramiv(program_.id(), GL_INFO_LOG_LENGTH, &size);
     std::string log(static_cast<size_t>(std::max(size, 1)), '\0');
     glGetProgramInfoLog(program_.id(), size, nullptr, log.data());
-    throw Error(ErrorCode::kInternal, "program " + std::string(vertexFile) + "+" +
-                                          std::string(fragmentFile) + ": " + firstLine(log));
+    throw Error(ErrorCode::kInternal, "program " + std::string(vertexFile) + "+" + fragment.key() +
+                                          ": " + firstLine(log));
   }
 }
 

@@ -63,12 +63,28 @@ Framebuffer makeFramebuffer();
 Renderbuffer makeRenderbuffer();
 Sampler makeSampler();
 
+// A fragment shader file (name as in shaders/) with compile-time switches, each inserted as
+// `#define NAME VALUE` after its #version line. Modes are compiled in rather than branched on
+// a uniform because llvmpipe executes both sides of every branch, uniform ones included
+// (edges.frag at 800x600: 20 ms with a uniform mode switch, 9 ms with a #define).
+struct ShaderSource {
+  using Defines = std::vector<std::pair<std::string, int>>;
+  ShaderSource(const char* f) : file(f) {}  // implicit: a plain file name is a source
+  ShaderSource(std::string f) : file(std::move(f)) {}
+  ShaderSource(std::string f, Defines d) : file(std::move(f)), defines(std::move(d)) {}
+  // "file" or "file[NAME=VALUE,...]": names the variant (program cache key, profiling).
+  std::string key() const;
+
+  std::string file;
+  Defines defines;
+};
+
 // A linked program built from embedded shader files (names as in shaders/).
 // Throws Error(kInternal) with the compiler's first log line when compiling or linking fails.
 class Program {
  public:
   Program() = default;
-  Program(std::string_view vertexFile, std::string_view fragmentFile);
+  Program(std::string_view vertexFile, const ShaderSource& fragment);
   GLuint id() const { return program_.id(); }
   // Location of a uniform, -1 when unused (setting -1 is a no-op in GL).
   GLint uniform(const char* name) const { return glGetUniformLocation(program_.id(), name); }

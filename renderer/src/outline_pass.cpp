@@ -5,14 +5,14 @@
 namespace atelier {
 
 GLuint detectEdges(StyleContext& c, const GBuffer& g, const EdgeSettings& e) {
-  return c.pass("edges.frag",
+  const gl::ShaderSource shader("edges.frag", {{"EDGE_SOURCE", static_cast<int>(e.source)},
+                                               {"EDGE_METHOD", static_cast<int>(e.method)},
+                                               {"EDGE_HARD", e.hard ? 1 : 0}});
+  return c.pass(shader,
                 {{"uColor", g.color}, {"uNormalDepth", g.normalDepth}, {"uSurface", g.surface}},
                 GL_RGBA8, [&](const gl::Program& p) {
-                  p.set("uSource", static_cast<int>(e.source));
-                  p.set("uMethod", static_cast<int>(e.method));
                   p.set("uThreshold", e.threshold);
                   p.set("uCreaseCos", std::cos(e.creaseDegrees * M_PI / 180.0));
-                  p.set("uHard", e.hard);
                 });
 }
 

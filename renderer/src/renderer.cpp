@@ -59,8 +59,8 @@ struct Renderer::Impl {
   explicit Impl(GlContext& c)
       : context(c), emptyVao(gl::makeVertexArray()), readFbo(gl::makeFramebuffer()) {}
 
-  const gl::Program& program(const std::string& vertex, const std::string& fragment) {
-    const std::string key = vertex + "+" + fragment;
+  const gl::Program& program(const std::string& vertex, const gl::ShaderSource& fragment) {
+    const std::string key = vertex + "+" + fragment.key();
     auto it = programs.find(key);
     if (it == programs.end()) it = programs.emplace(key, gl::Program(vertex, fragment)).first;
     return it->second;
@@ -166,9 +166,9 @@ class Frame final : public StyleContext {
   int samplesUsed() const { return samples_; }
   GLuint presented() const { return presented_; }
 
-  GBuffer drawScene(const std::string& fragmentShader, unsigned outputs,
+  GBuffer drawScene(const gl::ShaderSource& fragmentShader, unsigned outputs,
                     const Uniforms& uniforms) override {
-    PassTimer timer(fragmentShader);
+    PassTimer timer(fragmentShader.key());
     outputs |= kGColor;  // coverage lives in the colour's alpha
     std::vector<GLenum> formats;
     for (int i = 0; i < 4; ++i)
@@ -210,8 +210,9 @@ class Frame final : public StyleContext {
     nextUnit_ = 1;  // unit 0 is the material texture
     if (uniforms) uniforms(program);
     gpu_.draw(program, view_.view, scene_);
-    target.resolve(outputs, r_.program("fullscreen.vert", "resolve.frag"), r_.emptyVao.id());
-    gl::checkError(fragmentShader.c_str());
+    const char* resolver = outputs == kGColor ? "resolve_color.frag" : "resolve.frag";
+    target.resolve(outputs, r_.program("fullscreen.vert", resolver), r_.emptyVao.id());
+    gl::checkError(fragmentShader.file.c_str());
 
     GBuffer g;
     const auto tex = [&](int i) { return (outputs & (1u << i)) ? target.texture(i) : 0u; };
@@ -222,9 +223,9 @@ class Frame final : public StyleContext {
     return g;
   }
 
-  GLuint pass(const std::string& fragmentShader, Inputs inputs, GLenum format,
+  GLuint pass(const gl::ShaderSource& fragmentShader, Inputs inputs, GLenum format,
               const Uniforms& uniforms) override {
-    PassTimer timer(fragmentShader);
+    PassTimer timer(fragmentShader.key());
     PooledTexture& out = r_.acquire(width(), height(), format);
     glBindFramebuffer(GL_FRAMEBUFFER, out.fbo.id());
     glViewport(0, 0, width(), height());
@@ -250,7 +251,7 @@ class Frame final : public StyleContext {
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glBindVertexArray(0);
     glActiveTexture(GL_TEXTURE0);
-    gl::checkError(fragmentShader.c_str());
+    gl::checkError(fragmentShader.file.c_str());
     return out.texture.id();
   }
 

@@ -46,17 +46,18 @@ class StyleContext {
   // never below `minimum` pixels (so lines never vanish on small images).
   double scaledPixels(double atReference, double minimum) const;
 
-  // Draws the scene with shaders/mesh.vert + `fragmentShader` into the G-buffer outputs in
+  // Draws the scene with shaders/mesh.vert + `fragmentShader` (a file, or a file with
+  // defines) into the G-buffer outputs in
   // `outputs` (a GBufferOutput mask) and returns the resolved textures. Light, camera and
   // material uniforms are set; `uniforms` sets the style's own.
-  virtual GBuffer drawScene(const std::string& fragmentShader, unsigned outputs,
+  virtual GBuffer drawScene(const gl::ShaderSource& fragmentShader, unsigned outputs,
                             const Uniforms& uniforms) = 0;
 
   // A full-screen pass: shaders/fullscreen.vert + `fragmentShader`, each input texture bound
   // to its sampler uniform, writing a new texture of `format` (GL_RGBA8, GL_RGBA16F) at the
   // output size. uTexel (1/size) and uSize are set. Returns the texture, valid until the
   // frame ends.
-  virtual GLuint pass(const std::string& fragmentShader, Inputs inputs, GLenum format,
+  virtual GLuint pass(const gl::ShaderSource& fragmentShader, Inputs inputs, GLenum format,
                       const Uniforms& uniforms = {}) = 0;
 
   // Paper, noise and hatching textures for the job's seed (bound by name by bindProcedural).

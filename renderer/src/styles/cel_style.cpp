@@ -72,23 +72,26 @@ class CelStyle final : public Style {
     const std::string spec = p.choice("specular");
     const unsigned outputs =
         (outline == "none" || outline == "facing") ? kGColor : kGColor | kGNormalDepth | kGSurface;
-    const GBuffer g = c.drawScene("cel.frag", outputs, [&](const gl::Program& prog) {
+    gl::ShaderSource shader("cel.frag", bandDefines(bands));
+    shader.defines.insert(shader.defines.end(),
+                          {{"CEL_TINT", p.choice("shading") == "tint" ? 1 : 0},
+                           {"CEL_SPECULAR", spec == "none"           ? 0
+                                            : spec == "phong"        ? 1
+                                            : spec == "phong_banded" ? 2
+                                                                     : 3},
+                           {"CEL_RIM", p.number("rim") > 0 ? 1 : 0},
+                           {"CEL_FACING", outline == "facing" ? 1 : 0}});
+    const GBuffer g = c.drawScene(shader, outputs, [&](const gl::Program& prog) {
       setBandUniforms(prog, bands);
       prog.set("uTextureBlur", p.integer("texture_blur"));
       prog.set("uCelAmbient", p.number("ambient"));
-      prog.set("uShading", p.choice("shading") == "tint" ? 1 : 0);
       prog.set("uShadeColor", srgbToLinear(p.color("shade_color")));
-      prog.set("uSpecularMode", spec == "none"           ? 0
-                                : spec == "phong"        ? 1
-                                : spec == "phong_banded" ? 2
-                                                         : 3);
       prog.set("uSpecularScale", p.number("specular_scale"));
       prog.set("uSpecularSize", p.number("specular_size"));
       prog.set("uSpecularHardness", p.number("specular_hardness"));
       prog.set("uRim", p.number("rim"));
       prog.set("uRimWidth", p.number("rim_width"));
       prog.set("uRimColor", srgbToLinear(p.color("rim_color")));
-      prog.set("uFacingOutline", outline == "facing");
       prog.set("uFacingThreshold", p.number("facing_threshold"));
       prog.set("uFacingColor", srgbToLinear(p.color("line_color")));
     });

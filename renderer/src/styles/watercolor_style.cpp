@@ -55,7 +55,8 @@ class WatercolorStyle final : public Style {
 
   void render(StyleContext& c, const ParamSet& p) const override {
     const BandTable bands = bandTableFromParams("watercolor", p);
-    const GBuffer g = c.drawScene("watercolor.frag", kGColor, [&](const gl::Program& prog) {
+    const gl::ShaderSource shader("watercolor.frag", bandDefines(bands));
+    const GBuffer g = c.drawScene(shader, kGColor, [&](const gl::Program& prog) {
       setBandUniforms(prog, bands);
       prog.set("uTextureBlur", p.integer("texture_blur"));
       prog.set("uShadeColor", srgbToLinear(p.color("shade_color")));
