@@ -1,6 +1,8 @@
 #version 330 core
 // Widens an edge mask into anti-aliased lines of uWidth pixels and draws them over the colour
 // (premultiplied), in a fixed colour or a darker shade of the region under the line.
+// #defines (outline_pass.cpp): OUTLINE_REACH = ceil(uWidth / 2 - 0.5), the farthest tap with
+// any weight (a constant bound unrolls the loop); OUTLINE_DARKER 1 = the darker shade.
 in vec2 vUv;
 out vec4 outColor;
 
@@ -9,7 +11,12 @@ uniform sampler2D uEdges;
 uniform vec2 uTexel;
 uniform float uWidth;      // pixels
 uniform vec3 uLineColor;   // sRGB
-uniform bool uDarkerShade;
+#ifndef OUTLINE_REACH
+#define OUTLINE_REACH 1
+#endif
+#ifndef OUTLINE_DARKER
+#define OUTLINE_DARKER 0
+#endif
 uniform float uDarken;     // darker shade = region colour * uDarken
 uniform float uOpacity;
 
@@ -17,13 +24,12 @@ uniform vec2 uSize;
 
 void main() {
   float radius = 0.5 * uWidth;
-  int reach = int(ceil(radius - 0.5));  // farther taps have zero weight
   ivec2 p = ivec2(gl_FragCoord.xy);
   ivec2 last = ivec2(uSize) - 1;
   float coverage = 0.0;
   ivec2 source = p;
-  for (int y = -reach; y <= reach; ++y)
-    for (int x = -reach; x <= reach; ++x) {
+  for (int y = -OUTLINE_REACH; y <= OUTLINE_REACH; ++y)
+    for (int x = -OUTLINE_REACH; x <= OUTLINE_REACH; ++x) {
       float w = clamp(radius + 0.5 - length(vec2(x, y)), 0.0, 1.0);
       ivec2 q = clamp(p + ivec2(x, y), ivec2(0), last);
       float e = texelFetch(uEdges, q, 0).r * w;
@@ -34,10 +40,11 @@ void main() {
     }
   coverage *= uOpacity;
   vec4 base = texelFetch(uColor, p, 0);
+#if OUTLINE_DARKER
+  vec4 region = texelFetch(uColor, source, 0);
+  vec3 line = region.a > 0.0 ? region.rgb / region.a * uDarken : uLineColor;
+#else
   vec3 line = uLineColor;
-  if (uDarkerShade) {
-    vec4 region = texelFetch(uColor, source, 0);
-    line = region.a > 0.0 ? region.rgb / region.a * uDarken : uLineColor;
-  }
+#endif
   outColor = vec4(line, 1.0) * coverage + base * (1.0 - coverage);
 }

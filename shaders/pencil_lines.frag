@@ -13,12 +13,16 @@ uniform vec2 uTexel;
 uniform vec2 uSize;
 uniform vec4 uBackground;  // rgb, 1 opaque / 0 transparent
 uniform float uWidth;      // pixels
-uniform int uStrokes;
+#ifndef PENCIL_STROKES  // strokes per outline (a #define: the loop unrolls)
+#define PENCIL_STROKES 2
+#endif
+#ifndef PENCIL_DARK_STROKES  // thesis: outlines drawn with the dark stroke texture
+#define PENCIL_DARK_STROKES 0
+#endif
 uniform float uWobble;     // pixels
 uniform float uPressure;   // 0-1 darkness of one stroke
 uniform float uGrain;
 uniform float uDarkest;
-uniform bool uDarkStrokes; // thesis: outlines drawn with the dark stroke texture
 uniform float uPaperTone;  // how much the paper's grain shades the sheet
 
 float dilated(vec2 uv, float radius) {
@@ -36,8 +40,7 @@ void main() {
   vec2 frag = vUv * uSize;
   float paper = paperAt(frag);
   float untouched = 1.0;
-  for (int k = 0; k < 4; ++k) {
-    if (k >= uStrokes) break;
+  for (int k = 0; k < PENCIL_STROKES; ++k) {
     vec2 seed = vec2(0.37, 0.71) * float(k + 1);
     vec2 wobble = vec2(texture(uNoiseLow, frag / 900.0 + seed).r, texture(uNoiseLow, frag / 900.0 + seed.yx).r) - 0.5;
     vec2 offset = (wobble * 2.0 * uWobble + (seed - 0.5) * uWobble * 0.6) * uTexel;
@@ -48,10 +51,10 @@ void main() {
   float line = 1.0 - untouched;
   line *= mix(1.0, smoothstep(0.1, 0.7, paper) * 1.3, uGrain);
   float lineValue = uDarkest;
-  if (uDarkStrokes) {
-    vec2 uv = frag / (256.0 * max(uGrainScale, 0.2));
-    lineValue = max(uDarkest, 1.0 - hatchDarkest(uv));
-  }
+#if PENCIL_DARK_STROKES
+  vec2 uv = frag / (256.0 * max(uGrainScale, 0.2));
+  lineValue = max(uDarkest, 1.0 - hatchDarkest(uv));
+#endif
 
   vec4 drawing = texture(uColor, vUv);
   if (uBackground.a > 0.5) drawing += vec4(uBackground.rgb, 1.0) * (1.0 - drawing.a);

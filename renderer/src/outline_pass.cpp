@@ -1,5 +1,6 @@
 #include "outline_pass.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace atelier {
@@ -17,11 +18,14 @@ GLuint detectEdges(StyleContext& c, const GBuffer& g, const EdgeSettings& e) {
 }
 
 GLuint drawLines(StyleContext& c, GLuint color, GLuint edgeMask, const LineSettings& l) {
-  return c.pass("outline.frag", {{"uColor", color}, {"uEdges", edgeMask}}, GL_RGBA8,
+  // Taps farther than this have zero weight (see outline.frag).
+  const int reach = std::max(0, static_cast<int>(std::ceil(0.5 * l.widthPx - 0.5)));
+  const gl::ShaderSource shader(
+      "outline.frag", {{"OUTLINE_REACH", reach}, {"OUTLINE_DARKER", l.darkerShade ? 1 : 0}});
+  return c.pass(shader, {{"uColor", color}, {"uEdges", edgeMask}}, GL_RGBA8,
                 [&](const gl::Program& p) {
                   p.set("uWidth", l.widthPx);
                   p.set("uLineColor", l.color);
-                  p.set("uDarkerShade", l.darkerShade);
                   p.set("uDarken", l.darken);
                   p.set("uOpacity", l.opacity);
                 });

@@ -48,11 +48,12 @@ class PencilStyle final : public Style {
 
   void render(StyleContext& c, const ParamSet& p) const override {
     const bool thesis = p.choice("shading") == "thesis";
-    const GBuffer g = c.drawScene(
-        "pencil.frag", kGColor | kGNormalDepth | kGSurface, [&](const gl::Program& prog) {
+    const gl::ShaderSource scene(
+        "pencil.frag", {{"PENCIL_MODE", thesis ? 1 : 0},
+                        {"PENCIL_SURFACE", p.choice("stroke_space") == "surface" ? 1 : 0}});
+    const GBuffer g =
+        c.drawScene(scene, kGColor | kGNormalDepth | kGSurface, [&](const gl::Program& prog) {
           c.bindProcedural(prog, 1);
-          prog.set("uMode", thesis ? 1 : 0);
-          prog.set("uSurfaceStrokes", p.choice("stroke_space") == "surface");
           prog.set("uStrokeAngle", p.number("stroke_angle") * M_PI / 180.0);
           prog.set("uStrokeScale", p.number("stroke_scale"));
           prog.set("uContrast", p.number("contrast"));
@@ -63,16 +64,17 @@ class PencilStyle final : public Style {
     EdgeSettings e;
     e.creaseDegrees = p.number("crease_angle");
     const GLuint edges = detectEdges(c, g, e);
-    c.present(c.pass("pencil_lines.frag", {{"uColor", g.color}, {"uEdges", edges}}, GL_RGBA8,
+    const gl::ShaderSource lines("pencil_lines.frag",
+                                 {{"PENCIL_STROKES", p.integer("outline_strokes")},
+                                  {"PENCIL_DARK_STROKES", thesis ? 1 : 0}});
+    c.present(c.pass(lines, {{"uColor", g.color}, {"uEdges", edges}}, GL_RGBA8,
                      [&](const gl::Program& prog) {
                        c.bindProcedural(prog, 2);
                        prog.set("uWidth", c.scaledPixels(p.number("outline_width"), 1.0));
-                       prog.set("uStrokes", p.integer("outline_strokes"));
                        prog.set("uWobble", c.scaledPixels(p.number("outline_wobble"), 0.0));
                        prog.set("uPressure", p.number("outline_pressure"));
                        prog.set("uGrain", p.number("grain"));
                        prog.set("uDarkest", p.number("darkest"));
-                       prog.set("uDarkStrokes", thesis);
                        prog.set("uPaperTone", p.number("paper"));
                      }));
   }
