@@ -1,4 +1,13 @@
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
-add_executable(atelier main.cpp render_command.cpp info_command.cpp styles_command.cpp serve_command.cpp
-                       huge_pages.cpp)
-target_link_libraries(atelier PRIVATE atelier_server atelier_renderer CLI11::CLI11 nlohmann_json::nlohmann_json)
+# atelier-bin is the program; `atelier` (launcher.c) starts it with huge pages for malloc.
+add_executable(atelier-bin main.cpp render_command.cpp info_command.cpp styles_command.cpp
+                           serve_command.cpp)
+target_link_libraries(atelier-bin PRIVATE atelier_server atelier_renderer CLI11::CLI11
+                                          nlohmann_json::nlohmann_json)
+
+add_executable(atelier launcher.c)
+# Static and without the project's sanitizer flags: it must start in about a millisecond.
+set_property(TARGET atelier PROPERTY COMPILE_OPTIONS -Wall -Wextra)
+set_property(TARGET atelier PROPERTY LINK_OPTIONS -static)
+set_target_properties(atelier PROPERTIES LINKER_LANGUAGE C)
+add_dependencies(atelier atelier-bin)

@@ -5,11 +5,9 @@
 
 #include "commands.hpp"
 #include "exit_codes.hpp"
-#include "huge_pages.hpp"
 
 int main(int argc, char** argv) {
   using namespace atelier::cli;
-  restartWithHugePages(argv);
   CLI::App app{"Atelier: renders 3D models into PNG images in artistic styles."};
   app.name("atelier");
   app.require_subcommand(1, 1);

@@ -6,5 +6,5 @@ COPY scripts/install-deps.sh /tmp/install-deps.sh
 RUN /tmp/install-deps.sh && rm -rf /var/lib/apt/lists/*
 WORKDIR /opt/atelier
 COPY . .
-RUN make build && install -m 0755 build/cli/atelier /usr/local/bin/atelier
+RUN make build && install -m 0755 build/cli/atelier build/cli/atelier-bin /usr/local/bin/
 ENTRYPOINT ["atelier"]
