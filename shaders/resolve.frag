@@ -1,25 +1,60 @@
 #version 330 core
-// Multisample resolve of the scene's attachments in one pass: each output is the mean of its
-// samples (what glBlitFramebuffer gives). A shader because llvmpipe builds its blit shaders anew
-// in every process, outside Mesa's disk cache: ~60 ms of a cold render; this one is cached.
-// resolve_color.frag is the colour-only variant.
-#include "resolve_samples.glsl"
+// Resolves the scene's multisampled attachments into single-sampled textures in one pass.
+// Colour, albedo and surface: the mean of the samples (what glBlitFramebuffer gives). Normal +
+// depth: the samples hold the normal encoded in RGBA8 and the depth is the depth buffer's, so
+// this writes the mean of (normal, view depth / bounding radius) over the samples, each
+// weighted by its coverage (colour alpha): the G-buffer convention of gbuffer_read.glsl.
+// A shader rather than a blit: llvmpipe builds its blit shaders anew in every process, outside
+// Mesa's disk cache (~60 ms of a cold render), and a blit cannot decode normals or depth.
+// #defines (renderer.cpp): RESOLVE_MASK, bit i = resolve attachment i; RESOLVE_SAMPLES.
+#ifndef RESOLVE_MASK
+#define RESOLVE_MASK 1
+#endif
+#ifndef RESOLVE_SAMPLES
+#define RESOLVE_SAMPLES 4
+#endif
 
-uniform sampler2DMS uSamples0;
-uniform sampler2DMS uSamples1;
-uniform sampler2DMS uSamples2;
-uniform sampler2DMS uSamples3;
-uniform int uMask;  // bit i: attachment i is present and wanted
+uniform sampler2DMS uSamples0;  // colour (alpha = coverage)
+uniform sampler2DMS uSamples1;  // albedo
+uniform sampler2DMS uSamples2;  // normal * 0.5 + 0.5
+uniform sampler2DMS uSamples3;  // surface
+uniform sampler2DMS uDepthSamples;
+uniform vec4 uDepthUnproject;   // projection[2][2], [3][2], [2][3], [3][3]
+uniform float uDepthScale;      // 1 / bounding radius
 
 layout(location = 0) out vec4 out0;
 layout(location = 1) out vec4 out1;
 layout(location = 2) out vec4 out2;
 layout(location = 3) out vec4 out3;
 
+// View-space distance in bounding radii from a window-space depth (perspective or parallel).
+float viewDepth(float windowDepth) {
+  float z = windowDepth * 2.0 - 1.0;
+  float zView = (uDepthUnproject.y - z * uDepthUnproject.w) /
+                (z * uDepthUnproject.z - uDepthUnproject.x);
+  return -zView * uDepthScale;
+}
+
 void main() {
   ivec2 p = ivec2(gl_FragCoord.xy);
-  out0 = (uMask & 1) != 0 ? mean(uSamples0, p) : vec4(0.0);
-  out1 = (uMask & 2) != 0 ? mean(uSamples1, p) : vec4(0.0);
-  out2 = (uMask & 4) != 0 ? mean(uSamples2, p) : vec4(0.0);
-  out3 = (uMask & 8) != 0 ? mean(uSamples3, p) : vec4(0.0);
+  vec4 color = vec4(0.0), albedo = vec4(0.0), normalDepth = vec4(0.0), surface = vec4(0.0);
+  for (int i = 0; i < RESOLVE_SAMPLES; ++i) {
+    vec4 c = texelFetch(uSamples0, p, i);
+    color += c;
+#if (RESOLVE_MASK & 2) != 0
+    albedo += texelFetch(uSamples1, p, i);
+#endif
+#if (RESOLVE_MASK & 4) != 0
+    vec3 n = texelFetch(uSamples2, p, i).xyz * 2.0 - 1.0;
+    normalDepth += c.a * vec4(n, viewDepth(texelFetch(uDepthSamples, p, i).r));
+#endif
+#if (RESOLVE_MASK & 8) != 0
+    surface += texelFetch(uSamples3, p, i);
+#endif
+  }
+  const float scale = 1.0 / float(RESOLVE_SAMPLES);
+  out0 = color * scale;
+  out1 = albedo * scale;
+  out2 = normalDepth * scale;
+  out3 = surface * scale;
 }

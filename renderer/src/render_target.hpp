@@ -1,42 +1,52 @@
 #pragma once
-// The framebuffer the scene is drawn into: colour attachments of given formats plus depth,
-// multisampled (then resolved into single-sampled textures by a shader pass) or drawn into the
-// textures directly when samples = 1.
+// The framebuffer the scene is drawn into: multisampled colour attachments of given formats and
+// a multisampled depth texture, resolved by a shader pass (shaders/resolve.frag) into
+// single-sampled textures. One sample is a multisampled texture of one sample, so every frame
+// takes the same path.
 #include <vector>
 
 #include "gl_resources.hpp"
 
 namespace atelier {
 
+// One fragment output of the scene pass: the format its samples are drawn in and the format of
+// the texture it is resolved into (GL_NONE, GL_NONE for an output nobody reads).
+struct Attachment {
+  GLenum sampleFormat;
+  GLenum resolvedFormat;
+  bool operator==(const Attachment&) const = default;
+};
+
 class RenderTarget {
  public:
-  // formats[i] is the format of fragment output i, GL_NONE for outputs not kept.
-  // Allocates the framebuffers. Throws Error(kLimitExceeded) when the driver cannot allocate
-  // them (out of memory, incomplete framebuffer).
-  RenderTarget(int width, int height, int samples, std::vector<GLenum> formats);
+  // attachments[i] describes fragment output i. Allocates the framebuffers. Throws
+  // Error(kLimitExceeded) when the driver cannot allocate them (out of memory, incomplete).
+  RenderTarget(int width, int height, int samples, std::vector<Attachment> attachments);
 
-  bool matches(int width, int height, int samples, const std::vector<GLenum>& formats) const {
-    return width == width_ && height == height_ && samples == samples_ && formats == formats_;
+  bool matches(int width, int height, int samples, const std::vector<Attachment>& a) const {
+    return width == width_ && height == height_ && samples == samples_ && a == attachments_;
   }
-  // Bytes of GPU memory a target of this shape takes (colour samples + depth + resolve copies).
-  static double bytesNeeded(int width, int height, int samples, const std::vector<GLenum>& formats);
+  // Bytes of GPU memory a target of this shape takes (samples + depth + resolved textures).
+  static double bytesNeeded(int width, int height, int samples,
+                            const std::vector<Attachment>& attachments);
 
-  // Binds the framebuffer to draw into, enables every attachment, sets the viewport.
+  // Binds the multisampled framebuffer to draw into, every attachment enabled, and the viewport.
   void bindForDrawing() const;
-  // Resolves the multisampled attachments selected by `mask` (bit i = attachment i) with
-  // `resolver` (shaders/resolve.frag, drawn as one triangle from `emptyVao`). Leaves the
-  // program, vertex array and framebuffer unbound and texture unit 0 active.
+  // Resolves the attachments selected by `mask` (bit i = attachment i) with `resolver`
+  // (resolve.frag built for that mask and sample count, its other uniforms set), one triangle
+  // from `emptyVao`. The depth samples are bound to uDepthSamples. Leaves the program, vertex
+  // array and framebuffer unbound and texture unit 0 active.
   void resolve(unsigned mask, const gl::Program& resolver, GLuint emptyVao) const;
-  // The single-sampled texture of attachment i.
+  // The resolved texture of attachment i.
   GLuint texture(int i) const { return textures_[i].id(); }
 
  private:
   int width_, height_, samples_;
-  std::vector<GLenum> formats_;
+  std::vector<Attachment> attachments_;
   gl::Framebuffer msaaFbo_;
-  std::vector<gl::Texture> msaaColors_;  // GL_TEXTURE_2D_MULTISAMPLE
-  gl::Renderbuffer depth_;
-  gl::Framebuffer fbo_;  // the textures; drawn into directly when samples == 1
+  std::vector<gl::Texture> sampleTextures_;  // GL_TEXTURE_2D_MULTISAMPLE per attachment
+  gl::Texture depth_;                        // GL_TEXTURE_2D_MULTISAMPLE, GL_DEPTH_COMPONENT24
+  gl::Framebuffer fbo_;                      // the resolved textures
   std::vector<gl::Texture> textures_;
 };
 

@@ -33,8 +33,13 @@ constexpr double kMaxTargetBytes = 2.5 * (1ull << 30);
 // Texture uploads in the middle of a pass happen on this unit (GL 3.3 guarantees 16).
 constexpr int kScratchTextureUnit = 15;
 
-// G-buffer attachment formats by output index (see GBufferOutput).
-const GLenum kGBufferFormats[] = {GL_RGBA8, GL_RGBA8, GL_RGBA16F, GL_RGBA8};
+// G-buffer attachments by output index (see GBufferOutput): the normal is drawn in 8 bits and
+// resolved with the depth buffer's depth into half floats (resolve.frag), which keeps the
+// multisampled buffers 16 rather than 20 bytes a sample: on the VMs here every fresh MiB costs
+// ~1 ms of page faults in a cold render.
+const Attachment kGBufferAttachments[] = {
+    {GL_RGBA8, GL_RGBA8}, {GL_RGBA8, GL_RGBA8}, {GL_RGBA8, GL_RGBA16F}, {GL_RGBA8, GL_RGBA8}};
+constexpr Attachment kUnused = {GL_NONE, GL_NONE};
 
 struct PooledTexture {
   gl::Texture texture;
@@ -170,9 +175,9 @@ class Frame final : public StyleContext {
                     const Uniforms& uniforms) override {
     PassTimer timer(fragmentShader.key());
     outputs |= kGColor;  // coverage lives in the colour's alpha
-    std::vector<GLenum> formats;
+    std::vector<Attachment> formats;
     for (int i = 0; i < 4; ++i)
-      if (outputs >> i) formats.push_back((outputs & (1u << i)) ? kGBufferFormats[i] : GL_NONE);
+      if (outputs >> i) formats.push_back((outputs & (1u << i)) ? kGBufferAttachments[i] : kUnused);
     while (samples_ > 1 &&
            RenderTarget::bytesNeeded(width(), height(), samples_, formats) > kMaxTargetBytes)
       samples_ /= 2;
@@ -203,15 +208,21 @@ class Frame final : public StyleContext {
     program.set("uLightIntensity", job_.light.intensity);
     program.set("uAmbient", job_.light.ambient);
     program.set("uOrthographic", job_.camera.orthographic);
-    program.set("uDepthScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
     program.set("uSize", glm::vec2(width(), height()));
     program.set("uGrainScale", height() / 1080.0);
     program.set("uModelScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
     nextUnit_ = 1;  // unit 0 is the material texture
     if (uniforms) uniforms(program);
     gpu_.draw(program, view_.view, scene_);
-    const char* resolver = outputs == kGColor ? "resolve_color.frag" : "resolve.frag";
-    target.resolve(outputs, r_.program("fullscreen.vert", resolver), r_.emptyVao.id());
+    const gl::Program& resolver =
+        r_.program("fullscreen.vert",
+                   gl::ShaderSource("resolve.frag", {{"RESOLVE_MASK", static_cast<int>(outputs)},
+                                                     {"RESOLVE_SAMPLES", samples_}}));
+    glUseProgram(resolver.id());
+    const glm::dmat4& proj = view_.projection;
+    resolver.set("uDepthUnproject", glm::vec4(proj[2][2], proj[3][2], proj[2][3], proj[3][3]));
+    resolver.set("uDepthScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
+    target.resolve(outputs, resolver, r_.emptyVao.id());
     gl::checkError(fragmentShader.file.c_str());
 
     GBuffer g;

@@ -20,7 +20,7 @@ namespace atelier {
 enum GBufferOutput : unsigned {
   kGColor = 1,        // RGBA8: the style's shaded colour (sRGB), alpha = coverage after resolve
   kGAlbedo = 2,       // RGBA8: surface colour (sRGB) before lighting
-  kGNormalDepth = 4,  // RGBA16F: view-space normal, view depth in bounding radii
+  kGNormalDepth = 4,  // RGBA16F: view-space normal, view depth in bounding radii (resolve.frag)
   kGSurface = 8,      // RGBA8: object id, material id (mod 256), N.L, the style's band value
   kGAll = 15,
 };
