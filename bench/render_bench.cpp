@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <tuple>
 
 #include "atelier/gl_context.hpp"
 #include "atelier/png.hpp"
@@ -63,8 +64,9 @@ std::filesystem::path modelPath(const std::string& name) {
   return millionSphere();
 }
 
+// One job rendered repeatedly; with `encode` false it is the limit: draw + read back only.
 void renderCase(benchmark::State& state, const std::string& style, const std::string& model,
-                int size) {
+                int width, int height, bool encode) {
   Shared& s = shared();
   auto& scene = s.scenes[model];
   if (!scene) {
@@ -77,37 +79,54 @@ void renderCase(benchmark::State& state, const std::string& style, const std::st
   }
   RenderJob job;
   job.style = style;
-  job.width = job.height = size;
+  job.width = width;
+  job.height = height;
   s.renderer->render(*scene, job);  // warm: compile, upload, allocate
-  double draw = 0, readback = 0, encode = 0;
+  double draw = 0, readback = 0, encodeMs = 0;
   for (auto _ : state) {
     const RenderResult r = s.renderer->render(*scene, job);
-    const auto t = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(encodePng(r.image));
-    encode +=
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    if (encode) {
+      const auto t = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(encodePng(r.image));
+      encodeMs +=
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    }
     draw += r.timings.drawMs;
     readback += r.timings.readbackMs;
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["draw_ms"] = draw / n;
   state.counters["readback_ms"] = readback / n;
-  state.counters["encode_ms"] = encode / n;
+  state.counters["encode_ms"] = encodeMs / n;
   state.counters["triangles"] = static_cast<double>(scene->stats.triangles);
 }
 
-// The limit: only draw + read back the same job (phong, no encode), in the same run.
+void add(const std::string& name, const std::string& style, const std::string& model, int width,
+         int height, bool encode) {
+  benchmark::RegisterBenchmark(name.c_str(),
+                               [=](benchmark::State& st) {
+                                 renderCase(st, style, model, width, height, encode);
+                               })
+      ->Unit(benchmark::kMillisecond)
+      ->MinTime(0.3);
+}
+
 void registerAll() {
-  std::vector<std::string> styles;
-  for (const StyleInfo& s : styleCatalogue()) styles.push_back(s.name);
-  for (const std::string& style : styles)
+  // The jobs behind the end-to-end figures (server load: cel Wuson 512x512; peers: cel and
+  // phong Wuson 800x600), in process with encoding, and as the limit: a bare loop that only
+  // draws and reads back (no encode, no HTTP). bench/report.py divides by the limit.
+  for (const auto& [style, w, h] : {std::tuple{"cel", 512, 512}, std::tuple{"cel", 800, 600},
+                                    std::tuple{"phong", 800, 600}}) {
+    const std::string job = std::string(style) + "/wuson/" + std::to_string(w) + "x" +
+                            std::to_string(h);
+    add(job, style, "wuson", w, h, true);
+    add("limit/" + job, style, "wuson", w, h, false);
+  }
+  for (const StyleInfo& info : styleCatalogue())
     for (const char* model : {"knot", "wuson", "engine", "sphere1m"})
       for (int size : {512, 1024, 2048})
-        benchmark::RegisterBenchmark(
-            (style + "/" + model + "/" + std::to_string(size)).c_str(),
-            [=](benchmark::State& st) { renderCase(st, style, model, size); })
-            ->Unit(benchmark::kMillisecond)
-            ->MinTime(0.3);
+        add(info.name + "/" + model + "/" + std::to_string(size), info.name, model, size, size,
+            true);
 }
 
 }  // namespace
