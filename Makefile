@@ -35,15 +35,20 @@ test-sanitize: deps
 # Benchmarks (not part of make test): the in-process renderer per style x model x size, the
 # server under load, its memory, and the peers when installed. Tables in build/bench/*.txt;
 # docs/PERFORMANCE.md holds the figures with the machine they came from.
+# Benchmarks (not part of `make test`): every figure of docs/PERFORMANCE.md from one run, the
+# tables in $(BUILD)/bench/report.md. Peers (f3d, Blender) are compared when installed.
 bench: deps
 	@scripts/install-bench-deps.sh
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DATELIER_BUILD_BENCH=ON $(CMAKE_FLAGS) > $(BUILD).configure.log || (cat $(BUILD).configure.log; exit 1)
 	@cmake --build $(BUILD) -j$(JOBS)
-	@mkdir -p $(BUILD)/bench
+	@mkdir -p $(BUILD)/bench && rm -f $(BUILD)/bench/results.kv
 	$(BUILD)/bench/atelier_render_bench --benchmark_out=$(BUILD)/bench/render.json --benchmark_out_format=json | tee $(BUILD)/bench/render.txt
-	bench/server_load.sh $(BUILD) 1 4 16 64 | tee $(BUILD)/bench/server.txt
-	bench/server_rss.sh $(BUILD) | tee $(BUILD)/bench/rss.txt
-	bench/peers.sh $(BUILD) | tee $(BUILD)/bench/peers.txt
+	KV=$(BUILD)/bench/results.kv MODELS=/usr/share/assimp/models/OBJ ATELIER_QUERY="model=WusonOBJ.obj&style=cel&width=512&height=512" DURATION=10 \
+	  bench/server_load.sh $(BUILD) 1 4 16 64 | tee $(BUILD)/bench/server.txt
+	KV=$(BUILD)/bench/results.kv RSS_NAME=nocache SERVER_ARGS="--response-cache-mb 0" bench/server_rss.sh $(BUILD) | tee $(BUILD)/bench/rss.txt
+	KV=$(BUILD)/bench/results.kv RSS_NAME=default bench/server_rss.sh $(BUILD) | tee -a $(BUILD)/bench/rss.txt
+	KV=$(BUILD)/bench/results.kv bench/peers.sh $(BUILD) | tee $(BUILD)/bench/peers.txt
+	bench/report.py $(BUILD)/bench
 
 # Renders the bundled samples into build/samples/ (a first look without the server).
 demo: build

@@ -6,7 +6,8 @@
 #   bench/server_load.sh [BUILD_DIR] [CONNECTIONS...]      e.g. bench/server_load.sh build 1 4 16 64
 # Environment: MODELS (directory served, default samples/), ATELIER_QUERY (default
 #              "model=knot.obj&style=cel&width=512&height=512"),
-#              DURATION (seconds per run, default 15), WORKERS (default: the server's default).
+#              DURATION (seconds per run, default 15), WORKERS (default: the server's default),
+#              KV (a file to append "load.C.rps/p50_ms/p99_ms value" lines to, for bench/report.py).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-build}
@@ -35,5 +36,10 @@ for c in "${connections[@]}"; do
   ms() { awk -v p="$1" '$1==p {v=$2; if (v ~ /us$/) {sub(/us/,"",v); v/=1000} else if (v ~ /ms$/) {sub(/ms/,"",v)} else if (v ~ /s$/) {sub(/s/,"",v); v*=1000}; printf "%.1f", v}' <<<"$out"; }
   errors=$(awk '/Non-2xx|Socket errors/ {print}' <<<"$out" | tr '\n' ' ')
   printf "%-12s %10s %10s %10s %10s %10s\n" "$c" "$rps" "$(ms 50%)" "$(ms 90%)" "$(ms 99%)" "${errors:-0}"
+  if [ -n "${KV:-}" ]; then
+    printf "load.%s.rps %s\nload.%s.p50_ms %s\nload.%s.p90_ms %s\nload.%s.p99_ms %s\nload.%s.errors %s\n" \
+      "$c" "$rps" "$c" "$(ms 50%)" "$c" "$(ms 90%)" "$c" "$(ms 99%)" "$c" "$(tr ' ' '_' <<<"${errors:-0}")" >> "$KV"
+  fi
 done
+[ -n "${KV:-}" ] && echo "load.query $query" >> "$KV"
 echo "server RSS after the runs: $(awk '/VmRSS/ {print $2, $3}' /proc/$pid/status), peak $(awk '/VmHWM/ {print $2, $3}' /proc/$pid/status)"

@@ -34,4 +34,9 @@ run 0 100
 after100=$(rss)
 run 100 9900
 after10k=$(rss)
-echo "RSS after 100 requests: ${after100} kB; after 10,000: ${after10k} kB; peak $(awk '/VmHWM/ {print $2}' /proc/$pid/status) kB"
+peak=$(awk '/VmHWM/ {print $2}' /proc/$pid/status)
+echo "RSS after 100 requests: ${after100} kB; after 10,000: ${after10k} kB; peak ${peak} kB (${SERVER_ARGS:-default flags})"
+if [ -n "${KV:-}" ]; then  # KV=FILE: "rss.NAME.* value" lines for bench/report.py
+  name=${RSS_NAME:-default}
+  printf "rss.%s.after100_kb %s\nrss.%s.after10k_kb %s\nrss.%s.peak_kb %s\n" "$name" "$after100" "$name" "$after10k" "$name" "$peak" >> "$KV"
+fi
