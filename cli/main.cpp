@@ -1,5 +1,6 @@
 // `atelier`: render models in artistic styles from the command line.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -32,7 +33,13 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   try {
-    if (app.got_subcommand("render")) return render();
+    if (app.got_subcommand("render")) {
+      const int rc = render();
+      // The image is written; skip tearing down Mesa, LLVM and the heap, which the kernel
+      // reclaims anyway (~5 ms of a ~200 ms cold render).
+      std::fflush(nullptr);
+      std::_Exit(rc);
+    }
     if (app.got_subcommand("styles")) return styles();
     if (app.got_subcommand("serve")) return serve();
     return info();

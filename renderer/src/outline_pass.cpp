@@ -11,7 +11,7 @@ GLuint detectEdges(StyleContext& c, const GBuffer& g, const EdgeSettings& e) {
                                                {"EDGE_HARD", e.hard ? 1 : 0}});
   return c.pass(shader,
                 {{"uColor", g.color}, {"uNormalDepth", g.normalDepth}, {"uSurface", g.surface}},
-                GL_RGBA8, [&](const gl::Program& p) {
+                GL_R8, [&](const gl::Program& p) {  // one channel: a quarter of the memory
                   p.set("uThreshold", e.threshold);
                   p.set("uCreaseCos", std::cos(e.creaseDegrees * M_PI / 180.0));
                 });

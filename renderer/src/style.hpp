@@ -54,7 +54,7 @@ class StyleContext {
                             const Uniforms& uniforms) = 0;
 
   // A full-screen pass: shaders/fullscreen.vert + `fragmentShader`, each input texture bound
-  // to its sampler uniform, writing a new texture of `format` (GL_RGBA8, GL_RGBA16F) at the
+  // to its sampler uniform, writing a new texture of `format` (GL_RGBA8, GL_RGBA16F, GL_R8) at the
   // output size. uTexel (1/size) and uSize are set. Returns the texture, valid until the
   // frame ends.
   virtual GLuint pass(const gl::ShaderSource& fragmentShader, Inputs inputs, GLenum format,
