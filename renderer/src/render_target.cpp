@@ -26,13 +26,13 @@ double bytesPerPixel(GLenum format) {
   }
 }
 
-// Fragment output i goes to attachment i; outputs nobody reads are not drawn.
-std::vector<GLenum> drawBuffers(const std::vector<Attachment>& attachments, unsigned mask = ~0u) {
+// Fragment output i goes to attachment i; attachments without that format are not drawn.
+std::vector<GLenum> drawBuffers(const std::vector<Attachment>& attachments,
+                                GLenum Attachment::*format) {
   std::vector<GLenum> b;
   for (size_t i = 0; i < attachments.size(); ++i)
-    b.push_back(attachments[i].sampleFormat == GL_NONE || !(mask & (1u << i))
-                    ? GL_NONE
-                    : GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i));
+    b.push_back(attachments[i].*format == GL_NONE ? GL_NONE
+                                                  : GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i));
   return b;
 }
 
@@ -75,7 +75,7 @@ RenderTarget::RenderTarget(int width, int height, int samples, std::vector<Attac
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D_MULTISAMPLE,
                          depth_.id(), 0);
   glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
-  const auto buffers = drawBuffers(attachments_);
+  const auto buffers = drawBuffers(attachments_, &Attachment::sampleFormat);
   glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
   checkComplete("multisampled framebuffer");
 
@@ -101,28 +101,26 @@ RenderTarget::RenderTarget(int width, int height, int samples, std::vector<Attac
     textures_.push_back(std::move(tex));
   }
   glBindTexture(GL_TEXTURE_2D, 0);
+  const auto resolved = drawBuffers(attachments_, &Attachment::resolvedFormat);
+  glDrawBuffers(static_cast<GLsizei>(resolved.size()), resolved.data());
   checkComplete("framebuffer");
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
 void RenderTarget::bindForDrawing() const {
   glBindFramebuffer(GL_FRAMEBUFFER, msaaFbo_.id());
-  const auto buffers = drawBuffers(attachments_);
-  glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
   glViewport(0, 0, width_, height_);
 }
 
-void RenderTarget::resolve(unsigned mask, const gl::Program& resolver, GLuint emptyVao) const {
+void RenderTarget::resolve(const gl::Program& resolver, GLuint emptyVao) const {
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_.id());
   glViewport(0, 0, width_, height_);
   glDisable(GL_DEPTH_TEST);
   glDisable(GL_BLEND);
-  const auto buffers = drawBuffers(attachments_, mask);
-  glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
   glUseProgram(resolver.id());
   const char* names[] = {"uSamples0", "uSamples1", "uSamples2", "uSamples3"};
   for (size_t i = 0; i < attachments_.size() && i < 4; ++i) {
-    if (buffers[i] == GL_NONE) continue;
+    if (attachments_[i].sampleFormat == GL_NONE) continue;
     glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
     glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, sampleTextures_[i].id());
     resolver.set(names[i], static_cast<int>(i));
@@ -131,12 +129,6 @@ void RenderTarget::resolve(unsigned mask, const gl::Program& resolver, GLuint em
   glActiveTexture(GL_TEXTURE0 + kDepthUnit);
   glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, depth_.id());
   resolver.set("uDepthSamples", kDepthUnit);
-  if (buffers[0] == GL_NONE && attachments_[0].sampleFormat != GL_NONE) {
-    // Coverage comes from the colour samples' alpha: bind them even when not resolved.
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, sampleTextures_[0].id());
-    resolver.set(names[0], 0);
-  }
   glBindVertexArray(emptyVao);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);

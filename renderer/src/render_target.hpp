@@ -9,8 +9,9 @@
 
 namespace atelier {
 
-// One fragment output of the scene pass: the format its samples are drawn in and the format of
-// the texture it is resolved into (GL_NONE, GL_NONE for an output nobody reads).
+// Fragment output i of the scene pass: the format its samples are drawn in and the format of
+// resolved texture i (either may be GL_NONE: resolve.frag may fill a texture from other
+// attachments' samples).
 struct Attachment {
   GLenum sampleFormat;
   GLenum resolvedFormat;
@@ -30,13 +31,13 @@ class RenderTarget {
   static double bytesNeeded(int width, int height, int samples,
                             const std::vector<Attachment>& attachments);
 
-  // Binds the multisampled framebuffer to draw into, every attachment enabled, and the viewport.
+  // Binds the multisampled framebuffer to draw into and sets the viewport.
   void bindForDrawing() const;
-  // Resolves the attachments selected by `mask` (bit i = attachment i) with `resolver`
-  // (resolve.frag built for that mask and sample count, its other uniforms set), one triangle
-  // from `emptyVao`. The depth samples are bound to uDepthSamples. Leaves the program, vertex
-  // array and framebuffer unbound and texture unit 0 active.
-  void resolve(unsigned mask, const gl::Program& resolver, GLuint emptyVao) const;
+  // Fills every resolved texture with `resolver` (resolve.frag built for these attachments and
+  // sample count, its other uniforms set), one triangle from `emptyVao`: sample attachment i on
+  // uSamples<i>, the depth samples on uDepthSamples. Leaves the program, vertex array and
+  // framebuffer unbound and texture unit 0 active.
+  void resolve(const gl::Program& resolver, GLuint emptyVao) const;
   // The resolved texture of attachment i.
   GLuint texture(int i) const { return textures_[i].id(); }
 

@@ -33,13 +33,30 @@ constexpr double kMaxTargetBytes = 2.5 * (1ull << 30);
 // Texture uploads in the middle of a pass happen on this unit (GL 3.3 guarantees 16).
 constexpr int kScratchTextureUnit = 15;
 
-// G-buffer attachments by output index (see GBufferOutput): the normal is drawn in 8 bits and
-// resolved with the depth buffer's depth into half floats (resolve.frag), which keeps the
-// multisampled buffers 16 rather than 20 bytes a sample: on the VMs here every fresh MiB costs
-// ~1 ms of page faults in a cold render.
-const Attachment kGBufferAttachments[] = {
-    {GL_RGBA8, GL_RGBA8}, {GL_RGBA8, GL_RGBA8}, {GL_RGBA8, GL_RGBA16F}, {GL_RGBA8, GL_RGBA8}};
-constexpr Attachment kUnused = {GL_NONE, GL_NONE};
+// The scene pass's attachments for a GBufferOutput mask. Normals travel octahedron-encoded
+// beside the ids in one RGBA8 attachment and the depth comes from the depth buffer; resolve.frag
+// decodes them into half floats. That keeps the multisampled buffers at 12 bytes a sample for
+// the line styles (20 when normal + depth had their own RGBA16F attachment and the ids another):
+// on the VMs here every fresh MiB costs ~1 ms of page faults in a cold render.
+std::vector<Attachment> attachmentsFor(unsigned outputs) {
+  const auto on = [&](unsigned bits, GLenum format) { return (outputs & bits) ? format : GL_NONE; };
+  std::vector<Attachment> a = {
+      {GL_RGBA8, GL_RGBA8},                                          // colour, coverage in alpha
+      {on(kGAlbedo, GL_RGBA8), on(kGAlbedo, GL_RGBA8)},              // albedo
+      {on(kGNormalDepth, GL_RGBA8), on(kGNormalDepth, GL_RGBA16F)},  // normal + ids -> normal+depth
+      {on(kGSurface, GL_RGBA8), on(kGNormalDepth | kGSurface, GL_RGBA8)}};  // N.L, band -> surface
+  while (a.size() > 1 && a.back().sampleFormat == GL_NONE && a.back().resolvedFormat == GL_NONE)
+    a.pop_back();
+  return a;
+}
+
+// resolve.frag's RESOLVE_MASK: bit i set when sample attachment i is drawn.
+int sampleMask(const std::vector<Attachment>& attachments) {
+  int mask = 0;
+  for (size_t i = 0; i < attachments.size(); ++i)
+    if (attachments[i].sampleFormat != GL_NONE) mask |= 1 << i;
+  return mask;
+}
 
 struct PooledTexture {
   gl::Texture texture;
@@ -175,9 +192,7 @@ class Frame final : public StyleContext {
                     const Uniforms& uniforms) override {
     PassTimer timer(fragmentShader.key());
     outputs |= kGColor;  // coverage lives in the colour's alpha
-    std::vector<Attachment> formats;
-    for (int i = 0; i < 4; ++i)
-      if (outputs >> i) formats.push_back((outputs & (1u << i)) ? kGBufferAttachments[i] : kUnused);
+    const std::vector<Attachment> formats = attachmentsFor(outputs);
     while (samples_ > 1 &&
            RenderTarget::bytesNeeded(width(), height(), samples_, formats) > kMaxTargetBytes)
       samples_ /= 2;
@@ -214,19 +229,20 @@ class Frame final : public StyleContext {
     nextUnit_ = 1;  // unit 0 is the material texture
     if (uniforms) uniforms(program);
     gpu_.draw(program, view_.view, scene_);
-    const gl::Program& resolver =
-        r_.program("fullscreen.vert",
-                   gl::ShaderSource("resolve.frag", {{"RESOLVE_MASK", static_cast<int>(outputs)},
-                                                     {"RESOLVE_SAMPLES", samples_}}));
+    const gl::Program& resolver = r_.program(
+        "fullscreen.vert", gl::ShaderSource("resolve.frag", {{"RESOLVE_MASK", sampleMask(formats)},
+                                                             {"RESOLVE_SAMPLES", samples_}}));
     glUseProgram(resolver.id());
     const glm::dmat4& proj = view_.projection;
     resolver.set("uDepthUnproject", glm::vec4(proj[2][2], proj[3][2], proj[2][3], proj[3][3]));
     resolver.set("uDepthScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
-    target.resolve(outputs, resolver, r_.emptyVao.id());
+    target.resolve(resolver, r_.emptyVao.id());
     gl::checkError(fragmentShader.file.c_str());
 
     GBuffer g;
-    const auto tex = [&](int i) { return (outputs & (1u << i)) ? target.texture(i) : 0u; };
+    const auto tex = [&](size_t i) {
+      return i < formats.size() && formats[i].resolvedFormat != GL_NONE ? target.texture(i) : 0u;
+    };
     g.color = tex(0);
     g.albedo = tex(1);
     g.normalDepth = tex(2);

@@ -20,8 +20,9 @@ namespace atelier {
 enum GBufferOutput : unsigned {
   kGColor = 1,        // RGBA8: the style's shaded colour (sRGB), alpha = coverage after resolve
   kGAlbedo = 2,       // RGBA8: surface colour (sRGB) before lighting
-  kGNormalDepth = 4,  // RGBA16F: view-space normal, view depth in bounding radii (resolve.frag)
-  kGSurface = 8,      // RGBA8: object id, material id (mod 256), N.L, the style's band value
+  kGNormalDepth = 4,  // RGBA16F view-space normal + view depth in bounding radii, and the
+                      // surface texture's ids (object, material mod 256) in x, y
+  kGSurface = 8,      // the surface texture's z, w: N.L and the style's band value
   kGAll = 15,
 };
 

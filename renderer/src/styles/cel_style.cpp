@@ -70,8 +70,9 @@ class CelStyle final : public Style {
     const BandTable bands = bandTableFromParams("cel", p);
     const std::string outline = p.choice("outline");
     const std::string spec = p.choice("specular");
-    const unsigned outputs =
-        (outline == "none" || outline == "facing") ? kGColor : kGColor | kGNormalDepth | kGSurface;
+    const unsigned outputs = (outline == "none" || outline == "facing") ? kGColor
+                             : outline == "band"                        ? kGColor | kGSurface
+                                                                        : kGColor | kGNormalDepth;
     gl::ShaderSource shader("cel.frag", bandDefines(bands));
     shader.defines.insert(shader.defines.end(),
                           {{"CEL_TINT", p.choice("shading") == "tint" ? 1 : 0},

@@ -29,14 +29,14 @@ class GoochStyle final : public Style {
   }
 
   void render(StyleContext& c, const ParamSet& p) const override {
-    const GBuffer g = c.drawScene("gooch.frag", kGColor | kGNormalDepth | kGSurface,
-                                  [&](const gl::Program& prog) {
-                                    prog.set("uCool", p.color("cool"));
-                                    prog.set("uWarm", p.color("warm"));
-                                    prog.set("uAlpha", p.number("alpha"));
-                                    prog.set("uBeta", p.number("beta"));
-                                    prog.set("uHighlight", p.number("highlight"));
-                                  });
+    const GBuffer g =
+        c.drawScene("gooch.frag", kGColor | kGNormalDepth, [&](const gl::Program& prog) {
+          prog.set("uCool", p.color("cool"));
+          prog.set("uWarm", p.color("warm"));
+          prog.set("uAlpha", p.number("alpha"));
+          prog.set("uBeta", p.number("beta"));
+          prog.set("uHighlight", p.number("highlight"));
+        });
     EdgeSettings e;
     e.creaseDegrees = p.number("crease_angle");
     c.present(drawLines(c, g.color, detectEdges(c, g, e), lineSettings(c, p)));

@@ -51,16 +51,15 @@ class PencilStyle final : public Style {
     const gl::ShaderSource scene(
         "pencil.frag", {{"PENCIL_MODE", thesis ? 1 : 0},
                         {"PENCIL_SURFACE", p.choice("stroke_space") == "surface" ? 1 : 0}});
-    const GBuffer g =
-        c.drawScene(scene, kGColor | kGNormalDepth | kGSurface, [&](const gl::Program& prog) {
-          c.bindProcedural(prog, 1);
-          prog.set("uStrokeAngle", p.number("stroke_angle") * M_PI / 180.0);
-          prog.set("uStrokeScale", p.number("stroke_scale"));
-          prog.set("uContrast", p.number("contrast"));
-          prog.set("uGrain", p.number("grain"));
-          prog.set("uTint", p.number("tint"));
-          prog.set("uDarkest", p.number("darkest"));
-        });
+    const GBuffer g = c.drawScene(scene, kGColor | kGNormalDepth, [&](const gl::Program& prog) {
+      c.bindProcedural(prog, 1);
+      prog.set("uStrokeAngle", p.number("stroke_angle") * M_PI / 180.0);
+      prog.set("uStrokeScale", p.number("stroke_scale"));
+      prog.set("uContrast", p.number("contrast"));
+      prog.set("uGrain", p.number("grain"));
+      prog.set("uTint", p.number("tint"));
+      prog.set("uDarkest", p.number("darkest"));
+    });
     EdgeSettings e;
     e.creaseDegrees = p.number("crease_angle");
     const GLuint edges = detectEdges(c, g, e);
