@@ -5,13 +5,12 @@
 //   build/bench/atelier_render_bench [--benchmark_filter=cel/.*/1024]
 //
 // Models: samples/knot.obj (11.5k triangles), WusonOBJ.obj and 2CylinderEngine.glb from
-// assimp-testmodels when installed, and a generated ~1M-triangle sphere.
+// assimp-testmodels when installed, and a generated 1M-triangle sphere (makeSphereScene).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <tuple>
@@ -36,32 +35,10 @@ Shared& shared() {
   return s;
 }
 
-std::filesystem::path millionSphere() {
-  const auto path = std::filesystem::temp_directory_path() / "atelier-bench-sphere-1m.obj";
-  if (std::filesystem::exists(path)) return path;
-  std::ofstream obj(path);
-  const int rings = 500, segments = 1000;  // 2 * 500 * 1000 = 1M triangles
-  for (int r = 0; r <= rings; ++r)
-    for (int s = 0; s < segments; ++s) {
-      const double t = M_PI * r / rings, p = 2 * M_PI * s / segments;
-      obj << "v " << std::sin(t) * std::cos(p) << ' ' << std::cos(t) << ' '
-          << std::sin(t) * std::sin(p) << '\n';
-    }
-  for (int r = 0; r < rings; ++r)
-    for (int s = 0; s < segments; ++s) {
-      const int a = r * segments + s + 1, b = r * segments + (s + 1) % segments + 1;
-      obj << "f " << a << ' ' << b << ' ' << b + segments << '\n'
-          << "f " << a << ' ' << b + segments << ' ' << a + segments << '\n';
-    }
-  return path;
-}
-
 std::filesystem::path modelPath(const std::string& name) {
   if (name == "knot") return std::filesystem::path(ATELIER_SOURCE_DIR) / "samples/knot.obj";
   if (name == "wuson") return "/usr/share/assimp/models/OBJ/WusonOBJ.obj";
-  if (name == "engine")
-    return "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
-  return millionSphere();
+  return "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
 }
 
 // One job rendered repeatedly; with `encode` false it is the limit: draw + read back only.
@@ -69,6 +46,7 @@ void renderCase(benchmark::State& state, const std::string& style, const std::st
                 int width, int height, bool encode) {
   Shared& s = shared();
   auto& scene = s.scenes[model];
+  if (!scene && model == "sphere1m") scene = makeSphereScene(501, 1000);  // 1.0M triangles
   if (!scene) {
     const auto path = modelPath(model);
     if (!std::filesystem::exists(path)) {
@@ -103,10 +81,9 @@ void renderCase(benchmark::State& state, const std::string& style, const std::st
 
 void add(const std::string& name, const std::string& style, const std::string& model, int width,
          int height, bool encode) {
-  benchmark::RegisterBenchmark(name.c_str(),
-                               [=](benchmark::State& st) {
-                                 renderCase(st, style, model, width, height, encode);
-                               })
+  benchmark::RegisterBenchmark(
+      name.c_str(),
+      [=](benchmark::State& st) { renderCase(st, style, model, width, height, encode); })
       ->Unit(benchmark::kMillisecond)
       ->MinTime(0.3);
 }
@@ -115,10 +92,10 @@ void registerAll() {
   // The jobs behind the end-to-end figures (server load: cel Wuson 512x512; peers: cel and
   // phong Wuson 800x600), in process with encoding, and as the limit: a bare loop that only
   // draws and reads back (no encode, no HTTP). bench/report.py divides by the limit.
-  for (const auto& [style, w, h] : {std::tuple{"cel", 512, 512}, std::tuple{"cel", 800, 600},
-                                    std::tuple{"phong", 800, 600}}) {
-    const std::string job = std::string(style) + "/wuson/" + std::to_string(w) + "x" +
-                            std::to_string(h);
+  for (const auto& [style, w, h] :
+       {std::tuple{"cel", 512, 512}, std::tuple{"cel", 800, 600}, std::tuple{"phong", 800, 600}}) {
+    const std::string job =
+        std::string(style) + "/wuson/" + std::to_string(w) + "x" + std::to_string(h);
     add(job, style, "wuson", w, h, true);
     add("limit/" + job, style, "wuson", w, h, false);
   }

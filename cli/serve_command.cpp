@@ -131,6 +131,10 @@ Run addServeCommand(CLI::App& app) {
   cmd->add_option("--gpu", o->gpu,
                   "EGL device index (default: ATELIER_EGL_DEVICE, else the first GPU)");
   cmd->add_flag("-q,--quiet", s.quiet, "No per-request log lines")->envname("ATELIER_QUIET");
+  cmd->add_flag("--warmup,!--no-warmup", s.warmup,
+                "Workers render every style once at start (default on; the first request of a "
+                "style is then as fast as the next)")
+      ->envname("ATELIER_WARMUP");
   return [o] { return run(*o); };
 }
 

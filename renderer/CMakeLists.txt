@@ -13,6 +13,7 @@ add_library(atelier_core STATIC
   src/png_codec.cpp
   src/texture_paths.cpp
   src/scene_import.cpp
+  src/sphere_scene.cpp
   src/allocation_budget.cpp
   src/style_params.cpp
   src/bands.cpp

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <ctime>
 #include <sstream>
+#include <tuple>
 
 #include "atelier/error.hpp"
 #include "atelier/job_json.hpp"
@@ -27,6 +28,28 @@ struct CachedResponse {
 };
 
 namespace {
+
+// Every style and preset at the web client's sizes: its drag previews (224x168, one sample)
+// and its default image (640x480, the default samples). llvmpipe builds shader variants per
+// program and state, and a first frame at a size pays for fresh framebuffer memory; the
+// renderer keeps the last few targets, so the sizes clients use are the ones worth warming.
+std::vector<RenderJob> warmupJobs() {
+  std::vector<std::string> names;
+  for (const StyleInfo& s : styleCatalogue()) names.push_back(s.name);
+  for (const Preset& p : presetCatalogue()) names.push_back(p.name);
+  std::vector<RenderJob> jobs;
+  for (const auto& [width, height, samples] :
+       {std::tuple{224, 168, 1}, std::tuple{640, 480, RenderJob{}.samples}})
+    for (const std::string& name : names) {
+      RenderJob job;
+      job.style = name;
+      job.width = width;
+      job.height = height;
+      job.samples = samples;
+      jobs.push_back(job);
+    }
+  return jobs;
+}
 
 void sendError(httplib::Response& res, int status, const std::string& code,
                const std::string& message, const std::string& field = {}) {
@@ -135,7 +158,8 @@ ApiServer::ApiServer(ServerOptions options)
       options_.responseCacheMb << 20);
   GlContextOptions gl;
   gl.device = options_.gpu;
-  pool_ = std::make_unique<RenderPool>(options_.workers, options_.encoders, options_.queue, gl);
+  pool_ = std::make_unique<RenderPool>(options_.workers, options_.encoders, options_.queue, gl,
+                                       options_.warmup ? warmupJobs() : std::vector<RenderJob>{});
   metrics_->addGauge("atelier_queue_depth", "Jobs waiting for a render worker.",
                      [this] { return static_cast<double>(pool_->queueDepth()); });
   metrics_->addGauge("atelier_models_loaded", "Imported models in the model cache.",
@@ -256,6 +280,7 @@ void ApiServer::routes() {
            {"version", gl.version},
            {"platform", gl.platform}}},
          {"workers", pool_->workers()},
+         {"warm_workers", pool_->warmWorkers()},
          {"queue_depth", pool_->queueDepth()},
          {"queue_capacity", pool_->capacity()},
          {"models_loaded", models_->loaded()},

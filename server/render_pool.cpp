@@ -18,8 +18,9 @@ constexpr std::size_t kScenesPerContext = 16;  // GPU copies kept per worker (LR
 
 }  // namespace
 
-RenderPool::RenderPool(int workers, int encoders, std::size_t queueCapacity, GlContextOptions gl)
-    : capacity_(queueCapacity) {
+RenderPool::RenderPool(int workers, int encoders, std::size_t queueCapacity, GlContextOptions gl,
+                       std::vector<RenderJob> warmup)
+    : capacity_(queueCapacity), warmup_(std::move(warmup)) {
   for (int i = 0; i < std::max(1, workers); ++i) {
     std::promise<GlInfo> ready;
     std::future<GlInfo> info = ready.get_future();
@@ -84,6 +85,22 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
     ready.set_exception(std::current_exception());
     return;
   }
+  if (!warmup_.empty()) {
+    const auto sphere = makeSphereScene(24, 48);
+    for (const RenderJob& job : warmup_) {
+      {
+        std::lock_guard lock(mutex_);
+        if (stopping_) break;
+      }
+      try {
+        renderer->render(*sphere, job);
+      } catch (const std::exception&) {
+        // A warm-up failure only means the first real request pays the first-use cost.
+      }
+    }
+    renderer->forget(sphere->id);
+  }
+  ++warm_;
   std::deque<std::pair<std::uint64_t, std::shared_ptr<const Scene>>> uploaded;  // most recent last
   for (;;) {
     Item item;

@@ -2,6 +2,7 @@
 // Render workers: each a thread owning its EGL context and Renderer (HTTP threads never touch
 // GL), fed by one bounded queue; PNG encoding runs on separate encoder threads so a worker
 // renders the next job while the last one is encoded.
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -39,9 +40,12 @@ struct RenderOutcome {
 
 class RenderPool {
  public:
-  // Starts `workers` threads, each creating its context (`gl`). Throws Error(kGlUnavailable)
-  // when the first context cannot be created.
-  RenderPool(int workers, int encoders, std::size_t queueCapacity, GlContextOptions gl);
+  // Starts `workers` threads, each creating its context (`gl`), then rendering each `warmup`
+  // job on a small generated sphere before it takes requests (programs compiled, llvmpipe's
+  // shader variants built: the first real request of a style then costs what the next ones do).
+  // Throws Error(kGlUnavailable) when the first context cannot be created.
+  RenderPool(int workers, int encoders, std::size_t queueCapacity, GlContextOptions gl,
+             std::vector<RenderJob> warmup = {});
   ~RenderPool();
 
   // Queues a task; nullopt when the queue is full (the caller answers 429) or the pool is
@@ -55,6 +59,8 @@ class RenderPool {
   std::size_t queueDepth() const;
   std::size_t capacity() const { return capacity_; }
   int workers() const { return static_cast<int>(workers_.size()); }
+  // Workers that have finished their warm-up jobs.
+  int warmWorkers() const { return warm_.load(); }
   const GlInfo& glInfo() const { return glInfo_; }
 
  private:
@@ -78,6 +84,8 @@ class RenderPool {
   bool encodeStopping_ = false;
 
   GlInfo glInfo_;
+  std::vector<RenderJob> warmup_;
+  std::atomic<int> warm_{0};
   std::vector<std::thread> workers_;
   std::vector<std::thread> encoders_;
 };

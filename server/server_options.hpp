@@ -12,11 +12,11 @@ struct ServerOptions {
   int port = 8080;  // 0 = any free port (tests)
   std::filesystem::path models = "samples";
   std::filesystem::path dataDir = "atelier-data";  // uploads live here
-  std::filesystem::path webRoot;      // static client files; empty = built-in default (web/)
-  int workers = 1;                    // render threads, each with its own GL context
-  int encoders = 2;                   // PNG encoder threads
-  std::size_t queue = 64;             // jobs waiting for a worker before 429
-  std::size_t cacheMb = 512;          // imported models kept in memory
+  std::filesystem::path webRoot;  // static client files; empty = built-in default (web/)
+  int workers = 2;            // render threads, each with its own GL context (2: +30% on llvmpipe)
+  int encoders = 2;           // PNG encoder threads
+  std::size_t queue = 64;     // jobs waiting for a worker before 429
+  std::size_t cacheMb = 512;  // imported models kept in memory
   std::size_t responseCacheMb = 128;  // encoded PNGs kept for repeated jobs
   bool allowUpload = false;
   std::size_t maxUploadMb = 64;
@@ -32,6 +32,7 @@ struct ServerOptions {
   int drainSeconds = 20;   // SIGTERM: time given to in-flight requests
   std::optional<int> gpu;  // EGL device
   bool quiet = false;      // no per-request log lines
+  bool warmup = true;      // workers render every style once before taking requests
 };
 
 }  // namespace atelier::server

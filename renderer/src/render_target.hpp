@@ -30,6 +30,7 @@ class RenderTarget {
   // Bytes of GPU memory a target of this shape takes (samples + depth + resolved textures).
   static double bytesNeeded(int width, int height, int samples,
                             const std::vector<Attachment>& attachments);
+  double bytes() const { return bytesNeeded(width_, height_, samples_, attachments_); }
 
   // Binds the multisampled framebuffer to draw into and sets the viewport.
   void bindForDrawing() const;

@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <list>
 #include <map>
-#include <optional>
 #include <string>
 
 #include "atelier/error.hpp"
@@ -29,6 +28,11 @@ double msSince(std::chrono::steady_clock::time_point start) {
 // The scene framebuffer may take at most this much memory; above it MSAA is reduced, and a
 // size that does not fit even without MSAA is refused (kLimitExceeded).
 constexpr double kMaxTargetBytes = 2.5 * (1ull << 30);
+
+// Scene targets kept for reuse: up to this many shapes (sizes x attachment sets: compare mode
+// alternates styles, the web client previews and full images) within this much memory.
+constexpr int kKeptTargets = 3;
+constexpr double kKeptTargetBytes = 256.0 * (1 << 20);
 
 // Texture uploads in the middle of a pass happen on this unit (GL 3.3 guarantees 16).
 constexpr int kScratchTextureUnit = 15;
@@ -72,7 +76,8 @@ struct Renderer::Impl {
   GlContext& context;
   std::map<std::string, gl::Program> programs;
   std::map<std::uint64_t, GpuScene> scenes;
-  std::optional<RenderTarget> target;
+  std::list<RenderTarget> targets;                     // most recent first
+  std::pair<int, int> size{0, 0}, previousSize{0, 0};  // of this frame and of the last other
   std::list<PooledTexture> pool;
   std::list<std::pair<std::uint64_t, ProceduralSet>> procedural;  // most recent first
   gl::VertexArray emptyVao;
@@ -119,9 +124,12 @@ struct Renderer::Impl {
         p.busy = true;
         return p;
       }
-    // Drop idle textures of other sizes before allocating: large ones are hundreds of MB.
-    pool.remove_if(
-        [&](const PooledTexture& p) { return !p.busy && (p.width != w || p.height != h); });
+    // Before allocating, drop idle textures of sizes other than this frame's and the previous
+    // one's (large ones are hundreds of MB; previews and full images alternate).
+    pool.remove_if([&](const PooledTexture& p) {
+      const std::pair<int, int> s{p.width, p.height};
+      return !p.busy && s != std::pair{w, h} && s != previousSize;
+    });
     PooledTexture& p = pool.emplace_back(
         PooledTexture{gl::makeTexture(), gl::makeFramebuffer(), w, h, format, true});
     glBindTexture(GL_TEXTURE_2D, p.texture.id());
@@ -135,6 +143,29 @@ struct Renderer::Impl {
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, p.texture.id(), 0);
     gl::checkError("allocating a pass texture");
     return p;
+  }
+
+  // The scene target of this shape, reused when one of the last kKeptTargets frames had it (a
+  // fresh target costs page faults: ~1 ms per MiB on the VMs here). Others are freed first.
+  RenderTarget& targetFor(int w, int h, int samples, const std::vector<Attachment>& attachments) {
+    for (auto it = targets.begin(); it != targets.end(); ++it)
+      if (it->matches(w, h, samples, attachments)) {
+        targets.splice(targets.begin(), targets, it);
+        return targets.front();
+      }
+    double keptBytes = RenderTarget::bytesNeeded(w, h, samples, attachments);
+    int kept = 1;
+    for (auto it = targets.begin(); it != targets.end();) {
+      if (kept < kKeptTargets && keptBytes + it->bytes() <= kKeptTargetBytes) {
+        keptBytes += it->bytes();
+        ++kept;
+        ++it;
+      } else {
+        it = targets.erase(it);
+      }
+    }
+    targets.emplace_front(w, h, samples, attachments);
+    return targets.front();
   }
 
   void checkSize(const RenderJob& job) const {
@@ -202,11 +233,7 @@ class Frame final : public StyleContext {
                       " needs more framebuffer memory than the " +
                       std::to_string(static_cast<int>(kMaxTargetBytes / (1 << 20))) +
                       " MiB allowed");
-    if (!r_.target || !r_.target->matches(width(), height(), samples_, formats)) {
-      r_.target.reset();  // free the old one first
-      r_.target.emplace(width(), height(), samples_, formats);
-    }
-    const RenderTarget& target = *r_.target;
+    const RenderTarget& target = r_.targetFor(width(), height(), samples_, formats);
     target.bindForDrawing();
     glClearColor(0, 0, 0, 0);
     glClearDepth(1.0);
@@ -340,6 +367,10 @@ RenderResult Renderer::render(const Scene& scene, const RenderJob& job) {
 
   const auto drawStart = std::chrono::steady_clock::now();
   for (PooledTexture& p : impl_->pool) p.busy = false;
+  if (impl_->size != std::pair{job.width, job.height}) {
+    impl_->previousSize = impl_->size;
+    impl_->size = {job.width, job.height};
+  }
   Frame frame(*impl_, job, scene, gpu, view, samples);
   findStyle(style.style)->render(frame, style.params);
   if (!frame.presented())

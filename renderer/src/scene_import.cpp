@@ -17,6 +17,7 @@
 #include "allocation_budget.hpp"
 #include "atelier/error.hpp"
 #include "atelier/scene.hpp"
+#include "scene_ids.hpp"
 #include "texture_paths.hpp"
 
 namespace atelier {
@@ -27,8 +28,6 @@ namespace {
 
 constexpr int kMaxTextureSide = 16384;
 constexpr unsigned kMaxNodeDepth = 256;  // guards recursive (cyclic) node graphs
-
-std::atomic<std::uint64_t> nextSceneId{1};
 
 [[noreturn]] void invalidModel(const fs::path& file, const std::string& why) {
   throw Error(ErrorCode::kInvalidModel, file.string() + ": " + why);
@@ -393,7 +392,7 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
     invalidModel(file, "the file is incomplete (no geometry)");
 
   auto scene = std::make_shared<Scene>();
-  scene->id = nextSceneId++;
+  scene->id = newSceneId();
   scene->source = file;
   std::string ext = file.extension().string();
   if (!ext.empty()) ext.erase(0, 1);
@@ -409,6 +408,11 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
                 file.string() + ": " + std::to_string(scene->stats.triangles) +
                     " triangles exceed the limit of " + std::to_string(options.maxTriangles));
   return scene;
+}
+
+std::uint64_t newSceneId() {
+  static std::atomic<std::uint64_t> next{1};
+  return next++;
 }
 
 }  // namespace atelier

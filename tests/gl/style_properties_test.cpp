@@ -3,38 +3,21 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <map>
 
 #include "atelier/png.hpp"
 #include "atelier/styles.hpp"
 #include "gl_test_environment.hpp"
-#include "test_paths.hpp"
 
 namespace atelier::test {
 namespace {
 
-// A finely tessellated, uniformly grey sphere (Kd 0.8, no texture).
+// A finely tessellated, uniformly grey sphere (albedo 0.8, no specular, no texture).
 const Scene& sphere() {
-  static std::shared_ptr<const Scene> scene = [] {
-    const auto dir = processOutputDir("styles");
-    std::ofstream(dir / "sphere.mtl") << "newmtl grey\nKd 0.8 0.8 0.8\nKs 0 0 0\n";
-    std::ofstream obj(dir / "sphere.obj");
-    obj << "mtllib sphere.mtl\nusemtl grey\n";
-    const int rings = 96, segments = 192;
-    for (int r = 0; r <= rings; ++r)
-      for (int s = 0; s < segments; ++s) {
-        const double t = M_PI * r / rings, p = 2 * M_PI * s / segments;
-        obj << "v " << std::sin(t) * std::cos(p) << " " << std::cos(t) << " "
-            << std::sin(t) * std::sin(p) << "\n";
-      }
-    for (int r = 0; r < rings; ++r)
-      for (int s = 0; s < segments; ++s) {
-        const int a = r * segments + s + 1, b = r * segments + (s + 1) % segments + 1;
-        obj << "f " << a << " " << b << " " << b + segments << " " << a + segments << "\n";
-      }
-    obj.close();
-    return loadScene(dir / "sphere.obj");
+  static const std::shared_ptr<const Scene> scene = [] {
+    Material grey;
+    grey.specularColor = glm::vec3(0.0f);
+    return makeSphereScene(96, 192, grey);
   }();
   return *scene;
 }

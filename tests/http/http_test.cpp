@@ -283,6 +283,31 @@ TEST(HttpServer, ConcurrentMixedRequestsAllGetTheirImage) {
   }
 }
 
+TEST(HttpServer, WarmupRendersEveryStyleFirstAndChangesNoImage) {
+  ServerProcess warm({"--models", modelsDir().string(), "--warmup", "--workers", "2", "-q"});
+  ServerProcess cold({"--models", modelsDir().string(), "--workers", "1", "-q"});
+  const auto get = [](const ServerProcess& s, const std::string& url) {
+    httplib::Client c("127.0.0.1", s.port());
+    c.set_read_timeout(120, 0);
+    auto r = c.Get(url);
+    return r ? std::make_pair(r->status, r->body) : std::make_pair(-1, std::string());
+  };
+  const auto warmWorkers = [&](const ServerProcess& s) {
+    auto [status, body] = get(s, "/api/v1/health");
+    return status == 200 ? json::parse(body)["warm_workers"].get<int>() : -1;
+  };
+  EXPECT_EQ(warmWorkers(cold), 1) << "without warm-up every worker is ready at once";
+  // Asked while the workers may still be warming up: queued, then answered like anywhere else.
+  const std::string url = "/api/v1/render?model=knot.obj&style=cel-comic&width=120&height=90";
+  const auto [status, body] = get(warm, url);
+  ASSERT_EQ(status, 200) << body;
+  EXPECT_TRUE(body == get(cold, url).second) << "warm-up changed a rendered image";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
+  while (warmWorkers(warm) < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(warmWorkers(warm), 2) << "the workers never finished warming up";
+}
+
 TEST(HttpServer, UploadsWhenAllowed) {
   ServerProcess s({"--models", modelsDir().string(), "--allow-upload", "--data-dir",
                    processOutputDir("http-data").string(), "-q"});

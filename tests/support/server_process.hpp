@@ -9,7 +9,8 @@ namespace atelier::test {
 
 class ServerProcess {
  public:
-  // Starts `atelier serve --port 0 --quiet <args>` and waits until it prints its URL.
+  // Starts `atelier serve --port 0 --no-warmup <args>` (no --no-warmup when args hold
+  // --warmup) and waits until it prints its URL.
   // Throws std::runtime_error when it exits or stays silent for 60 s.
   explicit ServerProcess(const std::vector<std::string>& args);
   ~ServerProcess();  // SIGKILL if still running

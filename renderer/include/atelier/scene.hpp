@@ -103,4 +103,10 @@ struct ImportOptions {
 std::shared_ptr<const Scene> loadScene(const std::filesystem::path& file,
                                        const ImportOptions& options = {});
 
+// A UV sphere of radius 1 at the origin, 2 x (rings - 1) x segments triangles, in `material`:
+// a model without a file (the server's warm-up, benchmarks,
+// tests). Throws Error(kInvalidArgument) outside 2-4096 rings or 3-8192 segments.
+std::shared_ptr<const Scene> makeSphereScene(int rings, int segments,
+                                             const Material& material = {});
+
 }  // namespace atelier
