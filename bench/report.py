@@ -47,6 +47,12 @@ def fit(xs, ys):
     return my - b * mx, b
 
 
+def exponent(xs, ys):
+    """k of y = c x^k, fitted in log-log space."""
+    import math
+    return fit([math.log(x) for x in xs], [math.log(y) for y in ys])[1]
+
+
 def verdict(ok):
     return "n/a" if ok is None else ("**yes**" if ok else "**no**")
 
@@ -132,12 +138,16 @@ def main():
         pts = [(s * s, render[f"{style}/knot/{s}"][1]) for s in (512, 1024, 2048) if f"{style}/knot/{s}" in render]
         if len(pts) >= 2:
             a, b = fit([p for p, _ in pts], [t for _, t in pts])
-            lines.append(f"- {style}, knot, draw ms vs pixels: {a:.1f} ms + {b * 1e6:.1f} ms per megapixel")
+            k = exponent([p for p, _ in pts], [t for _, t in pts])
+            lines.append(f"- {style}, knot, draw ms vs pixels (512-2048): {a:.1f} ms + {b * 1e6:.1f} ms per "
+                         f"megapixel; as a power law, time ~ pixels^{k:.2f}")
         tri = [(render[n][4], render[n][1]) for n in (f"{style}/{m}/1024" for m in ("wuson", "knot", "engine", "sphere1m"))
                if n in render]
         if len(tri) >= 2:
             a, b = fit([t for t, _ in tri], [d for _, d in tri])
-            lines.append(f"  - at 1024x1024, draw ms vs triangles: {a:.1f} ms + {b * 1e3:.2f} ms per thousand triangles")
+            k = exponent([t for t, _ in tri], [d for _, d in tri])
+            lines.append(f"  - at 1024x1024, draw ms vs triangles (3.7k-1M): {a:.1f} ms + {b * 1e3:.2f} ms per "
+                         f"thousand triangles; time ~ triangles^{k:.2f}")
     (out_dir / "report.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 

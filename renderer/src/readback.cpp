@@ -3,70 +3,59 @@
 #include <GL/glew.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <cstring>
 #include <vector>
 
 namespace atelier {
 
-namespace {
-
-// Converts one row of premultiplied RGBA in place.
-void convertRow(std::uint8_t* p, int width, const int bg[3], bool transparent) {
-  for (int x = 0; x < width; ++x, p += 4) {
-    const int a = p[3];
-    if (a == 255) continue;  // opaque (most pixels): premultiplied = straight
-    if (transparent) {
-      if (a == 0) {
-        p[0] = p[1] = p[2] = 0;
-        continue;
-      }
-      for (int c = 0; c < 3; ++c)
-        p[c] = static_cast<std::uint8_t>(std::min(255, (p[c] * 255 + a / 2) / a));
-    } else {
-      for (int c = 0; c < 3; ++c)
-        p[c] = static_cast<std::uint8_t>(std::min(255, p[c] + (bg[c] * (255 - a) + 127) / 255));
-      p[3] = 255;
-    }
-  }
-}
-
-// Flips `img` (bottom row first, as GL returns it) to top row first and converts every row.
-void convertInPlace(Image& img, const Background& background) {
-  int bg[3];
-  for (int i = 0; i < 3; ++i)
-    bg[i] = static_cast<int>(std::lround(std::clamp(background.color[i], 0.0f, 1.0f) * 255.0f));
-  const size_t stride = static_cast<size_t>(img.width) * 4;
-  std::vector<std::uint8_t> spare(stride);
-  for (int y = 0; y < img.height / 2; ++y) {
-    std::uint8_t* top = img.rgba.data() + stride * y;
-    std::uint8_t* bottom = img.rgba.data() + stride * (img.height - 1 - y);
-    std::memcpy(spare.data(), top, stride);
-    std::memcpy(top, bottom, stride);
-    std::memcpy(bottom, spare.data(), stride);
-    convertRow(top, img.width, bg, background.transparent);
-    convertRow(bottom, img.width, bg, background.transparent);
-  }
-  if (img.height % 2)
-    convertRow(img.rgba.data() + stride * (img.height / 2), img.width, bg, background.transparent);
-}
-
-}  // namespace
-
 Image convertPremultiplied(const std::uint8_t* src, int width, int height,
                            const Background& background) {
   Image out(width, height);
-  std::copy(src, src + static_cast<size_t>(width) * height * 4, out.rgba.begin());
-  convertInPlace(out, background);
+  const size_t stride = static_cast<size_t>(width) * 4;
+  // Over an opaque background, colour + background x (1 - alpha): one table per channel,
+  // indexed by alpha, so the loop has no division and no branch.
+  std::array<std::array<std::uint8_t, 256>, 3> under{};
+  for (int c = 0; c < 3; ++c) {
+    const int bg =
+        static_cast<int>(std::lround(std::clamp(background.color[c], 0.0f, 1.0f) * 255.0f));
+    for (int a = 0; a < 256; ++a)
+      under[c][a] = static_cast<std::uint8_t>((bg * (255 - a) + 127) / 255);
+  }
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* in = src + stride * (height - 1 - y);  // GL rows are bottom-up
+    std::uint8_t* o = out.rgba.data() + stride * y;
+    if (background.transparent) {
+      for (int x = 0; x < width; ++x, in += 4, o += 4) {
+        const int a = in[3];
+        if (a == 255 || a == 0) {  // opaque: already straight; empty: stays (0, 0, 0, 0)
+          o[0] = in[0], o[1] = in[1], o[2] = in[2], o[3] = in[3];
+          continue;
+        }
+        for (int c = 0; c < 3; ++c)
+          o[c] = static_cast<std::uint8_t>(std::min(255, (in[c] * 255 + a / 2) / a));
+        o[3] = static_cast<std::uint8_t>(a);
+      }
+    } else {
+      for (int x = 0; x < width; ++x, in += 4, o += 4) {
+        const int a = in[3];
+        for (int c = 0; c < 3; ++c)
+          o[c] = static_cast<std::uint8_t>(std::min(255, in[c] + under[c][a]));
+        o[3] = 255;
+      }
+    }
+  }
   return out;
 }
 
 Image readBack(int width, int height, const Background& background) {
-  // Read straight into the image and convert there: one buffer (fresh memory is page faults).
-  Image out(width, height);
+  // One buffer per thread, reused: a fresh one every frame was page faults (100 ms at 2048^2).
+  thread_local std::vector<std::uint8_t> pixels;
+  pixels.resize(static_cast<size_t>(width) * height * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, out.rgba.data());
-  convertInPlace(out, background);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+  Image out = convertPremultiplied(pixels.data(), width, height, background);
+  if (pixels.size() > (64u << 20)) std::vector<std::uint8_t>().swap(pixels);  // keep up to 64 MB
   return out;
 }
 
