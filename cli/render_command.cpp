@@ -78,10 +78,7 @@ std::map<std::string, ParamInput> collectParams(const RenderOptions& o) {
 // The styles a sheet shows: the --styles list, or every style and preset.
 std::vector<std::string> sheetStyleNames(const RenderOptions& o) {
   if (!o.sheetStyles.empty()) return splitCommas(o.sheetStyles);
-  std::vector<std::string> names;
-  for (const StyleInfo& s : styleCatalogue()) names.push_back(s.name);
-  for (const Preset& p : presetCatalogue()) names.push_back(p.name);
-  return names;
+  return styleAndPresetNames();
 }
 
 double msSince(std::chrono::steady_clock::time_point t) {

@@ -34,9 +34,7 @@ namespace {
 // program and state, and a first frame at a size pays for fresh framebuffer memory; the
 // renderer keeps the last few targets, so the sizes clients use are the ones worth warming.
 std::vector<RenderJob> warmupJobs() {
-  std::vector<std::string> names;
-  for (const StyleInfo& s : styleCatalogue()) names.push_back(s.name);
-  for (const Preset& p : presetCatalogue()) names.push_back(p.name);
+  const std::vector<std::string> names = styleAndPresetNames();
   std::vector<RenderJob> jobs;
   for (const auto& [width, height, samples] :
        {std::tuple{224, 168, 1}, std::tuple{640, 480, RenderJob{}.samples}})

@@ -195,18 +195,19 @@ bool profiling() {
 
 class PassTimer {
  public:
-  explicit PassTimer(const std::string& name)
-      : name_(name), start_(std::chrono::steady_clock::now()) {
+  // `shader` must outlive the timer; its name is only built when profiling.
+  explicit PassTimer(const gl::ShaderSource& shader)
+      : shader_(shader), start_(std::chrono::steady_clock::now()) {
     if (profiling()) glFinish();
   }
   ~PassTimer() {
     if (!profiling()) return;
     glFinish();
-    std::fprintf(stderr, "pass %-28s %7.2f ms\n", name_.c_str(), msSince(start_));
+    std::fprintf(stderr, "pass %-28s %7.2f ms\n", shader_.key().c_str(), msSince(start_));
   }
 
  private:
-  std::string name_;
+  const gl::ShaderSource& shader_;
   std::chrono::steady_clock::time_point start_;
 };
 
@@ -221,7 +222,7 @@ class Frame final : public StyleContext {
 
   GBuffer drawScene(const gl::ShaderSource& fragmentShader, unsigned outputs,
                     const Uniforms& uniforms) override {
-    PassTimer timer(fragmentShader.key());
+    PassTimer timer(fragmentShader);
     outputs |= kGColor;  // coverage lives in the colour's alpha
     const std::vector<Attachment> formats = attachmentsFor(outputs);
     while (samples_ > 1 &&
@@ -252,7 +253,7 @@ class Frame final : public StyleContext {
     program.set("uOrthographic", job_.camera.orthographic);
     program.set("uSize", glm::vec2(width(), height()));
     program.set("uGrainScale", height() / 1080.0);
-    program.set("uModelScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
+    program.set("uModelScale", inverseRadius());
     nextUnit_ = 1;  // unit 0 is the material texture
     if (uniforms) uniforms(program);
     gpu_.draw(program, view_.view, scene_);
@@ -262,7 +263,7 @@ class Frame final : public StyleContext {
     glUseProgram(resolver.id());
     const glm::dmat4& proj = view_.projection;
     resolver.set("uDepthUnproject", glm::vec4(proj[2][2], proj[3][2], proj[2][3], proj[3][3]));
-    resolver.set("uDepthScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
+    resolver.set("uDepthScale", inverseRadius());
     target.resolve(resolver, r_.emptyVao.id());
     gl::checkError(fragmentShader.file.c_str());
 
@@ -279,7 +280,7 @@ class Frame final : public StyleContext {
 
   GLuint pass(const gl::ShaderSource& fragmentShader, Inputs inputs, GLenum format,
               const Uniforms& uniforms) override {
-    PassTimer timer(fragmentShader.key());
+    PassTimer timer(fragmentShader);
     PooledTexture& out = r_.acquire(width(), height(), format);
     glBindFramebuffer(GL_FRAMEBUFFER, out.fbo.id());
     glViewport(0, 0, width(), height());
@@ -296,7 +297,6 @@ class Frame final : public StyleContext {
     }
     program.set("uTexel", glm::vec2(1.0f / width(), 1.0f / height()));
     program.set("uSize", glm::vec2(width(), height()));
-    program.set("uDepthScale", 1.0 / std::max(scene_.bounds.radius, 1e-300));
     program.set("uGrainScale", height() / 1080.0);
     setBackground(program);
     nextUnit_ = unit;
@@ -328,6 +328,9 @@ class Frame final : public StyleContext {
   void present(GLuint texture) override { presented_ = texture; }
 
  private:
+  // 1 / bounding radius: model and depth units per radius (uModelScale, uDepthScale).
+  double inverseRadius() const { return 1.0 / std::max(scene_.bounds.radius, 1e-300); }
+
   Renderer::Impl& r_;
   const GpuScene& gpu_;
   const View& view_;

@@ -141,6 +141,13 @@ const std::vector<StyleInfo>& styleCatalogue() {
   return catalogue;
 }
 
+std::vector<std::string> styleAndPresetNames() {
+  std::vector<std::string> names;
+  for (const StyleInfo& s : styleCatalogue()) names.push_back(s.name);
+  for (const Preset& p : presetCatalogue()) names.push_back(p.name);
+  return names;
+}
+
 const std::vector<Preset>& presetCatalogue() {
   static const std::vector<Preset> catalogue = [] {
     std::vector<Preset> out;
@@ -188,8 +195,7 @@ ResolvedStyle resolveStyle(const std::string& name,
   const Style* style = findStyle(r.style);
   if (!style) {
     std::string known;
-    for (const StyleInfo& s : styleCatalogue()) known += (known.empty() ? "" : ", ") + s.name;
-    for (const Preset& p : presetCatalogue()) known += ", " + p.name;
+    for (const std::string& n : styleAndPresetNames()) known += (known.empty() ? "" : ", ") + n;
     throw Error(ErrorCode::kInvalidArgument,
                 "unknown style '" + name + "' (available: " + known + ")");
   }

@@ -57,11 +57,8 @@ INSTANTIATE_TEST_SUITE_P(Phong, Golden, ::testing::ValuesIn(cases()),
 
 // Every style and preset on an untextured organic model and a textured hard one.
 std::vector<GoldenCase> styleCases() {
-  std::vector<std::string> names;
-  for (const StyleInfo& s : styleCatalogue()) names.push_back(s.name);
-  for (const Preset& p : presetCatalogue()) names.push_back(p.name);
   std::vector<GoldenCase> c;
-  for (const std::string& name : names)
+  for (const std::string& name : styleAndPresetNames())
     for (const char* model : {"knot.obj", "crate.gltf"}) {
       GoldenCase g{
           "style_" + name + "_" + std::string(model).substr(0, std::string(model).find('.')), model,

@@ -136,10 +136,7 @@ TEST(Seeds, SameJobSameBytesDifferentSeedDifferentBytes) {
 }
 
 TEST(Transparency, EveryStyleLeavesTheBackgroundEmpty) {
-  std::vector<std::string> names;
-  for (const StyleInfo& s : styleCatalogue()) names.push_back(s.name);
-  for (const Preset& p : presetCatalogue()) names.push_back(p.name);
-  for (const std::string& name : names) {
+  for (const std::string& name : styleAndPresetNames()) {
     const Image img = renderSphere(job(name, 96, 4, true));
     EXPECT_EQ(img.pixel(1, 1)[3], 0) << name;
     EXPECT_EQ(img.pixel(94, 94)[3], 0) << name;

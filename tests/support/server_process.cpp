@@ -23,7 +23,7 @@ ServerProcess::ServerProcess(const std::vector<std::string>& args) {
     dup2(out[1], 1);
     dup2(err[1], 2);
     std::vector<std::string> argv = {atelierBinary().string(), "serve", "--port", "0"};
-    // Warm-up costs each test server seconds; the test of it asks for it.
+    // Warm-up adds up to a second to each test server; the test of it asks for it.
     if (std::find(args.begin(), args.end(), "--warmup") == args.end())
       argv.push_back("--no-warmup");
     argv.insert(argv.end(), args.begin(), args.end());

@@ -33,6 +33,8 @@ struct ResolvedStyle {
 const std::vector<StyleInfo>& styleCatalogue();
 // Every preset, in display order.
 const std::vector<Preset>& presetCatalogue();
+// The names of every style, then every preset, in display order (what resolveStyle accepts).
+std::vector<std::string> styleAndPresetNames();
 
 // Resolves a style or preset name: the preset's values first, then `overrides` on top, all
 // validated against the style's schema. Throws Error(kInvalidArgument) for an unknown name
