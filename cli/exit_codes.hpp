@@ -21,7 +21,8 @@ inline int exitCodeFor(ErrorCode code) {
     case ErrorCode::kGlUnavailable: return kExitNoGl;
     case ErrorCode::kLimitExceeded: return kExitLimit;
     case ErrorCode::kNotFound: return kExitUsage;
-    case ErrorCode::kIo: return kExitIo;
+    case ErrorCode::kIo:
+    case ErrorCode::kNoSpace: return kExitIo;
     case ErrorCode::kInternal: return kExitInternal;
   }
   return kExitInternal;

@@ -3,6 +3,7 @@
 #include <signal.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <thread>
 
@@ -34,7 +35,7 @@ int run(ServeOptions& o) {
   if (o.s.port < 0 || o.s.port > 65535)
     throw Error(ErrorCode::kInvalidArgument, "--port must be in [0, 65535]");
 
-  // SIGTERM/SIGINT are taken by one thread (sigwait); every other thread inherits the mask.
+  // SIGTERM/SIGINT are taken by this thread (sigwait); every other thread inherits the mask.
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGTERM);
@@ -43,22 +44,29 @@ int run(ServeOptions& o) {
 
   server::ApiServer api(o.s);
   const int port = api.bind();
+  api.start();
   std::printf("atelier: serving %s on http://%s:%d/ (%d worker%s, GL ready)\n", o.s.models.c_str(),
               o.s.host.c_str(), port, o.s.workers, o.s.workers == 1 ? "" : "s");
   std::fflush(stdout);
 
-  std::thread waiter([&] {
-    int sig = 0;
-    sigwait(&signals, &sig);
-    std::fprintf(stderr, "atelier: signal %d, draining in-flight requests\n", sig);
-    api.stop();
+  int sig = 0;
+  sigwait(&signals, &sig);
+  std::fprintf(stderr,
+               "atelier: signal %d, finishing in-flight requests (up to %d s; a second "
+               "signal exits at once)\n",
+               sig, o.s.graceSeconds);
+  // A second signal ends the process at once, whatever is still running.
+  std::thread second([signals]() mutable {
+    int again = 0;
+    if (sigwait(&signals, &again) == 0 && again != 0) {
+      std::fprintf(stderr, "atelier: signal %d again, exiting now\n", again);
+      std::_Exit(kExitInternal);
+    }
   });
-  const bool ok = api.listen();
-  pthread_kill(waiter.native_handle(), SIGTERM);  // wakes the waiter if listen ended by itself
-  waiter.join();
+  second.detach();
   api.stop();
   std::fprintf(stderr, "atelier: stopped\n");
-  return ok ? kExitOk : kExitIo;
+  return kExitOk;
 }
 
 }  // namespace
@@ -121,11 +129,42 @@ Run addServeCommand(CLI::App& app) {
   cmd->add_option("--timeout-ms", s.timeoutMs, "Per-request deadline")
       ->envname("ATELIER_TIMEOUT_MS")
       ->capture_default_str();
-  cmd->add_option("--threads", s.threads, "HTTP connection threads")
+  cmd->add_option("--threads", s.threads,
+                  "Handler threads for requests that may block (imports, uploads)")
       ->envname("ATELIER_THREADS")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--max-connections", s.maxConnections,
+                  "Open connections; beyond it idle ones are closed, then 503")
+      ->envname("ATELIER_MAX_CONNECTIONS")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--max-headers", s.maxHeaders, "Header fields per request (431 beyond)")
+      ->envname("ATELIER_MAX_HEADERS")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  cmd->add_option("--max-head-kb", s.maxHeadKb, "Request line + headers, KiB (431 beyond)")
+      ->envname("ATELIER_MAX_HEAD_KB")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
+  cmd->add_option("--head-timeout-ms", s.headTimeoutMs,
+                  "The whole request head must arrive within this (408)")
+      ->envname("ATELIER_HEAD_TIMEOUT_MS")
+      ->check(CLI::Range(100, 3600000))
+      ->capture_default_str();
+  cmd->add_option("--body-timeout-ms", s.bodyTimeoutMs,
+                  "The whole request body must arrive within this (408)")
+      ->envname("ATELIER_BODY_TIMEOUT_MS")
+      ->check(CLI::Range(100, 3600000))
+      ->capture_default_str();
+  cmd->add_option("--grace", s.graceSeconds,
+                  "SIGTERM: seconds for in-flight requests before connections are closed")
+      ->envname("ATELIER_GRACE")
+      ->check(CLI::Range(0, 3600))
       ->capture_default_str();
   cmd->add_option("--keep-alive", s.keepAliveSeconds, "Idle keep-alive timeout, seconds")
       ->envname("ATELIER_KEEP_ALIVE")
+      ->check(CLI::Range(1, 3600))
       ->capture_default_str();
   // ATELIER_EGL_DEVICE is read by the GL layer itself (for every command).
   cmd->add_option("--gpu", o->gpu,

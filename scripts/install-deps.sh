@@ -9,9 +9,10 @@ PACKAGES=(
   build-essential cmake pkg-config
   # headless OpenGL: EGL + libOpenGL (GLVND), Mesa's llvmpipe, GLEW for entry points
   libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri libglew-dev
-  # maths, scene import, image encode/decode, CLI parsing, JSON, HTTP
+  # maths, scene import, image encode/decode, CLI parsing, JSON
   libglm-dev libassimp-dev libpng-dev libstb-dev libcli11-dev nlohmann-json3-dev
-  libcpp-httplib-dev
+  # HTTP: the server on Boost.Beast/Asio (headers); cpp-httplib is the tests' client
+  libboost1.81-dev libcpp-httplib-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # real-world model corpus for the corpus test

@@ -1,52 +1,67 @@
 #pragma once
-// The HTTP API (/api/v1/...), /metrics and the web client, over cpp-httplib.
+// The HTTP API (/api/v1/...), /metrics and the web client: the application the transport
+// (http/http_server) serves. Decides, for each request head, whether it may go on (shutdown,
+// token, route, body limit), runs the route's handler, and logs and counts every response.
 #include <atomic>
 #include <chrono>
 #include <memory>
 #include <string>
 
+#include "http/application.hpp"
+#include "render_service.hpp"
 #include "server_options.hpp"
 
-namespace httplib {
-class Server;
+namespace atelier::http {
+class HttpServer;
 }
 
 namespace atelier::server {
 
 class ModelStore;
-class RenderPool;
+class RenderHandler;
 class Metrics;
-struct CachedResponse;
-template <typename K, typename V>
-class LruCache;
+class DeadlineTimer;
+struct ApiContext;
 
-class ApiServer {
+class ApiServer final : public http::Application {
  public:
-  // Opens the models, starts the render workers (creating their GL contexts) and registers the
-  // routes. Throws Error(kInvalidArgument) for bad options, Error(kGlUnavailable) without GL.
-  explicit ApiServer(ServerOptions options);
-  ~ApiServer();
+  // Opens the models and starts the render workers (a RenderPool creating their GL
+  // contexts), or uses `renderer` when given (tests, fuzzing: no GL). Throws
+  // Error(kInvalidArgument) for bad options, Error(kGlUnavailable) without GL.
+  explicit ApiServer(ServerOptions options, std::unique_ptr<RenderService> renderer = nullptr);
+  ~ApiServer() override;
 
   // Binds the listening socket; returns the port (useful with port 0). Throws Error(kIo).
   int bind();
-  // Serves until stop(); returns false when listening failed.
-  bool listen();
-  // Graceful shutdown (any thread): new requests get 503, the listener closes, in-flight
-  // requests finish (httplib waits for its handler threads), then the render queue drains and
+  // Starts serving (returns at once).
+  void start();
+  // Graceful shutdown (any thread, once): new requests get 503, the listener and idle
+  // connections close, in-flight requests finish until `--grace` seconds have passed (then
+  // their connections are closed), queued renders still waiting then are answered 503, and
   // the workers destroy their contexts.
   void stop();
 
+  // http::Application
+  std::optional<http::Response> admit(http::Request& request) override;
+  void handle(http::Request& request, http::Responder respond) override;
+  void completed(const http::Request& request, const http::Response& response, std::size_t bytes,
+                 double ms) override;
+
   const ServerOptions& options() const { return options_; }
+  const http::Router& router() const { return router_; }
 
  private:
-  void routes();
   ServerOptions options_;
-  std::unique_ptr<httplib::Server> http_;
-  std::unique_ptr<ModelStore> models_;
-  std::unique_ptr<RenderPool> pool_;
   std::unique_ptr<Metrics> metrics_;
-  std::unique_ptr<LruCache<std::string, std::shared_ptr<const CachedResponse>>> responses_;
+  std::unique_ptr<ModelStore> models_;
+  std::unique_ptr<RenderService> renderer_;
+  std::unique_ptr<DeadlineTimer> timer_;
+  std::unique_ptr<RenderHandler> renders_;
+  std::unique_ptr<ApiContext> context_;
+  http::Router router_;
+  std::unique_ptr<http::HttpServer> http_;
   std::atomic<bool> stopping_{false};
+  std::atomic<bool> stopped_{false};
   std::chrono::steady_clock::time_point started_;
 };
 

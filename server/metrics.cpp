@@ -1,8 +1,19 @@
 #include "metrics.hpp"
 
+#include <cstdio>
 #include <sstream>
 
 namespace atelier::server {
+
+namespace {
+
+std::string bucketText(double le) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", le);
+  return buf;
+}
+
+}  // namespace
 
 const std::vector<double>& Metrics::buckets() {
   static const std::vector<double> b = {0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1, 2.5, 5, 10};
@@ -15,6 +26,21 @@ void Metrics::observe(Histogram& h, double v) {
     if (v <= buckets()[i]) ++h.counts[i];
   h.sum += v;
   ++h.count;
+}
+
+std::string Metrics::escapeLabel(const std::string& value) {
+  std::string out;
+  for (char c : value) {
+    if (c == '\\')
+      out += "\\\\";
+    else if (c == '"')
+      out += "\\\"";
+    else if (c == '\n')
+      out += "\\n";
+    else
+      out += c;
+  }
+  return out;
 }
 
 void Metrics::countRequest(const std::string& route, int status) {
@@ -42,17 +68,19 @@ void Metrics::addGauge(const std::string& name, const std::string& help,
 std::string Metrics::render() const {
   std::lock_guard lock(mutex_);
   std::ostringstream o;
+  o.precision(17);  // sums and gauges exactly as held; counters are integers
   o << "# HELP atelier_http_requests_total HTTP requests by route and status.\n"
        "# TYPE atelier_http_requests_total counter\n";
   for (const auto& [key, n] : requests_)
-    o << "atelier_http_requests_total{route=\"" << key.first << "\",status=\"" << key.second
-      << "\"} " << n << "\n";
+    o << "atelier_http_requests_total{route=\"" << escapeLabel(key.first) << "\",status=\""
+      << key.second << "\"} " << n << "\n";
   const auto histograms = [&](const char* name, const char* help,
                               const std::map<std::string, Histogram>& hs) {
     o << "# HELP " << name << " " << help << "\n# TYPE " << name << " histogram\n";
-    for (const auto& [style, h] : hs) {
+    for (const auto& [label, h] : hs) {
+      const std::string style = escapeLabel(label);
       for (size_t i = 0; i < buckets().size(); ++i)
-        o << name << "_bucket{style=\"" << style << "\",le=\"" << buckets()[i] << "\"} "
+        o << name << "_bucket{style=\"" << style << "\",le=\"" << bucketText(buckets()[i]) << "\"} "
           << h.counts[i] << "\n";
       o << name << "_bucket{style=\"" << style << "\",le=\"+Inf\"} " << h.count << "\n";
       o << name << "_sum{style=\"" << style << "\"} " << h.sum << "\n";

@@ -1,11 +1,13 @@
 #include "model_store.hpp"
 
-#include <assimp/Importer.hpp>
-
+#include <fcntl.h>
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
-#include <fstream>
+
+#include <cerrno>
+#include <cstring>
 
 #include "atelier/error.hpp"
 #include "sha256.hpp"
@@ -29,6 +31,13 @@ namespace {
               "model");
 }
 
+// ENOSPC and EDQUOT are the client's "507, try elsewhere"; the rest is the server's fault.
+[[noreturn]] void storeFailed(int err) {
+  if (err == ENOSPC || err == EDQUOT)
+    throw Error(ErrorCode::kNoSpace, "the server has no space left to store the upload");
+  throw Error(ErrorCode::kIo, std::string("cannot store the upload: ") + std::strerror(err));
+}
+
 bool inside(const fs::path& root, const fs::path& p) {
   const fs::path rel = p.lexically_relative(root);
   return !rel.empty() && *rel.begin() != "..";
@@ -39,18 +48,6 @@ std::string versionOf(const fs::path& file) {
   const auto size = fs::file_size(file, ec);
   const auto time = fs::last_write_time(file, ec).time_since_epoch().count();
   return std::to_string(size) + "-" + std::to_string(time);
-}
-
-bool isModelFile(const fs::path& p) {
-  static Assimp::Importer importer;  // only queried for extensions; guarded by the caller
-  std::string ext = p.extension().string();
-  if (ext.size() < 2) return false;
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".bin" || ext == ".png" || ext == ".jpg" || ext == ".mtl" || ext == ".txt" ||
-      ext == ".json")
-    return false;
-  return importer.IsExtensionSupported(ext);
 }
 
 std::string sanitise(const std::string& name) {
@@ -80,8 +77,6 @@ ModelStore::ModelStore(fs::path modelsDir, fs::path uploadsDir, std::size_t cach
 }
 
 std::vector<ModelRef> ModelStore::list() const {
-  static std::mutex importerMutex;
-  std::lock_guard lock(importerMutex);
   std::vector<ModelRef> out;
   const auto scan = [&](const fs::path& root, const std::string& prefix) {
     std::error_code ec;
@@ -90,6 +85,7 @@ std::vector<ModelRef> ModelStore::list() const {
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
       if (++seen > 20000) break;
       if (!it->is_regular_file() || !isModelFile(it->path())) continue;
+      if (it->path().filename().string()[0] == '.') continue;  // uploads being written
       std::error_code real;
       if (!inside(root, fs::canonical(it->path(), real)) || real)
         continue;  // symlinks out are not served
@@ -110,7 +106,7 @@ ModelRef ModelStore::resolve(const std::string& id) const {
     notFound(id);
   fs::path rel(id);
   for (const auto& part : rel)
-    if (part == ".." || part == ".") notFound(id);
+    if (part.empty() || part.string()[0] == '.') notFound(id);  // "..", ".", hidden files
   fs::path root = modelsDir_;
   if (id.rfind("uploads/", 0) == 0 && !uploadsDir_.empty()) {
     root = uploadsDir_;
@@ -140,12 +136,10 @@ std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* impo
   if (owner) {
     const auto start = std::chrono::steady_clock::now();
     try {
-      auto scene = loadScene(ref.file, options_);
-      size_t bytes = 1024;
-      for (const Mesh& m : scene->meshes)
-        bytes += m.vertices.size() * sizeof(Vertex) + m.indices.size() * 4;
-      for (const TextureImage& t : scene->textures) bytes += t.rgba.size();
-      cache_.put(key, scene, bytes);
+      ImportOptions options = options_;
+      options.displayName = ref.id;  // messages name the id, never the server's path
+      auto scene = loadScene(ref.file, options);
+      cache_.put(key, scene, scene->bytes());
       pending->scene = scene;
     } catch (...) {
       pending->error = std::current_exception();
@@ -174,29 +168,61 @@ ModelRef ModelStore::storeUpload(const std::string& filename, const std::string&
   const std::string name = sanitise(filename);
   if (!isModelFile(name))
     throw Error(ErrorCode::kInvalidArgument,
-                "'" + filename + "' is not a model format Assimp reads", "file");
+                "'" + name + "' is not a model format Assimp reads (by its extension)", "file");
   const std::string hash = sha256Hex(bytes).substr(0, 32);
+  const std::string id = "uploads/" + hash + "/" + name;
   const fs::path dir = uploadsDir_ / hash;
-  fs::create_directories(dir);
   const fs::path file = dir / name;
-  if (!fs::exists(file)) {
-    const fs::path tmp = dir / ("." + name + ".tmp");
-    {
-      std::ofstream out(tmp, std::ios::binary);
-      out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-      if (!out) throw Error(ErrorCode::kIo, "cannot store the upload");
-    }
-    fs::rename(tmp, file);
-  }
-  ModelRef ref{"uploads/" + hash + "/" + name, file, versionOf(file)};
-  try {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) storeFailed(ec.value());
+  if (fs::exists(file, ec)) {  // published before: validated then, never replaced
+    ModelRef ref{id, file, versionOf(file)};
     scene(ref);
+    return ref;
+  }
+  // A temporary name of our own (concurrent uploads of the same bytes each write theirs),
+  // ending in the model's name so that the importer picks the same format.
+  std::string tmpl = (dir / (".tmp-XXXXXX-" + name)).string();
+  const int suffix = static_cast<int>(name.size() + 1);
+  const int fd = mkstemps(tmpl.data(), suffix);
+  if (fd < 0) storeFailed(errno);
+  const fs::path tmp = tmpl;
+  const auto discard = [&] {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);  // only our own file
+  };
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : EIO;
+      ::close(fd);
+      discard();
+      storeFailed(err);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    discard();
+    storeFailed(err);
+  }
+  try {
+    scene({id, tmp, versionOf(tmp)});  // validates: a file that does not import is refused
   } catch (...) {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
+    discard();
     throw;
   }
-  return ref;
+  // Publish atomically and without replacing: link() fails with EEXIST when a concurrent
+  // upload of the same bytes published first, and that file is as good as ours.
+  if (::link(tmp.c_str(), file.c_str()) != 0 && errno != EEXIST) {
+    const int err = errno;
+    discard();
+    storeFailed(err);
+  }
+  discard();
+  return {id, file, versionOf(file)};
 }
 
 nlohmann::json ModelStore::describe(const ModelRef& ref) {

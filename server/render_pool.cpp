@@ -1,5 +1,6 @@
 #include "render_pool.hpp"
 
+#include <cstdio>
 #include <map>
 
 #include "atelier/png.hpp"
@@ -12,6 +13,17 @@ namespace {
 
 double msBetween(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+// Hands an outcome to its callback; nothing the callback throws may end a worker thread.
+void deliver(const RenderCallback& done, RenderOutcome outcome) {
+  try {
+    done(std::move(outcome));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "atelier: render callback failed: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "atelier: render callback failed\n");
+  }
 }
 
 constexpr std::size_t kScenesPerContext = 16;  // GPU copies kept per worker (LRU)
@@ -42,14 +54,12 @@ RenderPool::~RenderPool() {
   shutdown();
 }
 
-std::optional<std::future<RenderOutcome>> RenderPool::submit(RenderTask task) {
+bool RenderPool::submit(RenderTask task, RenderCallback done) {
   std::lock_guard lock(mutex_);
-  if (stopping_ || queue_.size() >= capacity_) return std::nullopt;
-  Item item{std::move(task), {}, std::chrono::steady_clock::now()};
-  std::future<RenderOutcome> f = item.promise.get_future();
-  queue_.push_back(std::move(item));
+  if (stopping_ || queue_.size() >= capacity_) return false;
+  queue_.push_back(Item{std::move(task), std::move(done), std::chrono::steady_clock::now()});
   wake_.notify_one();
-  return f;
+  return true;
 }
 
 std::size_t RenderPool::queueDepth() const {
@@ -57,10 +67,11 @@ std::size_t RenderPool::queueDepth() const {
   return queue_.size();
 }
 
-void RenderPool::shutdown() {
+void RenderPool::shutdown(std::chrono::steady_clock::time_point abandonAfter) {
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
+    abandonAfter_ = std::min(abandonAfter_, abandonAfter);
   }
   wake_.notify_all();
   for (std::thread& t : workers_)
@@ -94,8 +105,11 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
       }
       try {
         renderer->render(*sphere, job);
-      } catch (const std::exception&) {
-        // A warm-up failure only means the first real request pays the first-use cost.
+      } catch (const std::exception& e) {
+        // The style may fail for real requests too: say so, and health reports the count.
+        ++warmupFailures_;
+        std::fprintf(stderr, "atelier: warm-up of %s at %dx%d failed: %s\n", job.style.c_str(),
+                     job.width, job.height, e.what());
       }
     }
     renderer->forget(sphere->id);
@@ -104,19 +118,22 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
   std::deque<std::pair<std::uint64_t, std::shared_ptr<const Scene>>> uploaded;  // most recent last
   for (;;) {
     Item item;
+    bool abandon = false;
     {
       std::unique_lock lock(mutex_);
       wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
       if (queue_.empty()) break;  // stopping and drained
       item = std::move(queue_.front());
       queue_.pop_front();
+      abandon = std::chrono::steady_clock::now() >= abandonAfter_;
     }
     const auto start = std::chrono::steady_clock::now();
     auto outcome = std::make_shared<RenderOutcome>();
     outcome->queueMs = msBetween(item.queued, start);
-    if (start > item.task.deadline) {
-      outcome->timedOut = true;
-      item.promise.set_value(std::move(*outcome));
+    if (abandon || start > item.task.deadline) {
+      outcome->timedOut = !abandon;
+      outcome->shuttingDown = abandon;
+      deliver(item.done, std::move(*outcome));
       continue;
     }
     // Keep the scene alive while its GPU copy exists; forget the oldest beyond the budget.
@@ -150,27 +167,34 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
       }
     } catch (const Error& e) {
       outcome->error = e;
+    } catch (const std::bad_alloc&) {
+      outcome->error = Error(ErrorCode::kLimitExceeded, "the render ran out of memory");
     } catch (const std::exception& e) {
       outcome->error = Error(ErrorCode::kInternal, e.what());
+    } catch (...) {
+      outcome->error = Error(ErrorCode::kInternal, "unknown failure in the renderer");
     }
     outcome->renderMs = msBetween(start, std::chrono::steady_clock::now()) - outcome->readbackMs;
     if (outcome->error) {
-      item.promise.set_value(std::move(*outcome));
+      deliver(item.done, std::move(*outcome));
       continue;
     }
-    auto promise = std::make_shared<std::promise<RenderOutcome>>(std::move(item.promise));
     auto shared = std::make_shared<Image>(std::move(image));
     {
       std::lock_guard lock(encodeMutex_);
-      encodeQueue_.push_back([outcome, promise, shared] {
+      encodeQueue_.push_back([outcome, done = std::move(item.done), shared] {
         const auto t = std::chrono::steady_clock::now();
         try {
           outcome->png = encodePng(*shared);
         } catch (const Error& e) {
           outcome->error = e;
+        } catch (const std::bad_alloc&) {
+          outcome->error = Error(ErrorCode::kLimitExceeded, "PNG encoding ran out of memory");
+        } catch (...) {
+          outcome->error = Error(ErrorCode::kInternal, "unknown failure in the PNG encoder");
         }
         outcome->encodeMs = msBetween(t, std::chrono::steady_clock::now());
-        promise->set_value(std::move(*outcome));
+        deliver(done, std::move(*outcome));
       });
     }
     encodeWake_.notify_one();

@@ -19,26 +19,11 @@
 #include "atelier/gl_context.hpp"
 #include "atelier/render_job.hpp"
 #include "atelier/scene.hpp"
+#include "render_service.hpp"
 
 namespace atelier::server {
 
-struct RenderTask {
-  RenderJob job;
-  std::shared_ptr<const Scene> scene;
-  std::vector<std::string> sheetStyles;  // non-empty: a labelled sheet of these styles
-  int sheetColumns = 0;
-  std::chrono::steady_clock::time_point deadline;
-};
-
-struct RenderOutcome {
-  std::vector<std::uint8_t> png;
-  std::optional<Error> error;
-  bool timedOut = false;
-  double queueMs = 0, renderMs = 0, readbackMs = 0, encodeMs = 0;
-  int samplesUsed = 1;
-};
-
-class RenderPool {
+class RenderPool final : public RenderService {
  public:
   // Starts `workers` threads, each creating its context (`gl`), then rendering each `warmup`
   // job on a small generated sphere before it takes requests (programs compiled, llvmpipe's
@@ -48,25 +33,22 @@ class RenderPool {
              std::vector<RenderJob> warmup = {});
   ~RenderPool();
 
-  // Queues a task; nullopt when the queue is full (the caller answers 429) or the pool is
-  // stopping.
-  std::optional<std::future<RenderOutcome>> submit(RenderTask task);
+  bool submit(RenderTask task, RenderCallback done) override;
+  // Also joins the threads and destroys the contexts on their own threads.
+  void shutdown(std::chrono::steady_clock::time_point abandonAfter) override;
+  void shutdown() { shutdown(std::chrono::steady_clock::time_point::max()); }
 
-  // Stops accepting, finishes every queued job, joins the threads and destroys the contexts
-  // on their own threads.
-  void shutdown();
-
-  std::size_t queueDepth() const;
-  std::size_t capacity() const { return capacity_; }
-  int workers() const { return static_cast<int>(workers_.size()); }
-  // Workers that have finished their warm-up jobs.
-  int warmWorkers() const { return warm_.load(); }
-  const GlInfo& glInfo() const { return glInfo_; }
+  std::size_t queueDepth() const override;
+  std::size_t capacity() const override { return capacity_; }
+  int workers() const override { return static_cast<int>(workers_.size()); }
+  int warmWorkers() const override { return warm_.load(); }
+  int warmupFailures() const override { return warmupFailures_.load(); }
+  const GlInfo& glInfo() const override { return glInfo_; }
 
  private:
   struct Item {
     RenderTask task;
-    std::promise<RenderOutcome> promise;
+    RenderCallback done;
     std::chrono::steady_clock::time_point queued;
   };
   void workerLoop(std::promise<GlInfo> ready, GlContextOptions gl);
@@ -77,6 +59,8 @@ class RenderPool {
   std::condition_variable wake_;
   std::deque<Item> queue_;
   bool stopping_ = false;
+  std::chrono::steady_clock::time_point abandonAfter_ =
+      std::chrono::steady_clock::time_point::max();
 
   std::mutex encodeMutex_;
   std::condition_variable encodeWake_;
@@ -86,6 +70,7 @@ class RenderPool {
   GlInfo glInfo_;
   std::vector<RenderJob> warmup_;
   std::atomic<int> warm_{0};
+  std::atomic<int> warmupFailures_{0};
   std::vector<std::thread> workers_;
   std::vector<std::thread> encoders_;
 };

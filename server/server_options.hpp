@@ -26,13 +26,18 @@ struct ServerOptions {
   int maxSamples = 8;
   std::size_t maxBodyKb = 256;  // JSON request bodies
   std::size_t maxTriangles = 5'000'000;
-  int timeoutMs = 30000;  // per-request deadline (queue + render + encode)
-  int threads = 16;       // HTTP connection threads
-  int keepAliveSeconds = 5;
-  int drainSeconds = 20;   // SIGTERM: time given to in-flight requests
-  std::optional<int> gpu;  // EGL device
-  bool quiet = false;      // no per-request log lines
-  bool warmup = true;      // workers render every style once before taking requests
+  int timeoutMs = 30000;              // per-request deadline (queue + render + encode)
+  int threads = 16;                   // handler threads (imports, uploads); connections need none
+  int keepAliveSeconds = 5;           // idle keep-alive connections are closed after this
+  std::size_t maxConnections = 4096;  // open connections (idle closed first, then 503)
+  std::size_t maxHeaders = 100;       // header fields per request (431 beyond)
+  std::size_t maxHeadKb = 16;         // request line + headers (431 beyond)
+  int headTimeoutMs = 10000;          // the whole request head must arrive within this
+  int bodyTimeoutMs = 60000;          // the whole body must arrive within this
+  int graceSeconds = 20;              // SIGTERM: time given to in-flight requests before closing
+  std::optional<int> gpu;             // EGL device
+  bool quiet = false;                 // no per-request log lines
+  bool warmup = true;                 // workers render every style once before taking requests
 };
 
 }  // namespace atelier::server

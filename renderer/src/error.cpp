@@ -18,6 +18,7 @@ const char* errorCodeName(ErrorCode code) {
     case ErrorCode::kLimitExceeded: return "limit_exceeded";
     case ErrorCode::kNotFound: return "not_found";
     case ErrorCode::kIo: return "io";
+    case ErrorCode::kNoSpace: return "no_space";
     case ErrorCode::kInternal: return "internal";
   }
   return "internal";

@@ -123,12 +123,7 @@ RenderJob jobFromJson(const json& d) {
       throw Error(e.code(), e.what(), "background");
     }
   }
-  try {
-    validateJob(job);
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    throw Error(e.code(), msg, msg.substr(0, msg.find(' ')));
-  }
+  validateJob(job);  // its errors name the field
   return job;
 }
 

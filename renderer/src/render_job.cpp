@@ -13,8 +13,8 @@ namespace atelier {
 
 namespace {
 
-[[noreturn]] void invalid(const std::string& what) {
-  throw Error(ErrorCode::kInvalidArgument, what);
+[[noreturn]] void invalid(const std::string& what, const std::string& field = {}) {
+  throw Error(ErrorCode::kInvalidArgument, what, field);
 }
 
 // Parses a whole string as a decimal integer; false on any junk.
@@ -33,10 +33,12 @@ int hexDigit(char c) {
   return -1;
 }
 
-void checkRange(const char* name, double v, double lo, double hi) {
+// `field` is the job document's name for it ("light.intensity", "camera.fov").
+void checkRange(const char* name, const char* field, double v, double lo, double hi) {
   if (!std::isfinite(v) || v < lo || v > hi)
     invalid(std::string(name) + " must be in [" + numberText(lo) + ", " + numberText(hi) +
-            "], got " + numberText(v));
+                "], got " + numberText(v),
+            field);
 }
 
 }  // namespace
@@ -44,21 +46,22 @@ void checkRange(const char* name, double v, double lo, double hi) {
 void validateJob(const RenderJob& job) {
   const std::string maxSide = std::to_string(kMaxImageSide);
   if (job.width < 1 || job.width > kMaxImageSide)
-    invalid("width must be in [1, " + maxSide + "], got " + std::to_string(job.width));
+    invalid("width must be in [1, " + maxSide + "], got " + std::to_string(job.width), "width");
   if (job.height < 1 || job.height > kMaxImageSide)
-    invalid("height must be in [1, " + maxSide + "], got " + std::to_string(job.height));
+    invalid("height must be in [1, " + maxSide + "], got " + std::to_string(job.height), "height");
   if (job.samples < 1 || job.samples > kMaxSamples)
     invalid("samples must be in [1, " + std::to_string(kMaxSamples) + "], got " +
-            std::to_string(job.samples));
-  checkRange("light intensity", job.light.intensity, 0.0, 10.0);
-  checkRange("light ambient", job.light.ambient, 0.0, 1.0);
-  checkRange("light azimuth", job.light.azimuth, -180.0, 180.0);
-  checkRange("light elevation", job.light.elevation, -90.0, 90.0);
-  checkRange("fov", job.camera.fov, 1.0, 150.0);
-  checkRange("elevation", job.camera.elevation, -90.0, 90.0);
-  checkRange("azimuth", job.camera.azimuth, -3600.0, 3600.0);
+                std::to_string(job.samples),
+            "samples");
+  checkRange("light intensity", "light.intensity", job.light.intensity, 0.0, 10.0);
+  checkRange("light ambient", "light.ambient", job.light.ambient, 0.0, 1.0);
+  checkRange("light azimuth", "light.azimuth", job.light.azimuth, -180.0, 180.0);
+  checkRange("light elevation", "light.elevation", job.light.elevation, -90.0, 90.0);
+  checkRange("fov", "camera.fov", job.camera.fov, 1.0, 150.0);
+  checkRange("elevation", "camera.elevation", job.camera.elevation, -90.0, 90.0);
+  checkRange("azimuth", "camera.azimuth", job.camera.azimuth, -3600.0, 3600.0);
   if (!(job.camera.distance > 0.0) || !std::isfinite(job.camera.distance))
-    invalid("distance must be a finite number > 0");
+    invalid("distance must be a finite number > 0", "camera.distance");
 }
 
 void parseSize(const std::string& text, int& width, int& height) {

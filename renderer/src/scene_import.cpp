@@ -29,9 +29,22 @@ namespace {
 constexpr int kMaxTextureSide = 16384;
 constexpr unsigned kMaxNodeDepth = 256;  // guards recursive (cyclic) node graphs
 
-[[noreturn]] void invalidModel(const fs::path& file, const std::string& why) {
-  throw Error(ErrorCode::kInvalidModel, file.string() + ": " + why);
+// The name messages use for the file being imported (ImportOptions::displayName).
+thread_local std::string tDisplayName;
+
+std::string nameOf(const fs::path& file) {
+  return tDisplayName.empty() ? file.string() : tDisplayName;
 }
+
+[[noreturn]] void invalidModel(const fs::path& file, const std::string& why) {
+  throw Error(ErrorCode::kInvalidModel, nameOf(file) + ": " + why);
+}
+
+// Sets the display name for one import on this thread.
+struct DisplayNameScope {
+  explicit DisplayNameScope(const std::string& name) { tDisplayName = name; }
+  ~DisplayNameScope() { tDisplayName.clear(); }
+};
 
 glm::dmat4 toGlm(const aiMatrix4x4& m) {
   // Assimp matrices are row-major with the translation in the last column; glm is column-major.
@@ -348,6 +361,7 @@ class Importer {
 }  // namespace
 
 std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions& options) {
+  const DisplayNameScope naming(options.displayName);
   std::error_code ec;
   if (!fs::exists(file, ec)) invalidModel(file, "no such file");
   if (!fs::is_regular_file(file, ec)) invalidModel(file, "not a regular file");
@@ -382,10 +396,20 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   }
   if (!ai && budget.exceeded()) memoryExceeded();
   if (!ai) {
-    std::string why = importer.GetErrorString();
-    if (why.empty()) why = "Assimp could not import the file";
-    for (char& c : why)
+    // Assimp's words are for its developers ("aiScene::mNumMeshes is 0"): a sentence for
+    // people first, theirs after it as the detail.
+    std::string detail = importer.GetErrorString();
+    for (char& c : detail)
       if (c == '\n' || c == '\r') c = ' ';
+    if (!options.displayName.empty())  // Assimp's messages may quote the path
+      for (std::size_t at; (at = detail.find(file.string())) != std::string::npos;)
+        detail.replace(at, file.string().size(), options.displayName);
+    std::string ext = file.extension().string();
+    for (char& c : ext) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    std::string why = "the file could not be read as a " +
+                      (ext.size() > 1 ? ext.substr(1) + " " : std::string()) +
+                      "model: it is corrupt, truncated or not in the format its name says";
+    if (!detail.empty()) why += " (importer: " + detail + ")";
     invalidModel(file, why);
   }
   if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
@@ -405,9 +429,36 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   }
   if (options.maxTriangles && scene->stats.triangles > options.maxTriangles)
     throw Error(ErrorCode::kLimitExceeded,
-                file.string() + ": " + std::to_string(scene->stats.triangles) +
+                nameOf(file) + ": " + std::to_string(scene->stats.triangles) +
                     " triangles exceed the limit of " + std::to_string(options.maxTriangles));
   return scene;
+}
+
+std::size_t Scene::bytes() const {
+  std::size_t total = 1024;
+  for (const Mesh& m : meshes)
+    total += m.vertices.size() * sizeof(Vertex) + m.indices.size() * sizeof(m.indices[0]);
+  for (const TextureImage& t : textures) total += t.rgba.size();
+  return total;
+}
+
+bool isModelFile(const fs::path& file) {
+  // Assimp's list, read once (an Importer is not safe to share between threads).
+  static const std::string extensions = [] {
+    std::string list;
+    Assimp::Importer().GetExtensionList(list);  // "*.3ds;*.obj;..."
+    std::transform(list.begin(), list.end(), list.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    return ";" + list + ";";
+  }();
+  std::string ext = file.extension().string();
+  if (ext.size() < 2) return false;
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".bin" || ext == ".png" || ext == ".jpg" || ext == ".mtl" || ext == ".txt" ||
+      ext == ".json")
+    return false;
+  return extensions.find(";*" + ext + ";") != std::string::npos;
 }
 
 std::uint64_t newSceneId() {

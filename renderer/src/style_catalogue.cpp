@@ -79,13 +79,14 @@ ParamInput paramInputFromJson(const std::string& name, const json& v) {
     for (const json& item : v) {
       if (!item.is_number())
         throw Error(ErrorCode::kInvalidArgument,
-                    "parameter '" + name + "' must be a list of numbers");
+                    "parameter '" + name + "' must be a list of numbers", "params." + name);
       out.push_back(item.get<double>());
     }
     return out;
   }
   throw Error(ErrorCode::kInvalidArgument,
-              "parameter '" + name + "' must be a number, boolean, string or list of numbers");
+              "parameter '" + name + "' must be a number, boolean, string or list of numbers",
+              "params." + name);
 }
 
 std::map<std::string, ParamInput> paramInputsFromJson(const json& object) {
@@ -197,7 +198,7 @@ ResolvedStyle resolveStyle(const std::string& name,
     std::string known;
     for (const std::string& n : styleAndPresetNames()) known += (known.empty() ? "" : ", ") + n;
     throw Error(ErrorCode::kInvalidArgument,
-                "unknown style '" + name + "' (available: " + known + ")");
+                "unknown style '" + name + "' (available: " + known + ")", "style");
   }
   for (const auto& [k, v] : overrides) inputs[k] = v;
   r.params = validateParams(r.style, style->info().params, inputs);

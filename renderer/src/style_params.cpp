@@ -14,7 +14,7 @@ namespace {
 [[noreturn]] void invalid(const std::string& style, const ParamSpec& spec,
                           const std::string& what) {
   throw Error(ErrorCode::kInvalidArgument,
-              "style '" + style + "' parameter '" + spec.name + "' " + what);
+              "style '" + style + "' parameter '" + spec.name + "' " + what, "params." + spec.name);
 }
 
 std::string rangeText(const ParamSpec& s) {
@@ -160,8 +160,10 @@ ParamSet validateParams(const std::string& styleName, const std::vector<ParamSpe
     if (!spec) {
       std::string known;
       for (const ParamSpec& s : specs) known += (known.empty() ? "" : ", ") + s.name;
-      throw Error(ErrorCode::kInvalidArgument, "style '" + styleName + "' has no parameter '" +
-                                                   name + "' (it has: " + known + ")");
+      throw Error(
+          ErrorCode::kInvalidArgument,
+          "style '" + styleName + "' has no parameter '" + name + "' (it has: " + known + ")",
+          "params." + name);
     }
     set.values[name] = convert(styleName, *spec, input);
   }

@@ -1,6 +1,6 @@
 #pragma once
 // Errors are values with a code and a one-line message. The library throws atelier::Error;
-// the CLI maps the code to an exit status and (later) the server maps it to an HTTP status.
+// the CLI maps the code to an exit status and the server maps it to an HTTP status.
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +13,7 @@ enum class ErrorCode {
   kLimitExceeded,    // a request is larger than the driver or a configured limit allows
   kNotFound,         // a named model or style does not exist
   kIo,               // a file could not be written
+  kNoSpace,          // a file could not be written: the disk (or a quota) is full
   kInternal,         // a bug: GL error, failed invariant
 };
 

@@ -82,6 +82,9 @@ struct Scene {
   std::vector<std::string> warnings;  // one line each: missing textures, skipped data
   Bounds bounds;
   SceneStats stats;
+
+  // Memory the scene holds (vertices, indices, decoded textures): what caches charge for it.
+  std::size_t bytes() const;
 };
 
 struct ImportOptions {
@@ -91,7 +94,14 @@ struct ImportOptions {
   // at least 1 GiB and at most 8 GiB. Corrupt files that declare billions of elements fail
   // with kInvalidModel instead of exhausting memory.
   std::size_t maxMemoryBytes = 0;
+  // How messages name the model ("uploads/ab12/x.obj"); empty = the file's path. A server
+  // sets it so that no error shows a client where its files live.
+  std::string displayName;
 };
+
+// True when `file`'s extension is one Assimp imports (case-insensitive), leaving out files
+// that are only ever a model's companions (.bin, .png, .jpg, .mtl, .txt, .json). Thread-safe.
+bool isModelFile(const std::filesystem::path& file);
 
 // Imports a model file with Assimp: triangulates, generates smooth normals where missing, bakes
 // the node hierarchy into instances, converts to Y-up, loads textures (files inside the model's

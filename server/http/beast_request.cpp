@@ -1,0 +1,105 @@
+#include "beast_request.hpp"
+
+#include <boost/asio/error.hpp>
+#include <boost/beast/core/error.hpp>
+
+#include "error_response.hpp"
+#include "http_error.hpp"
+#include "target.hpp"
+#include "utf8.hpp"
+
+namespace atelier::http {
+
+namespace bhttp = boost::beast::http;
+
+void configureParser(BeastParser& parser, const ServerLimits& limits) {
+  parser.header_limit(static_cast<std::uint32_t>(limits.maxHeadBytes));
+  // No limit while the head is read (Beast would check Content-Length against it there);
+  // admitHead sets the route's limit before any body byte is read.
+  parser.body_limit(boost::none);
+}
+
+Request requestFromHead(const BeastParser& parser, const ServerLimits& limits) {
+  const auto& head = parser.get();
+  std::size_t count = 0;
+  for (auto it = head.begin(); it != head.end(); ++it) ++count;
+  if (count > limits.maxHeaders)
+    throw HttpError(431, "too_large",
+                    "more than " + std::to_string(limits.maxHeaders) + " header fields");
+  Request r;
+  r.method = std::string(head.method_string());
+  r.target = std::string(head.target());
+  Target t = parseTarget(r.target);
+  r.path = std::move(t.path);
+  r.query = std::move(t.query);
+  for (const auto& field : head) {
+    std::string name = lowerAscii(field.name_string());
+    std::string value(field.value());
+    if (!isValidUtf8(value))
+      throw HttpError(400, "invalid_utf8", "the " + name + " header is not valid UTF-8",
+                      "header." + name);
+    r.headers.emplace_back(std::move(name), std::move(value));
+  }
+  return r;
+}
+
+std::optional<Response> admitHead(BeastParser& parser, Application& app, const ServerLimits& limits,
+                                  Request& request) {
+  try {
+    request = requestFromHead(parser, limits);
+    request.route = "unmatched";
+  } catch (const HttpError& e) {
+    request.method = std::string(parser.get().method_string());  // for the log line
+    request.target = std::string(parser.get().target());
+    return errorResponse(e);
+  }
+  if (std::optional<Response> early = app.admit(request)) return early;
+  const auto declared = parser.content_length();
+  if (declared && *declared > request.bodyLimit)
+    return errorResponse(413, "too_large",
+                         "the request body (" + std::to_string(*declared) + " bytes) exceeds " +
+                             std::to_string(request.bodyLimit) + " bytes for " + request.method +
+                             " " + request.route,
+                         "body");
+  parser.body_limit(request.bodyLimit);
+  return std::nullopt;
+}
+
+std::optional<Response> responseForReadError(const boost::system::error_code& ec,
+                                             const ServerLimits& limits, std::size_t bodyLimit) {
+  if (ec == bhttp::error::end_of_stream || ec == boost::asio::error::eof ||
+      ec == boost::asio::error::connection_reset || ec == boost::asio::error::operation_aborted ||
+      ec == boost::asio::error::broken_pipe || ec == bhttp::error::partial_message)
+    return std::nullopt;
+  if (ec == boost::beast::error::timeout)
+    return errorResponse(408, "timeout",
+                         "the request did not arrive in time (head within " +
+                             std::to_string(limits.headTimeout.count()) + " ms, body within " +
+                             std::to_string(limits.bodyTimeout.count()) + " ms)");
+  if (ec == bhttp::error::header_limit)
+    return errorResponse(
+        431, "too_large",
+        "the request head exceeds " + std::to_string(limits.maxHeadBytes >> 10) + " KiB");
+  if (ec == bhttp::error::body_limit)
+    return errorResponse(
+        413, "too_large",
+        "the request body exceeds " + std::to_string(bodyLimit) + " bytes for this route", "body");
+  return errorResponse(400, "bad_request", "malformed HTTP request (" + ec.message() + ")");
+}
+
+bhttp::response<bhttp::string_body> toBeast(Response response, bool keepAlive) {
+  bhttp::response<bhttp::string_body> res;
+  res.version(11);
+  res.result(static_cast<unsigned>(response.status));
+  for (auto& [name, value] : response.headers) res.set(name, value);
+  if (!response.contentType.empty()) res.set(bhttp::field::content_type, response.contentType);
+  res.body() = std::move(response.body);
+  res.keep_alive(keepAlive);
+  if (response.status == 304 || response.status == 204)
+    res.content_length(boost::none);
+  else
+    res.prepare_payload();
+  return res;
+}
+
+}  // namespace atelier::http

@@ -1,0 +1,16 @@
+#pragma once
+// The JSON error body every failure gets: {"error": {"code", "message", "field"}}, never
+// cacheable. Safe for any bytes: ill-formed UTF-8 in a message or field is replaced.
+#include <string>
+
+#include "message.hpp"
+
+namespace atelier::http {
+
+class HttpError;
+
+Response errorResponse(int status, const std::string& code, const std::string& message,
+                       const std::string& field = {});
+Response errorResponse(const HttpError& error);
+
+}  // namespace atelier::http

@@ -1,0 +1,92 @@
+#include "exchange.hpp"
+
+#include <future>
+#include <sstream>
+
+#include "beast_request.hpp"
+#include "error_response.hpp"
+
+namespace atelier::http {
+
+namespace bhttp = boost::beast::http;
+
+namespace {
+
+std::string serialise(Response r, bool keep) {
+  std::ostringstream out;
+  out << toBeast(std::move(r), keep);
+  return out.str();
+}
+
+}  // namespace
+
+std::string exchange(std::string_view bytes, Application& app, const ServerLimits& limits,
+                     std::chrono::milliseconds handlerTimeout) {
+  std::string out;
+  while (!bytes.empty()) {
+    BeastParser parser;
+    configureParser(parser, limits);
+    parser.eager(false);
+    boost::system::error_code ec;
+    // The head first (put stops once it is complete), as the socket transport reads it.
+    while (!ec && !parser.is_header_done() && !bytes.empty()) {
+      const std::size_t n = parser.put(boost::asio::buffer(bytes.data(), bytes.size()), ec);
+      if (ec == bhttp::error::need_more) break;
+      bytes.remove_prefix(n);
+      if (n == 0 && !ec) break;
+    }
+    Request request;
+    request.route = "rejected";
+    std::optional<Response> early;
+    if (ec && ec != bhttp::error::need_more) {
+      early = responseForReadError(ec, limits, 0);
+      if (!early) return out;
+    } else if (!parser.is_header_done()) {
+      return out;  // an incomplete head: a client that has not finished sending
+    } else {
+      early = admitHead(parser, app, limits, request);
+    }
+    if (early) {
+      app.completed(request, *early, early->body.size(), 0);
+      out += serialise(std::move(*early), false);
+      return out;
+    }
+    parser.eager(true);
+    while (!ec && !parser.is_done() && !bytes.empty()) {
+      const std::size_t n = parser.put(boost::asio::buffer(bytes.data(), bytes.size()), ec);
+      if (ec == bhttp::error::need_more) break;
+      bytes.remove_prefix(n);
+      if (n == 0 && !ec) break;
+    }
+    if (ec && ec != bhttp::error::need_more) {
+      early = responseForReadError(ec, limits, request.bodyLimit);
+      if (early) out += serialise(std::move(*early), false);
+      return out;
+    }
+    if (!parser.is_done()) return out;  // the body has not all arrived
+    const bool keep = parser.keep_alive();
+    request.body = std::move(parser.get().body());
+    auto promise = std::make_shared<std::promise<Response>>();
+    auto once = std::make_shared<std::atomic<bool>>(false);
+    std::future<Response> answer = promise->get_future();
+    try {
+      app.handle(request, [promise, once](Response r) {
+        if (!once->exchange(true)) promise->set_value(std::move(r));
+      });
+    } catch (const std::exception& e) {
+      if (!once->exchange(true))
+        promise->set_value(
+            errorResponse(500, "internal", std::string("internal error: ") + e.what()));
+    }
+    Response r = answer.wait_for(handlerTimeout) == std::future_status::ready
+                     ? answer.get()
+                     : errorResponse(504, "timeout", "the handler did not answer");
+    const bool close = r.close || !keep;
+    app.completed(request, r, r.body.size(), 0);
+    out += serialise(std::move(r), !close);
+    if (close) return out;
+  }
+  return out;
+}
+
+}  // namespace atelier::http

@@ -1,0 +1,45 @@
+#pragma once
+// A parsed HTTP request and the response to it: plain values, no socket. The transport
+// (http_server) fills Request; handlers fill Response.
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace atelier::http {
+
+using Fields = std::vector<std::pair<std::string, std::string>>;
+
+struct Request {
+  std::string method;                   // "GET", "POST", ...
+  std::string target;                   // as sent (percent-encoded), for logs
+  std::string path;                     // decoded, valid UTF-8, no NUL
+  Fields query;                         // decoded names and values, valid UTF-8, in order
+  Fields headers;                       // names lower case, values as sent (valid UTF-8)
+  std::string body;                     // empty until the body is read
+  std::string route;                    // the matched route's template ("unmatched" when none)
+  std::vector<std::string> pathParams;  // the route's {placeholders}, decoded
+  std::size_t bodyLimit = 0;            // the largest body the route accepts
+  bool runInline = false;               // cheap route: run on the I/O thread, never queued
+
+  // The first header named `name` (lower case), or nullopt.
+  std::optional<std::string> header(std::string_view name) const;
+  // The query parameter `name`, or nullopt.
+  std::optional<std::string> param(std::string_view name) const;
+};
+
+struct Response {
+  int status = 200;
+  Fields headers;  // besides Content-Type and Content-Length, which the transport writes
+  std::string contentType;
+  std::string body;
+  bool close = false;  // close the connection after this response
+
+  void set(std::string name, std::string value);
+  std::optional<std::string> header(std::string_view name) const;  // case-insensitive
+};
+
+// Lower-cases ASCII letters.
+std::string lowerAscii(std::string_view text);
+
+}  // namespace atelier::http

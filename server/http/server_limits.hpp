@@ -1,0 +1,20 @@
+#pragma once
+// What one client may cost the server: every bound the transport enforces.
+#include <chrono>
+#include <cstddef>
+
+namespace atelier::http {
+
+struct ServerLimits {
+  std::size_t maxHeadBytes = 16 << 10;  // request line + headers (431 beyond)
+  std::size_t maxHeaders = 100;         // header fields (431 beyond)
+  std::size_t maxConnections = 4096;    // open connections; idle ones are closed first, then 503
+  std::chrono::milliseconds headTimeout{10000};   // the whole head, from its first byte (408)
+  std::chrono::milliseconds bodyTimeout{60000};   // the whole body (408)
+  std::chrono::milliseconds keepAlive{5000};      // idle between requests, then closed
+  std::chrono::milliseconds writeTimeout{30000};  // the whole response
+  int ioThreads = 2;                              // socket work: reads, writes, cheap inline routes
+  int handlerThreads = 16;                        // handlers that may block (imports, uploads)
+};
+
+}  // namespace atelier::http

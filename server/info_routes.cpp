@@ -1,0 +1,96 @@
+// Health, the style schema, the OpenAPI document, metrics and the web client: cheap, never
+// blocking, so they run on the I/O threads and answer while every handler thread is busy.
+#include "api_context.hpp"
+#include "atelier/styles.hpp"
+#include "json_response.hpp"
+#include "metrics.hpp"
+#include "model_store.hpp"
+#include "render_service.hpp"
+#include "web_files.hpp"
+
+namespace atelier::server {
+
+namespace {
+
+const char* contentTypeOf(const std::string& name) {
+  const std::string ext = name.substr(name.rfind('.') + 1);
+  return ext == "html"  ? "text/html; charset=utf-8"
+         : ext == "js"  ? "text/javascript"
+         : ext == "css" ? "text/css"
+         : ext == "svg" ? "image/svg+xml"
+                        : "application/octet-stream";
+}
+
+http::Response text(std::string body, const char* type) {
+  http::Response r;
+  r.contentType = type;
+  r.body = std::move(body);
+  return r;
+}
+
+}  // namespace
+
+void addInfoRoutes(http::Router& router, ApiContext& api) {
+  const http::RouteOptions cheap{.bodyLimit = 0, .runInline = true};
+  router.add(
+      "GET", "/api/v1/health",
+      [&api](http::Request&, http::Responder respond) {
+        const RenderService& r = api.renderer;
+        const GlInfo& gl = r.glInfo();
+        const bool warm = r.warmWorkers() >= r.workers();
+        const int failures = r.warmupFailures();
+        const char* status = api.stopping ? "shutting_down" : failures > 0 ? "degraded" : "ok";
+        respond(jsonResponse({{"status", status},
+                              {"ready", !api.stopping && warm && failures == 0},
+                              {"gl",
+                               {{"vendor", gl.vendor},
+                                {"renderer", gl.renderer},
+                                {"version", gl.version},
+                                {"platform", gl.platform}}},
+                              {"workers", r.workers()},
+                              {"warm_workers", r.warmWorkers()},
+                              {"warmup_failures", failures},
+                              {"queue_depth", r.queueDepth()},
+                              {"queue_capacity", r.capacity()},
+                              {"models_loaded", api.models.loaded()},
+                              {"uptime_s", std::chrono::duration<double>(
+                                               std::chrono::steady_clock::now() - api.started)
+                                               .count()}},
+                             api.stopping ? 503 : 200));
+      },
+      cheap);
+  router.add(
+      "GET", "/api/v1/styles",
+      [](http::Request&, http::Responder respond) {
+        respond(text(styleSchemaJson(), "application/json"));
+      },
+      cheap);
+  router.add(
+      "GET", "/api/v1/openapi.json",
+      [](http::Request&, http::Responder respond) {
+        respond(text(std::string(web::find("openapi.json")), "application/json"));
+      },
+      cheap);
+  router.add(
+      "GET", "/metrics",
+      [&api](http::Request&, http::Responder respond) {
+        respond(text(api.metrics.render(), "text/plain; version=0.0.4"));
+      },
+      cheap);
+  // The web client (web/, embedded at build time).
+  const auto file = [](http::Request& req, http::Responder respond) {
+    const std::string name = req.pathParams.empty() ? "index.html" : req.pathParams[0];
+    const bool plain =
+        name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-.") == std::string::npos;
+    const std::string_view body = plain ? web::find(name) : std::string_view();
+    if (body.empty() || name == "openapi.json")
+      return respond(errorResponseFor(Error(ErrorCode::kNotFound, "no file /" + name, "path")));
+    http::Response r = text(std::string(body), contentTypeOf(name));
+    r.set("Cache-Control", "no-cache");
+    respond(std::move(r));
+  };
+  router.add("GET", "/", file, cheap);
+  router.add("GET", "/{file}", file, cheap);
+}
+
+}  // namespace atelier::server

@@ -1,0 +1,181 @@
+#include "job_request.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+
+#include "atelier/error.hpp"
+#include "atelier/job_json.hpp"
+#include "atelier/styles.hpp"
+#include "http/http_error.hpp"
+
+namespace atelier::server {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr std::size_t kMaxSheetStyles = 24;
+
+[[noreturn]] void invalid(const std::string& field, const std::string& what) {
+  throw Error(ErrorCode::kInvalidArgument, field + " " + what, field);
+}
+
+double number(const std::string& field, const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno == ERANGE)
+    invalid(field, "must be a number, got '" + text + "'");
+  return v;
+}
+
+long long integer(const std::string& field, const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE)
+    invalid(field, "must be an integer, got '" + text + "'");
+  return v;
+}
+
+bool isStyleOrPreset(const std::string& name) {
+  const auto& styles = styleCatalogue();
+  const auto& presets = presetCatalogue();
+  return std::any_of(styles.begin(), styles.end(),
+                     [&](const StyleInfo& s) { return s.name == name; }) ||
+         std::any_of(presets.begin(), presets.end(),
+                     [&](const Preset& p) { return p.name == name; });
+}
+
+void requireKnownStyle(const std::string& name, const std::string& field) {
+  if (!isStyleOrPreset(name))
+    throw Error(ErrorCode::kNotFound,
+                "unknown style '" + name + "' (GET /api/v1/styles lists them)", field);
+}
+
+// The sheet's styles and columns, taken out of the document (POST) or the query (GET).
+void takeSheetFields(json& doc, const http::Request& req, RenderRequest& out) {
+  json list = doc.contains("styles") ? doc["styles"] : json();
+  if (const auto styles = req.method == "GET" ? req.param("styles") : std::nullopt) {
+    list = json::array();
+    std::string item;
+    for (char c : *styles + ",") {
+      if (c != ',') {
+        item += c;
+        continue;
+      }
+      list.push_back(item);
+      item.clear();
+    }
+  }
+  if (list.is_null()) {
+    list = json::array();
+    for (const StyleInfo& st : styleCatalogue()) list.push_back(st.name);
+  }
+  if (!list.is_array() || list.empty() || list.size() > kMaxSheetStyles)
+    invalid("styles",
+            "must be a list of 1 to " + std::to_string(kMaxSheetStyles) + " style or preset names");
+  for (const json& n : list) {
+    if (!n.is_string()) invalid("styles", "must be names");
+    out.sheetStyles.push_back(n.get<std::string>());
+  }
+  long long columns = 0;
+  if (const auto text = req.method == "GET" ? req.param("columns") : std::nullopt)
+    columns = integer("columns", *text);
+  if (doc.contains("columns")) {
+    if (!doc["columns"].is_number_integer()) invalid("columns", "must be an integer");
+    columns = doc["columns"].get<long long>();
+  }
+  if (columns < 0 || columns > static_cast<long long>(kMaxSheetStyles))
+    invalid("columns", "must be in [0, " + std::to_string(kMaxSheetStyles) + "]");
+  out.sheetColumns = static_cast<int>(columns);
+  doc.erase("styles");
+  doc.erase("columns");
+}
+
+}  // namespace
+
+bool parseBoolean(const std::string& field, const std::string& text) {
+  if (text == "1" || text == "true" || text == "yes" || text == "on") return true;
+  if (text == "0" || text == "false" || text == "no" || text == "off") return false;
+  invalid(field, "must be true or false (1/0, yes/no, on/off), got '" + text + "'");
+}
+
+json jobDocumentFromQuery(const http::Fields& query, bool sheet) {
+  json d = json::object(), camera = json::object(), light = json::object(), params = json::object();
+  for (const auto& [key, value] : query) {
+    if (key == "model" || key == "style" || key == "background")
+      d[key] = value;
+    else if (key == "width" || key == "height" || key == "samples" || key == "seed")
+      d[key] = integer(key, value);
+    else if (key == "azimuth" || key == "elevation" || key == "distance" || key == "fov")
+      camera[key] = number(key, value);
+    else if (key == "ortho")
+      camera["ortho"] = parseBoolean(key, value);
+    else if (key == "light_azimuth" || key == "light_elevation" || key == "light_intensity")
+      light[key.substr(6)] = number(key, value);
+    else if (key == "ambient")
+      light["ambient"] = number(key, value);
+    else if (key.rfind("p.", 0) == 0 && key.size() > 2)
+      params[key.substr(2)] = value;
+    else if (sheet && (key == "styles" || key == "columns"))
+      continue;  // taken by the sheet
+    else
+      throw Error(ErrorCode::kInvalidArgument, "unknown query parameter '" + key + "'", key);
+  }
+  if (!camera.empty()) d["camera"] = camera;
+  if (!light.empty()) d["light"] = light;
+  if (!params.empty()) d["params"] = params;
+  return d;
+}
+
+RenderRequest parseRenderRequest(const http::Request& req, bool sheet) {
+  json doc;
+  if (req.method == "POST") {
+    doc = json::parse(req.body, nullptr, false);
+    if (doc.is_discarded())
+      throw http::HttpError(400, "invalid_json",
+                            "the body is not valid JSON (RFC 8259, UTF-8): a job document "
+                            "{\"model\": ...} is expected",
+                            "body");
+  } else {
+    doc = jobDocumentFromQuery(req.query, sheet);
+  }
+  if (!doc.is_object())
+    throw Error(ErrorCode::kInvalidArgument, "the job must be a JSON object", "body");
+  RenderRequest out;
+  out.sheet = sheet;
+  if (sheet) takeSheetFields(doc, req, out);
+  out.job = jobFromJson(doc);
+  if (sheet)
+    for (const std::string& st : out.sheetStyles) requireKnownStyle(st, "styles");
+  else
+    requireKnownStyle(out.job.style, "style");
+  return out;
+}
+
+void checkServerLimits(const RenderRequest& r, const ServerOptions& o) {
+  const RenderJob& job = r.job;
+  if (job.width > o.maxSide || job.height > o.maxSide)
+    throw Error(ErrorCode::kLimitExceeded,
+                "width and height are limited to " + std::to_string(o.maxSide) +
+                    " on this server (--max-side)",
+                job.width > o.maxSide ? "width" : "height");
+  // A sheet draws every cell at the job's size: all of them count.
+  const long long cells = r.sheet ? static_cast<long long>(r.sheetStyles.size()) : 1;
+  const long long pixels = static_cast<long long>(job.width) * job.height * cells;
+  if (pixels > o.maxPixels)
+    throw Error(ErrorCode::kLimitExceeded,
+                (r.sheet ? "cells x width x height (" : "width x height (") +
+                    std::to_string(pixels) + ") is limited to " + std::to_string(o.maxPixels) +
+                    " pixels on this server (--max-pixels)",
+                r.sheet ? "styles" : "width");
+  if (job.samples > o.maxSamples)
+    throw Error(ErrorCode::kInvalidArgument,
+                "samples must be in [1, " + std::to_string(o.maxSamples) +
+                    "] on this server (--max-samples)",
+                "samples");
+}
+
+}  // namespace atelier::server

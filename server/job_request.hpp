@@ -1,0 +1,39 @@
+#pragma once
+// A render or sheet request (GET query or POST JSON) to the job it asks for, and the server's
+// limits on it. No I/O: everything here is a pure function of the request.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "atelier/render_job.hpp"
+#include "http/message.hpp"
+#include "server_options.hpp"
+
+namespace atelier::server {
+
+struct RenderRequest {
+  RenderJob job;
+  std::vector<std::string> sheetStyles;  // sheets only: the styles, in order
+  int sheetColumns = 0;                  // sheets only: 0 = automatic
+  bool sheet = false;
+};
+
+// The job document of a GET query (numbers parsed here so errors name the field). Throws
+// Error(kInvalidArgument, field) for an unknown parameter, a malformed number or boolean.
+nlohmann::json jobDocumentFromQuery(const http::Fields& query, bool sheet);
+
+// The request's job: the query for GET, the JSON body for POST. Throws HttpError(400,
+// "invalid_json") for a body that is not JSON, and Error (kInvalidArgument / kNotFound, with
+// the field) for a job that is invalid or names an unknown style.
+RenderRequest parseRenderRequest(const http::Request& request, bool sheet);
+
+// The server's limits (--max-side, --max-pixels counting every sheet cell, --max-samples).
+// Throws Error(kLimitExceeded / kInvalidArgument) naming the field.
+void checkServerLimits(const RenderRequest& request, const ServerOptions& options);
+
+// "1"/"true"/"yes"/"on" and "0"/"false"/"no"/"off" (as style parameters accept them); throws
+// Error(kInvalidArgument, field) for anything else.
+bool parseBoolean(const std::string& field, const std::string& text);
+
+}  // namespace atelier::server

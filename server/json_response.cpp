@@ -1,0 +1,33 @@
+#include "json_response.hpp"
+
+#include "http/error_response.hpp"
+
+namespace atelier::server {
+
+http::Response jsonResponse(const nlohmann::json& document, int status) {
+  http::Response r;
+  r.status = status;
+  r.contentType = "application/json";
+  r.body = document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  return r;
+}
+
+int statusFor(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::kInvalidArgument: return 400;
+    case ErrorCode::kNotFound: return 404;
+    case ErrorCode::kLimitExceeded: return 413;
+    case ErrorCode::kInvalidModel: return 422;
+    case ErrorCode::kGlUnavailable: return 503;
+    case ErrorCode::kNoSpace: return 507;
+    case ErrorCode::kIo:
+    case ErrorCode::kInternal: return 500;
+  }
+  return 500;
+}
+
+http::Response errorResponseFor(const Error& e) {
+  return http::errorResponse(statusFor(e.code()), errorCodeName(e.code()), e.what(), e.field());
+}
+
+}  // namespace atelier::server

@@ -1,0 +1,159 @@
+#include "render_handler.hpp"
+
+#include <atomic>
+#include <cstdio>
+
+#include "atelier/job_json.hpp"
+#include "deadline_timer.hpp"
+#include "http/error_response.hpp"
+#include "job_request.hpp"
+#include "json_response.hpp"
+#include "metrics.hpp"
+#include "model_store.hpp"
+#include "render_service.hpp"
+#include "sha256.hpp"
+
+namespace atelier::server {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+std::string timingHeader(const RenderOutcome& o, double importMs) {
+  char buf[256];
+  std::snprintf(
+      buf, sizeof buf,
+      "queue;dur=%.2f, import;dur=%.2f, render;dur=%.2f, readback;dur=%.2f, encode;dur=%.2f",
+      o.queueMs, importMs, o.renderMs, o.readbackMs, o.encodeMs);
+  return buf;
+}
+
+// The headers every answer of this route carries, image or error (the log reads them).
+void annotate(http::Response& r, const std::string& style, const char* cache,
+              Clock::time_point start) {
+  r.set("X-Atelier-Style", style);
+  if (cache) r.set("X-Atelier-Cache", cache);
+  r.set("X-Atelier-Ms", std::to_string(msSince(start)));
+}
+
+http::Response image(const CachedResponse& c, const std::string& serverTiming) {
+  http::Response r;
+  r.contentType = "image/png";
+  r.body = c.png;
+  r.set("ETag", c.etag);
+  r.set("Cache-Control", "public, max-age=300");
+  r.set("Server-Timing", serverTiming);
+  return r;
+}
+
+// Who answers first, the render or the deadline, answers alone.
+struct Race {
+  http::Responder respond;
+  std::atomic<bool> answered{false};
+  bool claim() { return !answered.exchange(true); }
+};
+
+}  // namespace
+
+RenderHandler::RenderHandler(const ServerOptions& options, ModelStore& models,
+                             RenderService& renderer, Metrics& metrics, DeadlineTimer& timer)
+    : options_(options),
+      models_(models),
+      renderer_(renderer),
+      metrics_(metrics),
+      timer_(timer),
+      responses_(options.responseCacheMb << 20),
+      produced_(8 << 20) {}
+
+RenderHandler::~RenderHandler() = default;
+
+std::size_t RenderHandler::cacheBytes() const {
+  return responses_.bytes();
+}
+
+void RenderHandler::handle(const http::Request& req, http::Responder respond, bool sheet) {
+  const auto start = Clock::now();
+  const RenderRequest parsed = parseRenderRequest(req, sheet);
+  checkServerLimits(parsed, options_);
+  nlohmann::json canonical = canonicalJob(parsed.job);
+  const ModelRef model = models_.resolve(parsed.job.model);
+  if (sheet)
+    canonical["sheet"] = {{"styles", parsed.sheetStyles}, {"columns", parsed.sheetColumns}};
+  const std::string key = sha256Hex(canonical.dump() + "\n" + model.version);
+  const std::string etag = "\"" + key.substr(0, 32) + "\"";
+  // A technique name, never a client's string: metric labels stay a fixed set.
+  const std::string style = sheet ? std::string("sheet") : canonical["style"].get<std::string>();
+  const std::string logStyle = sheet ? std::string("sheet") : parsed.job.style;
+
+  if (req.header("if-none-match") == etag && produced_.get(key)) {
+    http::Response r;
+    r.status = 304;
+    r.set("ETag", etag);
+    r.set("Cache-Control", "public, max-age=300");
+    annotate(r, logStyle, "revalidated", start);
+    return respond(std::move(r));
+  }
+  if (auto cached = responses_.get(key)) {
+    metrics_.countCache(true);
+    http::Response r = image(**cached, (*cached)->serverTiming + ", cache;desc=hit");
+    annotate(r, logStyle, "hit", start);
+    return respond(std::move(r));
+  }
+  metrics_.countCache(false);
+  double importMs = 0;
+  RenderTask task;
+  task.scene = models_.scene(model, &importMs);
+  task.job = parsed.job;
+  task.sheetStyles = parsed.sheetStyles;
+  task.sheetColumns = parsed.sheetColumns;
+  task.deadline = start + std::chrono::milliseconds(options_.timeoutMs);
+
+  auto race = std::make_shared<Race>();
+  race->respond = std::move(respond);
+  const auto fail = [race, logStyle, start](http::Response r) {
+    annotate(r, logStyle, nullptr, start);
+    race->respond(std::move(r));
+  };
+  const bool queued = renderer_.submit(std::move(task), [this, race, fail, key, etag, style,
+                                                         logStyle, start,
+                                                         importMs](RenderOutcome out) {
+    if (!race->claim()) return;  // the deadline answered already
+    if (out.shuttingDown)
+      return fail(http::errorResponse(503, "shutting_down", "the server is shutting down"));
+    if (out.timedOut)
+      return fail(
+          http::errorResponse(504, "timeout", "the render waited in the queue past the deadline"));
+    if (out.error) return fail(errorResponseFor(*out.error));
+    metrics_.observeRender(style, (out.renderMs + out.readbackMs) / 1000.0, out.encodeMs / 1000.0);
+    auto entry = std::make_shared<CachedResponse>();
+    entry->png.assign(out.png.begin(), out.png.end());
+    entry->etag = etag;
+    entry->serverTiming = timingHeader(out, importMs);
+    responses_.put(key, entry, entry->png.size());
+    produced_.put(key, true, 64);
+    http::Response r = image(*entry, entry->serverTiming);
+    annotate(r, logStyle, "miss", start);
+    race->respond(std::move(r));
+  });
+  if (!queued) {
+    race->claim();
+    http::Response r =
+        http::errorResponse(429, "queue_full",
+                            "the render queue is full (" + std::to_string(renderer_.capacity()) +
+                                " jobs); retry shortly");
+    r.set("Retry-After", "1");
+    return fail(std::move(r));
+  }
+  timer_.at(start + std::chrono::milliseconds(options_.timeoutMs), [race, fail, this] {
+    if (!race->claim()) return;
+    fail(http::errorResponse(504, "timeout",
+                             "the render did not finish within " +
+                                 std::to_string(options_.timeoutMs) + " ms (--timeout-ms)"));
+  });
+}
+
+}  // namespace atelier::server

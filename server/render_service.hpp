@@ -1,0 +1,56 @@
+#pragma once
+// What the HTTP side needs from the renderer: a bounded queue of render tasks answered by
+// callback. RenderPool is the real one (GL workers); tests and fuzzers give their own.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "atelier/error.hpp"
+#include "atelier/gl_context.hpp"
+#include "atelier/render_job.hpp"
+#include "atelier/scene.hpp"
+
+namespace atelier::server {
+
+struct RenderTask {
+  RenderJob job;
+  std::shared_ptr<const Scene> scene;
+  std::vector<std::string> sheetStyles;  // non-empty: a labelled sheet of these styles
+  int sheetColumns = 0;
+  std::chrono::steady_clock::time_point deadline;
+};
+
+struct RenderOutcome {
+  std::vector<std::uint8_t> png;
+  std::optional<Error> error;
+  bool timedOut = false;      // still queued at its deadline: never rendered
+  bool shuttingDown = false;  // still queued when the shutdown grace ran out
+  double queueMs = 0, renderMs = 0, readbackMs = 0, encodeMs = 0;
+  int samplesUsed = 1;
+};
+
+using RenderCallback = std::function<void(RenderOutcome)>;
+
+class RenderService {
+ public:
+  virtual ~RenderService() = default;
+  // Queues a task; `done` is called exactly once, on a worker or encoder thread. Returns false
+  // (and never calls `done`) when the queue is full or the service is stopping.
+  virtual bool submit(RenderTask task, RenderCallback done) = 0;
+  // Stops accepting and finishes queued tasks; tasks still queued at `abandonAfter` are
+  // answered with shuttingDown. Returns when the workers are gone.
+  virtual void shutdown(std::chrono::steady_clock::time_point abandonAfter) = 0;
+
+  virtual std::size_t queueDepth() const = 0;
+  virtual std::size_t capacity() const = 0;
+  virtual int workers() const = 0;
+  virtual int warmWorkers() const = 0;     // workers done with their warm-up
+  virtual int warmupFailures() const = 0;  // warm-up renders that failed (logged)
+  virtual const GlInfo& glInfo() const = 0;
+};
+
+}  // namespace atelier::server
