@@ -47,6 +47,7 @@ http::Response image(const CachedResponse& c, const std::string& serverTiming) {
   r.set("ETag", c.etag);
   r.set("Cache-Control", "public, max-age=300");
   r.set("Server-Timing", serverTiming);
+  r.set("Accept-Ranges", "none");  // generated images are sent whole: no multipart bombs
   return r;
 }
 

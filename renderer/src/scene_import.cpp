@@ -406,9 +406,9 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
         detail.replace(at, file.string().size(), options.displayName);
     std::string ext = file.extension().string();
     for (char& c : ext) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    std::string why = "the file could not be read as a " +
-                      (ext.size() > 1 ? ext.substr(1) + " " : std::string()) +
-                      "model: it is corrupt, truncated or not in the format its name says";
+    std::string why = "the file could not be read as " +
+                      (ext.size() > 1 ? ext.substr(1) : std::string("a model")) +
+                      ": it is corrupt, truncated or not in the format its name says";
     if (!detail.empty()) why += " (importer: " + detail + ")";
     invalidModel(file, why);
   }

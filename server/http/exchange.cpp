@@ -47,9 +47,12 @@ std::string exchange(std::string_view bytes, Application& app, const ServerLimit
       early = admitHead(parser, app, limits, request);
     }
     if (early) {
+      // As the transport does: the connection goes on only when no body is left unread.
+      const bool goOn = parser.is_done() && parser.keep_alive() && !early->close;
       app.completed(request, *early, early->body.size(), 0);
-      out += serialise(std::move(*early), false);
-      return out;
+      out += serialise(std::move(*early), goOn);
+      if (!goOn) return out;
+      continue;
     }
     parser.eager(true);
     while (!ec && !parser.is_done() && !bytes.empty()) {

@@ -177,10 +177,10 @@ class Connection : public std::enable_shared_from_this<Connection> {
     finishEarly(std::move(*r));
   }
 
-  // A response before (or instead of) reading the body: the connection closes after it, since
-  // what follows on the wire is the unread rest of this request.
+  // A response before (or instead of) reading the body: when a body is still unread, the
+  // connection closes after it, since what follows on the wire is the rest of this request.
   void finishEarly(Response r) {
-    r.close = true;
+    if (!parser_ || !parser_->is_done()) r.close = true;  // (a GET without a body can go on)
     send(std::move(r));
   }
 
