@@ -4,6 +4,7 @@ project(atelier VERSION 0.1.0 LANGUAGES C CXX)
 option(ATELIER_BUILD_TESTS "Build the test suite" ON)
 option(ATELIER_BUILD_BENCH "Build the benchmarks" OFF)
 option(ATELIER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ATELIER_FUZZ "Build the libFuzzer targets (clang; see make fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -17,6 +18,10 @@ add_compile_options(-Wall -Wextra)
 if(ATELIER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(ATELIER_FUZZ)
+  # Coverage for libFuzzer in every library; the fuzz executables add -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # Headless GL through GLVND: libOpenGL + libEGL, never libGL/GLX (see docs/ARCHITECTURE.md).

@@ -1,10 +1,13 @@
 # Thin wrapper over CMake/CTest: the README's commands.
 BUILD ?= build
 ASAN_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := query_job json_job style_params multipart request
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build browser-deps test test-sanitize demo serve bench clean format
+.PHONY: all deps configure build browser-deps test test-sanitize demo serve bench clean format fuzz soak
 
 all: build
 
@@ -21,16 +24,41 @@ build: configure
 browser-deps:
 	@cd tests/browser && { [ -d node_modules/playwright-core ] && [ node_modules/.package-lock.json -nt package-lock.json ] || npm ci --no-audit --no-fund; }
 
-# The whole suite: unit, GL, CLI, HTTP, browser and corpus tests, then the non-GL tests under
-# ASan+UBSan.
+# The whole suite: unit, server, GL, CLI, HTTP, browser, corpus and fuzz-replay tests, then the
+# non-GL tests and the fuzz corpora under ASan+UBSan.
 test: build browser-deps
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 	@$(MAKE) --no-print-directory test-sanitize
 
 test-sanitize: deps
 	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DATELIER_SANITIZE=ON > $(ASAN_BUILD).configure.log || (cat $(ASAN_BUILD).configure.log; exit 1)
-	@cmake --build $(ASAN_BUILD) -j$(JOBS) --target atelier_unit_tests
+	@cmake --build $(ASAN_BUILD) -j$(JOBS) --target atelier_unit_tests atelier_server_tests $(addprefix fuzz_,$(FUZZ_TARGETS))
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 $(ASAN_BUILD)/tests/atelier_unit_tests --gtest_brief=1
+	ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 $(ASAN_BUILD)/tests/atelier_server_tests --gtest_brief=1
+	@for t in $(FUZZ_TARGETS); do \
+	  ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	    $(ASAN_BUILD)/tests/fuzz/fuzz_$$t tests/fuzz/corpus/$$t tests/fuzz/crashes/$$t || exit 1; \
+	done
+
+# libFuzzer (clang, ASan + UBSan) on each request-path target for FUZZ_SECONDS (default 60).
+# A crash is saved under tests/fuzz/crashes/<target>/: commit it, and make test replays it.
+fuzz:
+	@scripts/install-deps.sh fuzz
+	@CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DATELIER_SANITIZE=ON -DATELIER_FUZZ=ON > $(FUZZ_BUILD).configure.log || (cat $(FUZZ_BUILD).configure.log; exit 1)
+	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	@for t in $(FUZZ_TARGETS); do \
+	  mkdir -p $(FUZZ_BUILD)/corpus/$$t; \
+	  echo "fuzz_$$t: $(FUZZ_SECONDS) s"; \
+	  ASAN_OPTIONS=detect_leaks=0 $(FUZZ_BUILD)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=4096 \
+	    -artifact_prefix=tests/fuzz/crashes/$$t/ $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t > $(FUZZ_BUILD)/fuzz_$$t.log 2>&1 \
+	    || { tail -40 $(FUZZ_BUILD)/fuzz_$$t.log; exit 1; }; \
+	  grep -E '^(#[0-9]+\s+DONE|Done)' $(FUZZ_BUILD)/fuzz_$$t.log | tail -1; \
+	done
+
+# The long hostile-client run: 500 slow + 1000 idle connections for 30 s (make test runs 100 +
+# 300 for 4 s); prints the latency figures of docs/RELIABILITY.md.
+soak: build
+	ATELIER_SOAK_SLOW=500 ATELIER_SOAK_IDLE=1000 ATELIER_SOAK_SECONDS=30 $(BUILD)/tests/atelier_http_tests --gtest_filter='HostileServer.SlowAndIdleClientsCannotStarveIt'
 
 # Benchmarks (not part of make test): the in-process renderer per style x model x size, the
 # server under load, its memory, and the peers when installed. Tables in build/bench/*.txt;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The single list of Debian 12 packages Atelier needs to build, test and run.
+# The single list of Debian 12 packages Atelier needs to build, test and run (and fuzz).
 # Installs only what is missing (one apt-get update), as root or through sudo,
 # and prints what it installs. The Makefile, the Dockerfile and CI all call it.
 set -euo pipefail
@@ -20,6 +20,9 @@ PACKAGES=(
   # browser tests: Debian's Chromium, driven by npm's playwright-core
   chromium
 )
+# `install-deps.sh fuzz` adds clang and its libFuzzer runtime for `make fuzz` (make test replays
+# the fuzz corpora with g++ and needs neither).
+if [ "${1:-}" = "fuzz" ]; then PACKAGES+=(clang libclang-rt-14-dev); fi
 # Node.js and npm run the browser tests; machines of this kind may already have them from
 # another source, so Debian's are added only when there are none.
 command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)

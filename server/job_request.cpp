@@ -102,31 +102,68 @@ bool parseBoolean(const std::string& field, const std::string& text) {
   invalid(field, "must be true or false (1/0, yes/no, on/off), got '" + text + "'");
 }
 
+namespace {
+
+enum class Kind { kText, kInteger, kNumber, kBoolean };
+
+// Each query parameter of a render: its kind and where it goes in the job document.
+struct QueryField {
+  const char* name;
+  Kind kind;
+  const char* section;  // "" (top level), "camera" or "light"
+  const char* key;      // its name in that section
+};
+
+constexpr QueryField kQueryFields[] = {
+    {"model", Kind::kText, "", "model"},
+    {"style", Kind::kText, "", "style"},
+    {"width", Kind::kInteger, "", "width"},
+    {"height", Kind::kInteger, "", "height"},
+    {"azimuth", Kind::kNumber, "camera", "azimuth"},
+    {"elevation", Kind::kNumber, "camera", "elevation"},
+    {"distance", Kind::kNumber, "camera", "distance"},
+    {"fov", Kind::kNumber, "camera", "fov"},
+    {"ortho", Kind::kBoolean, "camera", "ortho"},
+    {"background", Kind::kText, "", "background"},
+    {"samples", Kind::kInteger, "", "samples"},
+    {"seed", Kind::kInteger, "", "seed"},
+    {"light_azimuth", Kind::kNumber, "light", "azimuth"},
+    {"light_elevation", Kind::kNumber, "light", "elevation"},
+    {"light_intensity", Kind::kNumber, "light", "intensity"},
+    {"ambient", Kind::kNumber, "light", "ambient"},
+};
+
+}  // namespace
+
+std::vector<std::string> renderQueryParameters(bool sheet) {
+  std::vector<std::string> names;
+  for (const QueryField& f : kQueryFields) names.push_back(f.name);
+  names.push_back("p.NAME");
+  if (sheet) names.insert(names.end(), {"styles", "columns"});
+  return names;
+}
+
 json jobDocumentFromQuery(const http::Fields& query, bool sheet) {
-  json d = json::object(), camera = json::object(), light = json::object(), params = json::object();
+  json d = json::object();
   for (const auto& [key, value] : query) {
-    if (key == "model" || key == "style" || key == "background")
-      d[key] = value;
-    else if (key == "width" || key == "height" || key == "samples" || key == "seed")
-      d[key] = integer(key, value);
-    else if (key == "azimuth" || key == "elevation" || key == "distance" || key == "fov")
-      camera[key] = number(key, value);
-    else if (key == "ortho")
-      camera["ortho"] = parseBoolean(key, value);
-    else if (key == "light_azimuth" || key == "light_elevation" || key == "light_intensity")
-      light[key.substr(6)] = number(key, value);
-    else if (key == "ambient")
-      light["ambient"] = number(key, value);
-    else if (key.rfind("p.", 0) == 0 && key.size() > 2)
-      params[key.substr(2)] = value;
-    else if (sheet && (key == "styles" || key == "columns"))
-      continue;  // taken by the sheet
-    else
+    const QueryField* field = nullptr;
+    for (const QueryField& f : kQueryFields)
+      if (key == f.name) field = &f;
+    if (field) {
+      json& section = *field->section ? d[field->section] : d;
+      json& slot = section[field->key];
+      switch (field->kind) {
+        case Kind::kText: slot = value; break;
+        case Kind::kInteger: slot = integer(key, value); break;
+        case Kind::kNumber: slot = number(key, value); break;
+        case Kind::kBoolean: slot = parseBoolean(key, value); break;
+      }
+    } else if (key.rfind("p.", 0) == 0 && key.size() > 2) {
+      d["params"][key.substr(2)] = value;
+    } else if (!(sheet && (key == "styles" || key == "columns"))) {  // those the sheet takes
       throw Error(ErrorCode::kInvalidArgument, "unknown query parameter '" + key + "'", key);
+    }
   }
-  if (!camera.empty()) d["camera"] = camera;
-  if (!light.empty()) d["light"] = light;
-  if (!params.empty()) d["params"] = params;
   return d;
 }
 
@@ -152,6 +189,7 @@ RenderRequest parseRenderRequest(const http::Request& req, bool sheet) {
     for (const std::string& st : out.sheetStyles) requireKnownStyle(st, "styles");
   else
     requireKnownStyle(out.job.style, "style");
+  out.canonical = canonicalJob(out.job);
   return out;
 }
 

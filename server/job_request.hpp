@@ -17,15 +17,20 @@ struct RenderRequest {
   std::vector<std::string> sheetStyles;  // sheets only: the styles, in order
   int sheetColumns = 0;                  // sheets only: 0 = automatic
   bool sheet = false;
+  nlohmann::json canonical;  // canonicalJob(job): its style resolved, every parameter checked
 };
 
 // The job document of a GET query (numbers parsed here so errors name the field). Throws
 // Error(kInvalidArgument, field) for an unknown parameter, a malformed number or boolean.
 nlohmann::json jobDocumentFromQuery(const http::Fields& query, bool sheet);
 
+// The names jobDocumentFromQuery accepts ("p.NAME" stands for every style parameter), in
+// the order docs/openapi.json lists them.
+std::vector<std::string> renderQueryParameters(bool sheet);
+
 // The request's job: the query for GET, the JSON body for POST. Throws HttpError(400,
 // "invalid_json") for a body that is not JSON, and Error (kInvalidArgument / kNotFound, with
-// the field) for a job that is invalid or names an unknown style.
+// the field) for a job that is invalid, names an unknown style or has an invalid parameter.
 RenderRequest parseRenderRequest(const http::Request& request, bool sheet);
 
 // The server's limits (--max-side, --max-pixels counting every sheet cell, --max-samples).

@@ -3,7 +3,6 @@
 #include <atomic>
 #include <cstdio>
 
-#include "atelier/job_json.hpp"
 #include "deadline_timer.hpp"
 #include "http/error_response.hpp"
 #include "job_request.hpp"
@@ -80,7 +79,7 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
   const auto start = Clock::now();
   const RenderRequest parsed = parseRenderRequest(req, sheet);
   checkServerLimits(parsed, options_);
-  nlohmann::json canonical = canonicalJob(parsed.job);
+  nlohmann::json canonical = parsed.canonical;
   const ModelRef model = models_.resolve(parsed.job.model);
   if (sheet)
     canonical["sheet"] = {{"styles", parsed.sheetStyles}, {"columns", parsed.sheetColumns}};

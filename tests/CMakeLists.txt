@@ -28,6 +28,11 @@ target_include_directories(atelier_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/rend
 target_link_libraries(atelier_unit_tests PRIVATE atelier_renderer atelier_test_support GTest::gtest_main)
 gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
+# The HTTP side without sockets or GL (a render service that answers at once).
+add_executable(atelier_server_tests server/server_test.cpp)
+target_link_libraries(atelier_server_tests PRIVATE atelier_server atelier_test_support GTest::gtest_main)
+gtest_discover_tests(atelier_server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60)
+
 # Offscreen renders on llvmpipe (or a GPU): golden images and image properties.
 add_executable(atelier_gl_tests
   gl/gl_test_environment.cpp
@@ -50,6 +55,9 @@ add_executable(atelier_http_tests http/http_test.cpp http/hostile_test.cpp)
 target_link_libraries(atelier_http_tests PRIVATE atelier_test_support PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(atelier_http_tests atelier)
 gtest_discover_tests(atelier_http_tests TEST_PREFIX "http." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Fuzz targets (libFuzzer with ATELIER_FUZZ) and their corpus replays.
+add_subdirectory(fuzz)
 
 # The web client in Debian's chromium (playwright-core from tests/browser/node_modules).
 find_program(NODE node REQUIRED)

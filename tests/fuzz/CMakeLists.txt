@@ -1,0 +1,18 @@
+# Fuzz targets of the request path. With ATELIER_FUZZ (clang): libFuzzer executables, run by
+# `make fuzz`. Always: a replay executable per target that `make test` runs over the seed
+# corpus and every input that ever crashed (corpus/<target>, crashes/<target>).
+set(ATELIER_FUZZ_TARGETS query_job json_job style_params multipart request)
+foreach(target ${ATELIER_FUZZ_TARGETS})
+  if(ATELIER_FUZZ)
+    add_executable(fuzz_${target} fuzz_${target}.cpp)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(fuzz_${target} fuzz_${target}.cpp replay_main.cpp)
+    add_test(NAME fuzz.replay.${target}
+      COMMAND fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target} ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${target})
+    set_tests_properties(fuzz.replay.${target} PROPERTIES TIMEOUT 300)
+  endif()
+  target_link_libraries(fuzz_${target} PRIVATE atelier_server)
+  target_compile_definitions(fuzz_${target} PRIVATE ATELIER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+endforeach()

@@ -1,0 +1,222 @@
+// The HTTP side without sockets or GL: UTF-8, targets, multipart, routes, query parsing, the
+// OpenAPI document against the real routes, and whole requests through http::exchange.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "api_server.hpp"
+#include "http/exchange.hpp"
+#include "http/http_error.hpp"
+#include "http/multipart.hpp"
+#include "http/router.hpp"
+#include "http/target.hpp"
+#include "http/utf8.hpp"
+#include "instant_renders.hpp"
+#include "job_request.hpp"
+#include "metrics.hpp"
+#include "test_paths.hpp"
+
+namespace atelier::test {
+namespace {
+
+using nlohmann::json;
+namespace http = atelier::http;
+
+TEST(Utf8, AcceptsWellFormedAndRefusesTheRest) {
+  EXPECT_TRUE(http::isValidUtf8(""));
+  EXPECT_TRUE(http::isValidUtf8("caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x8E\xA8"));
+  for (const char* bad : {"\xFF", "\xC0\xAF", "\xE0\x80\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80",
+                          "\xC3", "\xE2\x82", "a\x80"})
+    EXPECT_FALSE(http::isValidUtf8(bad)) << bad;
+  EXPECT_EQ(http::printable("a\xFF\nb"), "a\xEF\xBF\xBD?b");
+}
+
+std::string fieldOf(const std::string& target) {
+  try {
+    http::parseTarget(target);
+  } catch (const http::HttpError& e) {
+    EXPECT_EQ(e.status(), 400);
+    return e.field();
+  }
+  return "(accepted)";
+}
+
+TEST(Target, DecodesAndNamesWhatIsWrong) {
+  const http::Target t = http::parseTarget("/api/v1/models/a%20b?model=x+y&p.bands=0.3%2C0.7&flag");
+  EXPECT_EQ(t.path, "/api/v1/models/a b");
+  ASSERT_EQ(t.query.size(), 3u);
+  EXPECT_EQ(t.query[0], (std::pair<std::string, std::string>{"model", "x y"}));
+  EXPECT_EQ(t.query[1].second, "0.3,0.7");
+  EXPECT_EQ(t.query[2], (std::pair<std::string, std::string>{"flag", ""}));
+  EXPECT_EQ(fieldOf("/%FF"), "path");
+  EXPECT_EQ(fieldOf("/a%2"), "path");
+  EXPECT_EQ(fieldOf("/a%00b"), "path");
+  EXPECT_EQ(fieldOf("/x?model=%FF"), "query.model");
+  EXPECT_EQ(fieldOf("/x?%FF=1"), "query");
+  EXPECT_EQ(fieldOf("http://host/x"), "path");
+  EXPECT_EQ(fieldOf("/ok?a=1"), "(accepted)");
+}
+
+TEST(Multipart, SplitsPartsAndRefusesMalformedBodies) {
+  const std::string body =
+      "--XyZ\r\nContent-Disposition: form-data; name=\"note\"\r\n\r\nhello\r\n"
+      "--XyZ\r\nContent-Disposition: form-data; name=\"file\"; filename=\"my \\\"gear\\\".obj\"\r\n"
+      "Content-Type: text/plain\r\n\r\nv 0 0 0\r\n--XyZ\r\n\r\n--XyZ--\r\n";
+  const auto boundary = http::multipartBoundary("multipart/form-data; boundary=XyZ");
+  ASSERT_EQ(boundary, "XyZ");
+  std::vector<http::FormPart> parts;
+  EXPECT_THROW(http::parseMultipart(body, *boundary), http::HttpError)
+      << "a part without Content-Disposition is refused";
+  const std::string good = body.substr(0, body.find("--XyZ\r\n\r\n")) + "--XyZ--\r\n";
+  parts = http::parseMultipart(good, *boundary);
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_EQ(parts[0].name, "note");
+  EXPECT_EQ(parts[0].content, "hello");
+  EXPECT_EQ(parts[1].filename, "my \"gear\".obj");
+  EXPECT_EQ(parts[1].content, "v 0 0 0");
+  EXPECT_EQ(http::multipartBoundary("application/json"), std::nullopt);
+  EXPECT_THROW(http::multipartBoundary("multipart/form-data"), http::HttpError);
+  EXPECT_THROW(http::parseMultipart(
+                   "--XyZ\r\nContent-Disposition: form-data; name=\"a\"\r\n\r\nno end", "XyZ"),
+               http::HttpError);
+}
+
+TEST(Router, MatchesTemplatesAndListsAllowedMethods) {
+  http::Router r;
+  const auto none = [](http::Request&, http::Responder) {};
+  r.add("GET", "/api/v1/models", none, {});
+  r.add("GET", "/api/v1/models/{id...}", none, {});
+  r.add("POST", "/api/v1/models", none, {});
+  r.add("GET", "/{file}", none, {});
+  auto m = r.match("GET", "/api/v1/models/uploads/ab/x.obj");
+  ASSERT_TRUE(m.route);
+  EXPECT_EQ(m.route->pattern, "/api/v1/models/{id...}");
+  EXPECT_EQ(m.params, std::vector<std::string>{"uploads/ab/x.obj"});
+  EXPECT_FALSE(r.match("GET", "/api/v1/models/").route) << "a placeholder matches nothing";
+  m = r.match("DELETE", "/api/v1/models");
+  EXPECT_FALSE(m.route);
+  EXPECT_EQ(m.allowed, (std::vector<std::string>{"GET", "POST"}));
+  EXPECT_TRUE(r.match("GET", "/app.js").route);
+  EXPECT_FALSE(r.match("GET", "/a/b").route) << "{file} is one segment";
+}
+
+Error jobError(const std::string& query, bool sheet = false) {
+  http::Request req;
+  req.method = "GET";
+  req.query = http::parseTarget("/x?" + query).query;
+  try {
+    server::checkServerLimits(server::parseRenderRequest(req, sheet), server::ServerOptions{});
+  } catch (const Error& e) {
+    return e;
+  }
+  return Error(ErrorCode::kInternal, "accepted");
+}
+
+TEST(JobRequest, ErrorsNameTheirFieldWhereTheyAreRaised) {
+  EXPECT_EQ(jobError("model=k.obj&light_intensity=99").field(), "light.intensity");
+  EXPECT_EQ(jobError("model=k.obj&fov=500").field(), "camera.fov");
+  EXPECT_EQ(jobError("model=k.obj&width=0").field(), "width");
+  EXPECT_EQ(jobError("model=k.obj&style=cel&p.line_width=99").field(), "params.line_width");
+  EXPECT_EQ(jobError("model=k.obj&style=cel&p.nope=1").field(), "params.nope");
+  EXPECT_EQ(jobError("model=k.obj&style=cubism").code(), ErrorCode::kNotFound);
+  EXPECT_EQ(jobError("model=k.obj&zoom=2").field(), "zoom");
+  EXPECT_EQ(jobError("model=k.obj&columns=2").field(), "columns") << "columns outside a sheet";
+  EXPECT_EQ(jobError("model=k.obj&styles=cel&columns=abc", true).field(), "columns");
+  EXPECT_EQ(jobError("model=k.obj&styles=cel&columns=99", true).field(), "columns");
+  EXPECT_EQ(jobError("model=k.obj&ortho=maybe").field(), "ortho");
+  EXPECT_EQ(jobError("model=k.obj&ortho=yes").what(), std::string("accepted"));
+  EXPECT_EQ(jobError("model=k.obj&width=1e3").field(), "width");
+}
+
+TEST(JobRequest, SheetCellsCountTowardMaxPixels) {
+  // 4096 x 4096 = --max-pixels exactly: one cell passes, two cells do not.
+  EXPECT_EQ(std::string(jobError("model=k.obj&width=4096&height=4096").what()), "accepted");
+  const Error e = jobError("model=k.obj&width=4096&height=4096&styles=cel,phong", true);
+  EXPECT_EQ(e.code(), ErrorCode::kLimitExceeded);
+  EXPECT_EQ(e.field(), "styles");
+}
+
+TEST(Metrics, LabelValuesAreEscaped) {
+  EXPECT_EQ(server::Metrics::escapeLabel("a\"b\\c\nd"), "a\\\"b\\\\c\\nd");
+}
+
+json openapi() {
+  std::ifstream in(sourceDir() / "docs/openapi.json");
+  return json::parse(in);
+}
+
+server::ApiServer& api() {
+  static server::ApiServer* s = [] {
+    server::ServerOptions o;
+    o.models = sourceDir() / "samples";
+    o.quiet = true;
+    return new server::ApiServer(o, std::make_unique<InstantRenders>());
+  }();
+  return *s;
+}
+
+// The document and the code describe the same API: every route of /api/ and /metrics is
+// documented with its method, every documented operation is a route, and the render and
+// sheet queries list exactly the parameters the parser accepts.
+TEST(OpenApi, MatchesTheRealRoutesAndParameters) {
+  const json doc = openapi();
+  std::set<std::string> routes, documented;
+  for (const http::Route& r : api().router().routes()) {
+    if (r.pattern.rfind("/api/", 0) != 0 && r.pattern != "/metrics") continue;  // web client
+    std::string path = r.pattern;
+    const auto rest = path.find("...}");
+    if (rest != std::string::npos) path.erase(rest, 3);
+    std::string method = r.method;
+    for (char& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    routes.insert(method + " " + path);
+  }
+  for (const auto& [path, item] : doc["paths"].items())
+    for (const auto& [method, op] : item.items()) documented.insert(method + " " + path);
+  EXPECT_EQ(routes, documented);
+  for (const bool sheet : {false, true}) {
+    const std::string path = sheet ? "/api/v1/sheet" : "/api/v1/render";
+    std::vector<std::string> names;
+    for (const json& p : doc["paths"][path]["get"]["parameters"]) names.push_back(p["name"]);
+    EXPECT_EQ(names, server::renderQueryParameters(sheet)) << path;
+  }
+}
+
+std::vector<int> statusesOf(const std::string& responses) {
+  std::vector<int> out;
+  for (std::size_t at = 0; (at = responses.find("HTTP/1.1 ", at)) != std::string::npos; at += 9)
+    out.push_back(std::atoi(responses.c_str() + at + 9));
+  return out;
+}
+
+TEST(Exchange, AnswersPipelinedRequestsInOrderAndClosesOnlyWhenItMust) {
+  const http::ServerLimits limits;
+  const std::string out = http::exchange(
+      "GET /api/v1/health HTTP/1.1\r\n\r\n"
+      "GET /nowhere HTTP/1.1\r\n\r\n"
+      "DELETE /api/v1/health HTTP/1.1\r\n\r\n"
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=1 HTTP/1.1\r\n\r\n"
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=3 HTTP/1.1\r\n\r\n"
+      "POST /api/v1/render HTTP/1.1\r\nContent-Length: 999999999\r\n\r\n"
+      "GET /api/v1/health HTTP/1.1\r\n\r\n",
+      api(), limits);
+  // 413 is answered from the head and closes (its body would follow): the last is not read.
+  EXPECT_EQ(statusesOf(out), (std::vector<int>{200, 404, 405, 200, 413, 413}));
+}
+
+TEST(Exchange, OnlyImagesCarryValidators) {
+  const http::ServerLimits limits;
+  const std::string ok = http::exchange(
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=4 HTTP/1.1\r\n\r\n", api(), limits);
+  EXPECT_NE(ok.find("ETag: "), std::string::npos);
+  EXPECT_NE(ok.find("Cache-Control: public"), std::string::npos);
+  const std::string failed = http::exchange(
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=6 HTTP/1.1\r\n\r\n", api(), limits);
+  EXPECT_EQ(statusesOf(failed), std::vector<int>{413});
+  EXPECT_EQ(failed.find("ETag"), std::string::npos);
+  EXPECT_NE(failed.find("Cache-Control: no-store"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace atelier::test

@@ -1,0 +1,40 @@
+#pragma once
+// A RenderService without GL: answers every task at once with a 2x2 PNG (or, for seeds that
+// are multiples of 3, a render error), so the HTTP side runs in unit tests and fuzzers.
+#include <atomic>
+
+#include "atelier/png.hpp"
+#include "render_service.hpp"
+
+namespace atelier::test {
+
+class InstantRenders final : public server::RenderService {
+ public:
+  bool submit(server::RenderTask task, server::RenderCallback done) override {
+    ++submitted;
+    server::RenderOutcome out;
+    if (task.job.seed % 3 == 0) {
+      out.error = Error(ErrorCode::kLimitExceeded, "pretend the render ran out of memory");
+    } else {
+      Image image(2, 2);
+      image.rgba.assign(16, static_cast<std::uint8_t>(task.job.seed));
+      out.png = encodePng(image);
+    }
+    done(std::move(out));
+    return true;
+  }
+  void shutdown(std::chrono::steady_clock::time_point) override {}
+  std::size_t queueDepth() const override { return 0; }
+  std::size_t capacity() const override { return 8; }
+  int workers() const override { return 1; }
+  int warmWorkers() const override { return 1; }
+  int warmupFailures() const override { return 0; }
+  const GlInfo& glInfo() const override { return info_; }
+
+  std::atomic<int> submitted{0};
+
+ private:
+  GlInfo info_;
+};
+
+}  // namespace atelier::test
