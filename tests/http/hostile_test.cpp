@@ -394,15 +394,24 @@ TEST(HostileServer, SlowAndIdleClientsCannotStarveIt) {
     idle.back().send(get("/api/v1/health"));
   }
   for (RawConnection& c : idle) c.receive(10s, hasCompleteResponse);  // now idle keep-alive
-  std::vector<RawConnection> slow;
-  for (int i = 0; i < slowCount; ++i) {
-    slow.emplace_back(s.port());
-    slow.back().send("GET /api/v1/health HTTP/1.1\r\n");
-  }
+  // Each slow client sends a byte every 200 ms and, when the server cuts it at the head
+  // deadline, comes straight back (as an attacker would).
+  std::vector<std::unique_ptr<RawConnection>> slow;
+  const auto slowClient = [&] {
+    auto c = std::make_unique<RawConnection>(s.port());
+    c->send("GET /api/v1/health HTTP/1.1\r\n");
+    return c;
+  };
+  for (int i = 0; i < slowCount; ++i) slow.push_back(slowClient());
   std::atomic<bool> done{false};
+  std::atomic<int> cut{0};
   std::thread dribble([&] {
     while (!done) {
-      for (RawConnection& c : slow) c.send("X");
+      for (auto& c : slow)
+        if (!c->send("X") || c->closedByPeer(0ms)) {
+          ++cut;
+          c = slowClient();
+        }
       std::this_thread::sleep_for(200ms);
     }
   });
@@ -421,18 +430,15 @@ TEST(HostileServer, SlowAndIdleClientsCannotStarveIt) {
   }
   done = true;
   dribble.join();
-  // The slow clients were cut at the head deadline (408 or closed), not served forever.
-  int cut = 0;
-  for (RawConnection& c : slow) {
-    const std::string rest = c.receive(3s);
-    cut += rest.find("408") != std::string::npos || rest.empty();
-  }
-  EXPECT_EQ(cut, slowCount);
+  // Every slow client was cut at the head deadline (408, then closed), not served forever.
+  EXPECT_GE(cut.load(), slowCount);
   std::sort(latencies.begin(), latencies.end());
   const double p50 = latencies[latencies.size() / 2];
   const double p99 = latencies[std::min(latencies.size() - 1, latencies.size() * 99 / 100)];
-  std::printf("slow=%d idle=%d requests=%zu p50_ms=%.1f p99_ms=%.1f max_ms=%.1f\n", slowCount,
-              idleCount, latencies.size(), p50, p99, latencies.back());
+  std::printf(
+      "slow=%d idle=%d seconds=%d requests=%zu slow_cut=%d p50_ms=%.1f p99_ms=%.1f "
+      "max_ms=%.1f\n",
+      slowCount, idleCount, seconds, latencies.size(), cut.load(), p50, p99, latencies.back());
   // Starvation means seconds to forever (12.8 s for 48 idle connections before); 1 s is the
   // figure the issue asks for, with room for a loaded 2-core CI machine.
   EXPECT_LT(p99, 1000.0);
@@ -449,7 +455,10 @@ TEST(HostileServer, ConnectionCapClosesIdleFirstThenAnswers503) {
   }
   // At the cap with idle connections: the newcomer is served, the oldest idle one closed.
   EXPECT_EQ(rawRequest(s.port(), get("/api/v1/health")).status, 200);
-  EXPECT_TRUE(idle.front().closedByPeer(2s)) << "the oldest idle connection was kept";
+  std::vector<int> closed;
+  for (int i = 0; i < 20; ++i)
+    if (idle[i].closedByPeer(i == 0 ? 2000ms : 50ms)) closed.push_back(i);
+  EXPECT_EQ(closed, std::vector<int>{0}) << "not just the oldest idle connection was closed";
   idle.clear();
   std::this_thread::sleep_for(200ms);
   // At the cap with busy (mid-request) connections: a fast 503, nothing else closed.

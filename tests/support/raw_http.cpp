@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <stdexcept>
 
@@ -63,12 +64,11 @@ std::string RawConnection::receive(std::chrono::milliseconds timeout,
 bool RawConnection::closedByPeer(std::chrono::milliseconds timeout) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   char buf[4096];
-  for (;;) {
+  for (;;) {  // polls at least once, so a timeout of 0 asks "has it closed by now?"
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
         end - std::chrono::steady_clock::now());
-    if (left.count() <= 0) return false;
     pollfd p{fd_, POLLIN, 0};
-    if (poll(&p, 1, static_cast<int>(left.count())) <= 0) return false;
+    if (poll(&p, 1, static_cast<int>(std::max<long long>(0, left.count()))) <= 0) return false;
     const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
     if (n <= 0) return true;
   }
