@@ -8,6 +8,7 @@
 #include <string>
 #include <thread>
 
+#include "atelier/clock.hpp"
 #include "atelier/error.hpp"
 #include "atelier/gl_context.hpp"
 #include "atelier/param_json.hpp"
@@ -79,10 +80,6 @@ std::map<std::string, ParamInput> collectParams(const RenderOptions& o) {
 std::vector<std::string> sheetStyleNames(const RenderOptions& o) {
   if (!o.sheetStyles.empty()) return splitCommas(o.sheetStyles);
   return styleAndPresetNames();
-}
-
-double msSince(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
 // Flags to job: everything that can be checked before touching the model or GL.

@@ -1,5 +1,7 @@
 #include "render_handler.hpp"
 
+#include "atelier/clock.hpp"
+
 #include <atomic>
 #include <cstdio>
 
@@ -17,10 +19,6 @@ namespace atelier::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
 
 std::string timingHeader(const RenderOutcome& o, double importMs) {
   char buf[256];

@@ -1,5 +1,7 @@
 #include "render_pool.hpp"
 
+#include "atelier/clock.hpp"
+
 #include <cstdio>
 #include <map>
 
@@ -10,10 +12,6 @@
 namespace atelier::server {
 
 namespace {
-
-double msBetween(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
 
 // Hands an outcome to its callback; nothing the callback throws may end a worker thread.
 void deliver(const RenderCallback& done, RenderOutcome outcome) {

@@ -1,5 +1,7 @@
 #include "atelier/renderer.hpp"
 
+#include "atelier/clock.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -19,11 +21,6 @@
 namespace atelier {
 
 namespace {
-
-double msSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
 
 // The scene framebuffer may take at most this much memory; above it MSAA is reduced, and a
 // size that does not fit even without MSAA is refused (kLimitExceeded).

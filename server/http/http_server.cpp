@@ -1,5 +1,7 @@
 #include "http_server.hpp"
 
+#include "atelier/clock.hpp"
+
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
@@ -26,10 +28,6 @@ using tcp = asio::ip::tcp;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-double msSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
 
 // Beyond the connection cap with nothing idle to close: a canned answer, written without
 // waiting (the socket buffer of a fresh connection takes it), then the socket is closed.

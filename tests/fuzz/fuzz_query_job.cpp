@@ -3,25 +3,18 @@
 #include <cstdint>
 #include <string>
 
-#include "atelier/error.hpp"
-#include "atelier/job_json.hpp"
-#include "http/http_error.hpp"
 #include "http/target.hpp"
-#include "job_request.hpp"
+#include "render_request_check.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  const bool sheet = size > 0 && (data[0] & 1);
+  atelier::http::Request req;
+  req.method = "GET";
   try {
-    atelier::http::Request req;
-    req.method = "GET";
-    const atelier::http::Target t = atelier::http::parseTarget("/api/v1/render?" + text);
-    req.query = t.query;
-    const atelier::server::RenderRequest r = atelier::server::parseRenderRequest(req, sheet);
-    atelier::server::checkServerLimits(r, atelier::server::ServerOptions{});
-    (void)atelier::canonicalJob(r.job).dump();
-  } catch (const atelier::Error&) {
+    req.query = atelier::http::parseTarget("/api/v1/render?" + text).query;
   } catch (const atelier::http::HttpError&) {
+    return 0;
   }
+  atelier::fuzz::parseAndCheck(req, size > 0 && (data[0] & 1));
   return 0;
 }

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "atelier/clock.hpp"
 #include "raw_http.hpp"
 #include "server_process.hpp"
 #include "test_paths.hpp"
@@ -51,10 +52,6 @@ std::string get(const std::string& target, const std::string& extra = "") {
 
 json errorBody(const RawResponse& r) {
   return json::parse(r.body, nullptr, false);
-}
-
-double msSince(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
 int envInt(const char* name, int fallback) {
