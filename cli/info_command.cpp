@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "atelier/scene_json.hpp"
+
 #include "atelier/error.hpp"
 #include "atelier/gl_context.hpp"
 #include "atelier/scene.hpp"
@@ -36,31 +38,13 @@ nlohmann::json glJson(const GlInfo& g) {
           {"max_viewport", {g.maxViewportWidth, g.maxViewportHeight}}};
 }
 
+// The library's description, plus where this machine found the file and its textures.
 nlohmann::json sceneJson(const Scene& s) {
-  nlohmann::json textures = nlohmann::json::array();
-  for (const TextureReport& t : s.textureReports)
-    textures.push_back({{"reference", t.reference}, {"resolved", t.resolved}, {"found", t.found}});
-  nlohmann::json materials = nlohmann::json::array();
-  for (const Material& m : s.materials)
-    materials.push_back(
-        {{"name", m.name},
-         {"base_color", {m.baseColor.r, m.baseColor.g, m.baseColor.b, m.baseColor.a}},
-         {"textured", m.texture >= 0}});
-  const Bounds& b = s.bounds;
-  return {{"file", s.source.string()},
-          {"format", s.stats.format},
-          {"meshes", s.stats.meshes},
-          {"instances", s.stats.instances},
-          {"triangles", s.stats.triangles},
-          {"skipped_primitives", s.stats.skippedPrimitives},
-          {"materials", materials},
-          {"textures", textures},
-          {"bounds",
-           {{"min", {b.min.x, b.min.y, b.min.z}},
-            {"max", {b.max.x, b.max.y, b.max.z}},
-            {"center", {b.center.x, b.center.y, b.center.z}},
-            {"radius", b.radius}}},
-          {"warnings", s.warnings}};
+  nlohmann::json d = describeScene(s);
+  d["file"] = s.source.string();
+  for (std::size_t i = 0; i < s.textureReports.size(); ++i)
+    d["textures"]["list"][i]["resolved"] = s.textureReports[i].resolved;
+  return d;
 }
 
 void printGl(const GlInfo& g) {
@@ -113,7 +97,9 @@ int run(const InfoOptions& o) {
     scene = loadScene(o.model);
   }
   if (o.json)
-    std::puts(sceneJson(*scene).dump(2).c_str());
+    // Names and references are the file's bytes: never let one of them end the program.
+    std::puts(
+        sceneJson(*scene).dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   else
     printScene(*scene);
   return kExitOk;

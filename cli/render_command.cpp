@@ -15,7 +15,6 @@
 #include "atelier/png.hpp"
 #include "atelier/renderer.hpp"
 #include "atelier/scene.hpp"
-#include "atelier/sheet.hpp"
 #include "atelier/styles.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
@@ -139,19 +138,8 @@ int run(const RenderOptions& o) {
   RenderResult result;
   {
     Renderer renderer(*context);
-    if (o.sheet) {
-      std::vector<SheetCell> cells;
-      for (const std::string& name : sheetStyleNames(o)) {
-        RenderJob styleJob = job;
-        styleJob.style = name;
-        styleJob.params = {};  // --param applies to single renders only: names differ per style
-        result = renderer.render(*scene, styleJob);
-        cells.push_back({name, std::move(result.image)});
-      }
-      result.image = composeSheet(cells, o.columns, job.background);
-    } else {
-      result = renderer.render(*scene, job);
-    }
+    result = o.sheet ? renderer.renderSheet(*scene, job, sheetStyleNames(o), o.columns)
+                     : renderer.render(*scene, job);
   }
   if (!o.quiet && result.samplesUsed != job.samples)
     std::fprintf(stderr, "atelier: warning: %d samples requested, the driver allows %d\n",

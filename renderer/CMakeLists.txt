@@ -18,9 +18,11 @@ add_library(atelier_core STATIC
   src/style_params.cpp
   src/bands.cpp
   src/procedural.cpp
-  src/sheet.cpp)
+  src/sheet.cpp
+  src/scene_json.cpp)
 target_include_directories(atelier_core PUBLIC include PRIVATE src)
-target_link_libraries(atelier_core PUBLIC glm::glm PRIVATE assimp::assimp PNG::PNG PkgConfig::STB)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+target_link_libraries(atelier_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE assimp::assimp PNG::PNG PkgConfig::STB)
 
 # GL: EGL context, GPU resources, passes, readback.
 add_library(atelier_renderer STATIC
@@ -44,5 +46,4 @@ add_library(atelier_renderer STATIC
   ${ATELIER_SHADERS_CPP}
   ${ATELIER_PRESETS_CPP})
 target_include_directories(atelier_renderer PUBLIC include PRIVATE src)
-find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 target_link_libraries(atelier_renderer PUBLIC atelier_core nlohmann_json::nlohmann_json PRIVATE GLEW::GLEW OpenGL::OpenGL OpenGL::EGL)

@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "atelier/error.hpp"
+#include "atelier/scene_json.hpp"
 #include "sha256.hpp"
 
 namespace atelier::server {
@@ -226,29 +227,11 @@ ModelRef ModelStore::storeUpload(const std::string& filename, const std::string&
 }
 
 nlohmann::json ModelStore::describe(const ModelRef& ref) {
-  const auto s = scene(ref);
-  nlohmann::json textures = nlohmann::json::array();
-  size_t found = 0;
-  for (const TextureReport& t : s->textureReports) {
-    textures.push_back({{"reference", t.reference}, {"found", t.found}});
-    found += t.found;
-  }
-  const Bounds& b = s->bounds;
+  nlohmann::json d = describeScene(*scene(ref));
   std::error_code ec;
-  return {{"id", ref.id},
-          {"format", s->stats.format},
-          {"bytes", fs::file_size(ref.file, ec)},
-          {"meshes", s->stats.meshes},
-          {"instances", s->stats.instances},
-          {"triangles", s->stats.triangles},
-          {"materials", s->materials.size()},
-          {"bounds",
-           {{"min", {b.min.x, b.min.y, b.min.z}},
-            {"max", {b.max.x, b.max.y, b.max.z}},
-            {"radius", b.radius}}},
-          {"textures",
-           {{"found", found}, {"missing", s->textureReports.size() - found}, {"list", textures}}},
-          {"warnings", s->warnings}};
+  d["id"] = ref.id;
+  d["bytes"] = fs::file_size(ref.file, ec);
+  return d;
 }
 
 }  // namespace atelier::server

@@ -7,7 +7,6 @@
 
 #include "atelier/png.hpp"
 #include "atelier/renderer.hpp"
-#include "atelier/sheet.hpp"
 
 namespace atelier::server {
 
@@ -146,23 +145,13 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
     }
     Image image;
     try {
-      if (item.task.sheetStyles.empty()) {
-        RenderResult r = renderer->render(*item.task.scene, item.task.job);
-        outcome->readbackMs = r.timings.readbackMs;
-        outcome->samplesUsed = r.samplesUsed;
-        image = std::move(r.image);
-      } else {
-        std::vector<SheetCell> cells;
-        for (const std::string& style : item.task.sheetStyles) {
-          RenderJob job = item.task.job;
-          job.style = style;
-          job.params.clear();
-          RenderResult r = renderer->render(*item.task.scene, job);
-          outcome->readbackMs += r.timings.readbackMs;
-          cells.push_back({style, std::move(r.image)});
-        }
-        image = composeSheet(cells, item.task.sheetColumns, item.task.job.background);
-      }
+      RenderResult r = item.task.sheetStyles.empty()
+                           ? renderer->render(*item.task.scene, item.task.job)
+                           : renderer->renderSheet(*item.task.scene, item.task.job,
+                                                   item.task.sheetStyles, item.task.sheetColumns);
+      outcome->readbackMs = r.timings.readbackMs;
+      outcome->samplesUsed = r.samplesUsed;
+      image = std::move(r.image);
     } catch (const Error& e) {
       outcome->error = e;
     } catch (const std::bad_alloc&) {

@@ -12,7 +12,6 @@ uniform float uAlpha;
 uniform float uBeta;
 uniform float uHighlight;
 
-vec3 decodeSrgb(vec3 c) { return pow(c, vec3(2.2)); }
 
 void main() {
   vec3 v = viewDirection();

@@ -30,9 +30,16 @@ vec3 facingNormal(vec3 v) {
   return dot(n, v) < 0.0 ? -n : n;
 }
 
+// The sRGB transfer curve, exact both ways (IEC 61966-2-1); C++ has the same in
+// band_uniforms.cpp (srgbToLinear) for colour parameters.
 vec3 encodeSrgb(vec3 linear) {
   vec3 c = clamp(linear, 0.0, 1.0);
   return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
+}
+
+vec3 decodeSrgb(vec3 srgb) {
+  vec3 c = clamp(srgb, 0.0, 1.0);
+  return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(0.04045, c));
 }
 
 // The base colour with the texture box-blurred over (2r+1)^2 texels (the thesis strips

@@ -64,5 +64,5 @@ void main() {
   value = clamp(value, uDarkest, 1.0);
 #endif
   vec3 graphiteColor = mix(vec3(value), base * value / max(lum, 0.05), uTint * (1.0 - value));
-  writeGBuffer(pow(clamp(graphiteColor, 0.0, 1.0), vec3(2.2)), base, n, diffuse, 1.0 - value);
+  writeGBuffer(decodeSrgb(graphiteColor), base, n, diffuse, 1.0 - value);
 }

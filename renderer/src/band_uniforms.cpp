@@ -1,5 +1,8 @@
 #include "band_uniforms.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "atelier/error.hpp"
 
 namespace atelier {
@@ -32,7 +35,12 @@ void setBandUniforms(const gl::Program& program, const BandTable& t) {
 }
 
 glm::vec3 srgbToLinear(glm::vec3 srgb) {
-  return glm::pow(srgb, glm::vec3(2.2f));
+  // Exact, as shaders/material.glsl's decodeSrgb and encodeSrgb.
+  const auto decode = [](float c) {
+    c = std::clamp(c, 0.0f, 1.0f);
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+  };
+  return {decode(srgb.r), decode(srgb.g), decode(srgb.b)};
 }
 
 }  // namespace atelier

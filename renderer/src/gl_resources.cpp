@@ -19,9 +19,6 @@ void deleteTexture(GLuint id) {
 void deleteFramebuffer(GLuint id) {
   glDeleteFramebuffers(1, &id);
 }
-void deleteRenderbuffer(GLuint id) {
-  glDeleteRenderbuffers(1, &id);
-}
 void deleteSampler(GLuint id) {
   glDeleteSamplers(1, &id);
 }
@@ -39,16 +36,36 @@ ATELIER_GL_MAKE(Buffer, glGenBuffers)
 ATELIER_GL_MAKE(VertexArray, glGenVertexArrays)
 ATELIER_GL_MAKE(Texture, glGenTextures)
 ATELIER_GL_MAKE(Framebuffer, glGenFramebuffers)
-ATELIER_GL_MAKE(Renderbuffer, glGenRenderbuffers)
 ATELIER_GL_MAKE(Sampler, glGenSamplers)
 #undef ATELIER_GL_MAKE
 
+Texture makeRenderTexture(GLenum format, int width, int height) {
+  Texture tex = makeTexture();
+  glBindTexture(GL_TEXTURE_2D, tex.id());
+  const bool isFloat = format == GL_RGBA16F || format == GL_RGBA32F;
+  glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(format), width, height, 0, GL_RGBA,
+               isFloat ? GL_FLOAT : GL_UNSIGNED_BYTE, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return tex;
+}
+
 namespace {
 
-std::string firstLine(std::string log) {
-  const auto nl = log.find('\n');
-  if (nl != std::string::npos) log.resize(nl);
-  return log;
+// A driver's log as one line (errors are one line): its lines joined with " | ".
+std::string oneLine(std::string log) {
+  while (!log.empty() && (log.back() == '\n' || log.back() == '\0' || log.back() == ' '))
+    log.pop_back();
+  std::string out;
+  for (char c : log) {
+    if (c == '\n')
+      out += " | ";
+    else if (c != '\0' && c != '\r')
+      out += c;
+  }
+  return out;
 }
 
 // Source of an embedded shader with its `#include "file"` lines replaced by that file's text
@@ -84,7 +101,9 @@ std::string withDefines(std::string source, const ShaderSource::Defines& defines
   return source;
 }
 
-GLuint compile(GLenum stage, std::string_view file, const ShaderSource::Defines& defines = {}) {
+GLuint compile(GLenum stage, const ShaderSource& what) {
+  const std::string_view file = what.file;
+  const ShaderSource::Defines& defines = what.defines;
   const std::string source = withDefines(expandIncludes(file), defines);
   const GLuint shader = glCreateShader(stage);
   const GLchar* text = source.data();
@@ -99,7 +118,7 @@ GLuint compile(GLenum stage, std::string_view file, const ShaderSource::Defines&
     std::string log(static_cast<size_t>(std::max(size, 1)), '\0');
     glGetShaderInfoLog(shader, size, nullptr, log.data());
     glDeleteShader(shader);
-    throw Error(ErrorCode::kInternal, "shader " + std::string(file) + ": " + firstLine(log));
+    throw Error(ErrorCode::kInternal, "shader " + what.key() + ": " + oneLine(log));
   }
   return shader;
 }
@@ -115,10 +134,10 @@ std::string ShaderSource::key() const {
 }
 
 Program::Program(std::string_view vertexFile, const ShaderSource& fragment) {
-  const GLuint vs = compile(GL_VERTEX_SHADER, vertexFile);
+  const GLuint vs = compile(GL_VERTEX_SHADER, ShaderSource(std::string(vertexFile)));
   GLuint fs = 0;
   try {
-    fs = compile(GL_FRAGMENT_SHADER, fragment.file, fragment.defines);
+    fs = compile(GL_FRAGMENT_SHADER, fragment);
   } catch (...) {
     glDeleteShader(vs);
     throw;
@@ -136,12 +155,22 @@ Program::Program(std::string_view vertexFile, const ShaderSource& fragment) {
     glGetProgramiv(program_.id(), GL_INFO_LOG_LENGTH, &size);
     std::string log(static_cast<size_t>(std::max(size, 1)), '\0');
     glGetProgramInfoLog(program_.id(), size, nullptr, log.data());
-    throw Error(ErrorCode::kInternal, "program " + std::string(vertexFile) + "+" + fragment.key() +
-                                          ": " + firstLine(log));
+    throw Error(ErrorCode::kInternal,
+                "program " + std::string(vertexFile) + "+" + fragment.key() + ": " + oneLine(log));
   }
 }
 
-void Program::setArray(const char* name, const std::vector<double>& v, int size, float pad) const {
+GLint Program::uniform(std::string_view name) const {
+  const auto known = locations_.find(name);
+  if (known != locations_.end()) return known->second;
+  const std::string key(name);
+  const GLint location = glGetUniformLocation(program_.id(), key.c_str());
+  locations_.emplace(key, location);
+  return location;
+}
+
+void Program::setArray(std::string_view name, const std::vector<double>& v, int size,
+                       float pad) const {
   std::vector<float> values(static_cast<size_t>(size), pad);
   for (size_t i = 0; i < v.size() && i < values.size(); ++i) values[i] = static_cast<float>(v[i]);
   glUniform1fv(uniform(name), size, values.data());

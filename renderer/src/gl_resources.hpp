@@ -5,6 +5,7 @@
 
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -45,7 +46,6 @@ void deleteBuffer(GLuint id);
 void deleteVertexArray(GLuint id);
 void deleteTexture(GLuint id);
 void deleteFramebuffer(GLuint id);
-void deleteRenderbuffer(GLuint id);
 void deleteSampler(GLuint id);
 void deleteProgram(GLuint id);
 
@@ -53,15 +53,18 @@ using Buffer = Handle<deleteBuffer>;
 using VertexArray = Handle<deleteVertexArray>;
 using Texture = Handle<deleteTexture>;
 using Framebuffer = Handle<deleteFramebuffer>;
-using Renderbuffer = Handle<deleteRenderbuffer>;
 using Sampler = Handle<deleteSampler>;
 
 Buffer makeBuffer();
 VertexArray makeVertexArray();
 Texture makeTexture();
 Framebuffer makeFramebuffer();
-Renderbuffer makeRenderbuffer();
 Sampler makeSampler();
+
+// A 2D texture to render into: storage of `format` (GL_RGBA8, GL_R8, GL_RGBA16F, ...) at
+// width x height, linear filtering, clamped to the edge. Left bound to GL_TEXTURE_2D on the
+// active unit.
+Texture makeRenderTexture(GLenum format, int width, int height);
 
 // A fragment shader file (name as in shaders/) with compile-time switches, each inserted as
 // `#define NAME VALUE` after its #version line. Modes are compiled in rather than branched on
@@ -80,35 +83,46 @@ struct ShaderSource {
 };
 
 // A linked program built from embedded shader files (names as in shaders/).
-// Throws Error(kInternal) with the compiler's first log line when compiling or linking fails.
+// Throws Error(kInternal) naming the file and its defines, with the compiler's or linker's
+// whole log (on one line), when compiling or linking fails.
 class Program {
  public:
   Program() = default;
   Program(std::string_view vertexFile, const ShaderSource& fragment);
   GLuint id() const { return program_.id(); }
-  // Location of a uniform, -1 when unused (setting -1 is a no-op in GL).
-  GLint uniform(const char* name) const { return glGetUniformLocation(program_.id(), name); }
+  // Location of a uniform, -1 when unused (setting -1 is a no-op in GL). Looked up once per
+  // name and kept: llvmpipe's glGetUniformLocation parses the name on every call.
+  GLint uniform(std::string_view name) const;
 
   // Uniform setters for the currently bound program (unknown names are ignored by GL).
-  void set(const char* name, float v) const { glUniform1f(uniform(name), v); }
-  void set(const char* name, double v) const { glUniform1f(uniform(name), static_cast<float>(v)); }
-  void set(const char* name, int v) const { glUniform1i(uniform(name), v); }
-  void set(const char* name, bool v) const { glUniform1i(uniform(name), v ? 1 : 0); }
-  void set(const char* name, const glm::vec2& v) const { glUniform2f(uniform(name), v.x, v.y); }
-  void set(const char* name, const glm::vec3& v) const {
+  void set(std::string_view name, float v) const { glUniform1f(uniform(name), v); }
+  void set(std::string_view name, double v) const {
+    glUniform1f(uniform(name), static_cast<float>(v));
+  }
+  void set(std::string_view name, int v) const { glUniform1i(uniform(name), v); }
+  void set(std::string_view name, bool v) const { glUniform1i(uniform(name), v ? 1 : 0); }
+  void set(std::string_view name, const glm::vec2& v) const {
+    glUniform2f(uniform(name), v.x, v.y);
+  }
+  void set(std::string_view name, const glm::vec3& v) const {
     glUniform3f(uniform(name), v.x, v.y, v.z);
   }
-  void set(const char* name, const glm::vec4& v) const {
+  void set(std::string_view name, const glm::vec4& v) const {
     glUniform4f(uniform(name), v.x, v.y, v.z, v.w);
   }
-  void set(const char* name, const glm::mat4& m) const {
+  void set(std::string_view name, const glm::mat4& m) const {
     glUniformMatrix4fv(uniform(name), 1, GL_FALSE, &m[0][0]);
   }
   // A float array uniform `name[...]`, padded with `pad` up to `size` elements.
-  void setArray(const char* name, const std::vector<double>& v, int size, float pad = 0) const;
+  void setArray(std::string_view name, const std::vector<double>& v, int size, float pad = 0) const;
 
  private:
+  struct NameHash {
+    using is_transparent = void;  // find() by string_view, without a std::string per call
+    std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+  };
   Handle<deleteProgram> program_;
+  mutable std::unordered_map<std::string, GLint, NameHash, std::equal_to<>> locations_;
 };
 
 // Throws Error(kInternal) naming `where` and the GL error when one is pending;

@@ -87,15 +87,7 @@ RenderTarget::RenderTarget(int width, int height, int samples, std::vector<Attac
       textures_.emplace_back();
       continue;
     }
-    gl::Texture tex = gl::makeTexture();
-    glBindTexture(GL_TEXTURE_2D, tex.id());
-    const bool isFloat = format == GL_RGBA16F || format == GL_RGBA32F;
-    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(format), width, height, 0, GL_RGBA,
-                 isFloat ? GL_FLOAT : GL_UNSIGNED_BYTE, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl::Texture tex = gl::makeRenderTexture(format, width, height);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i),
                            GL_TEXTURE_2D, tex.id(), 0);
     textures_.push_back(std::move(tex));

@@ -1,4 +1,5 @@
 #include "atelier/renderer.hpp"
+#include "atelier/sheet.hpp"
 
 #include "atelier/clock.hpp"
 
@@ -33,6 +34,22 @@ constexpr double kKeptTargetBytes = 256.0 * (1 << 20);
 
 // Texture uploads in the middle of a pass happen on this unit (GL 3.3 guarantees 16).
 constexpr int kScratchTextureUnit = 15;
+
+// The texture units of one draw or pass, handed out in order from unit 0 (the material
+// texture of a scene draw, the first input of a pass), never the scratch unit that texture
+// uploads use; unit 0 is left active after every draw.
+class TextureUnits {
+ public:
+  void reset() { next_ = 0; }
+  int take() {
+    if (next_ >= kScratchTextureUnit)
+      throw Error(ErrorCode::kInternal, "a pass binds more than 15 textures");
+    return next_++;
+  }
+
+ private:
+  int next_ = 0;
+};
 
 // The scene pass's attachments for a GBufferOutput mask. Normals travel octahedron-encoded
 // beside the ids in one RGBA8 attachment and the depth comes from the depth buffer; resolve.frag
@@ -127,15 +144,8 @@ struct Renderer::Impl {
       const std::pair<int, int> s{p.width, p.height};
       return !p.busy && s != std::pair{w, h} && s != previousSize;
     });
-    PooledTexture& p = pool.emplace_back(
-        PooledTexture{gl::makeTexture(), gl::makeFramebuffer(), w, h, format, true});
-    glBindTexture(GL_TEXTURE_2D, p.texture.id());
-    glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(format), w, h, 0, GL_RGBA,
-                 format == GL_RGBA16F ? GL_FLOAT : GL_UNSIGNED_BYTE, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    PooledTexture& p = pool.emplace_back(PooledTexture{gl::makeRenderTexture(format, w, h),
+                                                       gl::makeFramebuffer(), w, h, format, true});
     glBindFramebuffer(GL_FRAMEBUFFER, p.fbo.id());
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, p.texture.id(), 0);
     gl::checkError("allocating a pass texture");
@@ -251,7 +261,8 @@ class Frame final : public StyleContext {
     program.set("uSize", glm::vec2(width(), height()));
     program.set("uGrainScale", height() / 1080.0);
     program.set("uModelScale", inverseRadius());
-    nextUnit_ = 1;  // unit 0 is the material texture
+    units_.reset();
+    units_.take();  // the material texture's (GpuScene::draw binds it there)
     if (uniforms) uniforms(program);
     gpu_.draw(program, view_.view, scene_);
     const gl::Program& resolver = r_.program(
@@ -285,18 +296,17 @@ class Frame final : public StyleContext {
     glDisable(GL_BLEND);
     const gl::Program& program = r_.program("fullscreen.vert", fragmentShader);
     glUseProgram(program.id());
-    int unit = 0;
+    units_.reset();
     for (const auto& [name, texture] : inputs) {
+      const int unit = units_.take();
       glActiveTexture(GL_TEXTURE0 + unit);
       glBindTexture(GL_TEXTURE_2D, texture);
       program.set(name, unit);
-      ++unit;
     }
     program.set("uTexel", glm::vec2(1.0f / width(), 1.0f / height()));
     program.set("uSize", glm::vec2(width(), height()));
     program.set("uGrainScale", height() / 1080.0);
     setBackground(program);
-    nextUnit_ = unit;
     if (uniforms) uniforms(program);
     glBindVertexArray(r_.emptyVao.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -306,18 +316,18 @@ class Frame final : public StyleContext {
     return out.texture.id();
   }
 
-  void bindProcedural(const gl::Program& program, int firstUnit) override {
+  void bindProcedural(const gl::Program& program) override {
     const ProceduralSet& set = r_.proceduralFor(job_.seed);
     const std::pair<const char*, const gl::Texture*> textures[] = {{"uPaper", &set.paper},
                                                                    {"uNoiseLow", &set.noiseLow},
                                                                    {"uNoiseHigh", &set.noiseHigh},
                                                                    {"uHatchA", &set.hatchA},
                                                                    {"uHatchB", &set.hatchB}};
-    int unit = std::max(firstUnit, nextUnit_);
     for (const auto& [name, tex] : textures) {
+      const int unit = units_.take();
       glActiveTexture(GL_TEXTURE0 + unit);
       glBindTexture(GL_TEXTURE_2D, tex->id());
-      program.set(name, unit++);
+      program.set(name, unit);
     }
     glActiveTexture(GL_TEXTURE0);
   }
@@ -332,7 +342,7 @@ class Frame final : public StyleContext {
   const GpuScene& gpu_;
   const View& view_;
   int samples_;
-  int nextUnit_ = 1;  // first texture unit free for bindProcedural in a scene draw
+  TextureUnits units_;  // of the draw or pass in progress
   GLuint presented_ = 0;
 };
 
@@ -389,6 +399,25 @@ RenderResult Renderer::render(const Scene& scene, const RenderJob& job) {
   gl::checkError("reading back");
   result.timings.readbackMs = msSince(readStart);
   return result;
+}
+
+RenderResult Renderer::renderSheet(const Scene& scene, const RenderJob& job,
+                                   const std::vector<std::string>& styles, int columns) {
+  RenderResult sheet;
+  std::vector<SheetCell> cells;
+  for (const std::string& style : styles) {
+    RenderJob cell = job;
+    cell.style = style;
+    cell.params.clear();
+    RenderResult r = render(scene, cell);
+    sheet.timings.uploadMs += r.timings.uploadMs;
+    sheet.timings.drawMs += r.timings.drawMs;
+    sheet.timings.readbackMs += r.timings.readbackMs;
+    sheet.samplesUsed = r.samplesUsed;
+    cells.push_back({style, std::move(r.image)});
+  }
+  sheet.image = composeSheet(cells, columns, job.background);
+  return sheet;
 }
 
 }  // namespace atelier

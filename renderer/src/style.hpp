@@ -1,7 +1,10 @@
 #pragma once
 // A style is a technique: it declares its parameters and renders a frame through a
-// StyleContext (G-buffer pass, then post passes). Adding a style = its shaders in shaders/,
-// one C++ file defining a Style, one line in style_registry.cpp.
+// StyleContext (G-buffer pass, then post passes). Adding a style (docs/ARCHITECTURE.md):
+// its shaders in shaders/ (embedded by the glob in renderer/CMakeLists.txt), one C++ file in
+// src/styles/ defining a Style, that file in atelier_renderer's sources, one line in
+// style_registry.cpp; then its golden images (the golden test covers every registered style:
+// ATELIER_UPDATE_GOLDEN=1 build/tests/atelier_gl_tests, look at them, commit them).
 #include <functional>
 #include <initializer_list>
 #include <memory>
@@ -20,7 +23,8 @@ namespace atelier {
 enum GBufferOutput : unsigned {
   kGColor = 1,        // RGBA8: the style's shaded colour (sRGB), alpha = coverage after resolve
   kGAlbedo = 2,       // RGBA8: surface colour (sRGB) before lighting
-  kGNormalDepth = 4,  // RGBA16F view-space normal + view depth in bounding radii, and the
+  kGNormalDepth = 4,  // drawn per sample as an RGBA8 octahedral normal + ids; resolved into
+                      // RGBA16F view-space normal + view depth in bounding radii, and the
                       // surface texture's ids (object, material mod 256) in x, y
   kGSurface = 8,      // the surface texture's z, w: N.L and the style's band value
   kGAll = 15,
@@ -61,8 +65,10 @@ class StyleContext {
   virtual GLuint pass(const gl::ShaderSource& fragmentShader, Inputs inputs, GLenum format,
                       const Uniforms& uniforms = {}) = 0;
 
-  // Paper, noise and hatching textures for the job's seed (bound by name by bindProcedural).
-  virtual void bindProcedural(const gl::Program& program, int firstUnit) = 0;
+  // Binds the paper, noise and hatching textures of the job's seed to `program`'s uPaper,
+  // uNoiseLow, uNoiseHigh, uHatchA, uHatchB on the next free texture units of the draw or pass
+  // in progress (call it from the draw's or pass's uniforms callback).
+  virtual void bindProcedural(const gl::Program& program) = 0;
 
   // Background uniforms for final passes that composite themselves (uBackground: rgb + 1 when
   // opaque, 0 when transparent).

@@ -197,8 +197,8 @@ ResolvedStyle resolveStyle(const std::string& name,
   if (!style) {
     std::string known;
     for (const std::string& n : styleAndPresetNames()) known += (known.empty() ? "" : ", ") + n;
-    throw Error(ErrorCode::kInvalidArgument,
-                "unknown style '" + name + "' (available: " + known + ")", "style");
+    throw Error(ErrorCode::kNotFound, "unknown style '" + name + "' (available: " + known + ")",
+                "style");
   }
   for (const auto& [k, v] : overrides) inputs[k] = v;
   r.params = validateParams(r.style, style->info().params, inputs);

@@ -175,7 +175,7 @@ TEST(Limits, LargestSideRendersAndBadJobsAreRejected) {
   };
   RenderJob bad = smallJob();
   bad.style = "cubism";
-  expectError(bad, ErrorCode::kInvalidArgument);
+  expectError(bad, ErrorCode::kNotFound);  // the same error the CLI and the server give
   bad = smallJob();
   bad.width = kMaxImageSide + 1;
   expectError(bad, ErrorCode::kInvalidArgument);

@@ -60,7 +60,14 @@ std::string errorOf(const std::string& style, const std::map<std::string, ParamI
   try {
     resolveStyle(style, params);
   } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    // An unknown style is not found; a bad parameter is invalid and names itself.
+    if (params.empty()) {
+      EXPECT_EQ(e.code(), ErrorCode::kNotFound);
+      EXPECT_EQ(e.field(), "style");
+    } else {
+      EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+      EXPECT_EQ(e.field(), "params." + params.begin()->first);
+    }
     return e.what();
   }
   ADD_FAILURE() << "accepted";
@@ -101,8 +108,8 @@ TEST(StyleSchema, TextInputsAreParsedByType) {
   EXPECT_EQ(r.params.list("bands"), (std::vector<double>{0.2, 0.6, 1.0}));
   EXPECT_FLOAT_EQ(r.params.color("rim_color").r, 1.0f);
   EXPECT_EQ(r.params.choice("outline"), "depth");
-  EXPECT_TRUE(
-      resolveStyle("phong", {{"texture", std::string("off")}}).params.values.count("texture"));
+  // "off" overrides a default that is on.
+  EXPECT_TRUE(resolveStyle("phong", {}).params.boolean("texture"));
   EXPECT_FALSE(resolveStyle("phong", {{"texture", std::string("off")}}).params.boolean("texture"));
 }
 
@@ -117,17 +124,27 @@ TEST(StyleSchema, PresetsAreDataOverStylesAndOverridable) {
   const ResolvedStyle r = resolveStyle("cel-thesis-3", {{"edge_threshold", 0.3}});
   EXPECT_DOUBLE_EQ(r.params.number("edge_threshold"), 0.3);
   EXPECT_EQ(r.params.choice("outline"), "depth");  // the rest of the preset stays
+  // The thesis's techniques are all there as presets (styles/*.json).
+  std::set<std::string> presets;
+  for (const Preset& p : presetCatalogue()) presets.insert(p.name);
   for (const char* name :
        {"cel-thesis-1", "cel-thesis-2", "cel-thesis-3", "pencil-thesis", "watercolor-thesis"})
-    EXPECT_NO_THROW(resolveStyle(name, {})) << name;
+    EXPECT_TRUE(presets.count(name)) << name;
 }
 
 TEST(StyleSchema, PublishedJsonDescribesEveryParameter) {
   const nlohmann::json doc = nlohmann::json::parse(styleSchemaJson());
   ASSERT_EQ(doc["styles"].size(), styleCatalogue().size());
   std::set<std::string> names;
+  std::size_t index = 0;
   for (const auto& s : doc["styles"]) {
     names.insert(s["name"].get<std::string>());
+    // Display order, and each style's parameters in the order the style declares them.
+    const StyleInfo& info = styleCatalogue()[index++];
+    EXPECT_EQ(s["name"], info.name);
+    ASSERT_EQ(s["params"].size(), info.params.size()) << info.name;
+    for (std::size_t i = 0; i < info.params.size(); ++i)
+      EXPECT_EQ(s["params"][i]["name"], info.params[i].name) << info.name;
     for (const auto& p : s["params"]) {
       EXPECT_TRUE(p.contains("type") && p.contains("default") && p.contains("description"))
           << p.dump();
@@ -142,7 +159,6 @@ TEST(StyleSchema, PublishedJsonDescribesEveryParameter) {
   for (const char* style : {"phong", "cel", "pencil", "watercolor", "gooch"})
     EXPECT_TRUE(names.count(style)) << style;
   EXPECT_EQ(doc["presets"].size(), presetCatalogue().size());
-  EXPECT_EQ(styleSchemaJson(), styleSchemaJson());  // stable
 }
 
 TEST(Procedural, SeededAndDeterministic) {

@@ -2,6 +2,8 @@
 // The renderer: draws a Scene for a RenderJob in the GL context current on the calling thread.
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "atelier/gl_context.hpp"
 #include "atelier/image.hpp"
@@ -31,9 +33,16 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   // Renders the scene. Uploads it to this context on first use (kept until forget()).
-  // Throws Error(kInvalidArgument) for an invalid job or unknown style, Error(kLimitExceeded)
+  // Throws Error(kInvalidArgument) for an invalid job, Error(kNotFound) for an unknown style,
+  // Error(kLimitExceeded)
   // when the size exceeds the driver's limits, Error(kInternal) on a GL failure.
   RenderResult render(const Scene& scene, const RenderJob& job);
+
+  // The job's view in each of `styles`, labelled and laid out by composeSheet in `columns`
+  // (0 = as square as possible). The job's params are not applied (their names differ per
+  // style). Timings are summed over the cells. Throws like render() and composeSheet().
+  RenderResult renderSheet(const Scene& scene, const RenderJob& job,
+                           const std::vector<std::string>& styles, int columns);
 
   // Drops this context's GPU copy of a scene.
   void forget(std::uint64_t sceneId);

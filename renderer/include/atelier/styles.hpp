@@ -37,8 +37,9 @@ const std::vector<Preset>& presetCatalogue();
 std::vector<std::string> styleAndPresetNames();
 
 // Resolves a style or preset name: the preset's values first, then `overrides` on top, all
-// validated against the style's schema. Throws Error(kInvalidArgument) for an unknown name
-// (listing the known ones) or an invalid parameter.
+// validated against the style's schema. Throws Error(kNotFound, field "style") for an unknown
+// name (listing the known ones) and Error(kInvalidArgument, field "params.NAME") for an
+// invalid parameter.
 ResolvedStyle resolveStyle(const std::string& name,
                            const std::map<std::string, ParamInput>& overrides);
 

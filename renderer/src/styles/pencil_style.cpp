@@ -52,7 +52,7 @@ class PencilStyle final : public Style {
         "pencil.frag", {{"PENCIL_MODE", thesis ? 1 : 0},
                         {"PENCIL_SURFACE", p.choice("stroke_space") == "surface" ? 1 : 0}});
     const GBuffer g = c.drawScene(scene, kGColor | kGNormalDepth, [&](const gl::Program& prog) {
-      c.bindProcedural(prog, 1);
+      c.bindProcedural(prog);
       prog.set("uStrokeAngle", p.number("stroke_angle") * M_PI / 180.0);
       prog.set("uStrokeScale", p.number("stroke_scale"));
       prog.set("uContrast", p.number("contrast"));
@@ -68,7 +68,7 @@ class PencilStyle final : public Style {
                                   {"PENCIL_DARK_STROKES", thesis ? 1 : 0}});
     c.present(c.pass(lines, {{"uColor", g.color}, {"uEdges", edges}}, GL_RGBA8,
                      [&](const gl::Program& prog) {
-                       c.bindProcedural(prog, 2);
+                       c.bindProcedural(prog);
                        prog.set("uWidth", c.scaledPixels(p.number("outline_width"), 1.0));
                        prog.set("uWobble", c.scaledPixels(p.number("outline_wobble"), 0.0));
                        prog.set("uPressure", p.number("outline_pressure"));

@@ -93,7 +93,7 @@ class WatercolorStyle final : public Style {
         });
     c.present(c.pass("watercolor_pigment.frag", {{"uInput", color}, {"uBlurred", blurred}},
                      GL_RGBA8, [&](const gl::Program& prog) {
-                       c.bindProcedural(prog, 2);
+                       c.bindProcedural(prog);
                        prog.set("uPaperColor", p.color("paper_color"));
                        prog.set("uWobble", c.scaledPixels(p.number("wobble"), 0.0));
                        prog.set("uBleed", p.number("bleed"));
