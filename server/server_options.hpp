@@ -12,7 +12,6 @@ struct ServerOptions {
   int port = 8080;  // 0 = any free port (tests)
   std::filesystem::path models = "samples";
   std::filesystem::path dataDir = "atelier-data";  // uploads live here
-  std::filesystem::path webRoot;  // static client files; empty = built-in default (web/)
   int workers = 2;            // render threads, each with its own GL context (2: +30% on llvmpipe)
   int encoders = 2;           // PNG encoder threads
   std::size_t queue = 64;     // jobs waiting for a worker before 429

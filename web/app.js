@@ -12,7 +12,6 @@ const state = {
   controller: null,      // AbortController of the request in flight
   objectUrl: null,
   settleTimer: null,
-  lastJob: null,
 };
 
 function styleInfo(name) {
@@ -118,7 +117,6 @@ function job(preview) {
 }
 
 function showRequest(j) {
-  state.lastJob = j;
   const body = JSON.stringify(j);
   $('json').textContent = JSON.stringify(j, null, 2);
   $('curl').textContent = `curl -s -X POST ${location.origin}/api/v1/render -H 'Content-Type: application/json' -d '${body}' -o atelier.png`;

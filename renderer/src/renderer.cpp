@@ -348,6 +348,11 @@ class Frame final : public StyleContext {
 
 }  // namespace
 
+void setNumbers(const gl::Program& program, const ParamSet& params,
+                std::initializer_list<std::pair<const char*, const char*>> uniformsToParams) {
+  for (const auto& [uniform, param] : uniformsToParams) program.set(uniform, params.number(param));
+}
+
 double StyleContext::scaledPixels(double atReference, double minimum) const {
   return std::max(minimum, atReference * height() / 1080.0);
 }

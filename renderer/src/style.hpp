@@ -95,6 +95,11 @@ class Style {
   StyleInfo info_;
 };
 
+// Sets each uniform of `program` to a number parameter, as {uniform, parameter} pairs:
+// setNumbers(prog, p, {{"uAlpha", "alpha"}, {"uBeta", "beta"}}).
+void setNumbers(const gl::Program& program, const ParamSet& params,
+                std::initializer_list<std::pair<const char*, const char*>> uniformsToParams);
+
 // Every registered style (style_registry.cpp), in display order.
 const std::vector<std::unique_ptr<Style>>& registeredStyles();
 // The style of that name, or nullptr.

@@ -87,11 +87,12 @@ class CelStyle final : public Style {
       prog.set("uTextureBlur", p.integer("texture_blur"));
       prog.set("uCelAmbient", p.number("ambient"));
       prog.set("uShadeColor", srgbToLinear(p.color("shade_color")));
-      prog.set("uSpecularScale", p.number("specular_scale"));
-      prog.set("uSpecularSize", p.number("specular_size"));
-      prog.set("uSpecularHardness", p.number("specular_hardness"));
-      prog.set("uRim", p.number("rim"));
-      prog.set("uRimWidth", p.number("rim_width"));
+      setNumbers(prog, p,
+                 {{"uSpecularScale", "specular_scale"},
+                  {"uSpecularSize", "specular_size"},
+                  {"uSpecularHardness", "specular_hardness"},
+                  {"uRim", "rim"},
+                  {"uRimWidth", "rim_width"}});
       prog.set("uRimColor", srgbToLinear(p.color("rim_color")));
       prog.set("uFacingThreshold", p.number("facing_threshold"));
       prog.set("uFacingColor", srgbToLinear(p.color("line_color")));

@@ -33,9 +33,8 @@ class GoochStyle final : public Style {
         c.drawScene("gooch.frag", kGColor | kGNormalDepth, [&](const gl::Program& prog) {
           prog.set("uCool", p.color("cool"));
           prog.set("uWarm", p.color("warm"));
-          prog.set("uAlpha", p.number("alpha"));
-          prog.set("uBeta", p.number("beta"));
-          prog.set("uHighlight", p.number("highlight"));
+          setNumbers(prog, p,
+                     {{"uAlpha", "alpha"}, {"uBeta", "beta"}, {"uHighlight", "highlight"}});
         });
     EdgeSettings e;
     e.creaseDegrees = p.number("crease_angle");

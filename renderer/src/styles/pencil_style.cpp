@@ -54,11 +54,12 @@ class PencilStyle final : public Style {
     const GBuffer g = c.drawScene(scene, kGColor | kGNormalDepth, [&](const gl::Program& prog) {
       c.bindProcedural(prog);
       prog.set("uStrokeAngle", p.number("stroke_angle") * M_PI / 180.0);
-      prog.set("uStrokeScale", p.number("stroke_scale"));
-      prog.set("uContrast", p.number("contrast"));
-      prog.set("uGrain", p.number("grain"));
-      prog.set("uTint", p.number("tint"));
-      prog.set("uDarkest", p.number("darkest"));
+      setNumbers(prog, p,
+                 {{"uStrokeScale", "stroke_scale"},
+                  {"uContrast", "contrast"},
+                  {"uGrain", "grain"},
+                  {"uTint", "tint"},
+                  {"uDarkest", "darkest"}});
     });
     EdgeSettings e;
     e.creaseDegrees = p.number("crease_angle");
@@ -71,10 +72,11 @@ class PencilStyle final : public Style {
                        c.bindProcedural(prog);
                        prog.set("uWidth", c.scaledPixels(p.number("outline_width"), 1.0));
                        prog.set("uWobble", c.scaledPixels(p.number("outline_wobble"), 0.0));
-                       prog.set("uPressure", p.number("outline_pressure"));
-                       prog.set("uGrain", p.number("grain"));
-                       prog.set("uDarkest", p.number("darkest"));
-                       prog.set("uPaperTone", p.number("paper"));
+                       setNumbers(prog, p,
+                                  {{"uPressure", "outline_pressure"},
+                                   {"uGrain", "grain"},
+                                   {"uDarkest", "darkest"},
+                                   {"uPaperTone", "paper"}});
                      }));
   }
 };

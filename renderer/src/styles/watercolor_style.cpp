@@ -96,13 +96,14 @@ class WatercolorStyle final : public Style {
                        c.bindProcedural(prog);
                        prog.set("uPaperColor", p.color("paper_color"));
                        prog.set("uWobble", c.scaledPixels(p.number("wobble"), 0.0));
-                       prog.set("uBleed", p.number("bleed"));
-                       prog.set("uTurbulence", p.number("turbulence"));
-                       prog.set("uDispersion", p.number("dispersion"));
-                       prog.set("uEdgeDarkening", p.number("edge_darkening"));
-                       prog.set("uGranulation", p.number("granulation"));
-                       prog.set("uPaperStrength", p.number("paper"));
-                       prog.set("uDilution", p.number("dilution"));
+                       setNumbers(prog, p,
+                                  {{"uBleed", "bleed"},
+                                   {"uTurbulence", "turbulence"},
+                                   {"uDispersion", "dispersion"},
+                                   {"uEdgeDarkening", "edge_darkening"},
+                                   {"uGranulation", "granulation"},
+                                   {"uPaperStrength", "paper"},
+                                   {"uDilution", "dilution"}});
                      }));
   }
 };
