@@ -11,6 +11,7 @@
 #include "atelier/error.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "render_pool.hpp"
 
 namespace atelier::cli {
 
@@ -42,7 +43,7 @@ int run(ServeOptions& o) {
   sigaddset(&signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  server::ApiServer api(o.s);
+  server::ApiServer api(o.s, server::makeRenderPool(o.s));
   const int port = api.bind();
   api.start();
   std::printf("atelier: serving %s on http://%s:%d/ (%d worker%s, GL ready)\n", o.s.models.c_str(),

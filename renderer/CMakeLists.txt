@@ -5,7 +5,9 @@ file(GLOB ATELIER_PRESET_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/styles/*.
 set(ATELIER_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_presets.cpp)
 atelier_embed_files(${ATELIER_PRESETS_CPP} atelier::presets ${ATELIER_PRESET_FILES})
 
-# Pure logic (no GL): usable by unit tests under the sanitizers.
+# Pure logic (no GL, no EGL): jobs and their JSON, the style catalogue and parameter
+# validation, camera, import, PNG. Unit tests, the sanitizer build and the HTTP side use
+# only this.
 add_library(atelier_core STATIC
   src/error.cpp
   src/camera.cpp
@@ -19,7 +21,18 @@ add_library(atelier_core STATIC
   src/bands.cpp
   src/procedural.cpp
   src/sheet.cpp
-  src/scene_json.cpp)
+  src/scene_json.cpp
+  src/premultiplied.cpp
+  src/srgb.cpp
+  src/style_schema.cpp
+  src/style_catalogue.cpp
+  src/job_json.cpp
+  src/styles/phong_info.cpp
+  src/styles/cel_info.cpp
+  src/styles/pencil_info.cpp
+  src/styles/watercolor_info.cpp
+  src/styles/gooch_info.cpp
+  ${ATELIER_PRESETS_CPP})
 target_include_directories(atelier_core PUBLIC include PRIVATE src)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 target_link_libraries(atelier_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE assimp::assimp PNG::PNG PkgConfig::STB)
@@ -35,15 +48,12 @@ add_library(atelier_renderer STATIC
   src/procedural_textures.cpp
   src/outline_pass.cpp
   src/band_uniforms.cpp
-  src/style_catalogue.cpp
   src/style_registry.cpp
-  src/job_json.cpp
   src/styles/phong_style.cpp
   src/styles/cel_style.cpp
   src/styles/pencil_style.cpp
   src/styles/watercolor_style.cpp
   src/styles/gooch_style.cpp
-  ${ATELIER_SHADERS_CPP}
-  ${ATELIER_PRESETS_CPP})
+  ${ATELIER_SHADERS_CPP})
 target_include_directories(atelier_renderer PUBLIC include PRIVATE src)
 target_link_libraries(atelier_renderer PUBLIC atelier_core nlohmann_json::nlohmann_json PRIVATE GLEW::GLEW OpenGL::OpenGL OpenGL::EGL)

@@ -22,8 +22,9 @@ target_include_directories(atelier_http PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atelier_http PUBLIC Boost::headers Threads::Threads nlohmann_json::nlohmann_json PRIVATE atelier_core)
 target_compile_definitions(atelier_http PUBLIC BOOST_ASIO_NO_DEPRECATED BOOST_BEAST_USE_STD_STRING_VIEW)
 
-# The HTTP service. Depends on the renderer, never the reverse.
-add_library(atelier_server STATIC
+# The HTTP API: routes, job parsing, caches, models, metrics. GL-free: it renders through a
+# RenderService (tests and fuzzers link this alone).
+add_library(atelier_api STATIC
   api_server.cpp
   info_routes.cpp
   model_routes.cpp
@@ -33,9 +34,13 @@ add_library(atelier_server STATIC
   json_response.cpp
   deadline_timer.cpp
   model_store.cpp
-  render_pool.cpp
   metrics.cpp
   sha256.cpp
   ${ATELIER_WEB_CPP})
-target_include_directories(atelier_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(atelier_server PUBLIC atelier_renderer atelier_http PRIVATE OpenSSL::Crypto)
+target_include_directories(atelier_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(atelier_api PUBLIC atelier_core atelier_http PRIVATE OpenSSL::Crypto)
+
+# The service `atelier serve` runs: the API with GL render workers. Depends on the renderer,
+# never the reverse.
+add_library(atelier_server STATIC render_pool.cpp)
+target_link_libraries(atelier_server PUBLIC atelier_api atelier_renderer)

@@ -2,13 +2,11 @@
 
 #include <cstdio>
 #include <ctime>
-#include <tuple>
 
 #include <nlohmann/json.hpp>
 
 #include "api_context.hpp"
 #include "atelier/error.hpp"
-#include "atelier/styles.hpp"
 #include "deadline_timer.hpp"
 #include "http/error_response.hpp"
 #include "http/http_error.hpp"
@@ -17,33 +15,12 @@
 #include "metrics.hpp"
 #include "model_store.hpp"
 #include "render_handler.hpp"
-#include "render_pool.hpp"
 
 namespace atelier::server {
 
 using nlohmann::json;
 
 namespace {
-
-// Every style and preset at the web client's sizes: its drag previews (224x168, one sample)
-// and its default image (640x480, the default samples). llvmpipe builds shader variants per
-// program and state, and a first frame at a size pays for fresh framebuffer memory; the
-// renderer keeps the last few targets, so the sizes clients use are the ones worth warming.
-std::vector<RenderJob> warmupJobs() {
-  const std::vector<std::string> names = styleAndPresetNames();
-  std::vector<RenderJob> jobs;
-  for (const auto& [width, height, samples] :
-       {std::tuple{224, 168, 1}, std::tuple{640, 480, RenderJob{}.samples}})
-    for (const std::string& name : names) {
-      RenderJob job;
-      job.style = name;
-      job.width = width;
-      job.height = height;
-      job.samples = samples;
-      jobs.push_back(job);
-    }
-  return jobs;
-}
 
 std::string nowIso() {
   const std::time_t t = std::time(nullptr);
@@ -79,13 +56,7 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<RenderService> rende
       options_.models,
       options_.allowUpload ? options_.dataDir / "uploads" : std::filesystem::path(),
       options_.cacheMb << 20, import);
-  if (!renderer_) {
-    GlContextOptions gl;
-    gl.device = options_.gpu;
-    renderer_ =
-        std::make_unique<RenderPool>(options_.workers, options_.encoders, options_.queue, gl,
-                                     options_.warmup ? warmupJobs() : std::vector<RenderJob>{});
-  }
+  if (!renderer_) throw Error(ErrorCode::kInternal, "ApiServer needs a render service");
   timer_ = std::make_unique<DeadlineTimer>();
   renders_ = std::make_unique<RenderHandler>(options_, *models_, *renderer_, *metrics_, *timer_);
   context_ = std::make_unique<ApiContext>(

@@ -25,10 +25,9 @@ struct ApiContext;
 
 class ApiServer final : public http::Application {
  public:
-  // Opens the models and starts the render workers (a RenderPool creating their GL
-  // contexts), or uses `renderer` when given (tests, fuzzing: no GL). Throws
-  // Error(kInvalidArgument) for bad options, Error(kGlUnavailable) without GL.
-  explicit ApiServer(ServerOptions options, std::unique_ptr<RenderService> renderer = nullptr);
+  // Opens the models and serves renders with `renderer` (makeRenderPool's GL workers, or a
+  // GL-free one in tests and fuzzers). Throws Error(kInvalidArgument) for bad options.
+  ApiServer(ServerOptions options, std::unique_ptr<RenderService> renderer);
   ~ApiServer() override;
 
   // Binds the listening socket; returns the port (useful with port 0). Throws Error(kIo).

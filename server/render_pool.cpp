@@ -4,9 +4,11 @@
 
 #include <cstdio>
 #include <map>
+#include <tuple>
 
 #include "atelier/png.hpp"
 #include "atelier/renderer.hpp"
+#include "atelier/styles.hpp"
 
 namespace atelier::server {
 
@@ -26,6 +28,33 @@ void deliver(const RenderCallback& done, RenderOutcome outcome) {
 constexpr std::size_t kScenesPerContext = 16;  // GPU copies kept per worker (LRU)
 
 }  // namespace
+
+// Every style and preset at the web client's sizes: its drag previews (224x168, one sample)
+// and its default image (640x480, the default samples). llvmpipe builds shader variants per
+// program and state, and a first frame at a size pays for fresh framebuffer memory; the
+// renderer keeps the last few targets, so the sizes clients use are the ones worth warming.
+std::vector<RenderJob> warmupJobs() {
+  const std::vector<std::string> names = styleAndPresetNames();
+  std::vector<RenderJob> jobs;
+  for (const auto& [width, height, samples] :
+       {std::tuple{224, 168, 1}, std::tuple{640, 480, RenderJob{}.samples}})
+    for (const std::string& name : names) {
+      RenderJob job;
+      job.style = name;
+      job.width = width;
+      job.height = height;
+      job.samples = samples;
+      jobs.push_back(job);
+    }
+  return jobs;
+}
+
+std::unique_ptr<RenderPool> makeRenderPool(const ServerOptions& o) {
+  GlContextOptions gl;
+  gl.device = o.gpu;
+  return std::make_unique<RenderPool>(o.workers, o.encoders, o.queue, gl,
+                                      o.warmup ? warmupJobs() : std::vector<RenderJob>{});
+}
 
 RenderPool::RenderPool(int workers, int encoders, std::size_t queueCapacity, GlContextOptions gl,
                        std::vector<RenderJob> warmup)

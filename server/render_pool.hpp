@@ -20,6 +20,7 @@
 #include "atelier/render_job.hpp"
 #include "atelier/scene.hpp"
 #include "render_service.hpp"
+#include "server_options.hpp"
 
 namespace atelier::server {
 
@@ -74,5 +75,13 @@ class RenderPool final : public RenderService {
   std::vector<std::thread> workers_;
   std::vector<std::thread> encoders_;
 };
+
+// The render jobs each worker draws before taking requests: every style and preset at the
+// web client's sizes.
+std::vector<RenderJob> warmupJobs();
+
+// The pool `atelier serve` runs: --workers GL workers on --gpu, --encoders, --queue, warm-up
+// unless --no-warmup. Throws Error(kGlUnavailable) when no context can be created.
+std::unique_ptr<RenderPool> makeRenderPool(const ServerOptions& options);
 
 }  // namespace atelier::server

@@ -25,12 +25,12 @@ add_executable(atelier_unit_tests
   unit/readback_test.cpp
   unit/styles_test.cpp)
 target_include_directories(atelier_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)
-target_link_libraries(atelier_unit_tests PRIVATE atelier_renderer atelier_test_support GTest::gtest_main)
+target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_test_support GTest::gtest_main)
 gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 # The HTTP side without sockets or GL (a render service that answers at once).
 add_executable(atelier_server_tests server/server_test.cpp)
-target_link_libraries(atelier_server_tests PRIVATE atelier_server atelier_test_support GTest::gtest_main)
+target_link_libraries(atelier_server_tests PRIVATE atelier_api atelier_test_support GTest::gtest_main)
 gtest_discover_tests(atelier_server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60)
 
 # Offscreen renders on llvmpipe (or a GPU): golden images and image properties.
@@ -39,6 +39,7 @@ add_executable(atelier_gl_tests
   gl/golden_test.cpp
   gl/render_properties_test.cpp
   gl/style_properties_test.cpp)
+target_include_directories(atelier_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)
 target_link_libraries(atelier_gl_tests PRIVATE atelier_renderer atelier_test_support GTest::gtest)
 gtest_discover_tests(atelier_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

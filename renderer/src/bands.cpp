@@ -1,5 +1,7 @@
 #include "bands.hpp"
 
+#include "atelier/error.hpp"
+
 #include <algorithm>
 
 namespace atelier {
@@ -32,6 +34,20 @@ BandMode bandModeFromName(const std::string& name) {
   if (name == "threshold") return BandMode::kThreshold;
   if (name == "nearest") return BandMode::kNearest;
   return BandMode::kFloor;
+}
+
+BandTable bandTableFromParams(const std::string& style, const ParamSet& p) {
+  BandTable t;
+  t.mode = p.values.count("band_mode") ? bandModeFromName(p.choice("band_mode")) : BandMode::kFloor;
+  t.values = p.list("bands");
+  t.edges = p.list("band_edges");
+  t.feather = p.number("band_feather");
+  if (t.mode != BandMode::kNearest && t.edges.size() + 1 != t.values.size())
+    throw Error(ErrorCode::kInvalidArgument,
+                "style '" + style + "' parameter 'band_edges' must have " +
+                    std::to_string(t.values.size() - 1) + " numbers (one fewer than bands)",
+                "params.band_edges");
+  return t;
 }
 
 }  // namespace atelier

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "atelier/style_params.hpp"
+
 namespace atelier {
 
 enum class BandMode { kFloor, kThreshold, kNearest };
@@ -20,5 +22,9 @@ struct BandTable {
 double bandValue(const BandTable& table, double intensity);
 
 BandMode bandModeFromName(const std::string& name);  // "floor", "threshold", "nearest"
+
+// Reads bands, band_edges, band_mode (when the style has it; floor otherwise) and band_feather.
+// Throws Error(kInvalidArgument) naming `style` when band_edges is not one shorter than bands.
+BandTable bandTableFromParams(const std::string& style, const ParamSet& params);
 
 }  // namespace atelier

@@ -31,22 +31,6 @@ GLuint drawLines(StyleContext& c, GLuint color, GLuint edgeMask, const LineSetti
                 });
 }
 
-void addLineParams(std::vector<ParamSpec>& params, double width, const std::string& mode,
-                   glm::vec3 color) {
-  params.push_back(numberParam(
-      "line_width", width, 0, 24, "px",
-      "Line width in pixels at a 1080-pixel-high image; scales with the output height"));
-  params.push_back(numberParam("line_min_width", 1.0, 0.5, 8, "px",
-                               "Lines are never thinner than this, however small the image"));
-  params.push_back(
-      enumParam("line_mode", mode, {"color", "darker"},
-                "color: lines in line_color; darker: a darker shade of the region they border"));
-  params.push_back(colorParam("line_color", color, "Line colour (line_mode color)"));
-  params.push_back(
-      numberParam("line_darken", 0.35, 0, 1, "",
-                  "Brightness of the darker shade relative to the region (line_mode darker)"));
-}
-
 LineSettings lineSettings(const StyleContext& c, const ParamSet& p) {
   LineSettings l;
   l.widthPx = c.scaledPixels(p.number("line_width"), p.number("line_min_width"));

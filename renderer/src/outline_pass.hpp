@@ -28,10 +28,7 @@ GLuint detectEdges(StyleContext& context, const GBuffer& g, const EdgeSettings& 
 // `color` with lines drawn along `edgeMask`.
 GLuint drawLines(StyleContext& context, GLuint color, GLuint edgeMask, const LineSettings& lines);
 
-// Declares the common line parameters (line_width, line_min_width, line_color, line_mode,
-// line_darken) into `params` and reads them back into LineSettings for a frame.
-void addLineParams(std::vector<ParamSpec>& params, double width, const std::string& mode,
-                   glm::vec3 color);
+// The common line parameters (style_schema.hpp's addLineParams) read back for a frame.
 LineSettings lineSettings(const StyleContext& context, const ParamSet& params);
 
 }  // namespace atelier

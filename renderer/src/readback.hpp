@@ -9,10 +9,6 @@ namespace atelier {
 // returns it top row first, either composited over an opaque background or, when transparent,
 // with straight alpha (colour divided by coverage so anti-aliased edges keep their colour).
 Image readBack(int width, int height, const Background& background);
-
-// The per-pixel conversion readBack applies, exposed for tests. `premultiplied` is bottom row
-// first as GL returns it.
-Image convertPremultiplied(const std::uint8_t* premultiplied, int width, int height,
-                           const Background& background);
+// (The per-pixel conversion: convertPremultiplied, premultiplied.hpp.)
 
 }  // namespace atelier

@@ -105,16 +105,4 @@ const std::vector<std::unique_ptr<Style>>& registeredStyles();
 // The style of that name, or nullptr.
 const Style* findStyle(const std::string& name);
 
-// Helpers for declaring parameters.
-ParamSpec numberParam(std::string name, double def, double min, double max, std::string unit,
-                      std::string description);
-ParamSpec integerParam(std::string name, int def, int min, int max, std::string unit,
-                       std::string description);
-ParamSpec boolParam(std::string name, bool def, std::string description);
-ParamSpec colorParam(std::string name, glm::vec3 def, std::string description);
-ParamSpec enumParam(std::string name, std::string def, std::vector<std::string> choices,
-                    std::string description);
-ParamSpec listParam(std::string name, std::vector<double> def, double min, double max,
-                    std::size_t minItems, std::size_t maxItems, std::string description);
-
 }  // namespace atelier

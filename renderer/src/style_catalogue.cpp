@@ -1,5 +1,5 @@
-// The style catalogue: registered techniques, presets parsed from the embedded styles/*.json,
-// name resolution and the published JSON schema.
+// The style catalogue (GL-free): the techniques' schemas, presets parsed from the embedded
+// styles/*.json, name resolution and the published JSON schema.
 #include <algorithm>
 #include <cmath>
 
@@ -7,68 +7,22 @@
 #include "atelier/param_json.hpp"
 #include "atelier/styles.hpp"
 #include "embedded_files.hpp"
-#include "style.hpp"
+#include "style_schema.hpp"
 
 namespace atelier {
 
 using nlohmann::json;
 
-ParamSpec numberParam(std::string name, double def, double min, double max, std::string unit,
-                      std::string description) {
-  ParamSpec s{std::move(name), ParamType::kNumber,     def, min, max,
-              std::move(unit), std::move(description), {},  0,   0};
-  return s;
-}
+namespace {
 
-ParamSpec integerParam(std::string name, int def, int min, int max, std::string unit,
-                       std::string description) {
-  ParamSpec s =
-      numberParam(std::move(name), def, min, max, std::move(unit), std::move(description));
-  s.type = ParamType::kInteger;
-  return s;
-}
-
-ParamSpec boolParam(std::string name, bool def, std::string description) {
-  return {std::move(name), ParamType::kBoolean, def, 0, 1, "", std::move(description), {}, 0, 0};
-}
-
-ParamSpec colorParam(std::string name, glm::vec3 def, std::string description) {
-  return {std::move(name), ParamType::kColor, def, 0, 1, "", std::move(description), {}, 0, 0};
-}
-
-ParamSpec enumParam(std::string name, std::string def, std::vector<std::string> choices,
-                    std::string description) {
-  return {std::move(name),
-          ParamType::kEnum,
-          std::move(def),
-          0,
-          0,
-          "",
-          std::move(description),
-          std::move(choices),
-          0,
-          0};
-}
-
-ParamSpec listParam(std::string name, std::vector<double> def, double min, double max,
-                    std::size_t minItems, std::size_t maxItems, std::string description) {
-  return {std::move(name),
-          ParamType::kNumberList,
-          std::move(def),
-          min,
-          max,
-          "",
-          std::move(description),
-          {},
-          minItems,
-          maxItems};
-}
-
-const Style* findStyle(const std::string& name) {
-  for (const auto& s : registeredStyles())
-    if (s->info().name == name) return s.get();
+// The technique of that name in the catalogue, or nullptr.
+const StyleInfo* findStyleInfo(const std::string& name) {
+  for (const StyleInfo& s : styleCatalogue())
+    if (s.name == name) return &s;
   return nullptr;
 }
+
+}  // namespace
 
 ParamInput paramInputFromJson(const std::string& name, const json& v) {
   if (v.is_boolean()) return v.get<bool>();
@@ -133,12 +87,10 @@ json paramSpecToJson(const ParamSpec& s) {
   return j;
 }
 
+// The techniques, one line each, in display order (their GL side: style_registry.cpp).
 const std::vector<StyleInfo>& styleCatalogue() {
-  static const std::vector<StyleInfo> catalogue = [] {
-    std::vector<StyleInfo> out;
-    for (const auto& s : registeredStyles()) out.push_back(s->info());
-    return out;
-  }();
+  static const std::vector<StyleInfo> catalogue = {
+      phongStyleInfo(), celStyleInfo(), pencilStyleInfo(), watercolorStyleInfo(), goochStyleInfo()};
   return catalogue;
 }
 
@@ -166,9 +118,9 @@ const std::vector<Preset>& presetCatalogue() {
     }
     // Display order: by style (catalogue order), then name.
     const auto rank = [](const std::string& style) {
-      const auto& styles = registeredStyles();
+      const auto& styles = styleCatalogue();
       for (size_t i = 0; i < styles.size(); ++i)
-        if (styles[i]->info().name == style) return i;
+        if (styles[i].name == style) return i;
       return styles.size();
     };
     std::stable_sort(out.begin(), out.end(), [&](const Preset& a, const Preset& b) {
@@ -183,7 +135,7 @@ ResolvedStyle resolveStyle(const std::string& name,
                            const std::map<std::string, ParamInput>& overrides) {
   ResolvedStyle r;
   std::map<std::string, ParamInput> inputs;
-  if (findStyle(name)) {
+  if (findStyleInfo(name)) {
     r.style = name;
   } else {
     for (const Preset& p : presetCatalogue())
@@ -193,7 +145,7 @@ ResolvedStyle resolveStyle(const std::string& name,
         inputs = p.params;
       }
   }
-  const Style* style = findStyle(r.style);
+  const StyleInfo* style = findStyleInfo(r.style);
   if (!style) {
     std::string known;
     for (const std::string& n : styleAndPresetNames()) known += (known.empty() ? "" : ", ") + n;
@@ -201,7 +153,7 @@ ResolvedStyle resolveStyle(const std::string& name,
                 "style");
   }
   for (const auto& [k, v] : overrides) inputs[k] = v;
-  r.params = validateParams(r.style, style->info().params, inputs);
+  r.params = validateParams(r.style, style->params, inputs);
   return r;
 }
 

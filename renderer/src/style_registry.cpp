@@ -22,4 +22,10 @@ const std::vector<std::unique_ptr<Style>>& registeredStyles() {
   return styles;
 }
 
+const Style* findStyle(const std::string& name) {
+  for (const auto& s : registeredStyles())
+    if (s->info().name == name) return s.get();
+  return nullptr;
+}
+
 }  // namespace atelier

@@ -8,6 +8,7 @@
 #include "atelier/png.hpp"
 #include "atelier/styles.hpp"
 #include "gl_test_environment.hpp"
+#include "style.hpp"
 
 namespace atelier::test {
 namespace {
@@ -141,6 +142,23 @@ TEST(Transparency, EveryStyleLeavesTheBackgroundEmpty) {
     EXPECT_EQ(img.pixel(1, 1)[3], 0) << name;
     EXPECT_EQ(img.pixel(94, 94)[3], 0) << name;
     EXPECT_EQ(img.pixel(48, 48)[3], 255) << name;
+  }
+}
+
+}  // namespace
+}  // namespace atelier::test
+
+namespace atelier::test {
+namespace {
+
+// The GL-free catalogue (atelier_core) and the GL styles (style_registry.cpp) list the same
+// techniques: a style registered on one side only would be unknown or unrenderable.
+TEST(StyleRegistry, EveryCatalogueStyleHasItsRendererAndNoOther) {
+  ASSERT_EQ(registeredStyles().size(), styleCatalogue().size());
+  for (const StyleInfo& info : styleCatalogue()) {
+    const Style* style = findStyle(info.name);
+    ASSERT_NE(style, nullptr) << info.name << " has no GL style";
+    EXPECT_EQ(style->info().params.size(), info.params.size()) << info.name;
   }
 }
 

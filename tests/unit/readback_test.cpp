@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "readback.hpp"
+#include "premultiplied.hpp"
 
 namespace atelier {
 namespace {

@@ -4,6 +4,7 @@
 
 #include "outline_pass.hpp"
 #include "style.hpp"
+#include "style_schema.hpp"
 
 namespace atelier {
 
@@ -11,40 +12,7 @@ namespace {
 
 class PencilStyle final : public Style {
  public:
-  PencilStyle() {
-    info_ = {"pencil",
-             "Pencil sketch",
-             "Hatching from a nested tonal art map (cross-hatched in the darks), sketchy "
-             "multi-stroke outlines, paper grain; never pure black",
-             {}};
-    auto& p = info_.params;
-    p.push_back(enumParam("shading", "hatching", {"hatching", "thesis"},
-                          "hatching: tonal art map with continuous tone; thesis: stroke texture as "
-                          "diffuse, dark strokes for black areas (F5)"));
-    p.push_back(enumParam("stroke_space", "screen", {"screen", "surface"},
-                          "Strokes fixed on the screen, or on the surface (follow the form)"));
-    p.push_back(
-        numberParam("stroke_angle", 45, -90, 90, "deg", "Hatching direction (screen strokes)"));
-    p.push_back(numberParam("stroke_scale", 1.0, 0.25, 4, "", "Stroke length and spacing"));
-    p.push_back(
-        numberParam("contrast", 1.0, 0.2, 3, "", "Tone contrast: above 1 darkens the midtones"));
-    p.push_back(
-        numberParam("grain", 0.5, 0, 1, "", "How much the paper tooth breaks the graphite"));
-    p.push_back(numberParam("tint", 0.0, 0, 1, "",
-                            "0 greyscale graphite; 1 coloured pencils in the model's colours"));
-    p.push_back(numberParam("darkest", 0.18, 0.05, 0.6, "",
-                            "Darkest graphite value (pencil never reaches black)"));
-    p.push_back(integerParam("outline_strokes", 3, 0, 4, "",
-                             "Overlapping strokes per outline (0 = no outlines)"));
-    p.push_back(numberParam("outline_wobble", 1.5, 0, 6, "px",
-                            "How far outline strokes wander from the edge"));
-    p.push_back(numberParam("outline_pressure", 0.55, 0, 1, "", "Darkness of one outline stroke"));
-    p.push_back(numberParam("outline_width", 2.0, 0.5, 12, "px",
-                            "Outline stroke width at a 1080-pixel-high image"));
-    p.push_back(numberParam("crease_angle", 50, 1, 180, "deg",
-                            "Normals turning by more than this draw a line"));
-    p.push_back(numberParam("paper", 0.6, 0, 1, "", "How much the paper's grain shades the sheet"));
-  }
+  PencilStyle() { info_ = pencilStyleInfo(); }
 
   void render(StyleContext& c, const ParamSet& p) const override {
     const bool thesis = p.choice("shading") == "thesis";

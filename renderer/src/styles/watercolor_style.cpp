@@ -6,6 +6,7 @@
 #include "atelier/error.hpp"
 #include "band_uniforms.hpp"
 #include "style.hpp"
+#include "style_schema.hpp"
 
 namespace atelier {
 
@@ -13,45 +14,7 @@ namespace {
 
 class WatercolorStyle final : public Style {
  public:
-  WatercolorStyle() {
-    info_ = {"watercolor",
-             "Watercolor",
-             "Soft bands, generalized-Kuwahara abstraction, pigment turbulence and dispersion, "
-             "edge darkening, bleeding, wobble, granulation and paper",
-             {}};
-    auto& p = info_.params;
-    p.push_back(listParam("bands", {0.45, 0.75, 1.0}, 0, 1, 1, 8,
-                          "Band values, darkest first; the darkest is a shade, not black"));
-    p.push_back(listParam("band_edges", {0.3, 0.65}, 0, 1, 0, 7, "Edges between bands"));
-    p.push_back(numberParam("band_feather", 0.12, 0, 0.5, "", "Softness of band transitions"));
-    p.push_back(colorParam("shade_color", {0.45f, 0.42f, 0.7f}, "Hue the shadows take"));
-    p.push_back(numberParam("shade_mix", 0.5, 0, 1, "", "How much shadows take shade_color"));
-    p.push_back(integerParam("texture_blur", 2, 0, 8, "texels",
-                             "Box-blur radius on textures (tiny detail cannot be painted)"));
-    p.push_back(enumParam(
-        "abstraction", "generalized", {"none", "kuwahara", "generalized"},
-        "kuwahara: the thesis's square filter; generalized: 8 smooth sectors, no block artefacts"));
-    p.push_back(numberParam("abstraction_radius", 6, 1, 16, "px",
-                            "Abstraction radius at a 1080-pixel-high image"));
-    p.push_back(numberParam("bleed", 0.6, 0, 1, "", "Colour bleeding across band borders"));
-    p.push_back(numberParam("bleed_radius", 8, 1, 40, "px", "How far colours bleed (at 1080 px)"));
-    p.push_back(
-        numberParam("turbulence", 0.5, 0, 1, "", "Low-frequency pigment density variation"));
-    p.push_back(
-        numberParam("dispersion", 0.35, 0, 1, "", "High-frequency pigment density variation"));
-    p.push_back(
-        numberParam("edge_darkening", 1.2, 0, 2, "", "Pigment gathering at the edges of washes"));
-    p.push_back(
-        numberParam("wobble", 2.5, 0, 6, "px", "Distortion by the paper's gradient (at 1080 px)"));
-    p.push_back(
-        numberParam("granulation", 0.5, 0, 1, "", "Pigment settling into the paper's valleys"));
-    p.push_back(numberParam("dilution", 0.25, 0, 0.9, "",
-                            "Water in the wash: lighter, more transparent colour"));
-    p.push_back(
-        numberParam("paper", 0.7, 0, 1, "", "Strength of the paper texture over the whole image"));
-    p.push_back(colorParam("paper_color", {0.98f, 0.96f, 0.9f},
-                           "Paper colour (multiplies the background)"));
-  }
+  WatercolorStyle() { info_ = watercolorStyleInfo(); }
 
   void render(StyleContext& c, const ParamSet& p) const override {
     const BandTable bands = bandTableFromParams("watercolor", p);
