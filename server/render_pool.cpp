@@ -117,6 +117,9 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
   try {
     context = GlContext::create(gl);
     renderer = std::make_unique<Renderer>(*context);
+    // Nothing to warm: warm as soon as the context exists (before the constructor returns,
+    // so health never reports a cold worker that is ready).
+    if (warmup_.empty()) ++warm_;
     ready.set_value(context->info());
   } catch (...) {
     ready.set_exception(std::current_exception());
@@ -139,8 +142,8 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
       }
     }
     renderer->forget(sphere->id);
+    ++warm_;
   }
-  ++warm_;
   std::deque<std::pair<std::uint64_t, std::shared_ptr<const Scene>>> uploaded;  // most recent last
   for (;;) {
     Item item;
