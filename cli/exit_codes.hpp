@@ -19,7 +19,8 @@ inline int exitCodeFor(ErrorCode code) {
     case ErrorCode::kInvalidArgument: return kExitUsage;
     case ErrorCode::kInvalidModel: return kExitInvalidModel;
     case ErrorCode::kGlUnavailable: return kExitNoGl;
-    case ErrorCode::kLimitExceeded: return kExitLimit;
+    case ErrorCode::kLimitExceeded:
+    case ErrorCode::kTimeout: return kExitLimit;
     case ErrorCode::kNotFound: return kExitUsage;
     case ErrorCode::kIo:
     case ErrorCode::kNoSpace: return kExitIo;

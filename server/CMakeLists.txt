@@ -20,7 +20,7 @@ add_library(atelier_http STATIC
   http/http_server.cpp)
 target_include_directories(atelier_http PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atelier_http PUBLIC Boost::headers Threads::Threads nlohmann_json::nlohmann_json PRIVATE atelier_core)
-target_compile_definitions(atelier_http PUBLIC BOOST_ASIO_NO_DEPRECATED BOOST_BEAST_USE_STD_STRING_VIEW)
+target_compile_definitions(atelier_http PUBLIC BOOST_ASIO_NO_DEPRECATED)
 
 # The HTTP API: routes, job parsing, caches, models, metrics. GL-free: it renders through a
 # RenderService (tests and fuzzers link this alone).

@@ -20,6 +20,7 @@ int statusFor(ErrorCode code) {
     case ErrorCode::kInvalidModel: return 422;
     case ErrorCode::kGlUnavailable: return 503;
     case ErrorCode::kNoSpace: return 507;
+    case ErrorCode::kTimeout: return 504;
     case ErrorCode::kIo:
     case ErrorCode::kInternal: return 500;
   }

@@ -59,6 +59,11 @@ void Metrics::countCache(bool hit) {
   (hit ? hits_ : misses_) += 1;
 }
 
+void Metrics::countDropped(const std::string& reason) {
+  std::lock_guard lock(mutex_);
+  ++dropped_[reason];
+}
+
 void Metrics::addGauge(const std::string& name, const std::string& help,
                        std::function<double()> value) {
   std::lock_guard lock(mutex_);
@@ -96,6 +101,13 @@ std::string Metrics::render() const {
   o << "# HELP atelier_response_cache_misses_total Renders not in the response cache.\n"
        "# TYPE atelier_response_cache_misses_total counter\natelier_response_cache_misses_total "
     << misses_ << "\n";
+  o << "# HELP atelier_renders_dropped_total Renders not finished: client gone while queued, or "
+       "stopped at their deadline.\n# TYPE atelier_renders_dropped_total counter\n";
+  for (const char* reason : {"client_gone", "deadline"}) {
+    const auto it = dropped_.find(reason);
+    o << "atelier_renders_dropped_total{reason=\"" << reason << "\"} "
+      << (it == dropped_.end() ? 0 : it->second) << "\n";
+  }
   for (const auto& [name, help, value] : gauges_)
     o << "# HELP " << name << " " << help << "\n# TYPE " << name << " gauge\n"
       << name << " " << value() << "\n";

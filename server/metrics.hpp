@@ -18,6 +18,9 @@ class Metrics {
   void countRequest(const std::string& route, int status);
   void observeRender(const std::string& style, double renderSeconds, double encodeSeconds);
   void countCache(bool hit);
+  // A render not finished: `reason` is "client_gone" (dropped from the queue) or "deadline"
+  // (stopped between passes).
+  void countDropped(const std::string& reason);
   // Adds a gauge computed when /metrics is scraped.
   void addGauge(const std::string& name, const std::string& help, std::function<double()> value);
   // The Prometheus text exposition format (version 0.0.4).
@@ -38,6 +41,7 @@ class Metrics {
   std::map<std::pair<std::string, int>, std::uint64_t> requests_;
   std::map<std::string, Histogram> render_, encode_;
   std::uint64_t hits_ = 0, misses_ = 0;
+  std::map<std::string, std::uint64_t> dropped_;
   std::vector<std::tuple<std::string, std::string, std::function<double()>>> gauges_;
 };
 

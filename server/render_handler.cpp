@@ -109,6 +109,7 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
   task.sheetStyles = parsed.sheetStyles;
   task.sheetColumns = parsed.sheetColumns;
   task.deadline = start + std::chrono::milliseconds(options_.timeoutMs);
+  task.clientGone = req.clientGone;
 
   auto race = std::make_shared<Race>();
   race->respond = std::move(respond);
@@ -119,7 +120,11 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
   const bool queued = renderer_.submit(std::move(task), [this, race, fail, key, etag, style,
                                                          logStyle, start,
                                                          importMs](RenderOutcome out) {
+    if (out.abandoned) metrics_.countDropped("client_gone");
+    if (out.error && out.error->code() == ErrorCode::kTimeout) metrics_.countDropped("deadline");
     if (!race->claim()) return;  // the deadline answered already
+    if (out.abandoned)           // nobody is listening; the log shows what became of it
+      return fail(http::errorResponse(499, "client_closed", "the client closed the connection"));
     if (out.shuttingDown)
       return fail(http::errorResponse(503, "shutting_down", "the server is shutting down"));
     if (out.timedOut)

@@ -159,9 +159,11 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
     const auto start = std::chrono::steady_clock::now();
     auto outcome = std::make_shared<RenderOutcome>();
     outcome->queueMs = msBetween(item.queued, start);
-    if (abandon || start > item.task.deadline) {
-      outcome->timedOut = !abandon;
+    const bool gone = item.task.clientGone && item.task.clientGone->load();
+    if (abandon || gone || start > item.task.deadline) {
       outcome->shuttingDown = abandon;
+      outcome->abandoned = !abandon && gone;
+      outcome->timedOut = !abandon && !gone;
       deliver(item.done, std::move(*outcome));
       continue;
     }
@@ -177,10 +179,11 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
     }
     Image image;
     try {
-      RenderResult r = item.task.sheetStyles.empty()
-                           ? renderer->render(*item.task.scene, item.task.job)
-                           : renderer->renderSheet(*item.task.scene, item.task.job,
-                                                   item.task.sheetStyles, item.task.sheetColumns);
+      RenderResult r =
+          item.task.sheetStyles.empty()
+              ? renderer->render(*item.task.scene, item.task.job, item.task.deadline)
+              : renderer->renderSheet(*item.task.scene, item.task.job, item.task.sheetStyles,
+                                      item.task.sheetColumns, item.task.deadline);
       outcome->readbackMs = r.timings.readbackMs;
       outcome->samplesUsed = r.samplesUsed;
       image = std::move(r.image);

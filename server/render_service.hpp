@@ -1,6 +1,7 @@
 #pragma once
 // What the HTTP side needs from the renderer: a bounded queue of render tasks answered by
 // callback. RenderPool is the real one (GL workers); tests and fuzzers give their own.
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -21,7 +22,8 @@ struct RenderTask {
   std::shared_ptr<const Scene> scene;
   std::vector<std::string> sheetStyles;  // non-empty: a labelled sheet of these styles
   int sheetColumns = 0;
-  std::chrono::steady_clock::time_point deadline;
+  std::chrono::steady_clock::time_point deadline;  // the render stops at the next pass after it
+  std::shared_ptr<const std::atomic<bool>> clientGone;  // set: drop the task if still queued
 };
 
 struct RenderOutcome {
@@ -29,6 +31,7 @@ struct RenderOutcome {
   std::optional<Error> error;
   bool timedOut = false;      // still queued at its deadline: never rendered
   bool shuttingDown = false;  // still queued when the shutdown grace ran out
+  bool abandoned = false;     // still queued when its client went away: never rendered
   double queueMs = 0, renderMs = 0, readbackMs = 0, encodeMs = 0;
   int samplesUsed = 1;
 };

@@ -17,6 +17,7 @@ const char* errorCodeName(ErrorCode code) {
     case ErrorCode::kGlUnavailable: return "gl_unavailable";
     case ErrorCode::kLimitExceeded: return "limit_exceeded";
     case ErrorCode::kNotFound: return "not_found";
+    case ErrorCode::kTimeout: return "timeout";
     case ErrorCode::kIo: return "io";
     case ErrorCode::kNoSpace: return "no_space";
     case ErrorCode::kInternal: return "internal";

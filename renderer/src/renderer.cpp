@@ -221,14 +221,50 @@ class PassTimer {
 class Frame final : public StyleContext {
  public:
   Frame(Renderer::Impl& r, const RenderJob& job, const Scene& scene, const GpuScene& gpu,
-        const View& view, int samples)
-      : StyleContext(job, scene), r_(r), gpu_(gpu), view_(view), samples_(samples) {}
+        const View& view, int samples, std::chrono::steady_clock::time_point deadline)
+      : StyleContext(job, scene),
+        r_(r),
+        gpu_(gpu),
+        view_(view),
+        samples_(samples),
+        deadline_(deadline) {}
+  ~Frame() override {
+    if (fence_) glDeleteSync(fence_);
+  }
+  Frame(const Frame&) = delete;
+  Frame& operator=(const Frame&) = delete;
+
+  // Before a pass: waits for the previous one (at most until the deadline) and throws
+  // Error(kTimeout) once the deadline has passed, so a render past it stops at the next pass
+  // boundary instead of running on. Without a deadline nothing is waited for.
+  void checkDeadline() {
+    if (deadline_ == std::chrono::steady_clock::time_point::max()) return;
+    if (fence_) {
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
+          deadline_ - std::chrono::steady_clock::now());
+      const GLenum waited =
+          glClientWaitSync(fence_, GL_SYNC_FLUSH_COMMANDS_BIT,
+                           static_cast<GLuint64>(std::max<long long>(0, left.count())));
+      glDeleteSync(fence_);
+      fence_ = nullptr;
+      if (waited == GL_TIMEOUT_EXPIRED) throwPastDeadline();
+    }
+    if (std::chrono::steady_clock::now() > deadline_) throwPastDeadline();
+  }
+
+  // After a pass's commands: the fence the next checkDeadline waits on.
+  void markPassEnd() {
+    if (deadline_ == std::chrono::steady_clock::time_point::max()) return;
+    if (fence_) glDeleteSync(fence_);
+    fence_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+  }
 
   int samplesUsed() const { return samples_; }
   GLuint presented() const { return presented_; }
 
   GBuffer drawScene(const gl::ShaderSource& fragmentShader, unsigned outputs,
                     const Uniforms& uniforms) override {
+    checkDeadline();
     PassTimer timer(fragmentShader);
     outputs |= kGColor;  // coverage lives in the colour's alpha
     const std::vector<Attachment> formats = attachmentsFor(outputs);
@@ -274,6 +310,7 @@ class Frame final : public StyleContext {
     resolver.set("uDepthScale", inverseRadius());
     target.resolve(resolver, r_.emptyVao.id());
     gl::checkError(fragmentShader.file.c_str());
+    markPassEnd();
 
     GBuffer g;
     const auto tex = [&](size_t i) {
@@ -288,6 +325,7 @@ class Frame final : public StyleContext {
 
   GLuint pass(const gl::ShaderSource& fragmentShader, Inputs inputs, GLenum format,
               const Uniforms& uniforms) override {
+    checkDeadline();
     PassTimer timer(fragmentShader);
     PooledTexture& out = r_.acquire(width(), height(), format);
     glBindFramebuffer(GL_FRAMEBUFFER, out.fbo.id());
@@ -313,6 +351,7 @@ class Frame final : public StyleContext {
     glBindVertexArray(0);
     glActiveTexture(GL_TEXTURE0);
     gl::checkError(fragmentShader.file.c_str());
+    markPassEnd();
     return out.texture.id();
   }
 
@@ -344,6 +383,12 @@ class Frame final : public StyleContext {
   int samples_;
   TextureUnits units_;  // of the draw or pass in progress
   GLuint presented_ = 0;
+  std::chrono::steady_clock::time_point deadline_;
+  GLsync fence_ = nullptr;  // after the last pass, while a deadline is set
+
+  [[noreturn]] static void throwPastDeadline() {
+    throw Error(ErrorCode::kTimeout, "the render passed its deadline and was stopped");
+  }
 };
 
 }  // namespace
@@ -369,7 +414,8 @@ void Renderer::forget(std::uint64_t sceneId) {
   impl_->scenes.erase(sceneId);
 }
 
-RenderResult Renderer::render(const Scene& scene, const RenderJob& job) {
+RenderResult Renderer::render(const Scene& scene, const RenderJob& job,
+                              std::chrono::steady_clock::time_point deadline) {
   validateJob(job);
   const ResolvedStyle style = resolveStyle(job.style, job.params);
   impl_->checkSize(job);
@@ -386,10 +432,11 @@ RenderResult Renderer::render(const Scene& scene, const RenderJob& job) {
     impl_->previousSize = impl_->size;
     impl_->size = {job.width, job.height};
   }
-  Frame frame(*impl_, job, scene, gpu, view, samples);
+  Frame frame(*impl_, job, scene, gpu, view, samples, deadline);
   findStyle(style.style)->render(frame, style.params);
   if (!frame.presented())
     throw Error(ErrorCode::kInternal, "style '" + style.style + "' presented no image");
+  frame.checkDeadline();  // the last pass too, before the read back waits for all of it
   glFinish();
   result.timings.drawMs = msSince(drawStart);
   result.samplesUsed = frame.samplesUsed();
@@ -407,14 +454,15 @@ RenderResult Renderer::render(const Scene& scene, const RenderJob& job) {
 }
 
 RenderResult Renderer::renderSheet(const Scene& scene, const RenderJob& job,
-                                   const std::vector<std::string>& styles, int columns) {
+                                   const std::vector<std::string>& styles, int columns,
+                                   std::chrono::steady_clock::time_point deadline) {
   RenderResult sheet;
   std::vector<SheetCell> cells;
   for (const std::string& style : styles) {
     RenderJob cell = job;
     cell.style = style;
     cell.params.clear();
-    RenderResult r = render(scene, cell);
+    RenderResult r = render(scene, cell, deadline);
     sheet.timings.uploadMs += r.timings.uploadMs;
     sheet.timings.drawMs += r.timings.drawMs;
     sheet.timings.readbackMs += r.timings.readbackMs;

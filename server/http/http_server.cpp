@@ -10,6 +10,9 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 
+#include <sys/socket.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <mutex>
 #include <thread>
@@ -186,6 +189,8 @@ class Connection : public std::enable_shared_from_this<Connection> {
     state_ = State::kBusy;
     request_.body = std::move(parser_->get().body());
     parser_.reset();
+    request_.clientGone = std::make_shared<std::atomic<bool>>(false);
+    watchForDisconnect(request_.clientGone);
     auto once = std::make_shared<std::atomic<bool>>(false);
     Responder respond = [self = shared_from_this(), once](Response r) {
       if (once->exchange(true)) return;
@@ -206,6 +211,21 @@ class Connection : public std::enable_shared_from_this<Connection> {
       run();
     else
       asio::post(server_.handlers_, run);
+  }
+
+  // While the request is handled, a readable socket is either the client's next (pipelined)
+  // request or its goodbye: a peek that reads 0 bytes (or fails) marks the request's client gone.
+  void watchForDisconnect(std::shared_ptr<std::atomic<bool>> gone) {
+    if (buffer_.size() > 0) return;  // a pipelined request is already read: the client is there
+    stream_.socket().async_wait(
+        tcp::socket::wait_read, [self = shared_from_this(), gone](beast::error_code ec) {
+          if (ec || self->state_ != State::kBusy) return;
+          char byte = 0;
+          const ssize_t n =
+              ::recv(self->stream_.socket().native_handle(), &byte, 1, MSG_PEEK | MSG_DONTWAIT);
+          if (n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR))
+            gone->store(true);
+        });
   }
 
   void send(Response r) {

@@ -1,6 +1,8 @@
 #pragma once
 // A parsed HTTP request and the response to it: plain values, no socket. The transport
 // (http_server) fills Request; handlers fill Response.
+#include <atomic>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -21,6 +23,9 @@ struct Request {
   std::vector<std::string> pathParams;  // the route's {placeholders}, decoded
   std::size_t bodyLimit = 0;            // the largest body the route accepts
   bool runInline = false;               // cheap route: run on the I/O thread, never queued
+  // Set by the transport when the client closes its connection while the request is being
+  // handled: work queued for it can be dropped (null outside the transport).
+  std::shared_ptr<std::atomic<bool>> clientGone;
 
   // The first header named `name` (lower case), or nullopt.
   std::optional<std::string> header(std::string_view name) const;

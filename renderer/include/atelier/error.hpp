@@ -12,6 +12,7 @@ enum class ErrorCode {
   kGlUnavailable,    // no usable EGL display / OpenGL 3.3 context (missing or broken driver)
   kLimitExceeded,    // a request is larger than the driver or a configured limit allows
   kNotFound,         // a named model or style does not exist
+  kTimeout,          // work passed its deadline and was stopped
   kIo,               // a file could not be written
   kNoSpace,          // a file could not be written: the disk (or a quota) is full
   kInternal,         // a bug: GL error, failed invariant

@@ -1,5 +1,6 @@
 #pragma once
 // The renderer: draws a Scene for a RenderJob in the GL context current on the calling thread.
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -34,15 +35,20 @@ class Renderer {
 
   // Renders the scene. Uploads it to this context on first use (kept until forget()).
   // Throws Error(kInvalidArgument) for an invalid job, Error(kNotFound) for an unknown style,
-  // Error(kLimitExceeded)
-  // when the size exceeds the driver's limits, Error(kInternal) on a GL failure.
-  RenderResult render(const Scene& scene, const RenderJob& job);
+  // Error(kLimitExceeded) when the size exceeds the driver's limits, Error(kInternal) on a GL
+  // failure, and Error(kTimeout) at the first pass boundary after `deadline` (none by
+  // default: then no pass waits for another).
+  RenderResult render(const Scene& scene, const RenderJob& job,
+                      std::chrono::steady_clock::time_point deadline =
+                          std::chrono::steady_clock::time_point::max());
 
   // The job's view in each of `styles`, labelled and laid out by composeSheet in `columns`
   // (0 = as square as possible). The job's params are not applied (their names differ per
   // style). Timings are summed over the cells. Throws like render() and composeSheet().
   RenderResult renderSheet(const Scene& scene, const RenderJob& job,
-                           const std::vector<std::string>& styles, int columns);
+                           const std::vector<std::string>& styles, int columns,
+                           std::chrono::steady_clock::time_point deadline =
+                               std::chrono::steady_clock::time_point::max());
 
   // Drops this context's GPU copy of a scene.
   void forget(std::uint64_t sceneId);

@@ -1,0 +1,74 @@
+// Work for requests nobody waits for any more is not done: renders whose client closed the
+// connection are dropped from the queue, and a render past its deadline stops between passes.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <thread>
+
+#include "raw_http.hpp"
+#include "server_process.hpp"
+#include "test_paths.hpp"
+
+namespace atelier::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string get(const std::string& target) {
+  return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+}
+
+// atelier_renders_dropped_total{reason="REASON"} from /metrics.
+long dropped(int port, const std::string& reason) {
+  const std::string metrics = rawRequest(port, get("/metrics")).body;
+  std::smatch m;
+  const std::regex line("atelier_renders_dropped_total\\{reason=\"" + reason + "\"\\} ([0-9]+)");
+  return std::regex_search(metrics, m, line) ? std::stol(m[1]) : -1;
+}
+
+TEST(Deadlines, RendersOfClientsThatLeftAreDroppedFromTheQueue) {
+  ServerProcess s({"--models", sourceDir().string() + "/samples", "-q", "--workers", "1"});
+  std::vector<RawConnection> clients;
+  for (int i = 0; i < 6; ++i) {
+    clients.emplace_back(s.port());
+    clients.back().send(
+        get("/api/v1/render?model=knot.obj&style=watercolor&width=1024&height="
+            "1024&seed=" +
+            std::to_string(100 + i)));
+  }
+  std::this_thread::sleep_for(200ms);  // all queued behind the first
+  clients.clear();                     // every client gives up
+  const RawResponse small =
+      rawRequest(s.port(), get("/api/v1/render?model=knot.obj&width=64&height=48"), 60s);
+  EXPECT_EQ(small.status, 200);
+  // At most the one already on the worker was rendered; the rest never reached it.
+  EXPECT_GE(dropped(s.port(), "client_gone"), 4);
+}
+
+TEST(Deadlines, ARenderPastItsDeadlineStopsBetweenPasses) {
+  ServerProcess s({"--models", sourceDir().string() + "/samples", "-q", "--workers", "1",
+                   "--timeout-ms", "400"});
+  // About 2 s of watercolor passes on this machine (docs/PERFORMANCE.md): far past 400 ms.
+  const RawResponse heavy = rawRequest(
+      s.port(), get("/api/v1/render?model=knot.obj&style=watercolor&width=2048&height=2048"));
+  EXPECT_EQ(heavy.status, 504);
+  // The worker gives up at the first pass boundary past the deadline (a pass in flight runs
+  // out: at 2048x2048 one watercolor pass can take most of a second here).
+  long stopped = 0;
+  for (int i = 0; i < 100 && (stopped = dropped(s.port(), "deadline")) < 1; ++i)
+    std::this_thread::sleep_for(50ms);
+  EXPECT_GE(stopped, 1) << "the 504'd render ran to its end";
+  // Once the pass that was in flight has run out, small renders are served again (each one
+  // asked before that waits behind it and is itself stopped at 400 ms).
+  int status = 0;
+  for (int i = 0; i < 20 && status != 200; ++i) {
+    status = rawRequest(s.port(), get("/api/v1/render?model=knot.obj&width=64&height=48&seed=" +
+                                      std::to_string(i)))
+                 .status;
+    if (status != 200) std::this_thread::sleep_for(250ms);
+  }
+  EXPECT_EQ(status, 200);
+}
+
+}  // namespace
+}  // namespace atelier::test
