@@ -22,6 +22,7 @@ add_library(atelier_core STATIC
   src/procedural.cpp
   src/sheet.cpp
   src/scene_json.cpp
+  src/scene_blob.cpp
   src/premultiplied.cpp
   src/srgb.cpp
   src/style_schema.cpp

@@ -23,7 +23,8 @@ add_executable(atelier_unit_tests
   unit/scene_import_test.cpp
   unit/allocation_budget_test.cpp
   unit/readback_test.cpp
-  unit/styles_test.cpp)
+  unit/styles_test.cpp
+  unit/scene_blob_test.cpp)
 target_include_directories(atelier_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)
 target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_test_support GTest::gtest_main)
 gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)

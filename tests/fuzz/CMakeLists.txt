@@ -1,7 +1,7 @@
 # Fuzz targets of the request path. With ATELIER_FUZZ (clang): libFuzzer executables, run by
 # `make fuzz`. Always: a replay executable per target that `make test` runs over the seed
 # corpus and every input that ever crashed (corpus/<target>, crashes/<target>).
-set(ATELIER_FUZZ_TARGETS query_job json_job style_params multipart request)
+set(ATELIER_FUZZ_TARGETS query_job json_job style_params multipart request scene_blob)
 foreach(target ${ATELIER_FUZZ_TARGETS})
   if(ATELIER_FUZZ)
     add_executable(fuzz_${target} fuzz_${target}.cpp)

@@ -1,0 +1,104 @@
+// The scene blob (an importer process's result): a round trip keeps everything, and no byte
+// string, truncated, altered or made up, gets past the reader unless it is a valid scene.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+
+#include "atelier/error.hpp"
+#include "atelier/scene.hpp"
+#include "atelier/scene_blob.hpp"
+#include "test_paths.hpp"
+
+namespace atelier {
+namespace {
+
+void expectSameScene(const Scene& a, const Scene& b) {
+  EXPECT_EQ(a.source, b.source);
+  EXPECT_EQ(a.stats.format, b.stats.format);
+  EXPECT_EQ(a.stats.triangles, b.stats.triangles);
+  EXPECT_EQ(a.bounds.radius, b.bounds.radius);
+  EXPECT_EQ(a.bounds.center, b.bounds.center);
+  ASSERT_EQ(a.meshes.size(), b.meshes.size());
+  for (std::size_t i = 0; i < a.meshes.size(); ++i) {
+    EXPECT_EQ(a.meshes[i].indices, b.meshes[i].indices);
+    ASSERT_EQ(a.meshes[i].vertices.size(), b.meshes[i].vertices.size());
+    EXPECT_EQ(0, std::memcmp(a.meshes[i].vertices.data(), b.meshes[i].vertices.data(),
+                             a.meshes[i].vertices.size() * sizeof(Vertex)));
+    EXPECT_EQ(a.meshes[i].material, b.meshes[i].material);
+  }
+  ASSERT_EQ(a.instances.size(), b.instances.size());
+  for (std::size_t i = 0; i < a.instances.size(); ++i)
+    EXPECT_EQ(a.instances[i].transform, b.instances[i].transform);
+  ASSERT_EQ(a.materials.size(), b.materials.size());
+  for (std::size_t i = 0; i < a.materials.size(); ++i) {
+    EXPECT_EQ(a.materials[i].name, b.materials[i].name);
+    EXPECT_EQ(a.materials[i].baseColor, b.materials[i].baseColor);
+    EXPECT_EQ(a.materials[i].texture, b.materials[i].texture);
+    EXPECT_EQ(a.materials[i].wrapV, b.materials[i].wrapV);
+  }
+  ASSERT_EQ(a.textures.size(), b.textures.size());
+  for (std::size_t i = 0; i < a.textures.size(); ++i)
+    EXPECT_EQ(a.textures[i].rgba, b.textures[i].rgba);
+  ASSERT_EQ(a.textureReports.size(), b.textureReports.size());
+  EXPECT_EQ(a.warnings, b.warnings);
+}
+
+TEST(SceneBlob, RoundTripKeepsEverySample) {
+  for (const char* name : {"knot.obj", "gear.obj", "crate.gltf"}) {
+    const auto scene = loadScene(test::samplePath(name));
+    const std::string blob = serializeScene(*scene);
+    const auto back = deserializeScene(blob);
+    expectSameScene(*scene, *back);
+    // ATELIER_WRITE_BLOB_SEEDS=DIR writes the blobs as seeds for fuzz_scene_blob.
+    if (const char* dir = std::getenv("ATELIER_WRITE_BLOB_SEEDS"))
+      std::ofstream(std::filesystem::path(dir) / (std::string(name) + ".blob"), std::ios::binary)
+          << blob;
+    EXPECT_NE(back->id, scene->id) << "a deserialized scene is a new scene";
+  }
+}
+
+Error errorOf(std::string_view blob, const SceneBlobLimits& limits = {}) {
+  try {
+    deserializeScene(blob, limits);
+  } catch (const Error& e) {
+    return e;
+  }
+  return Error(ErrorCode::kInternal, "accepted");
+}
+
+TEST(SceneBlob, EveryTruncationAndTrailingByteIsRefused) {
+  const std::string blob = serializeScene(*loadScene(test::samplePath("crate.gltf")));
+  for (std::size_t n = 0; n < blob.size(); n += (n < 512 ? 1 : 97)) {
+    const Error e = errorOf(std::string_view(blob).substr(0, n));
+    ASSERT_EQ(e.code(), ErrorCode::kInvalidModel) << "a prefix of " << n << " bytes: " << e.what();
+    ASSERT_NE(std::string(e.what()).find("the importer's result is corrupt"), std::string::npos);
+  }
+  EXPECT_EQ(errorOf(blob + "x").code(), ErrorCode::kInvalidModel);
+}
+
+TEST(SceneBlob, ForgedCountsAndIndicesAreRefused) {
+  const std::string blob = serializeScene(*loadScene(test::samplePath("knot.obj")));
+  // Every byte flipped in turn over the first 4 KiB: either refused as corrupt or a scene that
+  // passes every check (a changed colour, say); never a crash (ASan runs this too).
+  for (std::size_t i = 0; i < std::min<std::size_t>(blob.size(), 4096); ++i) {
+    std::string bad = blob;
+    bad[i] = static_cast<char>(bad[i] ^ 0xA5);
+    try {
+      const auto s = deserializeScene(bad);
+      for (const Mesh& m : s->meshes)
+        for (std::uint32_t index : m.indices) ASSERT_LT(index, m.vertices.size());
+    } catch (const Error& e) {
+      ASSERT_TRUE(e.code() == ErrorCode::kInvalidModel || e.code() == ErrorCode::kLimitExceeded)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(errorOf("not a scene at all").code(), ErrorCode::kInvalidModel);
+  SceneBlobLimits few;
+  few.maxTriangles = 10;
+  EXPECT_EQ(errorOf(blob, few).code(), ErrorCode::kLimitExceeded);
+}
+
+}  // namespace
+}  // namespace atelier
