@@ -6,9 +6,13 @@
 
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "import/import_worker.hpp"
 
 int main(int argc, char** argv) {
   using namespace atelier::cli;
+  // The server's sandboxed importer (server/import/import_worker.hpp): not a user command.
+  if (argc == 2 && std::string(argv[1]) == "import-worker")
+    return atelier::server::runImportWorker();
   CLI::App app{"Atelier: renders 3D models into PNG images in artistic styles."};
   app.name("atelier");
   app.require_subcommand(1, 1);

@@ -158,6 +158,18 @@ Run addServeCommand(CLI::App& app) {
       ->envname("ATELIER_BODY_TIMEOUT_MS")
       ->check(CLI::Range(100, 3600000))
       ->capture_default_str();
+  cmd->add_option("--import-timeout", s.importTimeoutMs,
+                  "Milliseconds an import may take before its importer is killed (422)")
+      ->envname("ATELIER_IMPORT_TIMEOUT")
+      ->check(CLI::Range(100, 3600000))
+      ->capture_default_str();
+  cmd->add_option("--import-workers", s.importWorkers, "Sandboxed importer processes")
+      ->envname("ATELIER_IMPORT_WORKERS")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_flag("--isolate-imports,!--in-process-imports", s.isolateImports,
+                "Import models in sandboxed worker processes (default on)")
+      ->envname("ATELIER_ISOLATE_IMPORTS");
   cmd->add_option("--grace", s.graceSeconds,
                   "SIGTERM: seconds for in-flight requests before connections are closed")
       ->envname("ATELIER_GRACE")

@@ -13,6 +13,8 @@ PACKAGES=(
   libglm-dev libassimp-dev libpng-dev libstb-dev libcli11-dev nlohmann-json3-dev
   # HTTP: the server on Boost.Beast/Asio (headers); cpp-httplib is the tests' client
   libboost1.81-dev libcpp-httplib-dev
+  # the importer sandbox: a syscall allow-list
+  libseccomp-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # real-world model corpus for the corpus test

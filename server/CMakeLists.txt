@@ -2,6 +2,8 @@ find_package(OpenSSL REQUIRED)
 find_package(Boost 1.81 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SECCOMP REQUIRED IMPORTED_TARGET libseccomp)
 
 file(GLOB ATELIER_WEB_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/*.html ${PROJECT_SOURCE_DIR}/web/*.js ${PROJECT_SOURCE_DIR}/web/*.css)
 set(ATELIER_WEB_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_web.cpp)
@@ -22,6 +24,15 @@ target_include_directories(atelier_http PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(atelier_http PUBLIC Boost::headers Threads::Threads nlohmann_json::nlohmann_json PRIVATE atelier_core)
 target_compile_definitions(atelier_http PUBLIC BOOST_ASIO_NO_DEPRECATED)
 
+# Imports in sandboxed worker processes (rlimits, Landlock, seccomp) and the worker itself.
+add_library(atelier_import STATIC
+  import/sandbox.cpp
+  import/import_protocol.cpp
+  import/import_worker.cpp
+  import/importer_pool.cpp)
+target_include_directories(atelier_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(atelier_import PUBLIC atelier_core nlohmann_json::nlohmann_json PRIVATE PkgConfig::SECCOMP)
+
 # The HTTP API: routes, job parsing, caches, models, metrics. GL-free: it renders through a
 # RenderService (tests and fuzzers link this alone).
 add_library(atelier_api STATIC
@@ -38,7 +49,7 @@ add_library(atelier_api STATIC
   sha256.cpp
   ${ATELIER_WEB_CPP})
 target_include_directories(atelier_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(atelier_api PUBLIC atelier_core atelier_http PRIVATE OpenSSL::Crypto)
+target_link_libraries(atelier_api PUBLIC atelier_core atelier_http atelier_import PRIVATE OpenSSL::Crypto)
 
 # The service `atelier serve` runs: the API with GL render workers. Depends on the renderer,
 # never the reverse.

@@ -12,6 +12,7 @@ class ModelStore;
 class RenderService;
 class Metrics;
 class RenderHandler;
+class ImporterPool;
 
 struct ApiContext {
   const ServerOptions& options;
@@ -19,6 +20,7 @@ struct ApiContext {
   RenderService& renderer;
   Metrics& metrics;
   RenderHandler& renders;
+  const ImporterPool* importers;  // null: imports in this process
   const std::atomic<bool>& stopping;
   std::chrono::steady_clock::time_point started;
 };

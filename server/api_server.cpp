@@ -11,6 +11,7 @@
 #include "http/error_response.hpp"
 #include "http/http_error.hpp"
 #include "http/http_server.hpp"
+#include "import/importer_pool.hpp"
 #include "json_response.hpp"
 #include "metrics.hpp"
 #include "model_store.hpp"
@@ -52,21 +53,34 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<RenderService> rende
       started_(std::chrono::steady_clock::now()) {
   ImportOptions import;
   import.maxTriangles = options_.maxTriangles;
+  if (options_.isolateImports) {
+    ImporterOptions io;
+    io.workers = options_.importWorkers;
+    io.timeout = std::chrono::milliseconds(options_.importTimeoutMs);
+    io.limits.cpuSeconds = options_.importTimeoutMs / 1000 + 5;
+    importers_ = std::make_unique<ImporterPool>(io);
+  }
   models_ = std::make_unique<ModelStore>(
       options_.models,
       options_.allowUpload ? options_.dataDir / "uploads" : std::filesystem::path(),
-      options_.cacheMb << 20, import);
+      options_.cacheMb << 20, import, importers_.get());
   if (!renderer_) throw Error(ErrorCode::kInternal, "ApiServer needs a render service");
   timer_ = std::make_unique<DeadlineTimer>();
   renders_ = std::make_unique<RenderHandler>(options_, *models_, *renderer_, *metrics_, *timer_);
-  context_ = std::make_unique<ApiContext>(
-      ApiContext{options_, *models_, *renderer_, *metrics_, *renders_, stopping_, started_});
+  context_ = std::make_unique<ApiContext>(ApiContext{
+      options_, *models_, *renderer_, *metrics_, *renders_, importers_.get(), stopping_, started_});
   metrics_->addGauge("atelier_queue_depth", "Jobs waiting for a render worker.",
                      [this] { return static_cast<double>(renderer_->queueDepth()); });
   metrics_->addGauge("atelier_models_loaded", "Imported models in the model cache.",
                      [this] { return static_cast<double>(models_->loaded()); });
   metrics_->addGauge("atelier_response_cache_bytes", "Bytes of PNG in the response cache.",
                      [this] { return static_cast<double>(renders_->cacheBytes()); });
+  if (importers_) {
+    metrics_->addGauge("atelier_import_crashes", "Imports whose sandboxed importer died.",
+                       [this] { return static_cast<double>(importers_->crashes()); });
+    metrics_->addGauge("atelier_import_timeouts", "Imports killed at --import-timeout.",
+                       [this] { return static_cast<double>(importers_->timeouts()); });
+  }
   metrics_->addGauge("atelier_http_open_connections", "Open client connections.",
                      [this] { return http_ ? static_cast<double>(http_->openConnections()) : 0; });
   addInfoRoutes(router_, *context_);
@@ -96,7 +110,8 @@ void ApiServer::stop() {
   if (forced > 0)
     std::fprintf(stderr, "atelier: %zu connection(s) still open after the %d s grace, closed\n",
                  forced, options_.graceSeconds);
-  renderer_->shutdown(deadline);  // queued renders not started by then are answered 503
+  if (importers_) importers_->killAll();  // an import still running now fails at once
+  renderer_->shutdown(deadline);          // queued renders not started by then are answered 503
   http_->stop();
   timer_.reset();  // before the handler its callbacks use
 }

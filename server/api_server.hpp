@@ -18,6 +18,7 @@ class HttpServer;
 namespace atelier::server {
 
 class ModelStore;
+class ImporterPool;
 class RenderHandler;
 class Metrics;
 class DeadlineTimer;
@@ -52,6 +53,7 @@ class ApiServer final : public http::Application {
  private:
   ServerOptions options_;
   std::unique_ptr<Metrics> metrics_;
+  std::unique_ptr<ImporterPool> importers_;  // null: imports in this process
   std::unique_ptr<ModelStore> models_;
   std::unique_ptr<RenderService> renderer_;
   std::unique_ptr<DeadlineTimer> timer_;

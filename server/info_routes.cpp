@@ -2,6 +2,7 @@
 // blocking, so they run on the I/O threads and answer while every handler thread is busy.
 #include "api_context.hpp"
 #include "atelier/styles.hpp"
+#include "import/importer_pool.hpp"
 #include "json_response.hpp"
 #include "metrics.hpp"
 #include "model_store.hpp"
@@ -26,6 +27,16 @@ http::Response text(std::string body, const char* type) {
   r.contentType = type;
   r.body = std::move(body);
   return r;
+}
+
+// How models are imported: in sandboxed processes (and which confinement this kernel gives
+// them) or in the server's own.
+nlohmann::json importsJson(const ImporterPool* importers) {
+  if (!importers) return {{"isolated", false}};
+  const SandboxReport s = importers->sandbox();
+  return {
+      {"isolated", true}, {"landlock", s.landlock},          {"seccomp", s.seccomp},
+      {"notes", s.notes}, {"crashes", importers->crashes()}, {"timeouts", importers->timeouts()}};
 }
 
 }  // namespace
@@ -53,6 +64,7 @@ void addInfoRoutes(http::Router& router, ApiContext& api) {
                               {"queue_depth", r.queueDepth()},
                               {"queue_capacity", r.capacity()},
                               {"models_loaded", api.models.loaded()},
+                              {"imports", importsJson(api.importers)},
                               {"uptime_s", std::chrono::duration<double>(
                                                std::chrono::steady_clock::now() - api.started)
                                                .count()}},

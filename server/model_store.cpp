@@ -11,6 +11,7 @@
 
 #include "atelier/error.hpp"
 #include "atelier/scene_json.hpp"
+#include "import/importer_pool.hpp"
 #include "sha256.hpp"
 
 namespace atelier::server {
@@ -63,8 +64,8 @@ std::string sanitise(const std::string& name) {
 }  // namespace
 
 ModelStore::ModelStore(fs::path modelsDir, fs::path uploadsDir, std::size_t cacheBytes,
-                       ImportOptions options)
-    : options_(options), cache_(cacheBytes) {
+                       ImportOptions options, ImporterPool* importer)
+    : options_(options), importer_(importer), cache_(cacheBytes) {
   std::error_code ec;
   modelsDir_ = fs::canonical(modelsDir, ec);
   if (ec || !fs::is_directory(modelsDir_))
@@ -139,7 +140,9 @@ std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* impo
     try {
       ImportOptions options = options_;
       options.displayName = ref.id;  // messages name the id, never the server's path
-      auto scene = loadScene(ref.file, options);
+      // In a sandbox that may read only the model's own directory tree.
+      auto scene = importer_ ? importer_->import(ref.file, ref.file.parent_path(), options)
+                             : loadScene(ref.file, options);
       cache_.put(key, scene, scene->bytes());
       pending->scene = scene;
     } catch (...) {

@@ -16,6 +16,8 @@
 
 namespace atelier::server {
 
+class ImporterPool;
+
 struct ModelRef {
   std::string id;              // relative path with '/', e.g. "knot.obj", "uploads/ab12.../x.glb"
   std::filesystem::path file;  // canonical path inside a root
@@ -24,9 +26,10 @@ struct ModelRef {
 
 class ModelStore {
  public:
-  // Throws Error(kInvalidArgument) when `modelsDir` is not a directory.
+  // Throws Error(kInvalidArgument) when `modelsDir` is not a directory. Imports run in
+  // `importer`'s sandboxed processes when given, else in this process.
   ModelStore(std::filesystem::path modelsDir, std::filesystem::path uploadsDir,
-             std::size_t cacheBytes, ImportOptions options);
+             std::size_t cacheBytes, ImportOptions options, ImporterPool* importer = nullptr);
 
   // Every model file under the roots (formats Assimp reads), sorted by id.
   std::vector<ModelRef> list() const;
@@ -52,6 +55,7 @@ class ModelStore {
   struct Pending;
   std::filesystem::path modelsDir_, uploadsDir_;
   ImportOptions options_;
+  ImporterPool* importer_ = nullptr;
   LruCache<std::string, std::shared_ptr<const Scene>> cache_;  // key: id + version
   std::mutex pendingMutex_;
   std::map<std::string, std::shared_ptr<Pending>> pending_;

@@ -33,10 +33,13 @@ struct ServerOptions {
   std::size_t maxHeadKb = 16;         // request line + headers (431 beyond)
   int headTimeoutMs = 10000;          // the whole request head must arrive within this
   int bodyTimeoutMs = 60000;          // the whole body must arrive within this
-  int graceSeconds = 20;              // SIGTERM: time given to in-flight requests before closing
-  std::optional<int> gpu;             // EGL device
-  bool quiet = false;                 // no per-request log lines
-  bool warmup = true;                 // workers render every style once before taking requests
+  bool isolateImports = true;         // import in sandboxed worker processes (off: in this process)
+  int importWorkers = 2;
+  int importTimeoutMs = 10000;  // an import running longer is killed (422)
+  int graceSeconds = 20;        // SIGTERM: time given to in-flight requests before closing
+  std::optional<int> gpu;       // EGL device
+  bool quiet = false;           // no per-request log lines
+  bool warmup = true;           // workers render every style once before taking requests
 };
 
 }  // namespace atelier::server

@@ -15,6 +15,7 @@ atelier::server::ApiServer& api() {
     atelier::server::ServerOptions o;
     o.models = ATELIER_SOURCE_DIR "/samples";
     o.quiet = true;
+    o.isolateImports = false;  // /proc/self/exe is this test, not atelier-bin
     o.timeoutMs = 2000;
     return new atelier::server::ApiServer(o, std::make_unique<atelier::test::InstantRenders>());
   }();

@@ -1,6 +1,10 @@
 // The HTTP side without sockets or GL: UTF-8, targets, multipart, routes, query parsing, the
 // OpenAPI document against the real routes, and whole requests through http::exchange.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -13,6 +17,7 @@
 #include "http/router.hpp"
 #include "http/target.hpp"
 #include "http/utf8.hpp"
+#include "import/sandbox.hpp"
 #include "instant_renders.hpp"
 #include "job_request.hpp"
 #include "metrics.hpp"
@@ -22,6 +27,7 @@ namespace atelier::test {
 namespace {
 
 using nlohmann::json;
+namespace fs = std::filesystem;
 namespace http = atelier::http;
 
 TEST(Utf8, AcceptsWellFormedAndRefusesTheRest) {
@@ -152,6 +158,7 @@ server::ApiServer& api() {
     server::ServerOptions o;
     o.models = sourceDir() / "samples";
     o.quiet = true;
+    o.isolateImports = false;  // /proc/self/exe is this test, not atelier-bin
     return new server::ApiServer(o, std::make_unique<InstantRenders>());
   }();
   return *s;
@@ -216,6 +223,51 @@ TEST(Exchange, OnlyImagesCarryValidators) {
   EXPECT_EQ(statusesOf(failed), std::vector<int>{413});
   EXPECT_EQ(failed.find("ETag"), std::string::npos);
   EXPECT_NE(failed.find("Cache-Control: no-store"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace atelier::test
+
+namespace atelier::test {
+namespace {
+
+// In a child process (the sandbox cannot be left): reads inside the root work, reads outside
+// it, writes, sockets and exec do not. The exit status packs what was allowed.
+TEST(Sandbox, ConfinesReadsToTheRootAndRefusesNetworkAndExec) {
+  const fs::path root = processOutputDir("sandbox-root");
+  fs::create_directories(root);
+  std::ofstream(root / "inside.txt") << "ok";
+  const server::SandboxReport probe = server::probeSandbox();
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const server::SandboxReport r = server::enterSandbox(root, {});
+    int bits = 0;
+    const int inside = open((root / "inside.txt").c_str(), O_RDONLY);
+    if (inside >= 0) bits |= 1;
+    if (open("/etc/hostname", O_RDONLY) >= 0 || open("/etc/passwd", O_RDONLY) >= 0) bits |= 2;
+    if (open((root / "new.txt").c_str(), O_WRONLY | O_CREAT, 0644) >= 0) bits |= 4;
+    if (socket(AF_INET, SOCK_STREAM, 0) >= 0) bits |= 8;
+    char* argv[] = {const_cast<char*>("/bin/true"), nullptr};
+    execv("/bin/true", argv);  // returns only when refused
+    bits |= 16;
+    if (r.landlock) bits |= 32;
+    _exit(bits);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  const int bits = WEXITSTATUS(status);
+  EXPECT_TRUE(bits & 1) << "a file inside the root could not be read";
+  EXPECT_FALSE(bits & 4) << "a file could be written";
+  EXPECT_FALSE(bits & 8) << "a socket could be opened";
+  EXPECT_TRUE(bits & 16) << "exec was allowed";
+  if (probe.landlock) {
+    EXPECT_TRUE(bits & 32);
+    EXPECT_FALSE(bits & 2) << "a file outside the root could be read";
+  } else {
+    std::printf("landlock unavailable here: %s\n", probe.notes.c_str());
+  }
 }
 
 }  // namespace

@@ -1,0 +1,139 @@
+// Imports in sandboxed worker processes: a file that makes the importer crash, be killed or
+// run past --import-timeout is a 422 with a plain message, and the server stays healthy.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "raw_http.hpp"
+#include "server_process.hpp"
+#include "test_paths.hpp"
+
+namespace atelier::test {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using nlohmann::json;
+
+std::string get(const std::string& target) {
+  return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+}
+
+// knot.obj, and an OBJ whose 20,000 faces all reuse three vertices: Assimp imports it in
+// quadratic time (about 5 s here), long enough to time out or to be killed mid-import.
+fs::path isolationModels() {
+  static fs::path dir = [] {
+    fs::path d = processOutputDir("isolation-models");
+    fs::remove_all(d);
+    fs::create_directories(d);
+    fs::copy_file(samplePath("knot.obj"), d / "knot.obj");
+    std::ofstream quad(d / "quadratic.obj");
+    quad << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    for (int i = 0; i < 20000; ++i) quad << "f 1 2 3\n";
+    return d;
+  }();
+  return dir;
+}
+
+std::string messageOf(const RawResponse& r) {
+  const json j = json::parse(r.body, nullptr, false);
+  return j.is_object() && j.contains("error") ? j["error"]["message"].get<std::string>() : r.body;
+}
+
+void expectHealthy(int port) {
+  EXPECT_EQ(rawRequest(port, get("/api/v1/health")).status, 200);
+  EXPECT_EQ(rawRequest(port, get("/api/v1/render?model=knot.obj&width=48&height=32")).status, 200);
+}
+
+// The children of `pid` (the import worker's forked importer), from /proc.
+std::vector<pid_t> childrenOf(pid_t pid) {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == pid) out.push_back(std::stoi(name));
+  }
+  return out;
+}
+
+// The importer process working for `server`: a grandchild (server -> worker -> importer).
+pid_t importerOf(pid_t server) {
+  for (int i = 0; i < 100; ++i) {
+    for (pid_t worker : childrenOf(server))
+      for (pid_t importer : childrenOf(worker)) return importer;
+    std::this_thread::sleep_for(20ms);
+  }
+  return -1;
+}
+
+TEST(ImportIsolation, AnImportPastTheTimeoutIsKilled) {
+  ServerProcess s({"--models", isolationModels().string(), "-q", "--import-timeout", "1000"});
+  const auto start = std::chrono::steady_clock::now();
+  const RawResponse r = rawRequest(s.port(), get("/api/v1/render?model=quadratic.obj"), 30s);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.status, 422);
+  EXPECT_EQ(messageOf(r), "quadratic.obj: import took longer than 1 s (--import-timeout)");
+  EXPECT_LT(seconds, 4.0) << "the import was not stopped at its timeout";
+  expectHealthy(s.port());
+}
+
+TEST(ImportIsolation, AnImporterThatCrashesOrIsKilledIsA422) {
+  ServerProcess s({"--models", isolationModels().string(), "-q"});
+  for (const int signal : {SIGSEGV, SIGKILL}) {
+    auto answer = std::async(std::launch::async, [&] {
+      return rawRequest(s.port(), get("/api/v1/models/quadratic.obj"), 30s);
+    });
+    const pid_t importer = importerOf(s.pid());
+    ASSERT_GT(importer, 0) << "no importer process under the server";
+    kill(importer, signal);
+    const RawResponse r = answer.get();
+    EXPECT_EQ(r.status, 422) << r.body;
+    EXPECT_NE(messageOf(r).find("quadratic.obj: the importer crashed on this file ("),
+              std::string::npos)
+        << messageOf(r);
+    expectHealthy(s.port());
+  }
+  const json health = json::parse(rawRequest(s.port(), get("/api/v1/health")).body);
+  EXPECT_EQ(health["imports"]["isolated"], true);
+  EXPECT_EQ(health["imports"]["crashes"], 2);
+}
+
+TEST(ImportIsolation, ShutdownDuringAStuckImportKeepsToTheGrace) {
+  ServerProcess s({"--models", isolationModels().string(), "-q", "--grace", "1"});
+  auto answer = std::async(std::launch::async, [&] {
+    return rawRequest(s.port(), get("/api/v1/models/quadratic.obj"), 30s);
+  });
+  ASSERT_GT(importerOf(s.pid()), 0);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(s.terminate(15), 0) << s.log();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 3.5) << "the stuck import held the shutdown past --grace 1";
+  answer.get();  // answered or closed, but over
+}
+
+TEST(ImportIsolation, InProcessImportsStayAvailable) {
+  ServerProcess s({"--models", isolationModels().string(), "-q", "--in-process-imports"});
+  const json health = json::parse(rawRequest(s.port(), get("/api/v1/health")).body);
+  EXPECT_EQ(health["imports"]["isolated"], false);
+  expectHealthy(s.port());
+}
+
+}  // namespace
+}  // namespace atelier::test
