@@ -140,7 +140,7 @@ SandboxReport probeSandbox() {
 
 SandboxReport enterSandbox(const std::filesystem::path& readRoot, const SandboxLimits& limits) {
   SandboxReport r;
-  setLimit(RLIMIT_AS, limits.addressSpaceBytes);
+  if (limits.addressSpaceBytes) setLimit(RLIMIT_AS, limits.addressSpaceBytes);
   setLimit(RLIMIT_CPU, static_cast<rlim_t>(limits.cpuSeconds));
   setLimit(RLIMIT_NOFILE, static_cast<rlim_t>(limits.openFiles));
   setLimit(RLIMIT_FSIZE, 0);  // no file is written (the result goes to a pipe)

@@ -10,7 +10,7 @@
 namespace atelier::server {
 
 struct SandboxLimits {
-  std::size_t addressSpaceBytes = std::size_t{4} << 30;  // RLIMIT_AS
+  std::size_t addressSpaceBytes = std::size_t{4} << 30;  // RLIMIT_AS; 0 = leave it
   int cpuSeconds = 30;                                   // RLIMIT_CPU (then SIGXCPU/SIGKILL)
   int openFiles = 64;                                    // RLIMIT_NOFILE
 };

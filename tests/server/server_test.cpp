@@ -2,6 +2,7 @@
 // OpenAPI document against the real routes, and whole requests through http::exchange.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -238,11 +239,18 @@ TEST(Sandbox, ConfinesReadsToTheRootAndRefusesNetworkAndExec) {
   fs::create_directories(root);
   std::ofstream(root / "inside.txt") << "ok";
   const server::SandboxReport probe = server::probeSandbox();
+  server::SandboxLimits limits;
+#if defined(__SANITIZE_ADDRESS__)
+  limits.addressSpaceBytes = 0;  // ASan's shadow memory needs terabytes of address space
+#endif
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    const server::SandboxReport r = server::enterSandbox(root, {});
+    const server::SandboxReport r = server::enterSandbox(root, limits);
     int bits = 0;
+    rlimit as{};
+    getrlimit(RLIMIT_AS, &as);
+    if (limits.addressSpaceBytes == 0 || as.rlim_cur == limits.addressSpaceBytes) bits |= 64;
     const int inside = open((root / "inside.txt").c_str(), O_RDONLY);
     if (inside >= 0) bits |= 1;
     if (open("/etc/hostname", O_RDONLY) >= 0 || open("/etc/passwd", O_RDONLY) >= 0) bits |= 2;
@@ -262,6 +270,7 @@ TEST(Sandbox, ConfinesReadsToTheRootAndRefusesNetworkAndExec) {
   EXPECT_FALSE(bits & 4) << "a file could be written";
   EXPECT_FALSE(bits & 8) << "a socket could be opened";
   EXPECT_TRUE(bits & 16) << "exec was allowed";
+  EXPECT_TRUE(bits & 64) << "the address-space limit is not in force";
   if (probe.landlock) {
     EXPECT_TRUE(bits & 32);
     EXPECT_FALSE(bits & 2) << "a file outside the root could be read";
