@@ -14,6 +14,7 @@ add_library(atelier_core STATIC
   src/render_job.cpp
   src/png_codec.cpp
   src/texture_paths.cpp
+  src/texture_decode.cpp
   src/scene_import.cpp
   src/sphere_scene.cpp
   src/allocation_budget.cpp

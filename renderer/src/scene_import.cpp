@@ -2,7 +2,6 @@
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-#include <stb/stb_image.h>
 #include <assimp/Importer.hpp>
 
 #include <algorithm>
@@ -18,6 +17,7 @@
 #include "atelier/error.hpp"
 #include "atelier/scene.hpp"
 #include "scene_ids.hpp"
+#include "texture_decode.hpp"
 #include "texture_paths.hpp"
 
 namespace atelier {
@@ -26,7 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kMaxTextureSide = 16384;
 constexpr unsigned kMaxNodeDepth = 256;  // guards recursive (cyclic) node graphs
 
 // The name messages use for the file being imported (ImportOptions::displayName).
@@ -88,35 +87,6 @@ WrapMode wrapFrom(int mode) {
     case aiTextureMapMode_Decal: return WrapMode::kClampToEdge;
     default: return WrapMode::kRepeat;
   }
-}
-
-std::optional<TextureImage> decodeTexture(const unsigned char* bytes, size_t size,
-                                          const std::string& source, std::string& why) {
-  int w = 0, h = 0, n = 0;
-  if (size > static_cast<size_t>(INT32_MAX)) {
-    why = "file too large";
-    return std::nullopt;
-  }
-  if (!stbi_info_from_memory(bytes, static_cast<int>(size), &w, &h, &n)) {
-    why = stbi_failure_reason();
-    return std::nullopt;
-  }
-  if (w > kMaxTextureSide || h > kMaxTextureSide) {
-    why = "larger than " + std::to_string(kMaxTextureSide) + " pixels on a side";
-    return std::nullopt;
-  }
-  stbi_uc* data = stbi_load_from_memory(bytes, static_cast<int>(size), &w, &h, &n, 4);
-  if (!data) {
-    why = stbi_failure_reason();
-    return std::nullopt;
-  }
-  TextureImage t;
-  t.source = source;
-  t.width = w;
-  t.height = h;
-  t.rgba.assign(data, data + static_cast<size_t>(w) * h * 4);
-  stbi_image_free(data);
-  return t;
 }
 
 class Importer {

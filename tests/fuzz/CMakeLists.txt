@@ -1,7 +1,8 @@
 # Fuzz targets of the request path. With ATELIER_FUZZ (clang): libFuzzer executables, run by
 # `make fuzz`. Always: a replay executable per target that `make test` runs over the seed
 # corpus and every input that ever crashed (corpus/<target>, crashes/<target>).
-set(ATELIER_FUZZ_TARGETS query_job json_job style_params multipart request scene_blob)
+set(ATELIER_FUZZ_TARGETS query_job json_job style_params multipart request scene_blob texture_decode
+  texture_paths)
 foreach(target ${ATELIER_FUZZ_TARGETS})
   if(ATELIER_FUZZ)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
@@ -14,5 +15,6 @@ foreach(target ${ATELIER_FUZZ_TARGETS})
   endif()
   target_link_libraries(fuzz_${target} PRIVATE atelier_api)
   target_compile_definitions(fuzz_${target} PRIVATE ATELIER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
+                                                    ${PROJECT_SOURCE_DIR}/renderer/src)
 endforeach()

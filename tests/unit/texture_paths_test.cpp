@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "test_paths.hpp"
+#include "texture_decode.hpp"
 #include "texture_paths.hpp"
 
 namespace atelier {
@@ -52,6 +53,31 @@ TEST_F(TexturePaths, NeverLeavesTheModelsTree) {
   EXPECT_FALSE(resolve("missing.png"));
   EXPECT_FALSE(resolve(""));
   EXPECT_FALSE(resolve(".."));
+}
+
+}  // namespace
+}  // namespace atelier
+
+namespace atelier {
+namespace {
+
+// Headers that declare huge images are refused from the header alone, before any pixel
+// memory exists: 30000 x 30000 (3.6 GB of RGBA; stb_image itself refuses it) and 16385 x 2
+// (past Atelier's side limit, which stb would decode).
+std::string refusalOf(const std::string& seed) {
+  std::ifstream in(test::sourceDir() / "tests/fuzz/corpus/texture_decode" / seed, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_GT(bytes.size(), 30u) << seed;
+  std::string why;
+  const auto image =
+      decodeTexture(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), seed, why);
+  EXPECT_FALSE(image) << seed;
+  return why;
+}
+
+TEST(TextureDecode, HugeDeclaredImagesAreRefusedBeforeAllocation) {
+  EXPECT_FALSE(refusalOf("declares-30000x30000.png").empty());
+  EXPECT_EQ(refusalOf("declares-16385x2.png"), "larger than 16384 pixels on a side");
 }
 
 }  // namespace
