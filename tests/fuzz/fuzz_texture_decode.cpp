@@ -5,6 +5,11 @@
 
 #include "texture_decode.hpp"
 
+// stb_image compiled here, instrumented: Debian's libstb.so is not, and the executable's
+// definitions take the place of the shared library's for decodeTexture's calls.
+#define STB_IMAGE_IMPLEMENTATION
+#include <stb/stb_image.h>
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string why;
   const auto image = atelier::decodeTexture(data, size, "fuzz", why);
