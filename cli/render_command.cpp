@@ -18,6 +18,7 @@
 #include "atelier/styles.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "import/importer_pool.hpp"
 #include "quiet_stderr.hpp"
 
 namespace atelier::cli {
@@ -35,6 +36,8 @@ struct RenderOptions {
   int pngLevel = PngOptions{}.compressionLevel;
   bool timings = false;
   bool quiet = false;
+  bool isolate = false;             // import in a sandboxed process, as the server does
+  int importTimeoutMs = 10000;      // with --isolate
   std::vector<std::string> params;  // key=value
   std::string paramsFile;
   bool sheet = false;
@@ -102,6 +105,20 @@ RenderJob buildJob(const RenderOptions& o) {
   return job;
 }
 
+// The model imported by a sandboxed worker process (server/import): what `atelier serve` does
+// with strangers' files, for pipelines that render them with the CLI.
+std::shared_ptr<const Scene> importIsolated(const RenderOptions& o) {
+  server::ImporterOptions io;
+  io.workers = 1;
+  io.timeout = std::chrono::milliseconds(o.importTimeoutMs);
+  io.limits.cpuSeconds = o.importTimeoutMs / 1000 + 5;
+  server::ImporterPool pool(io);
+  ImportOptions options;
+  options.displayName = o.model;
+  const std::filesystem::path file = std::filesystem::absolute(o.model);
+  return pool.import(file, file.parent_path(), options);
+}
+
 int run(const RenderOptions& o) {
   const RenderJob job = buildJob(o);
   const auto t0 = std::chrono::steady_clock::now();
@@ -116,7 +133,7 @@ int run(const RenderOptions& o) {
     std::exception_ptr importError, glError;
     std::thread importer([&] {
       try {
-        scene = loadScene(o.model);
+        scene = o.isolate ? importIsolated(o) : loadScene(o.model);
       } catch (...) {
         importError = std::current_exception();
       }
@@ -214,6 +231,13 @@ Run addRenderCommand(CLI::App& app) {
   cmd->add_option("--png-level", o->pngLevel, "zlib compression level 0-9 (speed vs size)")
       ->capture_default_str();
   cmd->add_flag("--timings", o->timings, "Print per-stage timings to stderr");
+  cmd->add_flag(
+      "--isolate", o->isolate,
+      "Import the model in a sandboxed process (as the server does): for untrusted files");
+  cmd->add_option("--import-timeout", o->importTimeoutMs,
+                  "With --isolate: milliseconds before the import is killed")
+      ->check(CLI::Range(100, 3600000))
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", o->quiet, "No warnings on stderr");
   return [o] { return run(*o); };
 }

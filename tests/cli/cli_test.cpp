@@ -155,5 +155,31 @@ TEST_F(Cli, BackslashTexturePathsResolve) {
   EXPECT_NE(r.out.find("5 found, 0 missing"), std::string::npos) << r.out;
 }
 
+// --isolate imports in a sandboxed process: the same image, and a file that would hang the
+// importer ends at --import-timeout with the usual exit code for a bad model.
+TEST_F(Cli, IsolatedImportsRenderTheSameAndTimeOut) {
+  const fs::path plain = dir / "plain.png", isolated = dir / "isolated.png";
+  const std::string model = samplePath("crate.gltf").string();
+  ASSERT_EQ(atelier({"render", model, "-o", plain.string(), "--size", "64x48"}).exitCode, 0);
+  const ProcessResult r =
+      atelier({"render", model, "-o", isolated.string(), "--size", "64x48", "--isolate"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  std::ifstream a(plain, std::ios::binary), b(isolated, std::ios::binary);
+  EXPECT_TRUE(std::string((std::istreambuf_iterator<char>(a)), {}) ==
+              std::string((std::istreambuf_iterator<char>(b)), {}))
+      << "the isolated import rendered another image";
+  const fs::path quadratic = dir / "quadratic.obj";
+  {
+    std::ofstream q(quadratic);
+    q << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    for (int i = 0; i < 20000; ++i) q << "f 1 2 3\n";
+  }
+  const ProcessResult t = atelier({"render", quadratic.string(), "-o", (dir / "q.png").string(),
+                                   "--isolate", "--import-timeout", "500"});
+  EXPECT_EQ(t.exitCode, 3) << t.err;
+  EXPECT_NE(t.err.find("import took longer than 0.5 s"), std::string::npos) << t.err;
+  EXPECT_FALSE(fs::exists(dir / "q.png"));
+}
+
 }  // namespace
 }  // namespace atelier::test
