@@ -1,9 +1,10 @@
 #pragma once
 // A style is a technique: it declares its parameters and renders a frame through a
 // StyleContext (G-buffer pass, then post passes). Adding a style (docs/ARCHITECTURE.md):
-// its shaders in shaders/ (embedded by the glob in renderer/CMakeLists.txt), one C++ file in
-// src/styles/ defining a Style, that file in atelier_renderer's sources, one line in
-// style_registry.cpp; then its golden images (the golden test covers every registered style:
+// its shaders in shaders/ (embedded by the glob in renderer/CMakeLists.txt), its schema in
+// src/styles/<name>_info.cpp (atelier_core) and its render function in
+// src/styles/<name>_style.cpp (atelier_renderer), one line in style_registry.cpp; then its
+// golden images (the golden test covers every registered style:
 // ATELIER_UPDATE_GOLDEN=1 build/tests/atelier_gl_tests, look at them, commit them).
 #include <functional>
 #include <initializer_list>
@@ -84,16 +85,27 @@ class StyleContext {
   const Scene& scene_;
 };
 
+// How a style draws a frame: its whole GL side (styles/<name>_style.cpp).
+using RenderFunction = void (*)(StyleContext& context, const ParamSet& params);
+
+// A technique: its schema (GL-free, styles/<name>_info.cpp) and its render function.
 class Style {
  public:
-  virtual ~Style() = default;
-  // Name, description and parameter schema; set by the style's constructor.
+  Style(StyleInfo info, RenderFunction render) : info_(std::move(info)), render_(render) {}
   const StyleInfo& info() const { return info_; }
-  virtual void render(StyleContext& context, const ParamSet& params) const = 0;
+  void render(StyleContext& context, const ParamSet& params) const { render_(context, params); }
 
- protected:
+ private:
   StyleInfo info_;
+  RenderFunction render_;
 };
+
+// The render functions of the registered styles.
+void renderPhong(StyleContext& context, const ParamSet& params);
+void renderCel(StyleContext& context, const ParamSet& params);
+void renderPencil(StyleContext& context, const ParamSet& params);
+void renderWatercolor(StyleContext& context, const ParamSet& params);
+void renderGooch(StyleContext& context, const ParamSet& params);
 
 // Sets each uniform of `program` to a number parameter, as {uniform, parameter} pairs:
 // setNumbers(prog, p, {{"uAlpha", "alpha"}, {"uBeta", "beta"}}).
@@ -101,7 +113,7 @@ void setNumbers(const gl::Program& program, const ParamSet& params,
                 std::initializer_list<std::pair<const char*, const char*>> uniformsToParams);
 
 // Every registered style (style_registry.cpp), in display order.
-const std::vector<std::unique_ptr<Style>>& registeredStyles();
+const std::vector<Style>& registeredStyles();
 // The style of that name, or nullptr.
 const Style* findStyle(const std::string& name);
 

@@ -1,30 +1,21 @@
-// The registered styles: one line each, in display order.
+// The registered styles, one line each in display order: a schema and a render function.
 #include "style.hpp"
+#include "style_schema.hpp"
 
 namespace atelier {
 
-std::unique_ptr<Style> makePhongStyle();
-std::unique_ptr<Style> makeCelStyle();
-std::unique_ptr<Style> makePencilStyle();
-std::unique_ptr<Style> makeWatercolorStyle();
-std::unique_ptr<Style> makeGoochStyle();
-
-const std::vector<std::unique_ptr<Style>>& registeredStyles() {
-  static const std::vector<std::unique_ptr<Style>> styles = [] {
-    std::vector<std::unique_ptr<Style>> s;
-    s.push_back(makePhongStyle());
-    s.push_back(makeCelStyle());
-    s.push_back(makePencilStyle());
-    s.push_back(makeWatercolorStyle());
-    s.push_back(makeGoochStyle());
-    return s;
-  }();
+const std::vector<Style>& registeredStyles() {
+  static const std::vector<Style> styles = {
+      {phongStyleInfo(), renderPhong},   {celStyleInfo(), renderCel},
+      {pencilStyleInfo(), renderPencil}, {watercolorStyleInfo(), renderWatercolor},
+      {goochStyleInfo(), renderGooch},
+  };
   return styles;
 }
 
 const Style* findStyle(const std::string& name) {
-  for (const auto& s : registeredStyles())
-    if (s->info().name == name) return s.get();
+  for (const Style& s : registeredStyles())
+    if (s.info().name == name) return &s;
   return nullptr;
 }
 

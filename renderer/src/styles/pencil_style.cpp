@@ -4,55 +4,41 @@
 
 #include "outline_pass.hpp"
 #include "style.hpp"
-#include "style_schema.hpp"
 
 namespace atelier {
 
-namespace {
-
-class PencilStyle final : public Style {
- public:
-  PencilStyle() { info_ = pencilStyleInfo(); }
-
-  void render(StyleContext& c, const ParamSet& p) const override {
-    const bool thesis = p.choice("shading") == "thesis";
-    const gl::ShaderSource scene(
-        "pencil.frag", {{"PENCIL_MODE", thesis ? 1 : 0},
-                        {"PENCIL_SURFACE", p.choice("stroke_space") == "surface" ? 1 : 0}});
-    const GBuffer g = c.drawScene(scene, kGColor | kGNormalDepth, [&](const gl::Program& prog) {
-      c.bindProcedural(prog);
-      prog.set("uStrokeAngle", p.number("stroke_angle") * M_PI / 180.0);
-      setNumbers(prog, p,
-                 {{"uStrokeScale", "stroke_scale"},
-                  {"uContrast", "contrast"},
-                  {"uGrain", "grain"},
-                  {"uTint", "tint"},
-                  {"uDarkest", "darkest"}});
-    });
-    EdgeSettings e;
-    e.creaseDegrees = p.number("crease_angle");
-    const GLuint edges = detectEdges(c, g, e);
-    const gl::ShaderSource lines("pencil_lines.frag",
-                                 {{"PENCIL_STROKES", p.integer("outline_strokes")},
-                                  {"PENCIL_DARK_STROKES", thesis ? 1 : 0}});
-    c.present(c.pass(lines, {{"uColor", g.color}, {"uEdges", edges}}, GL_RGBA8,
-                     [&](const gl::Program& prog) {
-                       c.bindProcedural(prog);
-                       prog.set("uWidth", c.scaledPixels(p.number("outline_width"), 1.0));
-                       prog.set("uWobble", c.scaledPixels(p.number("outline_wobble"), 0.0));
-                       setNumbers(prog, p,
-                                  {{"uPressure", "outline_pressure"},
-                                   {"uGrain", "grain"},
-                                   {"uDarkest", "darkest"},
-                                   {"uPaperTone", "paper"}});
-                     }));
-  }
-};
-
-}  // namespace
-
-std::unique_ptr<Style> makePencilStyle() {
-  return std::make_unique<PencilStyle>();
+void renderPencil(StyleContext& c, const ParamSet& p) {
+  const bool thesis = p.choice("shading") == "thesis";
+  const gl::ShaderSource scene("pencil.frag",
+                               {{"PENCIL_MODE", thesis ? 1 : 0},
+                                {"PENCIL_SURFACE", p.choice("stroke_space") == "surface" ? 1 : 0}});
+  const GBuffer g = c.drawScene(scene, kGColor | kGNormalDepth, [&](const gl::Program& prog) {
+    c.bindProcedural(prog);
+    prog.set("uStrokeAngle", p.number("stroke_angle") * M_PI / 180.0);
+    setNumbers(prog, p,
+               {{"uStrokeScale", "stroke_scale"},
+                {"uContrast", "contrast"},
+                {"uGrain", "grain"},
+                {"uTint", "tint"},
+                {"uDarkest", "darkest"}});
+  });
+  EdgeSettings e;
+  e.creaseDegrees = p.number("crease_angle");
+  const GLuint edges = detectEdges(c, g, e);
+  const gl::ShaderSource lines(
+      "pencil_lines.frag",
+      {{"PENCIL_STROKES", p.integer("outline_strokes")}, {"PENCIL_DARK_STROKES", thesis ? 1 : 0}});
+  c.present(c.pass(lines, {{"uColor", g.color}, {"uEdges", edges}}, GL_RGBA8,
+                   [&](const gl::Program& prog) {
+                     c.bindProcedural(prog);
+                     prog.set("uWidth", c.scaledPixels(p.number("outline_width"), 1.0));
+                     prog.set("uWobble", c.scaledPixels(p.number("outline_wobble"), 0.0));
+                     setNumbers(prog, p,
+                                {{"uPressure", "outline_pressure"},
+                                 {"uGrain", "grain"},
+                                 {"uDarkest", "darkest"},
+                                 {"uPaperTone", "paper"}});
+                   }));
 }
 
 }  // namespace atelier

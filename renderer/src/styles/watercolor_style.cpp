@@ -6,75 +6,61 @@
 #include "atelier/error.hpp"
 #include "band_uniforms.hpp"
 #include "style.hpp"
-#include "style_schema.hpp"
 
 namespace atelier {
 
-namespace {
-
-class WatercolorStyle final : public Style {
- public:
-  WatercolorStyle() { info_ = watercolorStyleInfo(); }
-
-  void render(StyleContext& c, const ParamSet& p) const override {
-    const BandTable bands = bandTableFromParams("watercolor", p);
-    const gl::ShaderSource shader("watercolor.frag", bandDefines(bands));
-    const GBuffer g = c.drawScene(shader, kGColor, [&](const gl::Program& prog) {
-      setBandUniforms(prog, bands);
-      prog.set("uTextureBlur", p.integer("texture_blur"));
-      prog.set("uShadeColor", srgbToLinear(p.color("shade_color")));
-      prog.set("uShadeMix", p.number("shade_mix"));
-    });
-    GLuint color = g.color;
-    const std::string abstraction = p.choice("abstraction");
-    const int radius =
-        static_cast<int>(std::lround(c.scaledPixels(p.number("abstraction_radius"), 1.0)));
-    if (abstraction == "kuwahara") {
-      color = c.pass("kuwahara_square.frag", {{"uInput", color}}, GL_RGBA8,
-                     [&](const gl::Program& prog) { prog.set("uRadius", radius); });
-    } else if (abstraction == "generalized") {
-      color = c.pass("kuwahara_generalized.frag", {{"uInput", color}}, GL_RGBA8,
-                     [&](const gl::Program& prog) {
-                       prog.set("uRadius", radius);
-                       // Past 4 px the window is sampled on a sparse grid: 2048-pixel images
-                       // went from 529 taps per pixel (10.6 s) to at most 81.
-                       prog.set("uStep", std::max(1, (radius + 3) / 4));
-                       prog.set("uSharpness", 8.0);
-                     });
-    }
-    const int bleedRadius =
-        std::max(1, static_cast<int>(std::lround(c.scaledPixels(p.number("bleed_radius"), 1.0))));
-    const GLuint blurH =
-        c.pass("blur_box.frag", {{"uInput", color}}, GL_RGBA8, [&](const gl::Program& prog) {
-          prog.set("uDirection", glm::vec2(1, 0));
-          prog.set("uRadius", bleedRadius);
-        });
-    const GLuint blurred =
-        c.pass("blur_box.frag", {{"uInput", blurH}}, GL_RGBA8, [&](const gl::Program& prog) {
-          prog.set("uDirection", glm::vec2(0, 1));
-          prog.set("uRadius", bleedRadius);
-        });
-    c.present(c.pass("watercolor_pigment.frag", {{"uInput", color}, {"uBlurred", blurred}},
-                     GL_RGBA8, [&](const gl::Program& prog) {
-                       c.bindProcedural(prog);
-                       prog.set("uPaperColor", p.color("paper_color"));
-                       prog.set("uWobble", c.scaledPixels(p.number("wobble"), 0.0));
-                       setNumbers(prog, p,
-                                  {{"uBleed", "bleed"},
-                                   {"uTurbulence", "turbulence"},
-                                   {"uDispersion", "dispersion"},
-                                   {"uEdgeDarkening", "edge_darkening"},
-                                   {"uGranulation", "granulation"},
-                                   {"uPaperStrength", "paper"},
-                                   {"uDilution", "dilution"}});
-                     }));
+void renderWatercolor(StyleContext& c, const ParamSet& p) {
+  const BandTable bands = bandTableFromParams("watercolor", p);
+  const gl::ShaderSource shader("watercolor.frag", bandDefines(bands));
+  const GBuffer g = c.drawScene(shader, kGColor, [&](const gl::Program& prog) {
+    setBandUniforms(prog, bands);
+    prog.set("uTextureBlur", p.integer("texture_blur"));
+    prog.set("uShadeColor", srgbToLinear(p.color("shade_color")));
+    prog.set("uShadeMix", p.number("shade_mix"));
+  });
+  GLuint color = g.color;
+  const std::string abstraction = p.choice("abstraction");
+  const int radius =
+      static_cast<int>(std::lround(c.scaledPixels(p.number("abstraction_radius"), 1.0)));
+  if (abstraction == "kuwahara") {
+    color = c.pass("kuwahara_square.frag", {{"uInput", color}}, GL_RGBA8,
+                   [&](const gl::Program& prog) { prog.set("uRadius", radius); });
+  } else if (abstraction == "generalized") {
+    color = c.pass("kuwahara_generalized.frag", {{"uInput", color}}, GL_RGBA8,
+                   [&](const gl::Program& prog) {
+                     prog.set("uRadius", radius);
+                     // Past 4 px the window is sampled on a sparse grid: 2048-pixel images
+                     // went from 529 taps per pixel (10.6 s) to at most 81.
+                     prog.set("uStep", std::max(1, (radius + 3) / 4));
+                     prog.set("uSharpness", 8.0);
+                   });
   }
-};
-
-}  // namespace
-
-std::unique_ptr<Style> makeWatercolorStyle() {
-  return std::make_unique<WatercolorStyle>();
+  const int bleedRadius =
+      std::max(1, static_cast<int>(std::lround(c.scaledPixels(p.number("bleed_radius"), 1.0))));
+  const GLuint blurH =
+      c.pass("blur_box.frag", {{"uInput", color}}, GL_RGBA8, [&](const gl::Program& prog) {
+        prog.set("uDirection", glm::vec2(1, 0));
+        prog.set("uRadius", bleedRadius);
+      });
+  const GLuint blurred =
+      c.pass("blur_box.frag", {{"uInput", blurH}}, GL_RGBA8, [&](const gl::Program& prog) {
+        prog.set("uDirection", glm::vec2(0, 1));
+        prog.set("uRadius", bleedRadius);
+      });
+  c.present(c.pass("watercolor_pigment.frag", {{"uInput", color}, {"uBlurred", blurred}}, GL_RGBA8,
+                   [&](const gl::Program& prog) {
+                     c.bindProcedural(prog);
+                     prog.set("uPaperColor", p.color("paper_color"));
+                     prog.set("uWobble", c.scaledPixels(p.number("wobble"), 0.0));
+                     setNumbers(prog, p,
+                                {{"uBleed", "bleed"},
+                                 {"uTurbulence", "turbulence"},
+                                 {"uDispersion", "dispersion"},
+                                 {"uEdgeDarkening", "edge_darkening"},
+                                 {"uGranulation", "granulation"},
+                                 {"uPaperStrength", "paper"},
+                                 {"uDilution", "dilution"}});
+                   }));
 }
 
 }  // namespace atelier
