@@ -49,6 +49,14 @@ std::vector<RenderJob> warmupJobs() {
   return jobs;
 }
 
+bool isCheap(const RenderTask& task) {
+  const std::size_t cells = task.sheetStyles.empty() ? 1 : task.sheetStyles.size();
+  const double pixels = static_cast<double>(task.job.width) * task.job.height * cells *
+                        std::max(1, task.job.samples) / 4.0;
+  const std::size_t triangles = task.scene ? task.scene->stats.triangles : 0;
+  return pixels <= 1024.0 * 1024.0 && triangles <= 200'000;
+}
+
 std::unique_ptr<RenderPool> makeRenderPool(const ServerOptions& o) {
   GlContextOptions gl;
   gl.device = o.gpu;
@@ -82,15 +90,28 @@ RenderPool::~RenderPool() {
 
 bool RenderPool::submit(RenderTask task, RenderCallback done) {
   std::lock_guard lock(mutex_);
-  if (stopping_ || queue_.size() >= capacity_) return false;
-  queue_.push_back(Item{std::move(task), std::move(done), std::chrono::steady_clock::now()});
+  if (stopping_ || queued() >= capacity_) return false;
+  const bool cheap = isCheap(task);
+  (cheap ? cheap_ : heavy_)
+      .push_back(Item{std::move(task), std::move(done), std::chrono::steady_clock::now()});
   wake_.notify_one();
+  return true;
+}
+
+bool RenderPool::takeNext(Item& item) {
+  constexpr auto kHeavyAging = std::chrono::seconds(2);  // then heavy jobs are not starved
+  const bool heavyWaited =
+      !heavy_.empty() && std::chrono::steady_clock::now() - heavy_.front().queued > kHeavyAging;
+  std::deque<Item>& lane = (!cheap_.empty() && !heavyWaited) ? cheap_ : heavy_;
+  if (lane.empty()) return false;
+  item = std::move(lane.front());
+  lane.pop_front();
   return true;
 }
 
 std::size_t RenderPool::queueDepth() const {
   std::lock_guard lock(mutex_);
-  return queue_.size();
+  return queued();
 }
 
 void RenderPool::shutdown(std::chrono::steady_clock::time_point abandonAfter) {
@@ -150,10 +171,8 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
     bool abandon = false;
     {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
-      if (queue_.empty()) break;  // stopping and drained
-      item = std::move(queue_.front());
-      queue_.pop_front();
+      wake_.wait(lock, [&] { return stopping_ || queued() > 0; });
+      if (!takeNext(item)) break;  // stopping and drained
       abandon = std::chrono::steady_clock::now() >= abandonAfter_;
     }
     const auto start = std::chrono::steady_clock::now();

@@ -1,7 +1,7 @@
 #pragma once
 // Render workers: each a thread owning its EGL context and Renderer (HTTP threads never touch
-// GL), fed by one bounded queue; PNG encoding runs on separate encoder threads so a worker
-// renders the next job while the last one is encoded.
+// GL), fed by one bounded queue in two lanes (cheap jobs first, see isCheap); PNG encoding runs on
+// separate encoder threads so a worker renders the next job while the last one is encoded.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -58,7 +58,11 @@ class RenderPool final : public RenderService {
   std::size_t capacity_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
-  std::deque<Item> queue_;
+  // Two lanes: cheap jobs (isCheap) go first, so a small render never waits behind a queue of
+  // heavy ones; a heavy job that has waited kHeavyAging is taken next all the same.
+  std::deque<Item> cheap_, heavy_;
+  std::size_t queued() const { return cheap_.size() + heavy_.size(); }
+  bool takeNext(Item& item);  // under mutex_
   bool stopping_ = false;
   std::chrono::steady_clock::time_point abandonAfter_ =
       std::chrono::steady_clock::time_point::max();
@@ -75,6 +79,10 @@ class RenderPool final : public RenderService {
   std::vector<std::thread> workers_;
   std::vector<std::thread> encoders_;
 };
+
+// A job that takes at most a few tens of milliseconds here: at most 1024x1024 pixels (all
+// cells of a sheet, times the samples / 4) of a scene of at most 200,000 triangles.
+bool isCheap(const RenderTask& task);
 
 // The render jobs each worker draws before taking requests: every style and preset at the
 // web client's sizes.

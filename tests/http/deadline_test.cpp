@@ -2,6 +2,7 @@
 // connection are dropped from the queue, and a render past its deadline stops between passes.
 #include <gtest/gtest.h>
 
+#include <future>
 #include <regex>
 #include <thread>
 
@@ -68,6 +69,36 @@ TEST(Deadlines, ARenderPastItsDeadlineStopsBetweenPasses) {
     if (status != 200) std::this_thread::sleep_for(250ms);
   }
   EXPECT_EQ(status, 200);
+}
+
+// Fair queueing: a small render queued behind heavy ones is taken as soon as the worker is
+// free (the cheap lane), not after all of them.
+TEST(Deadlines, ASmallRenderDoesNotWaitBehindHeavyOnes) {
+  ServerProcess s({"--models", sourceDir().string() + "/samples", "-q", "--workers", "1"});
+  const auto ask = [&](const std::string& target) {
+    return std::async(std::launch::async, [&s, target] {
+      const RawResponse r = rawRequest(s.port(), get(target), 120s);
+      return std::make_pair(r.status, std::chrono::steady_clock::now());
+    });
+  };
+  std::vector<std::future<std::pair<int, std::chrono::steady_clock::time_point>>> heavy;
+  for (int i = 0; i < 3; ++i) {
+    heavy.push_back(
+        ask("/api/v1/render?model=knot.obj&style=watercolor&width=1536&height=1536&seed=" +
+            std::to_string(10 + i)));
+    std::this_thread::sleep_for(50ms);  // queued in this order
+  }
+  auto small = ask("/api/v1/render?model=knot.obj&width=64&height=48&seed=77");
+  const auto [smallStatus, smallDone] = small.get();
+  EXPECT_EQ(smallStatus, 200);
+  std::vector<std::chrono::steady_clock::time_point> heavyDone;
+  for (auto& h : heavy) {
+    const auto [status, done] = h.get();
+    EXPECT_EQ(status, 200);
+    heavyDone.push_back(done);
+  }
+  // The worker was busy with the first heavy job; the small one came next, before the others.
+  EXPECT_LT(smallDone, heavyDone[1]) << "the small render waited behind the queued heavy ones";
 }
 
 }  // namespace
