@@ -99,11 +99,13 @@ bool RenderPool::submit(RenderTask task, RenderCallback done) {
 }
 
 bool RenderPool::takeNext(Item& item) {
-  constexpr auto kHeavyAging = std::chrono::seconds(2);  // then heavy jobs are not starved
-  const bool heavyWaited =
-      !heavy_.empty() && std::chrono::steady_clock::now() - heavy_.front().queued > kHeavyAging;
-  std::deque<Item>& lane = (!cheap_.empty() && !heavyWaited) ? cheap_ : heavy_;
+  // Cheap jobs first, but while heavy ones wait, every kCheapPerHeavy-th pick is heavy: neither
+  // lane starves, whatever the machine's speed.
+  constexpr int kCheapPerHeavy = 4;
+  const bool heavyTurn = !heavy_.empty() && (cheap_.empty() || cheapStreak_ >= kCheapPerHeavy);
+  std::deque<Item>& lane = heavyTurn ? heavy_ : cheap_;
   if (lane.empty()) return false;
+  cheapStreak_ = heavyTurn ? 0 : cheapStreak_ + 1;
   item = std::move(lane.front());
   lane.pop_front();
   return true;

@@ -59,8 +59,9 @@ class RenderPool final : public RenderService {
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   // Two lanes: cheap jobs (isCheap) go first, so a small render never waits behind a queue of
-  // heavy ones; a heavy job that has waited kHeavyAging is taken next all the same.
+  // heavy ones; while heavy ones wait, every fifth pick is heavy (takeNext).
   std::deque<Item> cheap_, heavy_;
+  int cheapStreak_ = 0;  // cheap jobs taken since the last heavy one
   std::size_t queued() const { return cheap_.size() + heavy_.size(); }
   bool takeNext(Item& item);  // under mutex_
   bool stopping_ = false;
