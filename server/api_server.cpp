@@ -141,6 +141,7 @@ std::optional<http::Response> ApiServer::admit(http::Request& req) {
     return r;
   }
   req.route = m.route->pattern;
+  req.routeIndex = m.index;
   req.pathParams = m.params;
   req.bodyLimit = m.route->options.bodyLimit;
   req.runInline = m.route->options.runInline;
@@ -149,9 +150,11 @@ std::optional<http::Response> ApiServer::admit(http::Request& req) {
 
 void ApiServer::handle(http::Request& req, http::Responder respond) {
   try {
-    const http::Router::Match m = router_.match(req.method, req.path);
-    if (!m.route) return respond(http::errorResponse(404, "not_found", "no route", "path"));
-    m.route->handler(req, respond);
+    // The route admit() matched.
+    const auto& routes = router_.routes();
+    if (req.routeIndex < 0 || req.routeIndex >= static_cast<int>(routes.size()))
+      return respond(http::errorResponse(404, "not_found", "no route", "path"));
+    routes[static_cast<std::size_t>(req.routeIndex)].handler(req, respond);
   } catch (const http::HttpError& e) {
     respond(http::errorResponse(e));
   } catch (const Error& e) {

@@ -1,6 +1,5 @@
 #include "job_request.hpp"
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 
@@ -37,21 +36,6 @@ long long integer(const std::string& field, const std::string& text) {
   if (text.empty() || *end != '\0' || errno == ERANGE)
     invalid(field, "must be an integer, got '" + text + "'");
   return v;
-}
-
-bool isStyleOrPreset(const std::string& name) {
-  const auto& styles = styleCatalogue();
-  const auto& presets = presetCatalogue();
-  return std::any_of(styles.begin(), styles.end(),
-                     [&](const StyleInfo& s) { return s.name == name; }) ||
-         std::any_of(presets.begin(), presets.end(),
-                     [&](const Preset& p) { return p.name == name; });
-}
-
-void requireKnownStyle(const std::string& name, const std::string& field) {
-  if (!isStyleOrPreset(name))
-    throw Error(ErrorCode::kNotFound,
-                "unknown style '" + name + "' (GET /api/v1/styles lists them)", field);
 }
 
 // The sheet's styles and columns, taken out of the document (POST) or the query (GET).
@@ -185,10 +169,15 @@ RenderRequest parseRenderRequest(const http::Request& req, bool sheet) {
   out.sheet = sheet;
   if (sheet) takeSheetFields(doc, req, out);
   out.job = jobFromJson(doc);
-  if (sheet)
-    for (const std::string& st : out.sheetStyles) requireKnownStyle(st, "styles");
-  else
-    requireKnownStyle(out.job.style, "style");
+  // The job's own style is resolved (and checked) by canonicalJob; a sheet's by resolveStyle,
+  // its error pointed at the styles list.
+  for (const std::string& st : out.sheetStyles) {
+    try {
+      resolveStyle(st, {});
+    } catch (const Error& e) {
+      throw Error(e.code(), e.what(), "styles");
+    }
+  }
   out.canonical = canonicalJob(out.job);
   return out;
 }

@@ -18,6 +18,18 @@ std::string serialise(Response r, bool keep) {
   return out.str();
 }
 
+// Puts `bytes` into the parser (consuming them) until `enough`, an error, or no progress.
+template <typename Enough>
+void feed(BeastParser& parser, std::string_view& bytes, boost::system::error_code& ec,
+          Enough enough) {
+  while (!ec && !enough(parser) && !bytes.empty()) {
+    const std::size_t n = parser.put(boost::asio::buffer(bytes.data(), bytes.size()), ec);
+    if (ec == bhttp::error::need_more) break;
+    bytes.remove_prefix(n);
+    if (n == 0 && !ec) break;
+  }
+}
+
 }  // namespace
 
 std::string exchange(std::string_view bytes, Application& app, const ServerLimits& limits,
@@ -29,12 +41,7 @@ std::string exchange(std::string_view bytes, Application& app, const ServerLimit
     parser.eager(false);
     boost::system::error_code ec;
     // The head first (put stops once it is complete), as the socket transport reads it.
-    while (!ec && !parser.is_header_done() && !bytes.empty()) {
-      const std::size_t n = parser.put(boost::asio::buffer(bytes.data(), bytes.size()), ec);
-      if (ec == bhttp::error::need_more) break;
-      bytes.remove_prefix(n);
-      if (n == 0 && !ec) break;
-    }
+    feed(parser, bytes, ec, [](const BeastParser& p) { return p.is_header_done(); });
     Request request;
     request.route = "rejected";
     std::optional<Response> early;
@@ -55,12 +62,7 @@ std::string exchange(std::string_view bytes, Application& app, const ServerLimit
       continue;
     }
     parser.eager(true);
-    while (!ec && !parser.is_done() && !bytes.empty()) {
-      const std::size_t n = parser.put(boost::asio::buffer(bytes.data(), bytes.size()), ec);
-      if (ec == bhttp::error::need_more) break;
-      bytes.remove_prefix(n);
-      if (n == 0 && !ec) break;
-    }
+    feed(parser, bytes, ec, [](const BeastParser& p) { return p.is_done(); });
     if (ec && ec != bhttp::error::need_more) {
       early = responseForReadError(ec, limits, request.bodyLimit);
       if (early) out += serialise(std::move(*early), false);

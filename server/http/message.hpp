@@ -21,6 +21,7 @@ struct Request {
   std::string body;                     // empty until the body is read
   std::string route;                    // the matched route's template ("unmatched" when none)
   std::vector<std::string> pathParams;  // the route's {placeholders}, decoded
+  int routeIndex = -1;                  // the matched route in its Router (set by the application)
   std::size_t bodyLimit = 0;            // the largest body the route accepts
   bool runInline = false;               // cheap route: run on the I/O thread, never queued
   // Set by the transport when the client closes its connection while the request is being

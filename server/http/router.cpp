@@ -37,6 +37,7 @@ Router::Match Router::match(const std::string& method, const std::string& path) 
     if (!matches(r.pattern, path, params)) continue;
     if (r.method == method) {
       m.route = &r;
+      m.index = static_cast<int>(&r - routes_.data());
       m.params = params;
       return m;
     }

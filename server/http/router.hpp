@@ -31,6 +31,7 @@ class Router {
 
   struct Match {
     const Route* route = nullptr;      // null: no route for this method and path
+    int index = -1;                    // its position in routes()
     std::vector<std::string> params;   // the placeholders' values
     std::vector<std::string> allowed;  // methods of routes whose pattern matched the path
   };

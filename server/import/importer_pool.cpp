@@ -22,12 +22,6 @@ namespace {
 using nlohmann::json;
 constexpr std::size_t kMaxBlob = std::size_t{8} << 30;
 
-std::string seconds(std::chrono::milliseconds ms) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", ms.count() / 1000.0);
-  return buf;
-}
-
 }  // namespace
 
 ImporterPool::ImporterPool(ImporterOptions options)
@@ -140,7 +134,8 @@ std::shared_ptr<const Scene> ImporterPool::import(const std::filesystem::path& f
     std::lock_guard lock(mutex_);
     ++timeouts_;
     throw Error(ErrorCode::kInvalidModel, name + ": import took longer than " +
-                                              seconds(options_.timeout) + " s (--import-timeout)");
+                                              numberText(options_.timeout.count() / 1000.0) +
+                                              " s (--import-timeout)");
   }
   if (status != import::ReadStatus::kOk || answer.kind == 'C') {
     std::string how;
