@@ -4,7 +4,7 @@
 # optional and compared when present (install them with: apt-get install f3d xvfb blender).
 set -euo pipefail
 missing=()
-for p in wrk curl python3; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p"); done
+for p in wrk curl python3 bc; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p"); done
 [ ${#missing[@]} -eq 0 ] && exit 0
 SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
 echo "install-bench-deps: installing ${missing[*]}"
