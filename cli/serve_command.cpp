@@ -105,6 +105,17 @@ Run addServeCommand(CLI::App& app) {
                   "Memory for encoded PNGs of repeated jobs")
       ->envname("ATELIER_RESPONSE_CACHE_MB")
       ->capture_default_str();
+  cmd->add_option("--render-memory-mb", s.renderMemoryMb,
+                  "Frame memory of all render workers together (targets, pass textures, images "
+                  "being encoded): jobs wait for their share, MSAA is reduced to fit")
+      ->envname("ATELIER_RENDER_MEMORY_MB")
+      ->check(CLI::Range(64, 1 << 20))
+      ->capture_default_str();
+  cmd->add_option("--recycle-rss-mb", s.recycleRssMb,
+                  "After a heavy render, a worker restarts its GL context when the server's "
+                  "resident memory is above this (0 = never)")
+      ->envname("ATELIER_RECYCLE_RSS_MB")
+      ->capture_default_str();
   cmd->add_flag("--allow-upload", s.allowUpload, "Accept POST /api/v1/models")
       ->envname("ATELIER_ALLOW_UPLOAD");
   cmd->add_option("--max-upload-mb", s.maxUploadMb, "Largest upload")

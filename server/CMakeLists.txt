@@ -37,6 +37,7 @@ target_link_libraries(atelier_import PUBLIC atelier_core nlohmann_json::nlohmann
 # RenderService (tests and fuzzers link this alone).
 add_library(atelier_api STATIC
   api_server.cpp
+  memory_budget.cpp
   info_routes.cpp
   model_routes.cpp
   render_routes.cpp

@@ -75,6 +75,11 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<RenderService> rende
                      [this] { return static_cast<double>(models_->loaded()); });
   metrics_->addGauge("atelier_response_cache_bytes", "Bytes of PNG in the response cache.",
                      [this] { return static_cast<double>(renders_->cacheBytes()); });
+  metrics_->addGauge("atelier_render_memory_bytes",
+                     "Frame memory the render workers hold (of --render-memory-mb).",
+                     [this] { return static_cast<double>(renderer_->frameMemory().used); });
+  metrics_->addGauge("atelier_process_resident_bytes", "Resident memory of this process.",
+                     [] { return static_cast<double>(residentBytes()); });
   if (importers_) {
     metrics_->addGauge("atelier_import_crashes", "Imports whose sandboxed importer died.",
                        [this] { return static_cast<double>(importers_->crashes()); });

@@ -39,6 +39,12 @@ nlohmann::json importsJson(const ImporterPool* importers) {
       {"notes", s.notes}, {"crashes", importers->crashes()}, {"timeouts", importers->timeouts()}};
 }
 
+// The frame memory budget in MiB: what it allows, holds now and held at most.
+nlohmann::json frameMemoryJson(const FrameMemory& m) {
+  const auto mib = [](std::size_t bytes) { return static_cast<double>(bytes) / (1 << 20); };
+  return {{"budget_mb", mib(m.budget)}, {"used_mb", mib(m.used)}, {"peak_mb", mib(m.peak)}};
+}
+
 }  // namespace
 
 void addInfoRoutes(http::Router& router, ApiContext& api) {
@@ -61,9 +67,12 @@ void addInfoRoutes(http::Router& router, ApiContext& api) {
                               {"workers", r.workers()},
                               {"warm_workers", r.warmWorkers()},
                               {"warmup_failures", failures},
+                              {"context_restarts", r.contextRestarts()},
                               {"queue_depth", r.queueDepth()},
                               {"queue_capacity", r.capacity()},
                               {"models_loaded", api.models.loaded()},
+                              {"render_memory", frameMemoryJson(r.frameMemory())},
+                              {"rss_mb", static_cast<double>(residentBytes()) / (1 << 20)},
                               {"imports", importsJson(api.importers)},
                               {"uptime_s", std::chrono::duration<double>(
                                                std::chrono::steady_clock::now() - api.started)

@@ -1,5 +1,7 @@
 #include "metrics.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <sstream>
 
@@ -112,6 +114,16 @@ std::string Metrics::render() const {
     o << "# HELP " << name << " " << help << "\n# TYPE " << name << " gauge\n"
       << name << " " << value() << "\n";
   return o.str();
+}
+
+std::size_t residentBytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long long size = 0, resident = 0;
+  const bool read = std::fscanf(f, "%llu %llu", &size, &resident) == 2;
+  std::fclose(f);
+  return read ? static_cast<std::size_t>(resident) * static_cast<std::size_t>(sysconf(_SC_PAGESIZE))
+              : 0;
 }
 
 }  // namespace atelier::server

@@ -45,4 +45,7 @@ class Metrics {
   std::vector<std::tuple<std::string, std::string, std::function<double()>>> gauges_;
 };
 
+// This process's resident memory (/proc/self/statm), 0 where unknown.
+std::size_t residentBytes();
+
 }  // namespace atelier::server

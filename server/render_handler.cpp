@@ -110,6 +110,7 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
   task.sheetColumns = parsed.sheetColumns;
   task.deadline = start + std::chrono::milliseconds(options_.timeoutMs);
   task.clientGone = req.clientGone;
+  task.client = req.peer;
 
   auto race = std::make_shared<Race>();
   race->respond = std::move(respond);

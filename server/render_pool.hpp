@@ -8,6 +8,7 @@
 #include <deque>
 #include <functional>
 #include <future>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -18,20 +19,39 @@
 #include "atelier/error.hpp"
 #include "atelier/gl_context.hpp"
 #include "atelier/render_job.hpp"
+#include "atelier/renderer.hpp"
 #include "atelier/scene.hpp"
+#include "memory_budget.hpp"
 #include "render_service.hpp"
 #include "server_options.hpp"
 
 namespace atelier::server {
 
+struct RenderPoolOptions {
+  int workers = 2;
+  int encoders = 2;
+  std::size_t queueCapacity = 64;
+  GlContextOptions gl;
+  // Rendered by each worker on a small generated sphere before it takes requests (programs
+  // compiled, llvmpipe's shader variants built, each style's frame footprint measured).
+  std::vector<RenderJob> warmup;
+  // Frame memory of all workers together: frames being drawn (scene targets, pass textures),
+  // the targets they keep for reuse and images waiting for their PNG encoder. A job waits for
+  // its share (until its deadline); one that cannot fit even without MSAA is refused.
+  std::size_t frameMemoryBytes = std::size_t{1} << 30;
+  // GPU copies of scenes each worker keeps (with llvmpipe: in this process's RAM); the scene a
+  // worker draws is kept whatever its size.
+  std::size_t sceneBytesPerWorker = std::size_t{128} << 20;
+  // After a heavy job, a worker restarts its GL context when this process's resident memory
+  // is above this (0 = never): what llvmpipe keeps after huge frames goes with it.
+  std::size_t recycleAboveBytes = 0;
+};
+
 class RenderPool final : public RenderService {
  public:
-  // Starts `workers` threads, each creating its context (`gl`), then rendering each `warmup`
-  // job on a small generated sphere before it takes requests (programs compiled, llvmpipe's
-  // shader variants built: the first real request of a style then costs what the next ones do).
-  // Throws Error(kGlUnavailable) when the first context cannot be created.
-  RenderPool(int workers, int encoders, std::size_t queueCapacity, GlContextOptions gl,
-             std::vector<RenderJob> warmup = {});
+  // Starts the workers, each creating its context, then rendering the warm-up jobs before it
+  // takes requests. Throws Error(kGlUnavailable) when the first context cannot be created.
+  explicit RenderPool(RenderPoolOptions options);
   ~RenderPool();
 
   bool submit(RenderTask task, RenderCallback done) override;
@@ -44,7 +64,11 @@ class RenderPool final : public RenderService {
   int workers() const override { return static_cast<int>(workers_.size()); }
   int warmWorkers() const override { return warm_.load(); }
   int warmupFailures() const override { return warmupFailures_.load(); }
+  int contextRestarts() const override { return recycles_.load(); }
   const GlInfo& glInfo() const override { return glInfo_; }
+  FrameMemory frameMemory() const override {
+    return {memory_.capacity(), memory_.used(), memory_.peak()};
+  }
 
  private:
   struct Item {
@@ -54,6 +78,10 @@ class RenderPool final : public RenderService {
   };
   void workerLoop(std::promise<GlInfo> ready, GlContextOptions gl);
   void encoderLoop();
+  // Renders one task within the frame memory budget; `held` is what this worker has taken
+  // from it (kept targets between jobs). Delivers the outcome or queues the encoding.
+  void renderItem(Renderer& renderer, Item& item, std::chrono::steady_clock::time_point start,
+                  std::size_t& held);
 
   std::size_t capacity_;
   mutable std::mutex mutex_;
@@ -62,6 +90,10 @@ class RenderPool final : public RenderService {
   // heavy ones; while heavy ones wait, every fifth pick is heavy (takeNext).
   std::deque<Item> cheap_, heavy_;
   int cheapStreak_ = 0;  // cheap jobs taken since the last heavy one
+  // Within a lane, the oldest job of the client served longest ago goes first: one client's
+  // burst cannot push everyone else's jobs back. Clients by the pick they were last served at.
+  std::map<std::string, std::uint64_t> lastServed_;
+  std::uint64_t picks_ = 0;
   std::size_t queued() const { return cheap_.size() + heavy_.size(); }
   bool takeNext(Item& item);  // under mutex_
   bool stopping_ = false;
@@ -73,10 +105,13 @@ class RenderPool final : public RenderService {
   std::deque<std::function<void()>> encodeQueue_;
   bool encodeStopping_ = false;
 
+  RenderPoolOptions options_;
+  MemoryBudget memory_;
+  std::size_t keepPerWorker_;  // kept targets each worker may hold between jobs
   GlInfo glInfo_;
-  std::vector<RenderJob> warmup_;
   std::atomic<int> warm_{0};
   std::atomic<int> warmupFailures_{0};
+  std::atomic<int> recycles_{0};
   std::vector<std::thread> workers_;
   std::vector<std::thread> encoders_;
 };
@@ -90,7 +125,8 @@ bool isCheap(const RenderTask& task);
 std::vector<RenderJob> warmupJobs();
 
 // The pool `atelier serve` runs: --workers GL workers on --gpu, --encoders, --queue, warm-up
-// unless --no-warmup. Throws Error(kGlUnavailable) when no context can be created.
+// unless --no-warmup, --render-memory-mb, scene copies within --cache-mb. Throws
+// Error(kGlUnavailable) when no context can be created.
 std::unique_ptr<RenderPool> makeRenderPool(const ServerOptions& options);
 
 }  // namespace atelier::server

@@ -24,6 +24,12 @@ struct RenderTask {
   int sheetColumns = 0;
   std::chrono::steady_clock::time_point deadline;  // the render stops at the next pass after it
   std::shared_ptr<const std::atomic<bool>> clientGone;  // set: drop the task if still queued
+  std::string client;  // who asked (the peer address): queued jobs are taken fairly among them
+};
+
+// The frame memory budget (--render-memory-mb) and what it holds now / held at most.
+struct FrameMemory {
+  std::size_t budget = 0, used = 0, peak = 0;
 };
 
 struct RenderOutcome {
@@ -54,6 +60,8 @@ class RenderService {
   virtual int warmWorkers() const = 0;     // workers done with their warm-up
   virtual int warmupFailures() const = 0;  // warm-up renders that failed (logged)
   virtual const GlInfo& glInfo() const = 0;
+  virtual FrameMemory frameMemory() const { return {}; }
+  virtual int contextRestarts() const { return 0; }  // workers that restarted their GL context
 };
 
 }  // namespace atelier::server

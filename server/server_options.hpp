@@ -15,8 +15,10 @@ struct ServerOptions {
   int workers = 2;            // render threads, each with its own GL context (2: +30% on llvmpipe)
   int encoders = 2;           // PNG encoder threads
   std::size_t queue = 64;     // jobs waiting for a worker before 429
-  std::size_t cacheMb = 512;  // imported models kept in memory
+  std::size_t cacheMb = 256;  // imported models kept in memory (and as much in GPU copies)
   std::size_t responseCacheMb = 128;  // encoded PNGs kept for repeated jobs
+  std::size_t renderMemoryMb = 768;   // frames in flight, kept targets, images being encoded
+  std::size_t recycleRssMb = 1024;    // a worker restarts its GL context above this RSS (0 = never)
   bool allowUpload = false;
   std::size_t maxUploadMb = 64;
   std::string token;                 // bearer token; empty = none

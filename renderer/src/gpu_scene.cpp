@@ -1,6 +1,8 @@
 #include "gpu_scene.hpp"
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdint>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -77,7 +79,15 @@ const gl::Sampler& GpuScene::sampler(WrapMode u, WrapMode v) const {
   return samplers_[static_cast<int>(u)][static_cast<int>(v)];
 }
 
-void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Scene& scene) const {
+void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Scene& scene,
+                    const std::function<void()>& checkpoint) const {
+  // A checkpoint may throw: leave no vertex array or sampler bound behind for the next pass.
+  struct Unbind {
+    ~Unbind() {
+      glBindVertexArray(0);
+      glBindSampler(0, 0);
+    }
+  } unbind;
   const GLint modelView = program.uniform("uModelView");
   const GLint normalMatrix = program.uniform("uNormalMatrix");
   const GLint hasTexture = program.uniform("uHasTexture");
@@ -91,6 +101,7 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Sc
 
   int boundMaterial = -1;
   int instanceIndex = 0;
+  GLsizei sinceCheckpoint = 0;  // triangles drawn since the last checkpoint
   for (const Instance& inst : scene.instances) {
     glUniform1f(objectId, static_cast<float>(instanceIndex++ % 255 + 1) / 255.0f);
     // view * model in double precision: models far from the origin keep their precision.
@@ -119,10 +130,25 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Sc
     }
     const GpuMesh& gpu = meshes_[inst.mesh];
     glBindVertexArray(gpu.vao.id());
-    glDrawElements(GL_TRIANGLES, gpu.indexCount, GL_UNSIGNED_INT, nullptr);
+    if (!checkpoint) {
+      glDrawElements(GL_TRIANGLES, gpu.indexCount, GL_UNSIGNED_INT, nullptr);
+      continue;
+    }
+    // Batches across instances too: many small instances add up like one large mesh.
+    for (GLsizei first = 0; first < gpu.indexCount;) {
+      const GLsizei count =
+          std::min<GLsizei>(gpu.indexCount - first, 3 * (kTrianglesPerBatch - sinceCheckpoint));
+      glDrawElements(
+          GL_TRIANGLES, count, GL_UNSIGNED_INT,
+          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(first) * sizeof(GLuint)));
+      first += count;
+      sinceCheckpoint += count / 3;
+      if (sinceCheckpoint >= kTrianglesPerBatch) {
+        checkpoint();
+        sinceCheckpoint = 0;
+      }
+    }
   }
-  glBindVertexArray(0);
-  glBindSampler(0, 0);
 }
 
 }  // namespace atelier

@@ -1,5 +1,6 @@
 #pragma once
 // A Scene's meshes and textures uploaded to one GL context.
+#include <functional>
 #include <vector>
 
 #include "atelier/scene.hpp"
@@ -21,8 +22,12 @@ class GpuScene {
   GpuScene(const Scene& scene, int maxTextureSize);
 
   // Draws every instance with `program`, which must use shaders/mesh.vert and material.glsl.
-  // `scene` must be the Scene this was built from.
-  void draw(const gl::Program& program, const glm::dmat4& view, const Scene& scene) const;
+  // `scene` must be the Scene this was built from. When `checkpoint` is set, draws in batches
+  // of at most kTrianglesPerBatch triangles and calls it between them (it may throw to stop
+  // the draw: a deadline); the vertex array and sampler are unbound either way.
+  static constexpr GLsizei kTrianglesPerBatch = 256 * 1024;
+  void draw(const gl::Program& program, const glm::dmat4& view, const Scene& scene,
+            const std::function<void()>& checkpoint = {}) const;
 
  private:
   const gl::Sampler& sampler(WrapMode u, WrapMode v) const;

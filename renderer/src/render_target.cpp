@@ -16,16 +16,6 @@ void checkComplete(const char* what) {
                                                std::to_string(status) + ")");
 }
 
-double bytesPerPixel(GLenum format) {
-  switch (format) {
-    case GL_NONE: return 0;
-    case GL_RGBA16F: return 8;
-    case GL_RGBA32F: return 16;
-    case GL_R8: return 1;
-    default: return 4;
-  }
-}
-
 // Fragment output i goes to attachment i; attachments without that format are not drawn.
 std::vector<GLenum> drawBuffers(const std::vector<Attachment>& attachments,
                                 GLenum Attachment::*format) {
@@ -44,6 +34,16 @@ gl::Texture multisampled(GLenum format, int samples, int width, int height) {
 }
 
 }  // namespace
+
+double bytesPerPixel(GLenum format) {
+  switch (format) {
+    case GL_NONE: return 0;
+    case GL_RGBA16F: return 8;
+    case GL_RGBA32F: return 16;
+    case GL_R8: return 1;
+    default: return 4;
+  }
+}
 
 double RenderTarget::bytesNeeded(int width, int height, int samples,
                                  const std::vector<Attachment>& attachments) {

@@ -18,6 +18,9 @@ struct Attachment {
   bool operator==(const Attachment&) const = default;
 };
 
+// Bytes one pixel of a texture of this internal format takes (GL_NONE: 0).
+double bytesPerPixel(GLenum format);
+
 class RenderTarget {
  public:
   // attachments[i] describes fragment output i. Allocates the framebuffers. Throws
@@ -31,6 +34,7 @@ class RenderTarget {
   static double bytesNeeded(int width, int height, int samples,
                             const std::vector<Attachment>& attachments);
   double bytes() const { return bytesNeeded(width_, height_, samples_, attachments_); }
+  const std::vector<Attachment>& attachments() const { return attachments_; }
 
   // Binds the multisampled framebuffer to draw into and sets the viewport.
   void bindForDrawing() const;

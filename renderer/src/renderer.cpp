@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <list>
 #include <map>
+#include <mutex>
 #include <string>
 
 #include "atelier/error.hpp"
@@ -34,6 +35,22 @@ constexpr double kKeptTargetBytes = 256.0 * (1 << 20);
 
 // Texture uploads in the middle of a pass happen on this unit (GL 3.3 guarantees 16).
 constexpr int kScratchTextureUnit = 15;
+
+// Pass textures one frame may use (every style uses far fewer); with the widest scene target
+// this makes the worst-case frame footprint a real bound (frameBytesEstimate).
+constexpr int kMaxPassTextures = 8;
+
+// With a deadline, full-screen passes larger than this are drawn in horizontal stripes with a
+// deadline check between them: one 2048x2048 watercolor pass takes most of a second here.
+constexpr double kStripePixels = 1 << 20;
+
+// Bytes per pixel of a frame: the scene target's per sample and resolved, and the passes'.
+struct Footprint {
+  double perSample = 0, resolved = 0, passes = 0;
+};
+// The widest scene target (every attachment: colour, albedo, normal + ids, surface; depth) and
+// kMaxPassTextures half-float pass textures.
+constexpr Footprint kWorstFootprint{4 + 4 * 4, 4 + 4 + 8 + 4, kMaxPassTextures * 8};
 
 // The texture units of one draw or pass, handed out in order from unit 0 (the material
 // texture of a scene draw, the first input of a pass), never the scratch unit that texture
@@ -81,7 +98,13 @@ struct PooledTexture {
   gl::Framebuffer fbo;
   int width, height;
   GLenum format;
-  bool busy = false;
+  bool busy = false;  // used by the frame in progress
+  double bytes() const { return static_cast<double>(width) * height * bytesPerPixel(format); }
+};
+
+struct KeptTarget {
+  RenderTarget target;
+  bool busy = false;  // used by the frame in progress
 };
 
 }  // namespace
@@ -90,12 +113,15 @@ struct Renderer::Impl {
   GlContext& context;
   std::map<std::string, gl::Program> programs;
   std::map<std::uint64_t, GpuScene> scenes;
-  std::list<RenderTarget> targets;                     // most recent first
+  std::list<KeptTarget> targets;                       // most recent first
   std::pair<int, int> size{0, 0}, previousSize{0, 0};  // of this frame and of the last other
   std::list<PooledTexture> pool;
   std::list<std::pair<std::uint64_t, ProceduralSet>> procedural;  // most recent first
   gl::VertexArray emptyVao;
   gl::Framebuffer readFbo;
+  double frameLimit = 0;  // bytes of targets + pass textures allowed (limitFrameBytes); 0 = none
+  bool hitFrameLimit = false;               // the last render stopped at frameLimit
+  std::shared_ptr<const Scene> probeScene;  // probeFrameBytes draws this small sphere
 
   explicit Impl(GlContext& c)
       : context(c), emptyVao(gl::makeVertexArray()), readFbo(gl::makeFramebuffer()) {}
@@ -132,18 +158,47 @@ struct Renderer::Impl {
     return procedural.front().second;
   }
 
+  // Targets and pass textures held now (kept ones and the frame's).
+  double liveBytes() const {
+    double bytes = 0;
+    for (const KeptTarget& t : targets) bytes += t.target.bytes();
+    for (const PooledTexture& p : pool) bytes += p.bytes();
+    return bytes;
+  }
+
+  // Under a frame limit: frees what the frame in progress does not use until `bytes` more fit,
+  // and throws Error(kLimitExceeded) when they still do not.
+  void makeRoom(double bytes) {
+    if (frameLimit <= 0 || liveBytes() + bytes <= frameLimit) return;
+    pool.remove_if([](const PooledTexture& p) { return !p.busy; });
+    targets.remove_if([](const KeptTarget& t) { return !t.busy; });
+    hitFrameLimit = liveBytes() + bytes > frameLimit;
+    if (hitFrameLimit)
+      throw Error(ErrorCode::kLimitExceeded,
+                  "the render needs more than the " +
+                      std::to_string(static_cast<long long>(frameLimit / (1 << 20))) +
+                      " MiB of frame memory it may use");
+  }
+
   PooledTexture& acquire(int w, int h, GLenum format) {
-    for (PooledTexture& p : pool)
+    int busy = 0;
+    for (PooledTexture& p : pool) {
       if (!p.busy && p.width == w && p.height == h && p.format == format) {
         p.busy = true;
         return p;
       }
+      busy += p.busy;
+    }
+    if (busy >= kMaxPassTextures)
+      throw Error(ErrorCode::kInternal,
+                  "a style uses more than " + std::to_string(kMaxPassTextures) + " pass textures");
     // Before allocating, drop idle textures of sizes other than this frame's and the previous
     // one's (large ones are hundreds of MB; previews and full images alternate).
     pool.remove_if([&](const PooledTexture& p) {
       const std::pair<int, int> s{p.width, p.height};
       return !p.busy && s != std::pair{w, h} && s != previousSize;
     });
+    makeRoom(static_cast<double>(w) * h * bytesPerPixel(format));
     PooledTexture& p = pool.emplace_back(PooledTexture{gl::makeRenderTexture(format, w, h),
                                                        gl::makeFramebuffer(), w, h, format, true});
     glBindFramebuffer(GL_FRAMEBUFFER, p.fbo.id());
@@ -156,24 +211,53 @@ struct Renderer::Impl {
   // fresh target costs page faults: ~1 ms per MiB on the VMs here). Others are freed first.
   RenderTarget& targetFor(int w, int h, int samples, const std::vector<Attachment>& attachments) {
     for (auto it = targets.begin(); it != targets.end(); ++it)
-      if (it->matches(w, h, samples, attachments)) {
+      if (it->target.matches(w, h, samples, attachments)) {
         targets.splice(targets.begin(), targets, it);
-        return targets.front();
+        targets.front().busy = true;
+        return targets.front().target;
       }
-    double keptBytes = RenderTarget::bytesNeeded(w, h, samples, attachments);
+    const double needed = RenderTarget::bytesNeeded(w, h, samples, attachments);
+    double keptBytes = needed;
     int kept = 1;
     for (auto it = targets.begin(); it != targets.end();) {
-      if (kept < kKeptTargets && keptBytes + it->bytes() <= kKeptTargetBytes) {
-        keptBytes += it->bytes();
+      if (it->busy || (kept < kKeptTargets && keptBytes + it->target.bytes() <= kKeptTargetBytes)) {
+        keptBytes += it->target.bytes();
         ++kept;
         ++it;
       } else {
         it = targets.erase(it);
       }
     }
-    targets.emplace_front(w, h, samples, attachments);
-    return targets.front();
+    makeRoom(needed);
+    targets.push_front(KeptTarget{RenderTarget(w, h, samples, attachments), true});
+    return targets.front().target;
   }
+
+  // After a frame: its per-pixel footprint, kept as the style's if larger.
+  void measureFootprint(const RenderJob& job) {
+    const double pixels = static_cast<double>(job.width) * job.height;
+    Footprint f;
+    for (const KeptTarget& t : targets)
+      if (t.busy) {
+        const double resolved = RenderTarget::bytesNeeded(1, 1, 0, t.target.attachments());
+        f.resolved += resolved;
+        f.perSample += (RenderTarget::bytesNeeded(1, 1, 1, t.target.attachments()) - resolved);
+      }
+    for (const PooledTexture& p : pool)
+      if (p.busy) f.passes += p.bytes() / pixels;
+    std::lock_guard lock(footprintsMutex);
+    Footprint& kept = footprints[job.style];
+    kept.perSample = std::max(kept.perSample, f.perSample);
+    kept.resolved = std::max(kept.resolved, f.resolved);
+    kept.passes = std::max(kept.passes, f.passes);
+    lastFootprint = f;
+  }
+  Footprint lastFootprint;  // of the last frame
+
+  // The largest footprint measured per style (job.style), shared by every renderer in the
+  // process: it is the style code's, whatever the context.
+  static inline std::mutex footprintsMutex;
+  static inline std::map<std::string, Footprint> footprints;
 
   void checkSize(const RenderJob& job) const {
     const GlInfo& info = context.info();
@@ -259,6 +343,25 @@ class Frame final : public StyleContext {
     fence_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
   }
 
+  // Inside a pass (between draw batches or stripes): fences the commands so far, waits for
+  // those before the previous checkpoint (one batch stays in flight while the next is
+  // submitted) and throws Error(kTimeout) past the deadline.
+  void checkpoint() {
+    GLsync previous = fence_;
+    fence_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+    if (previous) {
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
+          deadline_ - std::chrono::steady_clock::now());
+      const GLenum waited =
+          glClientWaitSync(previous, GL_SYNC_FLUSH_COMMANDS_BIT,
+                           static_cast<GLuint64>(std::max<long long>(0, left.count())));
+      glDeleteSync(previous);
+      if (waited == GL_TIMEOUT_EXPIRED) throwPastDeadline();
+    }
+    if (std::chrono::steady_clock::now() > deadline_) throwPastDeadline();
+  }
+  bool hasDeadline() const { return deadline_ != std::chrono::steady_clock::time_point::max(); }
+
   int samplesUsed() const { return samples_; }
   GLuint presented() const { return presented_; }
 
@@ -300,7 +403,8 @@ class Frame final : public StyleContext {
     units_.reset();
     units_.take();  // the material texture's (GpuScene::draw binds it there)
     if (uniforms) uniforms(program);
-    gpu_.draw(program, view_.view, scene_);
+    gpu_.draw(program, view_.view, scene_,
+              hasDeadline() ? std::function<void()>([this] { checkpoint(); }) : nullptr);
     const gl::Program& resolver = r_.program(
         "fullscreen.vert", gl::ShaderSource("resolve.frag", {{"RESOLVE_MASK", sampleMask(formats)},
                                                              {"RESOLVE_SAMPLES", samples_}}));
@@ -347,7 +451,7 @@ class Frame final : public StyleContext {
     setBackground(program);
     if (uniforms) uniforms(program);
     glBindVertexArray(r_.emptyVao.id());
-    glDrawArrays(GL_TRIANGLES, 0, 3);
+    drawFullscreen();
     glBindVertexArray(0);
     glActiveTexture(GL_TEXTURE0);
     gl::checkError(fragmentShader.file.c_str());
@@ -386,6 +490,25 @@ class Frame final : public StyleContext {
   std::chrono::steady_clock::time_point deadline_;
   GLsync fence_ = nullptr;  // after the last pass, while a deadline is set
 
+  // The full-screen triangle; with a deadline, large passes in stripes with checkpoints.
+  void drawFullscreen() {
+    const double pixels = static_cast<double>(width()) * height();
+    if (!hasDeadline() || pixels <= kStripePixels) {
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+      return;
+    }
+    struct NoScissor {
+      ~NoScissor() { glDisable(GL_SCISSOR_TEST); }
+    } noScissor;
+    glEnable(GL_SCISSOR_TEST);
+    const int rows = std::max(1, static_cast<int>(kStripePixels / width()));
+    for (int y = 0; y < height(); y += rows) {
+      if (y > 0) checkpoint();
+      glScissor(0, y, width(), rows);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+  }
+
   [[noreturn]] static void throwPastDeadline() {
     throw Error(ErrorCode::kTimeout, "the render passed its deadline and was stopped");
   }
@@ -414,8 +537,61 @@ void Renderer::forget(std::uint64_t sceneId) {
   impl_->scenes.erase(sceneId);
 }
 
+std::size_t Renderer::retainedBytes() const {
+  return static_cast<std::size_t>(impl_->liveBytes());
+}
+
+void Renderer::releaseRetained(std::size_t keepBytes) {
+  // Pass textures first (oldest first), then targets (least recently used first).
+  while (impl_->liveBytes() > static_cast<double>(keepBytes) && !impl_->pool.empty())
+    impl_->pool.pop_front();
+  while (impl_->liveBytes() > static_cast<double>(keepBytes) && !impl_->targets.empty())
+    impl_->targets.pop_back();
+}
+
+namespace {
+
+std::size_t frameBytes(const Footprint& f, const RenderJob& job, int maxSamples) {
+  const int samples = std::clamp(job.samples, 1, std::max(1, maxSamples));
+  return static_cast<std::size_t>(static_cast<double>(job.width) * job.height *
+                                  (f.perSample * samples + f.resolved + f.passes));
+}
+
+}  // namespace
+
+std::size_t Renderer::frameBytesEstimate(const RenderJob& job) const {
+  std::lock_guard lock(Impl::footprintsMutex);
+  const auto known = Impl::footprints.find(job.style);
+  return frameBytes(known != Impl::footprints.end() ? known->second : kWorstFootprint, job,
+                    impl_->context.info().maxSamples);
+}
+
+std::size_t Renderer::frameBytesWorstCase(const RenderJob& job) const {
+  return frameBytes(kWorstFootprint, job, impl_->context.info().maxSamples);
+}
+
+std::size_t Renderer::probeFrameBytes(const RenderJob& job) {
+  if (!impl_->probeScene) impl_->probeScene = makeSphereScene(6, 12);
+  RenderJob probe = job;
+  probe.width = probe.height = 16;
+  render(*impl_->probeScene, probe);
+  // Textures of a fraction of the size round up: a pixel of margin per side and pass.
+  Footprint f = impl_->lastFootprint;
+  f.passes *= 1.0 + 2.0 / 16;
+  return frameBytes(f, job, impl_->context.info().maxSamples);
+}
+
+bool Renderer::lastRenderHitFrameLimit() const {
+  return impl_->hitFrameLimit;
+}
+
+void Renderer::limitFrameBytes(std::size_t bytes) {
+  impl_->frameLimit = static_cast<double>(bytes);
+}
+
 RenderResult Renderer::render(const Scene& scene, const RenderJob& job,
                               std::chrono::steady_clock::time_point deadline) {
+  impl_->hitFrameLimit = false;
   validateJob(job);
   const ResolvedStyle style = resolveStyle(job.style, job.params);
   impl_->checkSize(job);
@@ -428,6 +604,7 @@ RenderResult Renderer::render(const Scene& scene, const RenderJob& job,
 
   const auto drawStart = std::chrono::steady_clock::now();
   for (PooledTexture& p : impl_->pool) p.busy = false;
+  for (KeptTarget& t : impl_->targets) t.busy = false;
   if (impl_->size != std::pair{job.width, job.height}) {
     impl_->previousSize = impl_->size;
     impl_->size = {job.width, job.height};
@@ -438,6 +615,7 @@ RenderResult Renderer::render(const Scene& scene, const RenderJob& job,
     throw Error(ErrorCode::kInternal, "style '" + style.style + "' presented no image");
   frame.checkDeadline();  // the last pass too, before the read back waits for all of it
   glFinish();
+  impl_->measureFootprint(job);
   result.timings.drawMs = msSince(drawStart);
   result.samplesUsed = frame.samplesUsed();
 

@@ -85,12 +85,19 @@ class HttpServer::Impl {
 // One client connection: reads a request (head, checks, body), dispatches it, writes the
 // response, and repeats for keep-alive and pipelined requests, in order. Everything runs on
 // the connection's strand; handlers on the pool answer by posting back to it.
+// The client's address ("" when the socket has none any more).
+std::string peerOf(const tcp::socket& socket) {
+  beast::error_code ec;
+  const tcp::endpoint remote = socket.remote_endpoint(ec);
+  return ec ? std::string() : remote.address().to_string();
+}
+
 class Connection : public std::enable_shared_from_this<Connection> {
  public:
   enum class State { kIdle, kReading, kBusy, kClosed };
 
   Connection(HttpServer::Impl& server, tcp::socket socket)
-      : server_(server), stream_(std::move(socket)) {}
+      : server_(server), peer_(peerOf(socket)), stream_(std::move(socket)) {}
 
   void start(std::uint64_t id) {
     id_ = id;
@@ -190,6 +197,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     request_.body = std::move(parser_->get().body());
     parser_.reset();
     request_.clientGone = std::make_shared<std::atomic<bool>>(false);
+    request_.peer = peer_;
     watchForDisconnect(request_.clientGone);
     auto once = std::make_shared<std::atomic<bool>>(false);
     Responder respond = [self = shared_from_this(), once](Response r) {
@@ -300,6 +308,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
   }
 
   HttpServer::Impl& server_;
+  std::string peer_;  // the client's address
   beast::tcp_stream stream_;
   beast::flat_buffer buffer_{server_.limits_.maxHeadBytes + 4096};
   std::optional<BeastParser> parser_;

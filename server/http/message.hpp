@@ -24,6 +24,7 @@ struct Request {
   int routeIndex = -1;                  // the matched route in its Router (set by the application)
   std::size_t bodyLimit = 0;            // the largest body the route accepts
   bool runInline = false;               // cheap route: run on the I/O thread, never queued
+  std::string peer;                     // the client's address (set by the transport)
   // Set by the transport when the client closes its connection while the request is being
   // handled: work queued for it can be dropped (null outside the transport).
   std::shared_ptr<std::atomic<bool>> clientGone;

@@ -1,6 +1,7 @@
 #pragma once
 // The renderer: draws a Scene for a RenderJob in the GL context current on the calling thread.
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -52,6 +53,30 @@ class Renderer {
 
   // Drops this context's GPU copy of a scene.
   void forget(std::uint64_t sceneId);
+
+  // Frame memory (scene targets and pass textures; with llvmpipe in this process's RAM) kept
+  // between renders for reuse. Scenes are not counted (see forget()).
+  std::size_t retainedBytes() const;
+  // Frees kept frame memory, pass textures and least recently used targets first, until at
+  // most `keepBytes` remain. Between renders only.
+  void releaseRetained(std::size_t keepBytes);
+  // The frame memory a render of `job` (its style, size and samples) allocates at most: from
+  // the largest footprint per pixel measured for job.style by this renderer, or the worst case
+  // (frameBytesWorstCase) for a style not rendered yet. Kept memory may be reused, not counted.
+  std::size_t frameBytesEstimate(const RenderJob& job) const;
+  // The frame memory of `job` as its style and parameters need it: measured by drawing the
+  // job at 16x16 on a small sphere (a few ms), scaled to the job's size and samples. Throws
+  // like render() (an invalid job fails here as it would there).
+  std::size_t probeFrameBytes(const RenderJob& job);
+  // The most any style at the job's size and samples may allocate (widest scene target, the
+  // most pass textures a frame may use).
+  std::size_t frameBytesWorstCase(const RenderJob& job) const;
+  // Caps the frame memory held during later renders (kept memory included: it is freed first
+  // when the cap is reached); a render that would need more throws Error(kLimitExceeded).
+  // 0 = no cap.
+  void limitFrameBytes(std::size_t bytes);
+  // Whether the last render (or sheet cell) failed because it reached that cap.
+  bool lastRenderHitFrameLimit() const;
 
   struct Impl;  // implementation detail (renderer.cpp)
 
