@@ -135,6 +135,10 @@ Run addServeCommand(CLI::App& app) {
   cmd->add_option("--max-body-kb", s.maxBodyKb, "Largest JSON request body")
       ->envname("ATELIER_MAX_BODY_KB")
       ->capture_default_str();
+  cmd->add_option("--max-body-memory-mb", s.maxBodyMemoryMb,
+                  "Request bodies held in memory at once, all connections together (503 beyond)")
+      ->envname("ATELIER_MAX_BODY_MEMORY_MB")
+      ->capture_default_str();
   cmd->add_option("--max-triangles", s.maxTriangles, "Largest model")
       ->envname("ATELIER_MAX_TRIANGLES")
       ->capture_default_str();

@@ -41,6 +41,7 @@ http::ServerLimits limitsFrom(const ServerOptions& o) {
   l.bodyTimeout = std::chrono::milliseconds(o.bodyTimeoutMs);
   l.keepAlive = std::chrono::seconds(o.keepAliveSeconds);
   l.handlerThreads = o.threads;
+  l.maxBodyMemory = o.maxBodyMemoryMb << 20;
   return l;
 }
 

@@ -45,6 +45,8 @@ http::Response image(const CachedResponse& c, const std::string& serverTiming) {
   r.set("Cache-Control", "public, max-age=300");
   r.set("Server-Timing", serverTiming);
   r.set("Accept-Ranges", "none");  // generated images are sent whole: no multipart bombs
+  // Fewer than asked when the driver or the frame memory budget allowed no more.
+  r.set("X-Atelier-Samples", std::to_string(c.samples));
   return r;
 }
 
@@ -137,6 +139,7 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
     entry->png.assign(out.png.begin(), out.png.end());
     entry->etag = etag;
     entry->serverTiming = timingHeader(out, importMs);
+    entry->samples = out.samplesUsed;
     responses_.put(key, entry, entry->png.size());
     produced_.put(key, true, 64);
     http::Response r = image(*entry, entry->serverTiming);

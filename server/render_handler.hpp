@@ -20,6 +20,7 @@ struct CachedResponse {
   std::string png;
   std::string etag;
   std::string serverTiming;
+  int samples = 1;  // MSAA samples the image was drawn with (X-Atelier-Samples)
 };
 
 class RenderHandler {

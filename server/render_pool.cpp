@@ -339,8 +339,12 @@ void RenderPool::renderItem(Renderer& renderer, Item& item,
   RenderTask& task = item.task;
   // Fewer MSAA samples when the frame would not fit the budget with the ones asked for (the
   // answer says how many were used); refused when it does not fit even with one.
-  // Heavy jobs are sized for their parameters (a probe costs a few ms, they take seconds).
-  const Sizing sizing = isCheap(task) ? Sizing::kEstimate : Sizing::kProbe;
+  // Heavy jobs are sized for their parameters (a probe costs a few ms, they take seconds), and
+  // so are styles not measured yet (without a warm-up).
+  bool measured = renderer.hasFootprint(task.job.style);
+  for (const std::string& style : task.sheetStyles)
+    measured = measured && renderer.hasFootprint(style);
+  const Sizing sizing = isCheap(task) && measured ? Sizing::kEstimate : Sizing::kProbe;
   MemoryNeed need;
   try {
     need = memoryNeed(renderer, task, sizing);

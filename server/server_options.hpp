@@ -25,7 +25,8 @@ struct ServerOptions {
   int maxSide = 4096;                // largest width or height a request may ask for
   long long maxPixels = 16LL << 20;  // largest width x height
   int maxSamples = 8;
-  std::size_t maxBodyKb = 256;  // JSON request bodies
+  std::size_t maxBodyKb = 256;        // JSON request bodies
+  std::size_t maxBodyMemoryMb = 256;  // request bodies held at once, all connections (503 beyond)
   std::size_t maxTriangles = 5'000'000;
   int timeoutMs = 30000;              // per-request deadline (queue + render + encode)
   int threads = 16;                   // handler threads (imports, uploads); connections need none

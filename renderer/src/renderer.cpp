@@ -566,6 +566,11 @@ std::size_t Renderer::frameBytesEstimate(const RenderJob& job) const {
                     impl_->context.info().maxSamples);
 }
 
+bool Renderer::hasFootprint(const std::string& style) const {
+  std::lock_guard lock(Impl::footprintsMutex);
+  return Impl::footprints.count(style) > 0;
+}
+
 std::size_t Renderer::frameBytesWorstCase(const RenderJob& job) const {
   return frameBytes(kWorstFootprint, job, impl_->context.info().maxSamples);
 }

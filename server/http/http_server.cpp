@@ -64,6 +64,16 @@ class HttpServer::Impl {
   std::vector<std::thread> ioThreads_;
   std::atomic<bool> draining_{false};
   std::atomic<bool> stopped_{false};
+  std::atomic<std::size_t> bodyBytes_{0};  // of request bodies being read or handled
+
+  // Takes `bytes` of the body memory (ServerLimits::maxBodyMemory) if free.
+  bool takeBodyBytes(std::size_t bytes) {
+    std::size_t used = bodyBytes_.load();
+    do {
+      if (bytes > limits_.maxBodyMemory - std::min(used, limits_.maxBodyMemory)) return false;
+    } while (!bodyBytes_.compare_exchange_weak(used, used + bytes));
+    return true;
+  }
 
   mutable std::mutex mutex_;
   std::unordered_map<std::uint64_t, std::weak_ptr<Connection>> connections_;
@@ -98,6 +108,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
 
   Connection(HttpServer::Impl& server, tcp::socket socket)
       : server_(server), peer_(peerOf(socket)), stream_(std::move(socket)) {}
+  ~Connection() { releaseBody(); }
 
   void start(std::uint64_t id) {
     id_ = id;
@@ -152,6 +163,17 @@ class Connection : public std::enable_shared_from_this<Connection> {
             admitHead(*parser_, server_.app_, server_.limits_, request_))
       return finishEarly(std::move(*early));
     if (parser_->is_done()) return dispatch();
+    // The body is held in memory until answered: within the bound for all connections.
+    const std::size_t bodyBytes = parser_->content_length()
+                                      ? static_cast<std::size_t>(*parser_->content_length())
+                                      : request_.bodyLimit;
+    if (!server_.takeBodyBytes(bodyBytes)) {
+      Response busy =
+          errorResponse(503, "overloaded", "too many request bodies in flight; retry in a second");
+      busy.set("Retry-After", "1");
+      return finishEarly(std::move(busy));
+    }
+    bodyBytes_ = bodyBytes;
     const auto expect = request_.header("expect");
     if (expect && lowerAscii(*expect) == "100-continue") {
       auto cont =
@@ -237,6 +259,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
   }
 
   void send(Response r) {
+    releaseBody();  // answered: the handler is done with the body
     if (state_ == State::kClosed) return;
     state_ = State::kBusy;
     const bool keep = keepAlive_ && !r.close && !server_.draining_;
@@ -307,8 +330,14 @@ class Connection : public std::enable_shared_from_this<Connection> {
     }
   }
 
+  void releaseBody() {
+    server_.bodyBytes_ -= bodyBytes_;
+    bodyBytes_ = 0;
+  }
+
   HttpServer::Impl& server_;
-  std::string peer_;  // the client's address
+  std::string peer_;           // the client's address
+  std::size_t bodyBytes_ = 0;  // taken from the server's body memory for this request
   beast::tcp_stream stream_;
   beast::flat_buffer buffer_{server_.limits_.maxHeadBytes + 4096};
   std::optional<BeastParser> parser_;

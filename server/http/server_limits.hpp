@@ -13,8 +13,11 @@ struct ServerLimits {
   std::chrono::milliseconds bodyTimeout{60000};   // the whole body (408)
   std::chrono::milliseconds keepAlive{5000};      // idle between requests, then closed
   std::chrono::milliseconds writeTimeout{30000};  // the whole response
-  int ioThreads = 2;                              // socket work: reads, writes, cheap inline routes
-  int handlerThreads = 16;                        // handlers that may block (imports, uploads)
+  // Request bodies held at once, all connections together: a body that would pass it is a
+  // 503 before it is read (declared length, or the route's limit for chunked bodies).
+  std::size_t maxBodyMemory = std::size_t{256} << 20;
+  int ioThreads = 2;        // socket work: reads, writes, cheap inline routes
+  int handlerThreads = 16;  // handlers that may block (imports, uploads)
 };
 
 }  // namespace atelier::http

@@ -351,6 +351,39 @@ TEST(HostileServer, ConcurrentUploadsOfOneFileAllSucceed) {
         << "a temporary file was left: " << entry.path();
 }
 
+TEST(HostileServer, RequestBodiesInFlightStayWithinTheBodyMemory) {
+  ServerProcess s(
+      {"--models", hostileModels().string(), "-q", "--allow-upload", "--max-body-memory-mb", "1"});
+  std::string obj = readFile(samplePath("gear.obj"));
+  while (obj.size() < 700'000) obj += "# padding: 700 kB of body, most of the 1 MiB\n";
+  const std::string head =
+      "POST /api/v1/models?filename=big.obj HTTP/1.1\r\nHost: x\r\n"
+      "Content-Length: " +
+      std::to_string(obj.size()) + "\r\n\r\n";
+  // A slow client holds its 700 kB share while it trickles its body...
+  auto slow = std::make_unique<RawConnection>(s.port());
+  slow->send(head + obj.substr(0, 1000));
+  std::this_thread::sleep_for(200ms);
+  // ...so a second body that size does not fit: 503 at once, before any of it is read.
+  RawConnection second(s.port());
+  second.send(head);
+  const auto answers = parseResponses(second.receive(5s, hasCompleteResponse));
+  ASSERT_FALSE(answers.empty()) << "the second body was waited for";
+  EXPECT_EQ(answers[0].status, 503);
+  EXPECT_EQ(headerOf(answers[0], "retry-after"), "1");
+  // Small bodies still fit beside it.
+  const std::string job = R"({"model":"gear.obj","width":32,"height":24})";
+  EXPECT_EQ(rawRequest(s.port(), "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+                                     std::to_string(job.size()) + "\r\n\r\n" + job)
+                .status,
+            200);
+  // The slow client gives up: its share is free again and the same upload goes through.
+  slow.reset();
+  std::this_thread::sleep_for(200ms);
+  const RawResponse up = rawRequest(s.port(), head + obj, 60s);
+  EXPECT_TRUE(up.status == 200 || up.status == 201) << up.status << " " << up.body;
+}
+
 TEST(HostileServer, AFullDiskIs507AndLeavesNoFile) {
   if (geteuid() != 0) GTEST_SKIP() << "needs root to mount a small tmpfs";
   const fs::path data = processOutputDir("hostile-full-disk");

@@ -12,8 +12,17 @@
 
 namespace atelier::test {
 
-RawConnection::RawConnection(int port) {
+RawConnection::RawConnection(int port, const char* from) {
   fd_ = socket(AF_INET, SOCK_STREAM, 0);
+  if (fd_ >= 0 && from) {
+    sockaddr_in local{};
+    local.sin_family = AF_INET;
+    inet_pton(AF_INET, from, &local.sin_addr);
+    if (bind(fd_, reinterpret_cast<sockaddr*>(&local), sizeof local) != 0) {
+      ::close(fd_);
+      throw std::runtime_error(std::string("cannot bind to ") + from);
+    }
+  }
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_port = htons(static_cast<uint16_t>(port));

@@ -10,7 +10,9 @@ namespace atelier::test {
 // A TCP connection to 127.0.0.1:port. Throws std::runtime_error when it cannot connect.
 class RawConnection {
  public:
-  explicit RawConnection(int port);
+  // Connects to 127.0.0.1:port, from the loopback address `from` when given ("127.0.0.2":
+  // another client, as the server sees it).
+  explicit RawConnection(int port, const char* from = nullptr);
   ~RawConnection();
   RawConnection(RawConnection&& other) noexcept;
   RawConnection(const RawConnection&) = delete;

@@ -64,6 +64,9 @@ class Renderer {
   // the largest footprint per pixel measured for job.style by this renderer, or the worst case
   // (frameBytesWorstCase) for a style not rendered yet. Kept memory may be reused, not counted.
   std::size_t frameBytesEstimate(const RenderJob& job) const;
+  // Whether a frame of `style` was measured in this process (frameBytesEstimate is not the
+  // worst case).
+  bool hasFootprint(const std::string& style) const;
   // The frame memory of `job` as its style and parameters need it: measured by drawing the
   // job at 16x16 on a small sphere (a few ms), scaled to the job's size and samples. Throws
   // like render() (an invalid job fails here as it would there).
