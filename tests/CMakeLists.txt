@@ -30,7 +30,7 @@ target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_test_suppo
 gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 # The HTTP side without sockets or GL (a render service that answers at once).
-add_executable(atelier_server_tests server/server_test.cpp)
+add_executable(atelier_server_tests server/server_test.cpp server/memory_budget_test.cpp)
 target_link_libraries(atelier_server_tests PRIVATE atelier_api atelier_test_support GTest::gtest_main)
 gtest_discover_tests(atelier_server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60)
 
