@@ -120,7 +120,8 @@ ModelRef ModelStore::resolve(const std::string& id) const {
   return {id, real, versionOf(real)};
 }
 
-std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* importMs) {
+std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* importMs,
+                                               std::chrono::steady_clock::time_point deadline) {
   const std::string key = ref.id + "@" + ref.version;
   if (importMs) *importMs = 0;
   if (auto hit = cache_.get(key)) return *hit;
@@ -160,8 +161,13 @@ std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* impo
     std::lock_guard lock(pendingMutex_);
     pending_.erase(key);
   } else {
+    // Waiters do not hold a handler thread past their deadline (the owner's import has its own).
     std::unique_lock lock(pending->mutex);
-    pending->done.wait(lock, [&] { return pending->finished; });
+    const auto finished = [&] { return pending->finished; };
+    if (deadline == std::chrono::steady_clock::time_point::max())
+      pending->done.wait(lock, finished);
+    else if (!pending->done.wait_until(lock, deadline, finished))
+      throw Error(ErrorCode::kTimeout, ref.id + ": still importing; retry shortly");
   }
   if (pending->error) std::rethrow_exception(pending->error);
   return pending->scene;

@@ -2,6 +2,7 @@
 // The models a server can render: files under --models (and uploads under the data
 // directory), imported once and kept in an LRU of CPU-side scenes, re-imported when the file
 // changes on disk.
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -39,8 +40,11 @@ class ModelStore {
   ModelRef resolve(const std::string& id) const;
 
   // The imported scene (imported once per version; concurrent callers share one import).
-  // Throws Error(kInvalidModel) / Error(kLimitExceeded) from the import.
-  std::shared_ptr<const Scene> scene(const ModelRef& ref, double* importMs = nullptr);
+  // Throws Error(kInvalidModel) / Error(kLimitExceeded) from the import, and Error(kTimeout)
+  // to a caller that waits for another's import past `deadline` (the import goes on).
+  std::shared_ptr<const Scene> scene(const ModelRef& ref, double* importMs = nullptr,
+                                     std::chrono::steady_clock::time_point deadline =
+                                         std::chrono::steady_clock::time_point::max());
 
   // Stores uploaded bytes content-addressed: uploads/<sha256 prefix>/<sanitised name>; the
   // model is imported to check it (a rejected upload is removed). Returns its ref.

@@ -104,9 +104,26 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
     return respond(std::move(r));
   }
   metrics_.countCache(false);
+
+  // The deadline covers the import too: the 504 goes out on time while a slow import runs on
+  // (up to --import-timeout; its scene is kept for the next request).
+  auto race = std::make_shared<Race>();
+  race->respond = respond;  // a copy: an import error below is answered by the caller
+  const auto fail = [race, logStyle, start](http::Response r) {
+    annotate(r, logStyle, nullptr, start);
+    race->respond(std::move(r));
+  };
+  timer_.at(start + std::chrono::milliseconds(options_.timeoutMs), [race, fail, this] {
+    if (!race->claim()) return;
+    fail(http::errorResponse(504, "timeout",
+                             "the request did not finish within " +
+                                 std::to_string(options_.timeoutMs) + " ms (--timeout-ms)"));
+  });
   double importMs = 0;
   RenderTask task;
-  task.scene = models_.scene(model, &importMs);
+  task.scene =
+      models_.scene(model, &importMs, start + std::chrono::milliseconds(options_.timeoutMs));
+  if (race->answered) return;  // the deadline passed during the import: nobody waits
   task.job = parsed.job;
   task.sheetStyles = parsed.sheetStyles;
   task.sheetColumns = parsed.sheetColumns;
@@ -114,12 +131,6 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
   task.clientGone = req.clientGone;
   task.client = req.peer;
 
-  auto race = std::make_shared<Race>();
-  race->respond = std::move(respond);
-  const auto fail = [race, logStyle, start](http::Response r) {
-    annotate(r, logStyle, nullptr, start);
-    race->respond(std::move(r));
-  };
   const bool queued = renderer_.submit(std::move(task), [this, race, fail, key, etag, style,
                                                          logStyle, start,
                                                          importMs](RenderOutcome out) {
@@ -147,7 +158,7 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
     race->respond(std::move(r));
   });
   if (!queued) {
-    race->claim();
+    if (!race->claim()) return;
     http::Response r =
         http::errorResponse(429, "queue_full",
                             "the render queue is full (" + std::to_string(renderer_.capacity()) +
@@ -155,12 +166,6 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
     r.set("Retry-After", "1");
     return fail(std::move(r));
   }
-  timer_.at(start + std::chrono::milliseconds(options_.timeoutMs), [race, fail, this] {
-    if (!race->claim()) return;
-    fail(http::errorResponse(504, "timeout",
-                             "the render did not finish within " +
-                                 std::to_string(options_.timeoutMs) + " ms (--timeout-ms)"));
-  });
 }
 
 }  // namespace atelier::server

@@ -93,6 +93,37 @@ TEST(ImportIsolation, AnImportPastTheTimeoutIsKilled) {
   expectHealthy(s.port());
 }
 
+TEST(ImportIsolation, TheRequestDeadlineCoversTheImport) {
+  // The import may run for 20 s, the request only 1.5: the 504 comes on time, not after it.
+  ServerProcess s({"--models", isolationModels().string(), "-q", "--import-timeout", "20000",
+                   "--timeout-ms", "1500"});
+  const auto start = std::chrono::steady_clock::now();
+  const auto ask = [&] {
+    return std::async(std::launch::async, [&] {
+      return rawRequest(s.port(), get("/api/v1/render?model=quadratic.obj"), 30s);
+    });
+  };
+  auto first = ask();  // starts the import
+  std::this_thread::sleep_for(300ms);
+  auto second = ask();  // waits for the same import
+  for (auto* f : {&first, &second}) {
+    const RawResponse r = f->get();
+    EXPECT_EQ(r.status, 504) << r.body;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 4.0) << "a 504 waited for the import";
+  expectHealthy(s.port());
+  // The import went on, and its scene is kept: once it is done, renders are quick.
+  int status = 0;
+  for (int i = 0; i < 40 && status != 200; ++i) {
+    std::this_thread::sleep_for(500ms);
+    status = rawRequest(s.port(), get("/api/v1/render?model=quadratic.obj&width=64&height=48"), 30s)
+                 .status;
+  }
+  EXPECT_EQ(status, 200);
+}
+
 TEST(ImportIsolation, AnImporterThatCrashesOrIsKilledIsA422) {
   ServerProcess s({"--models", isolationModels().string(), "-q"});
   for (const int signal : {SIGSEGV, SIGKILL}) {
