@@ -34,6 +34,8 @@ find_package(PNG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp)
+find_package(JPEG REQUIRED)
 
 include(cmake/EmbedShaders.cmake)
 

@@ -1,6 +1,13 @@
-// `atelier render MODEL -o OUT.png ...`: one job from flags, one PNG written atomically.
+// `atelier render MODEL -o OUT.png ...`: one job from flags, one image (PNG, WebP, JPEG) written
+// atomically or to stdout.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -11,6 +18,7 @@
 #include "atelier/clock.hpp"
 #include "atelier/error.hpp"
 #include "atelier/gl_context.hpp"
+#include "atelier/image_format.hpp"
 #include "atelier/param_json.hpp"
 #include "atelier/png.hpp"
 #include "atelier/renderer.hpp"
@@ -34,6 +42,8 @@ struct RenderOptions {
   bool absoluteDistance = false;
   int gpu = -1;
   int pngLevel = PngOptions{}.compressionLevel;
+  std::string format;  // empty: from the output's extension (PNG for stdout)
+  int quality = -1;
   bool timings = false;
   bool quiet = false;
   bool isolate = false;             // import in a sandboxed process, as the server does
@@ -84,6 +94,39 @@ std::vector<std::string> sheetStyleNames(const RenderOptions& o) {
   return styleAndPresetNames();
 }
 
+// The output's format and encoder settings: --format, else the extension (an unknown one is a
+// usage error), PNG on stdout.
+EncodeOptions buildEncoding(const RenderOptions& o, const RenderJob& job) {
+  EncodeOptions e;
+  const bool toStdout = o.output == "-";
+  if (!o.format.empty()) {
+    e.format = imageFormatNamed(o.format, "format");
+    if (!toStdout && std::filesystem::path(o.output).has_extension() &&
+        imageFormatOfPath(o.output) != e.format)
+      throw Error(ErrorCode::kInvalidArgument,
+                  o.output + ": the extension does not match --format " + o.format, "output");
+  } else if (!toStdout) {
+    e.format = imageFormatOfPath(o.output);
+  }
+  e.quality = o.quality;
+  e.png = {o.pngLevel};
+  e.matte = matteOf(job.background);
+  validateEncodeOptions(e);
+  return e;
+}
+
+// Writes all bytes to standard output; Error(kIo) when it is closed or full.
+void writeStdout(const std::vector<std::uint8_t>& bytes) {
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::write(STDOUT_FILENO, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw Error(ErrorCode::kIo, std::string("cannot write the image to stdout: ") +
+                                      std::strerror(n < 0 ? errno : EPIPE));
+    done += static_cast<std::size_t>(n);
+  }
+}
+
 // Flags to job: everything that can be checked before touching the model or GL.
 RenderJob buildJob(const RenderOptions& o) {
   RenderJob job = o.job;
@@ -121,6 +164,7 @@ std::shared_ptr<const Scene> importIsolated(const RenderOptions& o) {
 
 int run(const RenderOptions& o) {
   const RenderJob job = buildJob(o);
+  const EncodeOptions encoding = buildEncoding(o, job);
   const auto t0 = std::chrono::steady_clock::now();
   GlContextOptions glOptions;
   if (o.gpu >= 0) glOptions.device = o.gpu;
@@ -163,9 +207,12 @@ int run(const RenderOptions& o) {
                  job.samples, result.samplesUsed);
 
   const auto t2 = std::chrono::steady_clock::now();
-  const std::vector<std::uint8_t> png = encodePng(result.image, {o.pngLevel});
+  const std::vector<std::uint8_t> encoded = encodeImage(result.image, encoding);
   const double encodeMs = msSince(t2);
-  writeFileAtomic(o.output, png);
+  if (o.output == "-")
+    writeStdout(encoded);
+  else
+    writeFileAtomic(o.output, encoded);
   if (o.timings)
     std::fprintf(stderr,
                  "timings: import %.1f ms, context %.1f ms, upload %.1f ms, draw %.1f ms, "
@@ -179,9 +226,16 @@ int run(const RenderOptions& o) {
 
 Run addRenderCommand(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* cmd = app.add_subcommand("render", "Render a model to a PNG image");
+  CLI::App* cmd = app.add_subcommand("render", "Render a model to an image (PNG, WebP, JPEG)");
   cmd->add_option("model", o->model, "Model file (any format Assimp reads)")->required();
-  cmd->add_option("-o,--output", o->output, "Output PNG file")->required();
+  cmd->add_option("-o,--output", o->output,
+                  "Output image: .png, .webp or .jpg (the extension names the format); - for "
+                  "stdout")
+      ->required();
+  cmd->add_option("--format", o->format,
+                  "png, webp or jpeg (default: from the output's extension; png on stdout)");
+  cmd->add_option("--quality", o->quality,
+                  "WebP: 0-100 lossy (default lossless, exact pixels); JPEG: 1-100 (default 90)");
   cmd->add_option("--style", o->job.style, "Style or preset (atelier styles lists them)")
       ->capture_default_str();
   cmd->add_option("--param", o->params,

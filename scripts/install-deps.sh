@@ -11,6 +11,8 @@ PACKAGES=(
   libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri libglew-dev
   # maths, scene import, image encode/decode, CLI parsing, JSON
   libglm-dev libassimp-dev libpng-dev libstb-dev libcli11-dev nlohmann-json3-dev
+  # still formats beside PNG: WebP (lossless and lossy), JPEG
+  libwebp-dev libjpeg62-turbo-dev
   # HTTP: the server on Boost.Beast/Asio (headers); cpp-httplib is the tests' client
   libboost1.81-dev libcpp-httplib-dev
   # the importer sandbox: a syscall allow-list

@@ -1,7 +1,9 @@
 #include "job_request.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
+#include <optional>
 
 #include "atelier/error.hpp"
 #include "atelier/job_json.hpp"
@@ -78,6 +80,33 @@ void takeSheetFields(json& doc, const http::Request& req, RenderRequest& out) {
   doc.erase("columns");
 }
 
+// The output format and quality, taken out of the document (POST) or the query (GET).
+void takeOutputFields(json& doc, const http::Request& req, RenderRequest& out) {
+  std::optional<std::string> format = req.method == "GET" ? req.param("format") : std::nullopt;
+  if (doc.contains("format")) {
+    if (!doc["format"].is_string()) invalid("format", "must be png, webp or jpeg");
+    format = doc["format"].get<std::string>();
+  }
+  if (format) {
+    out.encoding.format = imageFormatNamed(*format, "format");
+    out.formatNamed = true;
+  }
+  std::optional<long long> quality;
+  if (const auto text = req.method == "GET" ? req.param("quality") : std::nullopt)
+    quality = integer("quality", *text);
+  if (doc.contains("quality")) {
+    if (!doc["quality"].is_number_integer()) invalid("quality", "must be an integer");
+    quality = doc["quality"].get<long long>();
+  }
+  if (quality && (*quality < 0 || *quality > 100)) invalid("quality", "must be in [0, 100]");
+  if (quality) out.encoding.quality = static_cast<int>(*quality);
+  if (out.encoding.quality != -1 && !out.formatNamed)
+    invalid("quality", "needs format=webp or format=jpeg");
+  validateEncodeOptions(out.encoding);
+  doc.erase("format");
+  doc.erase("quality");
+}
+
 }  // namespace
 
 bool parseBoolean(const std::string& field, const std::string& text) {
@@ -123,6 +152,7 @@ std::vector<std::string> renderQueryParameters(bool sheet) {
   std::vector<std::string> names;
   for (const QueryField& f : kQueryFields) names.push_back(f.name);
   names.push_back("p.NAME");
+  names.insert(names.end(), {"format", "quality"});
   if (sheet) names.insert(names.end(), {"styles", "columns"});
   return names;
 }
@@ -144,6 +174,7 @@ json jobDocumentFromQuery(const http::Fields& query, bool sheet) {
       }
     } else if (key.rfind("p.", 0) == 0 && key.size() > 2) {
       d["params"][key.substr(2)] = value;
+    } else if (key == "format" || key == "quality") {                // the output's, taken apart
     } else if (!(sheet && (key == "styles" || key == "columns"))) {  // those the sheet takes
       throw Error(ErrorCode::kInvalidArgument, "unknown query parameter '" + key + "'", key);
     }
@@ -168,7 +199,9 @@ RenderRequest parseRenderRequest(const http::Request& req, bool sheet) {
   RenderRequest out;
   out.sheet = sheet;
   if (sheet) takeSheetFields(doc, req, out);
+  takeOutputFields(doc, req, out);
   out.job = jobFromJson(doc);
+  out.encoding.matte = matteOf(out.job.background);
   // The job's own style is resolved (and checked) by canonicalJob; a sheet's by resolveStyle,
   // its error pointed at the styles list.
   for (const std::string& st : out.sheetStyles) {

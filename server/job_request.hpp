@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "atelier/image_format.hpp"
 #include "atelier/render_job.hpp"
 #include "http/message.hpp"
 #include "server_options.hpp"
@@ -17,6 +18,10 @@ struct RenderRequest {
   std::vector<std::string> sheetStyles;  // sheets only: the styles, in order
   int sheetColumns = 0;                  // sheets only: 0 = automatic
   bool sheet = false;
+  // The image format and quality: `format` / `quality` (else PNG; the handler may negotiate
+  // by Accept when formatNamed is false). The matte is the job's background.
+  EncodeOptions encoding;
+  bool formatNamed = false;
   nlohmann::json canonical;  // canonicalJob(job): its style resolved, every parameter checked
 };
 

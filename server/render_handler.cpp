@@ -4,6 +4,9 @@
 
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string_view>
 
 #include "deadline_timer.hpp"
 #include "http/error_response.hpp"
@@ -37,10 +40,36 @@ void annotate(http::Response& r, const std::string& style, const char* cache,
   r.set("X-Atelier-Ms", std::to_string(msSince(start)));
 }
 
+// Whether an Accept header names image/webp with a quality above 0 ("*/*" does not: PNG stays
+// the default for clients that did not say).
+bool acceptsWebp(const std::optional<std::string>& accept) {
+  if (!accept) return false;
+  std::string_view rest = *accept;
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    std::string_view item = rest.substr(0, comma);
+    rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
+    const std::size_t semicolon = item.find(';');
+    std::string_view type = item.substr(0, semicolon);
+    while (!type.empty() && (type.front() == ' ' || type.front() == '\t')) type.remove_prefix(1);
+    while (!type.empty() && (type.back() == ' ' || type.back() == '\t')) type.remove_suffix(1);
+    if (type != "image/webp") continue;
+    double q = 1;
+    if (semicolon != std::string_view::npos) {
+      const std::string params(item.substr(semicolon));
+      const std::size_t at = params.find("q=");
+      if (at != std::string::npos) q = std::atof(params.c_str() + at + 2);
+    }
+    return q > 0;
+  }
+  return false;
+}
+
 http::Response image(const CachedResponse& c, const std::string& serverTiming) {
   http::Response r;
-  r.contentType = "image/png";
-  r.body = c.png;
+  r.contentType = c.contentType;
+  r.body = c.bytes;
+  r.set("Vary", "Accept");  // without format=, the Accept header picks WebP or PNG
   r.set("ETag", c.etag);
   r.set("Cache-Control", "public, max-age=300");
   r.set("Server-Timing", serverTiming);
@@ -79,7 +108,11 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
   const auto start = Clock::now();
   const RenderRequest parsed = parseRenderRequest(req, sheet);
   checkServerLimits(parsed, options_);
+  EncodeOptions encoding = parsed.encoding;
+  if (!parsed.formatNamed && acceptsWebp(req.header("accept")))
+    encoding.format = ImageFormat::kWebp;  // lossless: the same pixels, smaller
   nlohmann::json canonical = parsed.canonical;
+  canonical["output"] = {{"format", formatName(encoding.format)}, {"quality", encoding.quality}};
   const ModelRef model = models_.resolve(parsed.job.model);
   if (sheet)
     canonical["sheet"] = {{"styles", parsed.sheetStyles}, {"columns", parsed.sheetColumns}};
@@ -94,6 +127,7 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
     r.status = 304;
     r.set("ETag", etag);
     r.set("Cache-Control", "public, max-age=300");
+    r.set("Vary", "Accept");
     annotate(r, logStyle, "revalidated", start);
     return respond(std::move(r));
   }
@@ -127,13 +161,14 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
   task.job = parsed.job;
   task.sheetStyles = parsed.sheetStyles;
   task.sheetColumns = parsed.sheetColumns;
+  task.encoding = encoding;
   task.deadline = start + std::chrono::milliseconds(options_.timeoutMs);
   task.clientGone = req.clientGone;
   task.client = req.peer;
 
   const bool queued = renderer_.submit(std::move(task), [this, race, fail, key, etag, style,
-                                                         logStyle, start,
-                                                         importMs](RenderOutcome out) {
+                                                         logStyle, start, importMs,
+                                                         encoding](RenderOutcome out) {
     if (out.abandoned) metrics_.countDropped("client_gone");
     if (out.error && out.error->code() == ErrorCode::kTimeout) metrics_.countDropped("deadline");
     if (!race->claim()) return;  // the deadline answered already
@@ -147,11 +182,12 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
     if (out.error) return fail(errorResponseFor(*out.error));
     metrics_.observeRender(style, (out.renderMs + out.readbackMs) / 1000.0, out.encodeMs / 1000.0);
     auto entry = std::make_shared<CachedResponse>();
-    entry->png.assign(out.png.begin(), out.png.end());
+    entry->bytes.assign(out.encoded.begin(), out.encoded.end());
+    entry->contentType = mimeType(encoding.format);
     entry->etag = etag;
     entry->serverTiming = timingHeader(out, importMs);
     entry->samples = out.samplesUsed;
-    responses_.put(key, entry, entry->png.size());
+    responses_.put(key, entry, entry->bytes.size());
     produced_.put(key, true, 64);
     http::Response r = image(*entry, entry->serverTiming);
     annotate(r, logStyle, "miss", start);

@@ -17,7 +17,8 @@ class Metrics;
 class DeadlineTimer;
 
 struct CachedResponse {
-  std::string png;
+  std::string bytes;  // the encoded image
+  std::string contentType = "image/png";
   std::string etag;
   std::string serverTiming;
   int samples = 1;  // MSAA samples the image was drawn with (X-Atelier-Samples)

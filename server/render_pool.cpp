@@ -9,7 +9,7 @@
 #include <map>
 #include <tuple>
 
-#include "atelier/png.hpp"
+#include "atelier/image_format.hpp"
 #include "atelier/renderer.hpp"
 #include "atelier/styles.hpp"
 #include "metrics.hpp"
@@ -449,16 +449,17 @@ void RenderPool::renderItem(Renderer& renderer, Item& item,
   auto shared = std::make_shared<Image>(std::move(image));
   {
     std::lock_guard lock(encodeMutex_);
-    encodeQueue_.push_back([this, outcome, done = std::move(item.done), shared, images]() mutable {
+    encodeQueue_.push_back([this, outcome, done = std::move(item.done), shared, images,
+                            encoding = task.encoding]() mutable {
       const auto t = std::chrono::steady_clock::now();
       try {
-        outcome->png = encodePng(*shared);
+        outcome->encoded = encodeImage(*shared, encoding);
       } catch (const Error& e) {
         outcome->error = e;
       } catch (const std::bad_alloc&) {
-        outcome->error = Error(ErrorCode::kLimitExceeded, "PNG encoding ran out of memory");
+        outcome->error = Error(ErrorCode::kLimitExceeded, "image encoding ran out of memory");
       } catch (...) {
-        outcome->error = Error(ErrorCode::kInternal, "unknown failure in the PNG encoder");
+        outcome->error = Error(ErrorCode::kInternal, "unknown failure in the image encoder");
       }
       outcome->encodeMs = msBetween(t, std::chrono::steady_clock::now());
       shared.reset();

@@ -12,6 +12,7 @@
 
 #include "atelier/error.hpp"
 #include "atelier/gl_context.hpp"
+#include "atelier/image_format.hpp"
 #include "atelier/render_job.hpp"
 #include "atelier/scene.hpp"
 
@@ -24,7 +25,8 @@ struct RenderTask {
   int sheetColumns = 0;
   std::chrono::steady_clock::time_point deadline;  // the render stops at the next pass after it
   std::shared_ptr<const std::atomic<bool>> clientGone;  // set: drop the task if still queued
-  std::string client;  // who asked (the peer address): queued jobs are taken fairly among them
+  std::string client;      // who asked (the peer address): queued jobs are taken fairly among them
+  EncodeOptions encoding;  // the image format the encoder writes
 };
 
 // The frame memory budget (--render-memory-mb) and what it holds now / held at most.
@@ -33,7 +35,7 @@ struct FrameMemory {
 };
 
 struct RenderOutcome {
-  std::vector<std::uint8_t> png;
+  std::vector<std::uint8_t> encoded;  // the image in the task's format
   std::optional<Error> error;
   bool timedOut = false;      // still queued at its deadline: never rendered
   bool shuttingDown = false;  // still queued when the shutdown grace ran out

@@ -24,9 +24,10 @@ add_executable(atelier_unit_tests
   unit/allocation_budget_test.cpp
   unit/readback_test.cpp
   unit/styles_test.cpp
-  unit/scene_blob_test.cpp)
+  unit/scene_blob_test.cpp
+  unit/image_format_test.cpp)
 target_include_directories(atelier_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)
-target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_test_support GTest::gtest_main)
+target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_test_support GTest::gtest_main PkgConfig::WEBP)
 gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 # The HTTP side without sockets or GL (a render service that answers at once).

@@ -98,6 +98,43 @@ TEST_F(Cli, RendersAPngOfTheRequestedSize) {
   EXPECT_EQ(img.pixel(0, 0)[3], 255);
 }
 
+TEST_F(Cli, WritesTheFormatItsExtensionNamesAndStdout) {
+  const std::string knot = samplePath("knot.obj").string();
+  const fs::path png = dir / "knot.png", webp = dir / "knot.webp", jpg = dir / "knot.jpg";
+  for (const fs::path& out : {png, webp, jpg})
+    ASSERT_EQ(atelier({"render", knot, "-o", out.string(), "--size", "120x90"}).exitCode, 0);
+  const auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(bytes(png).substr(1, 3), "PNG");
+  EXPECT_EQ(bytes(webp).substr(8, 4), "WEBP");
+  EXPECT_EQ(bytes(jpg).substr(0, 2), "\xFF\xD8");
+  // -o - writes the same bytes to stdout (PNG unless --format says otherwise).
+  const ProcessResult toStdout = atelier({"render", knot, "-o", "-", "--size", "120x90"});
+  ASSERT_EQ(toStdout.exitCode, 0) << toStdout.err;
+  EXPECT_EQ(toStdout.out, bytes(png));
+  EXPECT_FALSE(fs::exists(fs::current_path() / "-")) << "a file named '-' was written";
+  const ProcessResult webpOut =
+      atelier({"render", knot, "-o", "-", "--format", "webp", "--size", "120x90"});
+  EXPECT_EQ(webpOut.out, bytes(webp));
+}
+
+TEST_F(Cli, UnknownOrConflictingFormatsAreUsageErrors) {
+  const std::string knot = samplePath("knot.obj").string();
+  const fs::path tif = dir / "knot.tif";
+  expectCleanFailure(atelier({"render", knot, "-o", tif.string()}), 2,
+                     "unknown image extension '.tif'", tif);
+  const fs::path png = dir / "knot.png";
+  expectCleanFailure(atelier({"render", knot, "-o", png.string(), "--format", "webp"}), 2,
+                     "does not match --format", png);
+  expectCleanFailure(atelier({"render", knot, "-o", png.string(), "--quality", "80"}), 2,
+                     "quality applies to webp and jpeg", png);
+  const fs::path jpg = dir / "knot.jpg";
+  expectCleanFailure(atelier({"render", knot, "-o", jpg.string(), "--quality", "0"}), 2,
+                     "out of range", jpg);
+}
+
 TEST_F(Cli, BadModelsExitThreeAndLeaveNothing) {
   const fs::path out = dir / "out.png";
   expectCleanFailure(atelier({"render", (dir / "missing.obj").string(), "-o", out.string()}), 3,

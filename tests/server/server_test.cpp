@@ -226,6 +226,38 @@ TEST(Exchange, OnlyImagesCarryValidators) {
   EXPECT_NE(failed.find("Cache-Control: no-store"), std::string::npos);
 }
 
+// The image format: named by format= (and quality=), else WebP when Accept names it, else
+// PNG; every image response says Vary: Accept, and each format has its own ETag.
+TEST(Exchange, FormatsAreNamedOrNegotiatedByAccept) {
+  const http::ServerLimits limits;
+  const auto get = [&](const std::string& query, const std::string& accept = "") {
+    return http::exchange("GET /api/v1/render?model=knot.obj&width=8&height=8&seed=5" + query +
+                              " HTTP/1.1\r\n" +
+                              (accept.empty() ? "" : "Accept: " + accept + "\r\n") + "\r\n",
+                          api(), limits);
+  };
+  const auto header = [](const std::string& response, const std::string& name) {
+    const std::size_t at = response.find("\r\n" + name + ": ");
+    if (at == std::string::npos) return std::string();
+    const std::size_t from = at + name.size() + 4;
+    return response.substr(from, response.find("\r\n", from) - from);
+  };
+  const std::string png = get("");
+  EXPECT_EQ(header(png, "Content-Type"), "image/png");
+  EXPECT_EQ(header(png, "Vary"), "Accept");
+  const std::string browser = get("", "image/avif,image/webp,*/*;q=0.8");
+  EXPECT_EQ(header(browser, "Content-Type"), "image/webp");
+  EXPECT_NE(header(browser, "ETag"), header(png, "ETag"));
+  EXPECT_EQ(header(get("", "image/webp;q=0, */*"), "Content-Type"), "image/png");
+  EXPECT_EQ(header(get("", "*/*"), "Content-Type"), "image/png");
+  // A named format wins over Accept.
+  EXPECT_EQ(header(get("&format=jpeg&quality=80", "image/webp"), "Content-Type"), "image/jpeg");
+  EXPECT_EQ(header(get("&format=png", "image/webp"), "Content-Type"), "image/png");
+  EXPECT_EQ(statusesOf(get("&format=tiff")), std::vector<int>{400});
+  EXPECT_EQ(statusesOf(get("&quality=80")), std::vector<int>{400}) << "quality without a format";
+  EXPECT_EQ(statusesOf(get("&format=webp&quality=101")), std::vector<int>{400});
+}
+
 }  // namespace
 }  // namespace atelier::test
 

@@ -1,9 +1,9 @@
 #pragma once
-// A RenderService without GL: answers every task at once with a 2x2 PNG (or, for seeds that
+// A RenderService without GL: answers every task at once with a 2x2 image (or, for seeds that
 // are multiples of 3, a render error), so the HTTP side runs in unit tests and fuzzers.
 #include <atomic>
 
-#include "atelier/png.hpp"
+#include "atelier/image_format.hpp"
 #include "render_service.hpp"
 
 namespace atelier::test {
@@ -18,7 +18,7 @@ class InstantRenders final : public server::RenderService {
     } else {
       Image image(2, 2);
       image.rgba.assign(16, static_cast<std::uint8_t>(task.job.seed));
-      out.png = encodePng(image);
+      out.encoded = encodeImage(image, task.encoding);
     }
     done(std::move(out));
     return true;

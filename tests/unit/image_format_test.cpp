@@ -1,0 +1,133 @@
+// Still formats: lossless WebP keeps every pixel (transparent ones too), lossy WebP and JPEG
+// decode close to the original, JPEG is composited on the matte, and names, extensions and
+// qualities are checked.
+#include <gtest/gtest.h>
+#include <webp/decode.h>
+
+#include <cmath>
+
+#include "atelier/error.hpp"
+#include "atelier/image_format.hpp"
+#include "atelier/png.hpp"
+
+namespace atelier {
+namespace {
+
+// Smooth gradients (what lossy codecs are for), an alpha ramp and fully transparent pixels
+// with colour under them.
+Image testImage() {
+  Image img(67, 41);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      std::uint8_t* p = img.pixel(x, y);
+      p[0] = static_cast<std::uint8_t>(x * 255 / 66);
+      p[1] = static_cast<std::uint8_t>(y * 255 / 40);
+      p[2] = static_cast<std::uint8_t>((x + y) * 255 / 106);
+      p[3] = x < 10 ? 0 : static_cast<std::uint8_t>(std::min(255, x * 8));
+    }
+  return img;
+}
+
+Image decodeWebp(const std::vector<std::uint8_t>& bytes) {
+  Image img;
+  std::uint8_t* rgba = WebPDecodeRGBA(bytes.data(), bytes.size(), &img.width, &img.height);
+  if (!rgba) return img;
+  img.rgba.assign(rgba, rgba + static_cast<std::size_t>(img.width) * img.height * 4);
+  WebPFree(rgba);
+  return img;
+}
+
+double meanAbsDifference(const Image& a, const Image& b, int channels) {
+  double sum = 0;
+  for (std::size_t i = 0; i < a.rgba.size(); i += 4)
+    for (int c = 0; c < channels; ++c) sum += std::abs(a.rgba[i + c] - b.rgba[i + c]);
+  return sum / (a.rgba.size() / 4 * channels);
+}
+
+TEST(ImageFormat, LosslessWebpDecodesToExactlyThePixels) {
+  const Image img = testImage();
+  EncodeOptions o;
+  o.format = ImageFormat::kWebp;
+  const std::vector<std::uint8_t> webp = encodeImage(img, o);
+  ASSERT_GE(webp.size(), 12u);
+  EXPECT_EQ(std::string(webp.begin() + 8, webp.begin() + 12), "WEBP");
+  const Image back = decodeWebp(webp);
+  ASSERT_EQ(back.width, img.width);
+  ASSERT_EQ(back.height, img.height);
+  EXPECT_EQ(back.rgba, img.rgba) << "lossless WebP changed pixels (the colour under alpha 0?)";
+  // ...and so the same pixels as the PNG.
+  EXPECT_EQ(decodeImage(encodePng(img)).rgba, back.rgba);
+}
+
+TEST(ImageFormat, LossyWebpIsCloseAndSmallerAtLowQuality) {
+  Image img = testImage();
+  for (std::size_t i = 3; i < img.rgba.size(); i += 4) img.rgba[i] = 255;
+  EncodeOptions o;
+  o.format = ImageFormat::kWebp;
+  o.quality = 90;
+  const Image back = decodeWebp(encodeImage(img, o));
+  ASSERT_EQ(back.width, img.width);
+  EXPECT_LT(meanAbsDifference(img, back, 3), 6.0);  // q90: a few levels on smooth gradients
+  o.quality = 10;
+  const auto low = encodeImage(img, o);
+  o.quality = 95;
+  EXPECT_LT(low.size(), encodeImage(img, o).size());
+}
+
+TEST(ImageFormat, JpegIsCompositedOnTheMatte) {
+  const Image img = testImage();
+  EncodeOptions o;
+  o.format = ImageFormat::kJpeg;
+  o.quality = 95;
+  o.matte = {32, 64, 128};
+  const std::vector<std::uint8_t> jpeg = encodeImage(img, o);
+  ASSERT_GE(jpeg.size(), 3u);
+  EXPECT_EQ(jpeg[0], 0xFF);
+  EXPECT_EQ(jpeg[1], 0xD8);
+  const Image back = decodeImage(jpeg);
+  ASSERT_EQ(back.width, img.width);
+  // The reference: the image over the matte, opaque.
+  Image composited = img;
+  for (std::size_t i = 0; i < composited.rgba.size(); i += 4) {
+    const int a = img.rgba[i + 3];
+    for (int c = 0; c < 3; ++c)
+      composited.rgba[i + c] =
+          static_cast<std::uint8_t>((img.rgba[i + c] * a + o.matte[c] * (255 - a) + 127) / 255);
+    composited.rgba[i + 3] = 255;
+  }
+  EXPECT_LT(meanAbsDifference(composited, back, 3), 6.0);  // q95 on gradients
+  EXPECT_NEAR(back.pixel(2, 20)[2], 128, 8) << "transparent pixels show the matte";
+}
+
+TEST(ImageFormat, NamesExtensionsAndQualities) {
+  EXPECT_EQ(imageFormatNamed("WebP"), ImageFormat::kWebp);
+  EXPECT_EQ(imageFormatNamed("jpg"), ImageFormat::kJpeg);
+  EXPECT_EQ(imageFormatOfPath("a/b.JPEG"), ImageFormat::kJpeg);
+  EXPECT_EQ(imageFormatOfPath("x.png"), ImageFormat::kPng);
+  EXPECT_THROW(imageFormatNamed("tiff"), Error);
+  try {
+    imageFormatOfPath("out.tif");
+    ADD_FAILURE() << "an unknown extension was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    EXPECT_EQ(e.field(), "output");
+    EXPECT_NE(std::string(e.what()).find("'.tif'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(imageFormatOfPath("noextension"), Error);
+  EncodeOptions o;
+  o.quality = 50;
+  EXPECT_THROW(validateEncodeOptions(o), Error) << "quality means nothing for PNG";
+  o.format = ImageFormat::kJpeg;
+  EXPECT_NO_THROW(validateEncodeOptions(o));
+  o.quality = 0;
+  EXPECT_THROW(validateEncodeOptions(o), Error);
+  o.format = ImageFormat::kWebp;
+  EXPECT_NO_THROW(validateEncodeOptions(o));
+  o.quality = 101;
+  EXPECT_THROW(validateEncodeOptions(o), Error);
+  EXPECT_STREQ(mimeType(ImageFormat::kWebp), "image/webp");
+  EXPECT_STREQ(fileExtension(ImageFormat::kJpeg), "jpg");
+}
+
+}  // namespace
+}  // namespace atelier
