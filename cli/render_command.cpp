@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "atelier/camera.hpp"
 #include "atelier/clock.hpp"
 #include "atelier/error.hpp"
 #include "atelier/gl_context.hpp"
@@ -43,6 +44,8 @@ struct RenderOptions {
   int gpu = -1;
   int pngLevel = PngOptions{}.compressionLevel;
   std::string format;  // empty: from the output's extension (PNG for stdout)
+  std::string fit = "box";
+  std::string view;  // a named view, instead of --azimuth/--elevation
   int quality = -1;
   bool timings = false;
   bool quiet = false;
@@ -133,6 +136,14 @@ RenderJob buildJob(const RenderOptions& o) {
   parseSize(o.size, job.width, job.height);
   job.background = parseBackground(o.background);
   job.camera.distanceIsAbsolute = o.absoluteDistance;
+  if (o.fit != "box" && o.fit != "sphere")
+    throw Error(ErrorCode::kInvalidArgument, "--fit must be box or sphere, got '" + o.fit + "'");
+  job.camera.fit = o.fit == "box" ? CameraSpec::Fit::kBox : CameraSpec::Fit::kSphere;
+  if (!o.view.empty()) {
+    const NamedView v = namedView(o.view, "view");
+    job.camera.azimuth = v.azimuth;
+    job.camera.elevation = v.elevation;
+  }
   if (!o.eye.empty()) job.camera.eye = parseVec3(o.eye);
   if (!o.target.empty()) job.camera.target = parseVec3(o.target);
   if (!o.up.empty()) job.camera.up = parseVec3(o.up);
@@ -249,10 +260,21 @@ Run addRenderCommand(CLI::App& app) {
   cmd->add_option("--size", o->size,
                   "Image size WIDTHxHEIGHT (max 8192 a side; per cell with --sheet)")
       ->capture_default_str();
+  CLI::Option* view = cmd->add_option(
+      "--view", o->view, "Named view: front, back, left, right, top, bottom, iso, iso-back");
   cmd->add_option("--azimuth", o->job.camera.azimuth,
                   "Orbit azimuth, degrees (0 = front, +90 = right side)")
+      ->excludes(view)
       ->capture_default_str();
   cmd->add_option("--elevation", o->job.camera.elevation, "Orbit elevation, degrees in [-90, 90]")
+      ->excludes(view)
+      ->capture_default_str();
+  cmd->add_option("--fit", o->fit,
+                  "box: the model's projected extent fills the image up to --margin (stills); "
+                  "sphere: its bounding sphere fits (the same scale from every side)")
+      ->capture_default_str();
+  cmd->add_option("--margin", o->job.camera.margin,
+                  "With --fit box: margin on each side, fraction of the image in [0, 0.45]")
       ->capture_default_str();
   cmd->add_option("--distance", o->job.camera.distance,
                   "Distance: multiple of the framing distance (1 = model fits)")

@@ -144,6 +144,10 @@ constexpr QueryField kQueryFields[] = {
     {"light_elevation", Kind::kNumber, "light", "elevation"},
     {"light_intensity", Kind::kNumber, "light", "intensity"},
     {"ambient", Kind::kNumber, "light", "ambient"},
+    {"fit", Kind::kText, "camera", "fit"},
+    {"margin", Kind::kNumber, "camera", "margin"},
+    {"view", Kind::kText, "camera", "view"},
+    {"orbit", Kind::kText, "camera", "orbit"},
 };
 
 }  // namespace

@@ -105,7 +105,8 @@ function job(preview) {
   const j = {
     model: $('model').value,
     style: preset ? preset.name : style.name,
-    camera: { ...state.camera },
+    // Orbiting keeps the bounding-sphere framing: the box fit would zoom with every turn.
+    camera: { ...state.camera, fit: 'sphere' },
     width: Math.max(16, Math.round(width * scale)),
     height: Math.max(16, Math.round(height * scale)),
     background: $('transparent').checked ? 'transparent' : $('background').value,

@@ -1,5 +1,11 @@
 #include "atelier/job_json.hpp"
 
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <vector>
+
+#include "atelier/camera.hpp"
 #include "atelier/error.hpp"
 #include "atelier/param_json.hpp"
 #include "atelier/styles.hpp"
@@ -46,6 +52,49 @@ void checkKeys(const json& obj, const std::string& where,
   }
 }
 
+// model-viewer's camera-orbit: "THETA PHI RADIUS" (each may be "auto" or left off): theta the
+// azimuth and phi the angle from straight above, in deg or rad; radius a percentage of the
+// framing distance or metres (model units).
+void applyOrbit(const std::string& text, CameraSpec& camera) {
+  const std::string field = "camera.orbit";
+  std::istringstream in(text);
+  std::vector<std::string> parts;
+  for (std::string part; in >> part;) parts.push_back(part);
+  if (parts.empty() || parts.size() > 3)
+    bad(field, "must be \"THETA PHI RADIUS\" (camera-orbit, e.g. \"30deg 75deg 105%\")");
+  const auto value = [&](const std::string& part, std::initializer_list<const char*> units,
+                         std::string& unit) {
+    for (const char* u : units) {
+      const std::string suffix(u);
+      if (part.size() > suffix.size() &&
+          part.compare(part.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        const std::string number = part.substr(0, part.size() - suffix.size());
+        char* end = nullptr;
+        const double v = std::strtod(number.c_str(), &end);
+        if (end == number.c_str() || *end != '\0' || !std::isfinite(v))
+          bad(field, "has a malformed number '" + part + "'");
+        unit = suffix;
+        return v;
+      }
+    }
+    bad(field, "'" + part + "' needs a unit (" + std::string(*units.begin()) + ", ...)");
+  };
+  std::string unit;
+  if (parts.size() > 0 && parts[0] != "auto") {
+    const double v = value(parts[0], {"deg", "rad"}, unit);
+    camera.azimuth = unit == "rad" ? v * 180.0 / M_PI : v;
+  }
+  if (parts.size() > 1 && parts[1] != "auto") {
+    const double v = value(parts[1], {"deg", "rad"}, unit);
+    camera.elevation = 90.0 - (unit == "rad" ? v * 180.0 / M_PI : v);
+  }
+  if (parts.size() > 2 && parts[2] != "auto") {
+    const double v = value(parts[2], {"%", "m"}, unit);
+    camera.distance = unit == "%" ? v / 100.0 : v;
+    camera.distanceIsAbsolute = unit == "m";
+  }
+}
+
 json vecJson(const glm::dvec3& v) {
   return json::array({v.x, v.y, v.z});
 }
@@ -79,8 +128,8 @@ RenderJob jobFromJson(const json& d) {
     const json& c = d["camera"];
     if (!c.is_object()) bad("camera", "must be an object");
     checkKeys(c, "camera.",
-              {"azimuth", "elevation", "distance", "absolute_distance", "fov", "ortho", "eye",
-               "target", "up"});
+              {"azimuth", "elevation", "distance", "absolute_distance", "fov", "ortho", "fit",
+               "margin", "view", "orbit", "eye", "target", "up"});
     if (c.contains("azimuth")) job.camera.azimuth = number(c["azimuth"], "camera.azimuth");
     if (c.contains("elevation")) job.camera.elevation = number(c["elevation"], "camera.elevation");
     if (c.contains("distance")) job.camera.distance = number(c["distance"], "camera.distance");
@@ -90,6 +139,28 @@ RenderJob jobFromJson(const json& d) {
       job.camera.distanceIsAbsolute = c["absolute_distance"].get<bool>();
     }
     if (c.contains("fov")) job.camera.fov = number(c["fov"], "camera.fov");
+    if (c.contains("fit")) {
+      const std::string fit = c["fit"].is_string() ? c["fit"].get<std::string>() : "";
+      if (fit != "box" && fit != "sphere") bad("camera.fit", "must be \"box\" or \"sphere\"");
+      job.camera.fit = fit == "box" ? CameraSpec::Fit::kBox : CameraSpec::Fit::kSphere;
+    }
+    if (c.contains("margin")) job.camera.margin = number(c["margin"], "camera.margin");
+    // A named view or a camera-orbit sets the angles: together with them they would conflict.
+    const int angleSources = c.contains("view") + c.contains("orbit") +
+                             (c.contains("azimuth") || c.contains("elevation"));
+    if (angleSources > 1)
+      bad(c.contains("view") ? "camera.view" : "camera.orbit",
+          "cannot be combined with azimuth/elevation, view or orbit");
+    if (c.contains("view")) {
+      if (!c["view"].is_string()) bad("camera.view", "must be a view name");
+      const NamedView v = namedView(c["view"].get<std::string>(), "camera.view");
+      job.camera.azimuth = v.azimuth;
+      job.camera.elevation = v.elevation;
+    }
+    if (c.contains("orbit")) {
+      if (!c["orbit"].is_string()) bad("camera.orbit", "must be a camera-orbit string");
+      applyOrbit(c["orbit"].get<std::string>(), job.camera);
+    }
     if (c.contains("ortho")) {
       if (!c["ortho"].is_boolean()) bad("camera.ortho", "must be true or false");
       job.camera.orthographic = c["ortho"].get<bool>();
@@ -132,9 +203,14 @@ json canonicalJob(const RenderJob& job) {
   json params = json::object();
   for (const auto& [k, v] : style.params.values) params[k] = paramValueToJson(v);
   const CameraSpec& c = job.camera;
-  json camera = {{"azimuth", c.azimuth},   {"elevation", c.elevation},
-                 {"distance", c.distance}, {"absolute_distance", c.distanceIsAbsolute},
-                 {"fov", c.fov},           {"ortho", c.orthographic},
+  json camera = {{"azimuth", c.azimuth},
+                 {"elevation", c.elevation},
+                 {"distance", c.distance},
+                 {"absolute_distance", c.distanceIsAbsolute},
+                 {"fov", c.fov},
+                 {"ortho", c.orthographic},
+                 {"fit", c.fit == CameraSpec::Fit::kBox ? "box" : "sphere"},
+                 {"margin", c.margin},
                  {"up", vecJson(c.up)}};
   if (c.eye) camera["eye"] = vecJson(*c.eye);
   if (c.target) camera["target"] = vecJson(*c.target);

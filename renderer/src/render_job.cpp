@@ -60,6 +60,7 @@ void validateJob(const RenderJob& job) {
   checkRange("fov", "camera.fov", job.camera.fov, 1.0, 150.0);
   checkRange("elevation", "camera.elevation", job.camera.elevation, -90.0, 90.0);
   checkRange("azimuth", "camera.azimuth", job.camera.azimuth, -3600.0, 3600.0);
+  checkRange("margin", "camera.margin", job.camera.margin, 0.0, 0.45);
   if (!(job.camera.distance > 0.0) || !std::isfinite(job.camera.distance))
     invalid("distance must be a finite number > 0", "camera.distance");
 }

@@ -605,7 +605,7 @@ RenderResult Renderer::render(const Scene& scene, const RenderJob& job,
   const GpuScene& gpu = impl_->upload(scene, result.timings);
   const int samples = std::clamp(job.samples, 1, std::max(1, impl_->context.info().maxSamples));
   const View view =
-      computeView(job.camera, job.light, scene.bounds, static_cast<double>(job.width) / job.height);
+      computeView(job.camera, job.light, scene, static_cast<double>(job.width) / job.height);
 
   const auto drawStart = std::chrono::steady_clock::now();
   for (PooledTexture& p : impl_->pool) p.busy = false;

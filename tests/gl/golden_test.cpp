@@ -25,6 +25,8 @@ RenderJob job(int w, int h, double azimuth, double elevation) {
   j.height = h;
   j.camera.azimuth = azimuth;
   j.camera.elevation = elevation;
+  // The reviewed images were framed on the bounding sphere; the box fit has its own tests.
+  j.camera.fit = CameraSpec::Fit::kSphere;
   return j;
 }
 

@@ -1,11 +1,14 @@
 // Properties of renders that must hold on any driver: transparency, MSAA, textures, framing.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "atelier/camera.hpp"
 #include "atelier/error.hpp"
 #include "atelier/png.hpp"
+#include "atelier/scene.hpp"
 #include "gl_test_environment.hpp"
 #include "image_compare.hpp"
 #include "test_paths.hpp"
@@ -184,6 +187,62 @@ TEST(Limits, LargestSideRendersAndBadJobsAreRejected) {
   expectError(bad, ErrorCode::kInvalidArgument);
   // The renderer still works after errors.
   EXPECT_EQ(renderSample("knot.obj", smallJob()).image.width, 160);
+}
+
+}  // namespace
+}  // namespace atelier::test
+
+namespace atelier::test {
+namespace {
+
+// Box fit on real corpus models: whatever the view and aspect, the drawn pixels stay inside the
+// margin and reach it on the tighter axis (both sides, centred), so thumbnails fill the frame.
+TEST(Framing, BoxFitReachesTheMarginOnCorpusModels) {
+  const std::string corpus = "/usr/share/assimp/models/";
+  const std::vector<std::string> models = {"OBJ/spider.obj", "PLY/Wuson.ply",
+                                           "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb",
+                                           "Collada/duck.dae"};
+  for (const std::string& model : models) {
+    if (!std::filesystem::exists(corpus + model)) GTEST_SKIP() << "assimp-testmodels missing";
+    const auto scene = loadScene(corpus + model);
+    for (const char* view : {"front", "iso", "top", "left"})
+      for (const auto& [w, h] : {std::pair{240, 160}, std::pair{160, 240}}) {
+        RenderJob j;
+        j.width = w;
+        j.height = h;
+        j.samples = 1;
+        j.background.transparent = true;
+        j.camera.azimuth = namedView(view).azimuth;
+        j.camera.elevation = namedView(view).elevation;
+        j.camera.margin = 0.05;
+        const Image img = sharedRenderer().render(*scene, j).image;
+        int x0 = w, x1 = -1, y0 = h, y1 = -1;
+        for (int y = 0; y < h; ++y)
+          for (int x = 0; x < w; ++x)
+            if (img.pixel(x, y)[3] > 0) {
+              x0 = std::min(x0, x), x1 = std::max(x1, x);
+              y0 = std::min(y0, y), y1 = std::max(y1, y);
+            }
+        ASSERT_GE(x1, 0) << model << " " << view << ": nothing drawn";
+        // Gaps to the edges, left/right and top/bottom, against the margin in pixels.
+        const double mx = 0.05 * w, my = 0.05 * h;
+        const double gaps[4] = {double(x0), double(w - 1 - x1), double(y0), double(h - 1 - y1)};
+        const std::string where = model + " " + view + " " + std::to_string(w) + "x" +
+                                  std::to_string(h) + ": gaps " + std::to_string(x0) + " " +
+                                  std::to_string(w - 1 - x1) + " " + std::to_string(y0) + " " +
+                                  std::to_string(h - 1 - y1);
+        // Nothing inside the margin (a pixel of rasterisation slack).
+        EXPECT_GE(gaps[0], mx - 1.5) << where;
+        EXPECT_GE(gaps[1], mx - 1.5) << where;
+        EXPECT_GE(gaps[2], my - 1.5) << where;
+        EXPECT_GE(gaps[3], my - 1.5) << where;
+        // The tighter axis touches it on both sides: 3 px, as perspective centring is a few
+        // rounds of an estimate and the silhouette's extreme vertex may fall between pixels.
+        const bool xTouches = gaps[0] <= mx + 3 && gaps[1] <= mx + 3;
+        const bool yTouches = gaps[2] <= my + 3 && gaps[3] <= my + 3;
+        EXPECT_TRUE(xTouches || yTouches) << where << " (margin " << mx << " x " << my << ")";
+      }
+  }
 }
 
 }  // namespace

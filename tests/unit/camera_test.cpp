@@ -162,5 +162,69 @@ TEST(Camera, KeyLightIsRelativeToTheCamera) {
   EXPECT_GT(v.lightDirView.z, 0);  // in front, whatever the orbit
 }
 
+// Named views look from where they say: front from +Z (glTF's front), right from +X, top from
+// +Y, iso from the front-right above.
+TEST(NamedViews, LookFromWhereTheySay) {
+  Bounds b;
+  b.center = {1, 2, 3};
+  b.radius = 1;
+  const auto eyeOf = [&](const char* name) {
+    CameraSpec c;
+    c.azimuth = namedView(name).azimuth;
+    c.elevation = namedView(name).elevation;
+    return computeView(c, LightSpec{}, b, 1.0).eye - b.center;
+  };
+  const glm::dvec3 front = eyeOf("front"), right = eyeOf("right"), top = eyeOf("top"),
+                   iso = eyeOf("iso"), back = eyeOf("back"), left = eyeOf("left");
+  EXPECT_GT(front.z, 0.99 * glm::length(front));
+  EXPECT_LT(back.z, -0.99 * glm::length(back));
+  EXPECT_GT(right.x, 0.99 * glm::length(right));
+  EXPECT_LT(left.x, -0.99 * glm::length(left));
+  EXPECT_GT(top.y, 0.99 * glm::length(top));
+  EXPECT_GT(iso.x, 0);
+  EXPECT_GT(iso.z, 0);
+  EXPECT_NEAR(iso.x, iso.z, 1e-9);
+  EXPECT_NEAR(iso.y / glm::length(iso), 1 / std::sqrt(3.0), 1e-4);  // the isometric diagonal
+  EXPECT_EQ(namedViews().size(), 8u);
+  try {
+    namedView("diagonal");
+    ADD_FAILURE() << "an unknown view was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("iso-back"), std::string::npos) << "names the views";
+  }
+}
+
+// The box fit on a flat, wide scene: centred on its extent (not the bounding-sphere centre)
+// and closer than the sphere fit, which leaves room for any view.
+TEST(BoxFit, FramesTheExtentNotTheSphere) {
+  auto scene = std::make_shared<Scene>();
+  Mesh mesh;
+  for (const glm::vec3 p :
+       {glm::vec3(-2, 0, 0), glm::vec3(2, 0, 0), glm::vec3(2, 0.5f, 0), glm::vec3(-2, 0.5f, 0)})
+    mesh.vertices.push_back(Vertex{p});
+  mesh.indices = {0, 1, 2, 0, 2, 3};
+  scene->meshes.push_back(mesh);
+  scene->instances.push_back(Instance{});
+  scene->materials.push_back(Material{});
+  scene->bounds.center = {0, 0.25, 0};
+  scene->bounds.radius = 2.02;
+  CameraSpec c;
+  c.azimuth = 0;
+  c.elevation = 0;
+  c.margin = 0.1;
+  const View box = computeView(c, LightSpec{}, *scene, 2.0);
+  c.fit = CameraSpec::Fit::kSphere;
+  const View sphere = computeView(c, LightSpec{}, *scene, 2.0);
+  EXPECT_LT(glm::length(box.eye - glm::dvec3(0, 0.25, 0)),
+            0.8 * glm::length(sphere.eye - glm::dvec3(0, 0.25, 0)));
+  // The quad's corners land at the margin on x (the tighter axis at aspect 2): +-0.8 in NDC.
+  const glm::dmat4 m = box.projection * box.view;
+  for (const glm::dvec3 corner : {glm::dvec3(-2, 0, 0), glm::dvec3(2, 0.5, 0)}) {
+    const glm::dvec4 clip = m * glm::dvec4(corner, 1);
+    EXPECT_NEAR(std::abs(clip.x / clip.w), 0.8, 1e-6);
+    EXPECT_LE(std::abs(clip.y / clip.w), 0.8 + 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace atelier

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "atelier/error.hpp"
+#include "atelier/job_json.hpp"
 #include "atelier/render_job.hpp"
 
 namespace atelier {
@@ -78,6 +81,38 @@ TEST(ValidateJob, NamesTheFieldAndRange) {
   job = {};
   job.camera.distance = -1;
   EXPECT_NE(invalidMessage([&] { validateJob(job); }).find("distance"), std::string::npos);
+}
+
+TEST(JobJson, ViewsOrbitsAndFitsOfTheCamera) {
+  using nlohmann::json;
+  RenderJob j = jobFromJson(json{{"model", "m"}, {"camera", {{"view", "top"}, {"fit", "sphere"}}}});
+  EXPECT_NEAR(j.camera.elevation, 89.9, 1e-9);
+  EXPECT_EQ(j.camera.fit, CameraSpec::Fit::kSphere);
+  EXPECT_EQ(jobFromJson(json{{"model", "m"}}).camera.fit, CameraSpec::Fit::kBox);
+  // model-viewer's camera-orbit: theta, phi from straight above, radius.
+  j = jobFromJson(json{{"model", "m"}, {"camera", {{"orbit", "30deg 75deg 150%"}}}});
+  EXPECT_DOUBLE_EQ(j.camera.azimuth, 30);
+  EXPECT_DOUBLE_EQ(j.camera.elevation, 15);
+  EXPECT_DOUBLE_EQ(j.camera.distance, 1.5);
+  j = jobFromJson(json{{"model", "m"}, {"camera", {{"orbit", "0.5rad auto 3m"}}}});
+  EXPECT_NEAR(j.camera.azimuth, 28.6479, 1e-3);
+  EXPECT_TRUE(j.camera.distanceIsAbsolute);
+  const auto fieldOf = [](const json& camera) {
+    try {
+      jobFromJson(json{{"model", "m"}, {"camera", camera}});
+    } catch (const Error& e) {
+      return e.field();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(fieldOf({{"view", "top"}, {"azimuth", 10}}), "camera.view");
+  EXPECT_EQ(fieldOf({{"view", "sideways"}}), "camera.view");
+  EXPECT_EQ(fieldOf({{"orbit", "30 75"}}), "camera.orbit") << "units are required";
+  EXPECT_EQ(fieldOf({{"orbit", "30deg 75deg 105% 9"}}), "camera.orbit");
+  EXPECT_EQ(fieldOf({{"fit", "cover"}}), "camera.fit");
+  EXPECT_EQ(fieldOf({{"margin", 0.6}}), "camera.margin");
+  // The canonical job keeps the fit: box and sphere images are different jobs.
+  EXPECT_EQ(canonicalJob(jobFromJson(json{{"model", "m"}}))["camera"]["fit"], "box");
 }
 
 }  // namespace
