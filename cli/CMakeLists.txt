@@ -1,9 +1,14 @@
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 # atelier-bin is the program; `atelier` (launcher.c) starts it with huge pages for malloc.
+# The batch's plan (globs, templates, shards, hashes): pure, unit-tested without GL.
+add_library(atelier_batch_plan STATIC batch/batch_plan.cpp)
+target_include_directories(atelier_batch_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(atelier_batch_plan PUBLIC atelier_core nlohmann_json::nlohmann_json)
+
 add_executable(atelier-bin main.cpp render_command.cpp info_command.cpp styles_command.cpp
-                           serve_command.cpp)
-target_link_libraries(atelier-bin PRIVATE atelier_server atelier_renderer CLI11::CLI11
-                                          nlohmann_json::nlohmann_json)
+                           serve_command.cpp batch_command.cpp batch/batch_runner.cpp)
+target_link_libraries(atelier-bin PRIVATE atelier_server atelier_renderer atelier_batch_plan
+                                          CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(atelier launcher.c)
 # Static and without the project's sanitizer flags: it must start in about a millisecond.

@@ -13,5 +13,6 @@ Run addRenderCommand(CLI::App& app);
 Run addInfoCommand(CLI::App& app);
 Run addStylesCommand(CLI::App& app);
 Run addServeCommand(CLI::App& app);
+Run addBatchCommand(CLI::App& app);
 
 }  // namespace atelier::cli

@@ -12,6 +12,8 @@ enum ExitCode : int {
   kExitNoGl = 4,          // no usable EGL/OpenGL 3.3 driver
   kExitLimit = 5,         // size, samples or triangles beyond a limit
   kExitIo = 6,            // the output file cannot be written
+  kExitSomeFailed = 7,    // batch: it ran to the end, but some jobs failed (see the report)
+  kExitInterrupted = 130,  // batch: stopped by SIGINT/SIGTERM after the images in flight
 };
 
 inline int exitCodeFor(ErrorCode code) {

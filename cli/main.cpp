@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   const Run info = addInfoCommand(app);
   const Run styles = addStylesCommand(app);
   const Run serve = addServeCommand(app);
+  const Run batch = addBatchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
     }
     if (app.got_subcommand("styles")) return styles();
     if (app.got_subcommand("serve")) return serve();
+    if (app.got_subcommand("batch")) return batch();
     return info();
   } catch (const atelier::Error& e) {
     std::fprintf(stderr, "atelier: error: %s\n", e.what());

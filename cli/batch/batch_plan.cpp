@@ -1,0 +1,276 @@
+#include "batch_plan.hpp"
+
+#include <fnmatch.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <set>
+#include <sstream>
+
+#include "atelier/camera.hpp"
+#include "atelier/error.hpp"
+#include "atelier/job_json.hpp"
+#include "atelier/styles.hpp"
+
+namespace atelier::batch {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void invalid(const std::string& message, const std::string& field) {
+  throw Error(ErrorCode::kInvalidArgument, message, field);
+}
+
+bool hasWildcard(const std::string& s) {
+  return s.find_first_of("*?[") != std::string::npos;
+}
+
+std::vector<std::string> segments(const std::string& path) {
+  std::vector<std::string> out;
+  std::stringstream in(path);
+  for (std::string part; std::getline(in, part, '/');)
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
+// Matches path segments against pattern segments; "**" takes zero or more segments.
+bool matchSegments(const std::vector<std::string>& pat, std::size_t p,
+                   const std::vector<std::string>& name, std::size_t n) {
+  if (p == pat.size()) return n == name.size();
+  if (pat[p] == "**") {
+    for (std::size_t skip = n; skip <= name.size(); ++skip)
+      if (matchSegments(pat, p + 1, name, skip)) return true;
+    return false;
+  }
+  return n < name.size() && fnmatch(pat[p].c_str(), name[n].c_str(), FNM_PERIOD) == 0 &&
+         matchSegments(pat, p + 1, name, n + 1);
+}
+
+std::string formatNumber(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// FNV-1a, 64 bits: stable across machines and runs (std::hash is not).
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+}  // namespace
+
+std::vector<fs::path> expandGlob(const std::string& pattern, fs::path& root) {
+  const bool absolute = !pattern.empty() && pattern[0] == '/';
+  const std::vector<std::string> parts = segments(pattern);
+  std::size_t fixed = 0;
+  while (fixed < parts.size() && !hasWildcard(parts[fixed])) ++fixed;
+  root = absolute ? fs::path("/") : fs::path(".");
+  for (std::size_t i = 0; i < fixed && i + 1 < parts.size(); ++i) root /= parts[i];
+  std::vector<fs::path> out;
+  if (fixed == parts.size()) {  // no wildcard: one file
+    const fs::path file(pattern);
+    root = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+    if (fs::is_regular_file(file)) out.push_back(file);
+  } else {
+    const std::vector<std::string> rest(parts.begin() + static_cast<long>(fixed), parts.end());
+    std::error_code ec;
+    for (fs::recursive_directory_iterator
+             it(root, fs::directory_options::skip_permission_denied, ec),
+         end;
+         !ec && it != end; it.increment(ec)) {
+      if (!it->is_regular_file()) continue;
+      const std::vector<std::string> rel = segments(fs::relative(it->path(), root).string());
+      if (matchSegments(rest, 0, rel, 0)) out.push_back(it->path());
+    }
+  }
+  std::sort(out.begin(), out.end());
+  if (out.empty()) invalid("no model file matches '" + pattern + "'", "models");
+  return out;
+}
+
+std::string expandTemplate(const std::string& pattern,
+                           const std::map<std::string, std::string>& values) {
+  std::string out;
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] != '{') {
+      out += pattern[i];
+      continue;
+    }
+    const std::size_t close = pattern.find('}', i);
+    if (close == std::string::npos) invalid("unclosed '{' in the output template", "output");
+    std::string name = pattern.substr(i + 1, close - i - 1);
+    int width = 0;
+    if (const std::size_t colon = name.find(':'); colon != std::string::npos) {
+      const std::string spec = name.substr(colon + 1);
+      if (spec.size() < 2 || spec[0] != '0' ||
+          spec.find_first_not_of("0123456789") != std::string::npos)
+        invalid("'{" + name + "}': the format after ':' must be 0N (zero-padded digits)", "output");
+      width = std::stoi(spec.substr(1));
+      name = name.substr(0, colon);
+    }
+    const auto found = values.find(name);
+    if (found == values.end()) {
+      std::string known;
+      for (const auto& [k, v] : values) known += (known.empty() ? "" : ", ") + ("{" + k + "}");
+      invalid("unknown placeholder '{" + name + "}' in the output template (" + known + ")",
+              "output");
+    }
+    std::string value = found->second;
+    if (width > 0 && static_cast<int>(value.size()) < width)
+      value.insert(0, static_cast<std::size_t>(width) - value.size(), '0');
+    out += value;
+    i = close;
+  }
+  return out;
+}
+
+std::vector<BatchJob> planCartesian(const CartesianSpec& spec) {
+  if (spec.modelGlobs.empty()) invalid("--models is required (or a manifest)", "models");
+  if (spec.outputTemplate.empty()) invalid("-o/--output is required (a template)", "output");
+  const std::vector<std::string> styles =
+      spec.styles.empty() ? std::vector<std::string>{spec.base.style} : spec.styles;
+  for (const std::string& s : styles) resolveStyle(s, spec.base.params);  // unknown: fail now
+  std::vector<std::string> views = spec.views;
+  if (views.empty()) views.push_back("");
+  for (const std::string& v : views)
+    if (!v.empty()) namedView(v, "views");
+  std::vector<BatchJob> jobs;
+  std::set<fs::path> seen;
+  for (const std::string& pattern : spec.modelGlobs) {
+    fs::path root;
+    for (const fs::path& model : expandGlob(pattern, root)) {
+      if (!seen.insert(fs::weakly_canonical(model)).second) continue;  // two globs, one file
+      fs::path rel = fs::relative(model, root);
+      const std::string key = (rel.parent_path() / rel.stem()).generic_string();
+      for (const std::string& style : styles)
+        for (const std::string& view : views) {
+          BatchJob b;
+          b.index = jobs.size();
+          b.model = model;
+          b.modelKey = key;
+          b.view = view;
+          b.job = spec.base;
+          b.job.model = model.string();
+          b.job.style = style;
+          if (!view.empty()) {
+            const NamedView v = namedView(view, "views");
+            b.job.camera.azimuth = v.azimuth;
+            b.job.camera.elevation = v.elevation;
+          }
+          const std::string ext = spec.format.empty()
+                                      ? std::string("png")
+                                      : fileExtension(imageFormatNamed(spec.format, "format"));
+          const std::map<std::string, std::string> values = {
+              {"model", key},
+              {"name", model.stem().string()},
+              {"style", style},
+              {"view", view.empty() ? "default" : view},
+              {"azimuth", formatNumber(b.job.camera.azimuth)},
+              {"width", std::to_string(b.job.width)},
+              {"height", std::to_string(b.job.height)},
+              {"seed", std::to_string(b.job.seed)},
+              {"ext", ext},
+              {"index", std::to_string(b.index)}};
+          b.output = expandTemplate(spec.outputTemplate, values);
+          b.encoding.format = spec.format.empty() ? imageFormatOfPath(b.output)
+                                                  : imageFormatNamed(spec.format, "format");
+          b.encoding.quality = spec.quality;
+          b.encoding.matte = matteOf(b.job.background);
+          validateEncodeOptions(b.encoding);
+          jobs.push_back(std::move(b));
+        }
+    }
+  }
+  validateJob(jobs.front().job);
+  checkCollisions(jobs);
+  return jobs;
+}
+
+std::vector<BatchJob> planManifest(std::istream& in, const fs::path& baseDir) {
+  std::vector<BatchJob> jobs;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string where = "manifest line " + std::to_string(number);
+    try {
+      nlohmann::json doc = nlohmann::json::parse(line);
+      if (!doc.is_object()) invalid("must be a JSON object", "");
+      if (!doc.contains("output") || !doc["output"].is_string())
+        invalid("needs \"output\": a path", "output");
+      BatchJob b;
+      b.index = jobs.size();
+      b.output = doc["output"].get<std::string>();
+      if (b.output.is_relative()) b.output = baseDir / b.output;
+      std::string format;
+      if (doc.contains("format")) {
+        if (!doc["format"].is_string()) invalid("format must be png, webp or jpeg", "format");
+        format = doc["format"].get<std::string>();
+      }
+      if (doc.contains("quality")) {
+        if (!doc["quality"].is_number_integer()) invalid("quality must be an integer", "quality");
+        b.encoding.quality = doc["quality"].get<int>();
+      }
+      for (const char* k : {"output", "format", "quality"}) doc.erase(k);
+      b.job = jobFromJson(doc);
+      if (b.job.model.empty()) invalid("needs \"model\"", "model");
+      b.model = fs::path(b.job.model).is_relative() ? baseDir / b.job.model : fs::path(b.job.model);
+      b.job.model = b.model.string();
+      b.modelKey = fs::path(b.job.model).lexically_normal().generic_string();
+      b.encoding.format =
+          format.empty() ? imageFormatOfPath(b.output) : imageFormatNamed(format, "format");
+      b.encoding.matte = matteOf(b.job.background);
+      validateEncodeOptions(b.encoding);
+      resolveStyle(b.job.style, b.job.params);
+      jobs.push_back(std::move(b));
+    } catch (const nlohmann::json::exception& e) {
+      invalid(where + ": not valid JSON (" + e.what() + ")", "manifest");
+    } catch (const Error& e) {
+      throw Error(e.code(), where + ": " + e.what(), e.field());
+    }
+  }
+  if (jobs.empty()) invalid("the manifest has no jobs", "manifest");
+  checkCollisions(jobs);
+  return jobs;
+}
+
+void checkCollisions(const std::vector<BatchJob>& jobs) {
+  std::map<std::string, std::size_t> owner;
+  for (const BatchJob& b : jobs) {
+    const std::string key = fs::absolute(b.output).lexically_normal().string();
+    const auto [it, fresh] = owner.emplace(key, b.index);
+    if (!fresh)
+      invalid("jobs " + std::to_string(it->second) + " and " + std::to_string(b.index) +
+                  " would both write " + b.output.string() +
+                  " (add {style}, {view} or {model} to the output template)",
+              "output");
+  }
+}
+
+bool inShard(const BatchJob& job, int k, int n) {
+  return n <= 1 ||
+         fnv1a(job.modelKey) % static_cast<std::uint64_t>(n) == static_cast<std::uint64_t>(k);
+}
+
+std::string jobHash(const BatchJob& b) {
+  nlohmann::json doc = canonicalJob(b.job);
+  doc["output"] = {{"format", formatName(b.encoding.format)},
+                   {"quality", b.encoding.quality},
+                   {"matte", {b.encoding.matte[0], b.encoding.matte[1], b.encoding.matte[2]}}};
+  std::error_code ec;
+  const auto size = fs::file_size(b.model, ec);
+  const auto time = fs::last_write_time(b.model, ec).time_since_epoch().count();
+  doc["model_file"] = {{"size", ec ? 0 : size}, {"mtime", ec ? 0 : time}};
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(doc.dump())));
+  return hex;
+}
+
+fs::path sidecarOf(const fs::path& output) {
+  return output.parent_path() / ("." + output.filename().string() + ".atelier-job");
+}
+
+}  // namespace atelier::batch

@@ -1,0 +1,72 @@
+#pragma once
+// `atelier batch`'s plan: the jobs of a catalogue (a cartesian product of model globs, styles
+// and views, or a JSON Lines manifest), their output paths from a template, shards, and the
+// hash that tells an output already made from an unchanged job. Pure: no GL, no rendering.
+#include <cstdint>
+#include <filesystem>
+#include <istream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "atelier/image_format.hpp"
+#include "atelier/render_job.hpp"
+
+namespace atelier::batch {
+
+struct BatchJob {
+  std::size_t index = 0;        // in the whole batch, before sharding
+  std::filesystem::path model;  // the model file
+  std::string modelKey;         // {model}: the path relative to the glob's root, no extension
+  std::string view;             // the named view, "" when the job gives its own angles
+  RenderJob job;                // job.model is the file's path
+  EncodeOptions encoding;
+  std::filesystem::path output;
+};
+
+struct CartesianSpec {
+  std::vector<std::string> modelGlobs;  // "assets/**/*.glb": ** crosses directories
+  std::vector<std::string> styles;      // style or preset names
+  std::vector<std::string> views;       // named views (camera.hpp); empty: the job's angles
+  RenderJob base;                       // size, camera, light, background, samples, seed
+  std::string format;                   // empty: from the template's extension ({ext}: png)
+  int quality = -1;
+  std::string outputTemplate;  // {model} {name} {style} {view} {azimuth} {width} {height}
+                               // {seed} {ext} {index}
+};
+
+// The files a glob matches, sorted; `root` gets the directory before the first wildcard
+// segment. Throws Error(kInvalidArgument, "models") when nothing matches.
+std::vector<std::filesystem::path> expandGlob(const std::string& pattern,
+                                              std::filesystem::path& root);
+
+// Replaces each {name} (or {name:0N}: zero-padded to N digits) from `values`. Throws
+// Error(kInvalidArgument, "output") for an unknown or unclosed placeholder.
+std::string expandTemplate(const std::string& pattern,
+                           const std::map<std::string, std::string>& values);
+
+// Every model x style x view, in that order. Throws Error(kInvalidArgument, field) for a bad
+// style, view, size, format or template, or when two jobs would write one path.
+std::vector<BatchJob> planCartesian(const CartesianSpec& spec);
+
+// One job a line: the job document of POST /api/v1/render plus "output" (and optionally
+// "format", "quality", "view"); relative model and output paths are taken from `baseDir`.
+// Blank lines and lines starting with '#' are skipped. Throws Error(kInvalidArgument) naming
+// the line, or when two jobs would write one path.
+std::vector<BatchJob> planManifest(std::istream& in, const std::filesystem::path& baseDir);
+
+// Two jobs writing one path: Error(kInvalidArgument, "output") naming both, before any work.
+void checkCollisions(const std::vector<BatchJob>& jobs);
+
+// Shard `k` of `n` (0-based): by a hash of the model's key, so a model's jobs stay on one
+// machine (imported once) and the split is the same everywhere, whatever the file order.
+bool inShard(const BatchJob& job, int k, int n);
+
+// A digest of everything the output depends on: the canonical job, the encoding and the
+// model file's size and modification time. Throws like canonicalJob().
+std::string jobHash(const BatchJob& job);
+
+// Where the hash of the job that made `output` is kept: ".NAME.atelier-job" beside it.
+std::filesystem::path sidecarOf(const std::filesystem::path& output);
+
+}  // namespace atelier::batch

@@ -1,0 +1,37 @@
+#pragma once
+// Runs a batch plan: models imported once each (the next one while the current renders),
+// every job of a model on the render pool (workers with their own EGL contexts, encoding on
+// separate threads), outputs written atomically with the job's hash beside them, progress on
+// stderr and, with --json, one event per job on stdout.
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "batch_plan.hpp"
+
+namespace atelier::batch {
+
+struct RunOptions {
+  int workers = 2;
+  bool force = false;     // redo outputs whose job is unchanged
+  bool failFast = false;  // stop at the first failure
+  bool json = false;      // one JSON event per job on stdout, a summary at the end
+  bool quiet = false;     // no progress
+  bool isolate = false;   // import in sandboxed processes, as the server does
+  int importTimeoutMs = 10000;
+  int progressSeconds = 5;  // plain progress lines when stderr is not a terminal
+  std::size_t maxTriangles = 5'000'000;
+  // Set from a signal handler: finish the images in flight, start no more.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+struct Summary {
+  std::size_t total = 0, done = 0, skipped = 0, failed = 0;
+  bool interrupted = false;
+  double seconds = 0;
+};
+
+// Runs `jobs` (already sharded). Throws Error(kGlUnavailable) when no context can be made.
+Summary runBatch(const std::vector<BatchJob>& jobs, const RunOptions& options);
+
+}  // namespace atelier::batch

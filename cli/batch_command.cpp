@@ -1,0 +1,178 @@
+// `atelier batch`: many models x styles x views (or a JSON Lines manifest) in one process.
+#include <unistd.h>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "atelier/error.hpp"
+#include "atelier/render_job.hpp"
+#include "batch/batch_plan.hpp"
+#include "batch/batch_runner.hpp"
+#include "commands.hpp"
+#include "exit_codes.hpp"
+
+namespace atelier::cli {
+
+namespace {
+
+std::atomic<bool> gStop{false};
+
+// First SIGINT/SIGTERM: finish the images in flight and stop; a second: exit at once.
+void onSignal(int) {
+  if (gStop.exchange(true)) std::_Exit(kExitInterrupted);
+  static const char msg[] = "atelier batch: stopping after the images in flight (again: at once)\n";
+  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+}
+
+struct BatchOptions {
+  std::string manifest;
+  batch::CartesianSpec spec;
+  std::string styles, views, size = "512x512", background = "#ffffff", fit = "box";
+  batch::RunOptions run;
+  std::string shard;  // "K/N", K in [0, N)
+  int shardIndex = -1, shardCount = 0;
+};
+
+std::vector<std::string> splitCommas(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// The shard to run: --shard K/N, else --shard-index/--shard-count, else JOB_COMPLETION_INDEX
+// (a Kubernetes Indexed Job) with --shard-count; {0, 1} = everything.
+std::pair<int, int> shardOf(const BatchOptions& o) {
+  int k = 0, n = 1;
+  if (!o.shard.empty()) {
+    const auto slash = o.shard.find('/');
+    try {
+      if (slash == std::string::npos) throw std::invalid_argument("no slash");
+      std::size_t used = 0;
+      k = std::stoi(o.shard.substr(0, slash), &used);
+      if (used != slash) throw std::invalid_argument("junk");
+      n = std::stoi(o.shard.substr(slash + 1), &used);
+      if (used != o.shard.size() - slash - 1) throw std::invalid_argument("junk");
+    } catch (const std::exception&) {
+      throw Error(ErrorCode::kInvalidArgument, "--shard must be K/N, got '" + o.shard + "'",
+                  "shard");
+    }
+  } else if (o.shardCount > 0) {
+    n = o.shardCount;
+    k = o.shardIndex;
+    if (k < 0) {
+      const char* env = std::getenv("JOB_COMPLETION_INDEX");
+      if (!env)
+        throw Error(ErrorCode::kInvalidArgument,
+                    "--shard-count needs --shard-index or JOB_COMPLETION_INDEX", "shard");
+      k = std::atoi(env);
+    }
+  }
+  if (n < 1 || k < 0 || k >= n)
+    throw Error(ErrorCode::kInvalidArgument,
+                "shard " + std::to_string(k) + " of " + std::to_string(n) +
+                    ": the index must be in [0, count)",
+                "shard");
+  return {k, n};
+}
+
+int run(BatchOptions& o) {
+  std::vector<batch::BatchJob> jobs;
+  if (!o.manifest.empty()) {
+    if (!o.spec.modelGlobs.empty())
+      throw Error(ErrorCode::kInvalidArgument, "give a manifest or --models, not both", "models");
+    std::ifstream in(o.manifest);
+    if (!in) throw Error(ErrorCode::kInvalidArgument, "cannot read the manifest " + o.manifest);
+    jobs = batch::planManifest(in, std::filesystem::path(o.manifest).parent_path());
+  } else {
+    RenderJob& base = o.spec.base;
+    parseSize(o.size, base.width, base.height);
+    base.background = parseBackground(o.background);
+    if (o.fit != "box" && o.fit != "sphere")
+      throw Error(ErrorCode::kInvalidArgument, "--fit must be box or sphere", "fit");
+    base.camera.fit = o.fit == "box" ? CameraSpec::Fit::kBox : CameraSpec::Fit::kSphere;
+    o.spec.styles = splitCommas(o.styles);
+    o.spec.views = splitCommas(o.views);
+    jobs = batch::planCartesian(o.spec);
+  }
+  const auto [k, n] = shardOf(o);
+  std::vector<batch::BatchJob> mine;
+  for (batch::BatchJob& b : jobs)
+    if (batch::inShard(b, k, n)) mine.push_back(std::move(b));
+
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  o.run.stop = &gStop;
+  const batch::Summary s = batch::runBatch(mine, o.run);
+  if (o.run.json) {
+    const nlohmann::json summary = {{"summary",
+                                     {{"total", s.total},
+                                      {"done", s.done},
+                                      {"skipped", s.skipped},
+                                      {"failed", s.failed},
+                                      {"interrupted", s.interrupted},
+                                      {"seconds", s.seconds},
+                                      {"shard", {{"index", k}, {"count", n}}}}}};
+    std::puts(summary.dump().c_str());
+  }
+  if (s.interrupted) return kExitInterrupted;
+  return s.failed > 0 ? kExitSomeFailed : kExitOk;
+}
+
+}  // namespace
+
+Run addBatchCommand(CLI::App& app) {
+  auto o = std::make_shared<BatchOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "batch", "Render many models x styles x views (or a JSON Lines manifest) in one process");
+  cmd->add_option("manifest", o->manifest,
+                  "JSON Lines: one job document a line (as POST /api/v1/render) plus \"output\"");
+  cmd->add_option("--models", o->spec.modelGlobs,
+                  "Model files or globs ('assets/**/*.glb'; ** crosses directories)");
+  cmd->add_option("--styles", o->styles, "Comma-separated styles or presets (default: phong)");
+  cmd->add_option("--views", o->views,
+                  "Comma-separated named views: front, back, left, right, top, bottom, iso, "
+                  "iso-back (default: --azimuth/--elevation)");
+  cmd->add_option("-o,--output", o->spec.outputTemplate,
+                  "Output template: {model} {name} {style} {view} {azimuth} {width} {height} "
+                  "{seed} {ext} {index}, {index:04} zero-pads");
+  cmd->add_option("--size", o->size, "WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--format", o->spec.format, "png, webp or jpeg (default: the extension)");
+  cmd->add_option("--quality", o->spec.quality, "WebP 0-100 lossy (default lossless); JPEG 1-100");
+  cmd->add_option("--azimuth", o->spec.base.camera.azimuth, "Orbit azimuth without --views")
+      ->capture_default_str();
+  cmd->add_option("--elevation", o->spec.base.camera.elevation, "Orbit elevation without --views")
+      ->capture_default_str();
+  cmd->add_option("--fit", o->fit, "box or sphere")->capture_default_str();
+  cmd->add_option("--margin", o->spec.base.camera.margin, "With --fit box")->capture_default_str();
+  cmd->add_option("--background", o->background, "'#rrggbb' or 'transparent'")
+      ->capture_default_str();
+  cmd->add_option("--samples", o->spec.base.samples, "MSAA samples")->capture_default_str();
+  cmd->add_option("--seed", o->spec.base.seed, "Procedural texture seed")->capture_default_str();
+  cmd->add_option("--workers", o->run.workers, "Render workers, each with its own GL context")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_flag("--json", o->run.json, "One JSON event per job on stdout, then a summary");
+  cmd->add_flag("-q,--quiet", o->run.quiet, "No progress on stderr");
+  cmd->add_flag("--force", o->run.force, "Redo outputs whose job is unchanged");
+  cmd->add_flag("--fail-fast", o->run.failFast, "Stop at the first failure");
+  cmd->add_option("--shard", o->shard, "K/N: this machine's share, K in [0, N)");
+  cmd->add_option("--shard-index", o->shardIndex, "K (default: JOB_COMPLETION_INDEX)");
+  cmd->add_option("--shard-count", o->shardCount, "N");
+  cmd->add_option("--progress-seconds", o->run.progressSeconds,
+                  "Seconds between progress lines when stderr is not a terminal")
+      ->capture_default_str();
+  cmd->add_flag("--isolate", o->run.isolate, "Import in sandboxed processes, as the server does");
+  cmd->add_option("--import-timeout", o->run.importTimeoutMs, "With --isolate, milliseconds")
+      ->capture_default_str();
+  return [o] { return run(*o); };
+}
+
+}  // namespace atelier::cli

@@ -1,0 +1,247 @@
+// `atelier batch` as a pipeline runs it: faults reported and the batch goes on, resume without
+// redoing anything, --force, SIGINT leaving no partial file, shards that split a catalogue
+// exactly, the JSON event stream, progress lines, and template collisions refused up front.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "atelier/png.hpp"
+#include "run_process.hpp"
+#include "test_paths.hpp"
+
+namespace atelier::test {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::vector<std::uint8_t> readBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+class Batch : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = outputDir("batch") / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ProcessResult atelier(std::vector<std::string> args) {
+    args.insert(args.begin(), atelierBinary().string());
+    return runProcess(args, 300);
+  }
+  // The --json stream: job events and the summary.
+  static std::vector<json> events(const std::string& out, json* summary = nullptr) {
+    std::vector<json> e;
+    std::istringstream in(out);
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty()) continue;
+      json j = json::parse(line);  // every line is one JSON document
+      if (j.contains("summary")) {
+        if (summary) *summary = j["summary"];
+      } else {
+        e.push_back(j);
+      }
+    }
+    return e;
+  }
+  // Every image and sidecar under `root`; no temporary file may be left.
+  static std::set<std::string> files(const fs::path& root) {
+    std::set<std::string> out;
+    if (!fs::exists(root)) return out;
+    for (const auto& e : fs::recursive_directory_iterator(root))
+      if (e.is_regular_file()) {
+        EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+        out.insert(fs::relative(e.path(), root).string());
+      }
+    return out;
+  }
+  std::vector<std::string> cartesian(const std::string& out) {
+    return {"batch",
+            "--models",
+            (sourceDir() / "samples").string() + "/*.obj",
+            "--models",
+            (sourceDir() / "samples").string() + "/*.gltf",
+            "--styles",
+            "phong,cel",
+            "--views",
+            "front,iso",
+            "--size",
+            "96x96",
+            "-o",
+            (dir / out).string() + "/{model}/{style}-{view}.{ext}",
+            "--json"};
+  }
+  fs::path dir;
+};
+
+TEST_F(Batch, FaultsAreReportedAndTheBatchGoesOn) {
+  std::ofstream(dir / "broken.obj") << "v 1 2\nf 1 2 3 4 5\nthis is not an obj\n";
+  std::ofstream manifest(dir / "jobs.jsonl");
+  const std::string knot = samplePath("knot.obj").string(), gear = samplePath("gear.obj").string();
+  manifest << json{{"model", knot},
+                   {"style", "cel"},
+                   {"width", 64},
+                   {"height", 64},
+                   {"output", "out/knot-cel.png"}}
+                  .dump()
+           << "\n# a comment\n\n"
+           << json{{"model", "broken.obj"}, {"output", "out/broken.png"}}.dump() << "\n"
+           << json{{"model", "missing.glb"}, {"output", "out/missing.webp"}}.dump() << "\n"
+           << json{{"model", gear},
+                   {"width", 64},
+                   {"height", 48},
+                   {"output", "out/gear.webp"},
+                   {"camera", {{"view", "top"}}}}
+                  .dump()
+           << "\n";
+  manifest.close();
+  const ProcessResult r = atelier({"batch", (dir / "jobs.jsonl").string(), "--json"});
+  EXPECT_EQ(r.exitCode, 7) << r.err;  // ran to the end, some failed
+  json summary;
+  const std::vector<json> e = events(r.out, &summary);
+  ASSERT_EQ(e.size(), 4u) << r.out;
+  std::map<std::string, json> byOutput;
+  for (const json& j : e) byOutput[fs::path(j["output"].get<std::string>()).filename()] = j;
+  EXPECT_EQ(byOutput["knot-cel.png"]["status"], "done");
+  EXPECT_EQ(byOutput["gear.webp"]["status"], "done");
+  EXPECT_EQ(byOutput["broken.png"]["status"], "failed");
+  EXPECT_EQ(byOutput["missing.webp"]["status"], "failed");
+  EXPECT_NE(byOutput["missing.webp"]["error"].get<std::string>().find("missing.glb"),
+            std::string::npos);
+  EXPECT_EQ(summary["done"], 2);
+  EXPECT_EQ(summary["failed"], 2);
+  EXPECT_EQ(decodeImage(readBytes(dir / "out/knot-cel.png")).width, 64);
+  EXPECT_FALSE(fs::exists(dir / "out/broken.png"));
+  // --fail-fast stops at the first failure: the gear after it is never rendered.
+  const ProcessResult fast = atelier({"batch", (dir / "jobs.jsonl").string(), "--json",
+                                      "--fail-fast", "--force", "--workers", "1"});
+  EXPECT_EQ(fast.exitCode, 7);
+  EXPECT_LT(events(fast.out).size(), 4u) << fast.out;
+}
+
+TEST_F(Batch, ResumesWithoutRedoingAndForceRedoes) {
+  const ProcessResult first = atelier(cartesian("out"));
+  ASSERT_EQ(first.exitCode, 0) << first.err;
+  json s1;
+  events(first.out, &s1);
+  EXPECT_EQ(s1["done"], 12);  // 3 models x 2 styles x 2 views
+  const std::set<std::string> made = files(dir / "out");
+  EXPECT_EQ(made.size(), 24u);  // an image and its sidecar each
+  const auto stamp = fs::last_write_time(dir / "out/knot/cel-iso.png");
+  const ProcessResult again = atelier(cartesian("out"));
+  json s2;
+  events(again.out, &s2);
+  EXPECT_EQ(s2["skipped"], 12);
+  EXPECT_EQ(s2["done"], 0);
+  EXPECT_EQ(fs::last_write_time(dir / "out/knot/cel-iso.png"), stamp) << "an output was redone";
+  // A changed job is redone: another seed is another image.
+  std::vector<std::string> seeded = cartesian("out");
+  seeded.insert(seeded.end(), {"--seed", "7"});
+  json s3;
+  events(atelier(seeded).out, &s3);
+  EXPECT_EQ(s3["done"], 12);
+  std::vector<std::string> forced = cartesian("out");
+  forced.insert(forced.end(), {"--seed", "7", "--force"});
+  json s4;
+  events(atelier(forced).out, &s4);
+  EXPECT_EQ(s4["done"], 12);
+}
+
+TEST_F(Batch, AnInterruptLeavesNoPartialFileAndARerunFinishes) {
+  // Many jobs, SIGINT once a few are done: the images in flight finish, the rest wait.
+  const std::string cmd =
+      atelierBinary().string() + " batch --models '" + (sourceDir() / "samples").string() +
+      "/*.obj' --styles phong,cel,pencil,watercolor,gooch --views front,back,left,right,top,"
+      "bottom,iso,iso-back --size 256x256 -o '" +
+      (dir / "out").string() + "/{model}/{style}-{view}.png' --json --workers 1 > '" +
+      (dir / "events").string() + "' 2>/dev/null & pid=$!; for i in $(seq 600); do [ $(wc -l < '" +
+      (dir / "events").string() +
+      "') -ge 3 ] && break; sleep 0.05; done; kill -INT $pid; wait $pid; echo $?";
+  const ProcessResult r = runProcess({"/bin/bash", "-c", cmd}, 300);
+  EXPECT_EQ(r.out, "130\n") << r.err;
+  std::ifstream in(dir / "events");
+  const std::vector<json> e = events(std::string(std::istreambuf_iterator<char>(in), {}));
+  std::size_t done = 0;
+  for (const json& j : e) done += j["status"] == "done";
+  EXPECT_GE(done, 3u);
+  EXPECT_LT(done, 80u) << "the interrupt did not stop the batch";
+  // Every image there is whole (decodes) and has its sidecar; nothing half-written.
+  std::size_t images = 0;
+  for (const std::string& f : files(dir / "out")) {
+    if (fs::path(f).extension() != ".png") continue;
+    ++images;
+    EXPECT_NO_THROW(decodeImage(readBytes(dir / "out" / f))) << f;
+  }
+  EXPECT_EQ(images, done);
+  // The rerun does the rest and redoes none of them.
+  const ProcessResult rest =
+      atelier({"batch", "--models", (sourceDir() / "samples").string() + "/*.obj", "--styles",
+               "phong,cel,pencil,watercolor,gooch", "--views",
+               "front,back,left,right,top,bottom,iso,iso-back", "--size", "256x256", "-o",
+               (dir / "out").string() + "/{model}/{style}-{view}.png", "--json"});
+  EXPECT_EQ(rest.exitCode, 0) << rest.err;
+  json summary;
+  events(rest.out, &summary);
+  EXPECT_EQ(summary["skipped"], done);
+  EXPECT_EQ(summary["done"], 80 - done);
+}
+
+TEST_F(Batch, ShardsAreDisjointAndTheirUnionIsTheBatch) {
+  std::set<std::string> all, seen;
+  const ProcessResult whole = atelier(cartesian("whole"));
+  for (const json& j : events(whole.out))
+    all.insert(fs::relative(j["output"].get<std::string>(), dir / "whole"));
+  ASSERT_EQ(all.size(), 12u);
+  for (int k = 0; k < 3; ++k) {
+    std::vector<std::string> args = cartesian("sharded");
+    args.insert(args.end(), {"--shard", std::to_string(k) + "/3"});
+    const ProcessResult r = atelier(args);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    for (const json& j : events(r.out)) {
+      const std::string out = fs::relative(j["output"].get<std::string>(), dir / "sharded");
+      EXPECT_TRUE(seen.insert(out).second) << out << " is in two shards";
+    }
+  }
+  EXPECT_EQ(seen, all);
+  // A Kubernetes Indexed Job's JOB_COMPLETION_INDEX picks the shard, as --shard does.
+  std::vector<std::string> args = cartesian("indexed");
+  args.insert(args.end(), {"--shard-count", "3"});
+  args.insert(args.begin(), {"/usr/bin/env", "JOB_COMPLETION_INDEX=1"});
+  args.insert(args.begin() + 2, atelierBinary().string());
+  const ProcessResult indexed = runProcess(args, 300);
+  std::vector<std::string> shard1 = cartesian("indexed2");
+  shard1.insert(shard1.end(), {"--shard", "1/3"});
+  EXPECT_EQ(events(indexed.out).size(), events(atelier(shard1).out).size());
+}
+
+TEST_F(Batch, ProgressLinesTemplatesAndCollisions) {
+  // Not a terminal: plain progress lines on stderr, the last with the totals.
+  std::vector<std::string> args = cartesian("out");
+  args.pop_back();  // no --json
+  const ProcessResult r = atelier(args);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("atelier batch: 12/12 images"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << "terminal control codes in a log";
+  // Two jobs on one path: refused before anything is rendered.
+  const ProcessResult clash =
+      atelier({"batch", "--models", (sourceDir() / "samples").string() + "/*.obj", "--styles",
+               "phong,cel", "-o", (dir / "clash").string() + "/{model}.png"});
+  EXPECT_EQ(clash.exitCode, 2);
+  EXPECT_NE(clash.err.find("would both write"), std::string::npos) << clash.err;
+  EXPECT_FALSE(fs::exists(dir / "clash"));
+  const ProcessResult unknown = atelier({"batch", "--models", samplePath("knot.obj").string(), "-o",
+                                         (dir / "x").string() + "/{colour}.png"});
+  EXPECT_EQ(unknown.exitCode, 2);
+  EXPECT_NE(unknown.err.find("unknown placeholder '{colour}'"), std::string::npos) << unknown.err;
+  const ProcessResult padded = atelier({"batch", "--models", samplePath("knot.obj").string(), "-o",
+                                        (dir / "pad").string() + "/{name}-{index:04}.webp", "-q"});
+  EXPECT_EQ(padded.exitCode, 0) << padded.err;
+  EXPECT_TRUE(fs::exists(dir / "pad/knot-0000.webp"));
+}
+
+}  // namespace
+}  // namespace atelier::test
