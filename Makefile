@@ -3,7 +3,7 @@ BUILD ?= build
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS := query_job json_job style_params multipart request scene_blob texture_decode texture_paths
+FUZZ_TARGETS := query_job json_job style_params multipart request scene_blob texture_decode texture_paths scene_import
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
@@ -40,19 +40,30 @@ test-sanitize: deps
 	    $(ASAN_BUILD)/tests/fuzz/fuzz_$$t tests/fuzz/corpus/$$t tests/fuzz/crashes/$$t || exit 1; \
 	done
 
-# libFuzzer (clang, ASan + UBSan) on each request-path target for FUZZ_SECONDS (default 60).
-# A crash is saved under tests/fuzz/crashes/<target>/: commit it, and make test replays it.
+# libFuzzer (clang, ASan + UBSan) on each target for FUZZ_SECONDS (default 60). A crash is
+# saved under tests/fuzz/crashes/<target>/: commit it, and make test replays it. scene_import
+# runs Debian's Assimp, which crashes every minute or two: it goes on past crashes (-fork) and
+# keeps them in build-fuzz/artifacts/scene_import/ to be triaged into
+# tests/fuzz/crashes/scene_import/ (KNOWN_ASSIMP_CRASHES says which are Assimp's own).
 fuzz:
 	@scripts/install-deps.sh fuzz
 	@CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DATELIER_SANITIZE=ON -DATELIER_FUZZ=ON > $(FUZZ_BUILD).configure.log || (cat $(FUZZ_BUILD).configure.log; exit 1)
 	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
 	@for t in $(FUZZ_TARGETS); do \
 	  mkdir -p $(FUZZ_BUILD)/corpus/$$t; \
+	  flags=""; prefix=tests/fuzz/crashes/$$t/; \
+	  if [ $$t = scene_import ]; then \
+	    flags="-fork=$(JOBS) -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1"; \
+	    prefix=$(FUZZ_BUILD)/artifacts/$$t/; mkdir -p $$prefix; \
+	  fi; \
 	  echo "fuzz_$$t: $(FUZZ_SECONDS) s"; \
 	  ASAN_OPTIONS=detect_leaks=0 $(FUZZ_BUILD)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=4096 \
-	    -artifact_prefix=tests/fuzz/crashes/$$t/ $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t > $(FUZZ_BUILD)/fuzz_$$t.log 2>&1 \
+	    $$flags -artifact_prefix=$$prefix $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t > $(FUZZ_BUILD)/fuzz_$$t.log 2>&1 \
 	    || { tail -40 $(FUZZ_BUILD)/fuzz_$$t.log; exit 1; }; \
 	  grep -E '^(#[0-9]+\s+DONE|Done)' $(FUZZ_BUILD)/fuzz_$$t.log | tail -1; \
+	  if [ $$t = scene_import ]; then \
+	    echo "  $$(ls $$prefix | wc -l) Assimp crashes/hangs kept in $$prefix (triage: tests/fuzz/crashes/scene_import/README)"; \
+	  fi; \
 	done
 
 # The long hostile-client run: 500 slow + 1000 idle connections for 30 s (make test runs 100 +

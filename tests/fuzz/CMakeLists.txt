@@ -2,13 +2,20 @@
 # `make fuzz`. Always: a replay executable per target that `make test` runs over the seed
 # corpus and every input that ever crashed (corpus/<target>, crashes/<target>).
 set(ATELIER_FUZZ_TARGETS query_job json_job style_params multipart request scene_blob texture_decode
-  texture_paths)
+  texture_paths scene_import)
+# Their replay runs each input's Assimp part in a sandboxed child (isolate.hpp): Debian's
+# Assimp is not instrumented and may crash, which must not end the replay.
+set(ATELIER_FUZZ_ISOLATED scene_import)
 foreach(target ${ATELIER_FUZZ_TARGETS})
   if(ATELIER_FUZZ)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   else()
-    add_executable(fuzz_${target} fuzz_${target}.cpp replay_main.cpp)
+    set(replay replay_main.cpp)
+    if(target IN_LIST ATELIER_FUZZ_ISOLATED)
+      set(replay replay_isolated_main.cpp)
+    endif()
+    add_executable(fuzz_${target} fuzz_${target}.cpp ${replay})
     add_test(NAME fuzz.replay.${target}
       COMMAND fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target} ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${target})
     set_tests_properties(fuzz.replay.${target} PROPERTIES TIMEOUT 300)

@@ -1,9 +1,12 @@
 // Model import as the import worker's child does it (import_worker.cpp): loadScene with the
 // worker's ImportOptions, serializeScene, then the server's deserializeScene. The first byte
 // picks the file's extension (Assimp picks its importer by it), the rest is the file.
+#include <signal.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -35,14 +38,30 @@ constexpr std::array<std::string_view, 70> kExtensions = {
 // What the server passes (ServerOptions::maxTriangles, ModelStore -> ImporterPool -> worker).
 const std::size_t kMaxTriangles = atelier::server::ServerOptions{}.maxTriangles;
 
+// Removes the directories of fuzzing processes that died mid-input (a crash, a timeout,
+// libFuzzer ending a -fork job), which no destructor removed.
+void removeStale(const fs::path& base) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(base, ec)) {
+    int pid = 0;
+    if (std::sscanf(e.path().filename().c_str(), "atelier-fuzz-%d-", &pid) == 1 && pid > 0 &&
+        kill(pid, 0) != 0 && errno == ESRCH)
+      fs::remove_all(e.path(), ec);
+  }
+}
+
 // The input as a model file in a fresh directory of its own (the sandbox's read root),
 // removed with everything in it.
 class TempModel {
  public:
   TempModel(std::string_view extension, const std::uint8_t* data, std::size_t size) {
-    std::error_code ec;
-    std::string dir = (fs::is_directory("/dev/shm", ec) ? "/dev/shm" : "/tmp") +
-                      std::string("/atelier-fuzz-XXXXXX");
+    static const fs::path base = [] {
+      std::error_code ec;
+      const fs::path b = fs::is_directory("/dev/shm", ec) ? "/dev/shm" : "/tmp";
+      removeStale(b);
+      return b;
+    }();
+    std::string dir = (base / ("atelier-fuzz-" + std::to_string(getpid()) + "-XXXXXX")).string();
     if (!mkdtemp(dir.data())) {
       std::perror("fuzz_scene_import: mkdtemp");
       std::abort();
@@ -104,6 +123,13 @@ void importLikeTheWorker(const fs::path& file) {
 }
 
 }  // namespace
+
+// The worker's child has RLIMIT_AS (4 GiB): a huge allocation fails there (bad_alloc, NULL),
+// as corrupt element counts make it (AllocationBudget only refuses it after malloc). Under ASan
+// it does so too, instead of a report or libFuzzer's malloc limit calling it a crash.
+extern "C" const char* __asan_default_options() {
+  return "allocator_may_return_null=1:max_allocation_size_mb=4096";
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
