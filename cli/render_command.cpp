@@ -28,6 +28,7 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "import/importer_pool.hpp"
+#include "job_flags.hpp"
 #include "quiet_stderr.hpp"
 
 namespace atelier::cli {
@@ -37,26 +38,18 @@ namespace {
 struct RenderOptions {
   std::string model;
   std::string output;
-  std::string size = "800x600";
-  std::string background = "#ffffff";
-  std::string eye, target, up;
-  bool absoluteDistance = false;
+  JobFlags flags;
   int gpu = -1;
   int pngLevel = PngOptions{}.compressionLevel;
   std::string format;  // empty: from the output's extension (PNG for stdout)
-  std::string fit = "box";
-  std::string view;  // a named view, instead of --azimuth/--elevation
   int quality = -1;
   bool timings = false;
   bool quiet = false;
-  bool isolate = false;             // import in a sandboxed process, as the server does
-  int importTimeoutMs = 10000;      // with --isolate
-  std::vector<std::string> params;  // key=value
-  std::string paramsFile;
+  bool isolate = false;         // import in a sandboxed process, as the server does
+  int importTimeoutMs = 10000;  // with --isolate
   bool sheet = false;
   std::string sheetStyles;  // comma-separated; empty = every style and preset
   int columns = 0;
-  RenderJob job;
 };
 
 std::vector<std::string> splitCommas(const std::string& text) {
@@ -65,30 +58,6 @@ std::vector<std::string> splitCommas(const std::string& text) {
   for (std::string item; std::getline(in, item, ',');)
     if (!item.empty()) out.push_back(item);
   return out;
-}
-
-// --params file.json first, then each --param key=value on top (as text, parsed by type).
-std::map<std::string, ParamInput> collectParams(const RenderOptions& o) {
-  std::map<std::string, ParamInput> params;
-  if (!o.paramsFile.empty()) {
-    std::ifstream in(o.paramsFile);
-    if (!in) throw Error(ErrorCode::kInvalidArgument, "cannot read --params file " + o.paramsFile);
-    nlohmann::json j;
-    try {
-      in >> j;
-    } catch (const nlohmann::json::exception& e) {
-      throw Error(ErrorCode::kInvalidArgument,
-                  o.paramsFile + ": not valid JSON (" + e.what() + ")");
-    }
-    params = paramInputsFromJson(j);
-  }
-  for (const std::string& kv : o.params) {
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw Error(ErrorCode::kInvalidArgument, "--param must be key=value, got '" + kv + "'");
-    params[kv.substr(0, eq)] = kv.substr(eq + 1);
-  }
-  return params;
 }
 
 // The styles a sheet shows: the --styles list, or every style and preset.
@@ -132,25 +101,9 @@ void writeStdout(const std::vector<std::uint8_t>& bytes) {
 
 // Flags to job: everything that can be checked before touching the model or GL.
 RenderJob buildJob(const RenderOptions& o) {
-  RenderJob job = o.job;
-  parseSize(o.size, job.width, job.height);
-  job.background = parseBackground(o.background);
-  job.camera.distanceIsAbsolute = o.absoluteDistance;
-  if (o.fit != "box" && o.fit != "sphere")
-    throw Error(ErrorCode::kInvalidArgument, "--fit must be box or sphere, got '" + o.fit + "'");
-  job.camera.fit = o.fit == "box" ? CameraSpec::Fit::kBox : CameraSpec::Fit::kSphere;
-  if (!o.view.empty()) {
-    const NamedView v = namedView(o.view, "view");
-    job.camera.azimuth = v.azimuth;
-    job.camera.elevation = v.elevation;
-  }
-  if (!o.eye.empty()) job.camera.eye = parseVec3(o.eye);
-  if (!o.target.empty()) job.camera.target = parseVec3(o.target);
-  if (!o.up.empty()) job.camera.up = parseVec3(o.up);
   if (o.pngLevel < 0 || o.pngLevel > 9)
     throw Error(ErrorCode::kInvalidArgument, "png-level must be in [0, 9]");
-  job.params = collectParams(o);
-  validateJob(job);
+  const RenderJob job = jobFromFlags(o.flags);
   if (o.sheet) {
     for (const std::string& name : sheetStyleNames(o)) resolveStyle(name, {});
   } else {
@@ -247,61 +200,13 @@ Run addRenderCommand(CLI::App& app) {
                   "png, webp or jpeg (default: from the output's extension; png on stdout)");
   cmd->add_option("--quality", o->quality,
                   "WebP: 0-100 lossy (default lossless, exact pixels); JPEG: 1-100 (default 90)");
-  cmd->add_option("--style", o->job.style, "Style or preset (atelier styles lists them)")
-      ->capture_default_str();
-  cmd->add_option("--param", o->params,
-                  "Style parameter key=value (repeatable; atelier styles --json lists them)");
-  cmd->add_option("--params", o->paramsFile, "JSON file of style parameters {\"name\": value}");
+  addJobFlags(cmd, o->flags, "box");
   cmd->add_flag("--sheet", o->sheet,
-                "One labelled image with the view in every style (or --styles)");
+                "One labelled image with the view in every style (or --styles); --size is per "
+                "cell");
   cmd->add_option("--styles", o->sheetStyles, "Comma-separated styles/presets for --sheet");
   cmd->add_option("--columns", o->columns,
                   "Columns of the --sheet grid (default: as square as possible)");
-  cmd->add_option("--size", o->size,
-                  "Image size WIDTHxHEIGHT (max 8192 a side; per cell with --sheet)")
-      ->capture_default_str();
-  CLI::Option* view = cmd->add_option(
-      "--view", o->view, "Named view: front, back, left, right, top, bottom, iso, iso-back");
-  cmd->add_option("--azimuth", o->job.camera.azimuth,
-                  "Orbit azimuth, degrees (0 = front, +90 = right side)")
-      ->excludes(view)
-      ->capture_default_str();
-  cmd->add_option("--elevation", o->job.camera.elevation, "Orbit elevation, degrees in [-90, 90]")
-      ->excludes(view)
-      ->capture_default_str();
-  cmd->add_option("--fit", o->fit,
-                  "box: the model's projected extent fills the image up to --margin (stills); "
-                  "sphere: its bounding sphere fits (the same scale from every side)")
-      ->capture_default_str();
-  cmd->add_option("--margin", o->job.camera.margin,
-                  "With --fit box: margin on each side, fraction of the image in [0, 0.45]")
-      ->capture_default_str();
-  cmd->add_option("--distance", o->job.camera.distance,
-                  "Distance: multiple of the framing distance (1 = model fits)")
-      ->capture_default_str();
-  cmd->add_flag("--absolute-distance", o->absoluteDistance, "--distance is in model units");
-  cmd->add_option("--eye", o->eye, "Explicit eye position x,y,z (overrides the orbit)");
-  cmd->add_option("--target", o->target, "Look-at target x,y,z (default: bounding-sphere centre)");
-  cmd->add_option("--up", o->up, "Up vector x,y,z (default 0,1,0)");
-  cmd->add_option("--fov", o->job.camera.fov, "Vertical field of view, degrees")
-      ->capture_default_str();
-  cmd->add_flag("--ortho", o->job.camera.orthographic, "Orthographic projection");
-  cmd->add_option("--background", o->background, "'#rrggbb' or 'transparent'")
-      ->capture_default_str();
-  cmd->add_option("--samples", o->job.samples,
-                  "MSAA samples per pixel (1 = off; clamped to the driver's maximum)")
-      ->capture_default_str();
-  cmd->add_option("--light-azimuth", o->job.light.azimuth,
-                  "Key light, degrees left(-)/right(+) of the view direction")
-      ->capture_default_str();
-  cmd->add_option("--light-elevation", o->job.light.elevation,
-                  "Key light, degrees above the view direction")
-      ->capture_default_str();
-  cmd->add_option("--light-intensity", o->job.light.intensity, "Key light intensity in [0, 10]")
-      ->capture_default_str();
-  cmd->add_option("--ambient", o->job.light.ambient, "Ambient light in [0, 1]")
-      ->capture_default_str();
-  cmd->add_option("--seed", o->job.seed, "Seed for procedural textures")->capture_default_str();
   cmd->add_option("--gpu", o->gpu,
                   "EGL device index (default: ATELIER_EGL_DEVICE, else first GPU, else software)");
   cmd->add_option("--png-level", o->pngLevel, "zlib compression level 0-9 (speed vs size)")

@@ -1,0 +1,115 @@
+#include "job_flags.hpp"
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "atelier/camera.hpp"
+#include "atelier/error.hpp"
+#include "atelier/param_json.hpp"
+
+namespace atelier::cli {
+
+namespace {
+
+// --params file.json first, then each --param key=value on top (as text, parsed by type).
+std::map<std::string, ParamInput> collectParams(const JobFlags& o) {
+  std::map<std::string, ParamInput> params;
+  if (!o.paramsFile.empty()) {
+    std::ifstream in(o.paramsFile);
+    if (!in) throw Error(ErrorCode::kInvalidArgument, "cannot read --params file " + o.paramsFile);
+    nlohmann::json j;
+    try {
+      in >> j;
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(ErrorCode::kInvalidArgument,
+                  o.paramsFile + ": not valid JSON (" + e.what() + ")");
+    }
+    params = paramInputsFromJson(j);
+  }
+  for (const std::string& kv : o.params) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw Error(ErrorCode::kInvalidArgument, "--param must be key=value, got '" + kv + "'");
+    params[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  return params;
+}
+
+}  // namespace
+
+void addJobFlags(CLI::App* cmd, JobFlags& o, const std::string& fit) {
+  o.fit = fit;
+  cmd->add_option("--style", o.job.style, "Style or preset (atelier styles lists them)")
+      ->capture_default_str();
+  cmd->add_option("--param", o.params,
+                  "Style parameter key=value (repeatable; atelier styles --json lists them)");
+  cmd->add_option("--params", o.paramsFile, "JSON file of style parameters {\"name\": value}");
+  cmd->add_option("--size", o.size, "Image size WIDTHxHEIGHT (max 8192 a side)")
+      ->capture_default_str();
+  CLI::Option* view = cmd->add_option(
+      "--view", o.view, "Named view: front, back, left, right, top, bottom, iso, iso-back");
+  cmd->add_option("--azimuth", o.job.camera.azimuth,
+                  "Orbit azimuth, degrees (0 = front, +90 = right side)")
+      ->excludes(view)
+      ->capture_default_str();
+  cmd->add_option("--elevation", o.job.camera.elevation, "Orbit elevation, degrees in [-90, 90]")
+      ->excludes(view)
+      ->capture_default_str();
+  cmd->add_option("--fit", o.fit,
+                  "box: the model's projected extent fills the image up to --margin (stills); "
+                  "sphere: its bounding sphere fits (the same scale from every side)")
+      ->capture_default_str();
+  cmd->add_option("--margin", o.job.camera.margin,
+                  "With --fit box: margin on each side, fraction of the image in [0, 0.45]")
+      ->capture_default_str();
+  cmd->add_option("--distance", o.job.camera.distance,
+                  "Distance: multiple of the framing distance (1 = model fits)")
+      ->capture_default_str();
+  cmd->add_flag("--absolute-distance", o.absoluteDistance, "--distance is in model units");
+  cmd->add_option("--eye", o.eye, "Explicit eye position x,y,z (overrides the orbit)");
+  cmd->add_option("--target", o.target, "Look-at target x,y,z (default: bounding-sphere centre)");
+  cmd->add_option("--up", o.up, "Up vector x,y,z (default 0,1,0)");
+  cmd->add_option("--fov", o.job.camera.fov, "Vertical field of view, degrees")
+      ->capture_default_str();
+  cmd->add_flag("--ortho", o.job.camera.orthographic, "Orthographic projection");
+  cmd->add_option("--background", o.background, "'#rrggbb' or 'transparent'")
+      ->capture_default_str();
+  cmd->add_option("--samples", o.job.samples,
+                  "MSAA samples per pixel (1 = off; clamped to the driver's maximum)")
+      ->capture_default_str();
+  cmd->add_option("--light-azimuth", o.job.light.azimuth,
+                  "Key light, degrees left(-)/right(+) of the view direction")
+      ->capture_default_str();
+  cmd->add_option("--light-elevation", o.job.light.elevation,
+                  "Key light, degrees above the view direction")
+      ->capture_default_str();
+  cmd->add_option("--light-intensity", o.job.light.intensity, "Key light intensity in [0, 10]")
+      ->capture_default_str();
+  cmd->add_option("--ambient", o.job.light.ambient, "Ambient light in [0, 1]")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.job.seed, "Seed for procedural textures")->capture_default_str();
+}
+
+RenderJob jobFromFlags(const JobFlags& o) {
+  RenderJob job = o.job;
+  parseSize(o.size, job.width, job.height);
+  job.background = parseBackground(o.background);
+  job.camera.distanceIsAbsolute = o.absoluteDistance;
+  if (o.fit != "box" && o.fit != "sphere")
+    throw Error(ErrorCode::kInvalidArgument, "--fit must be box or sphere, got '" + o.fit + "'");
+  job.camera.fit = o.fit == "box" ? CameraSpec::Fit::kBox : CameraSpec::Fit::kSphere;
+  if (!o.view.empty()) {
+    const NamedView v = namedView(o.view, "view");
+    job.camera.azimuth = v.azimuth;
+    job.camera.elevation = v.elevation;
+  }
+  if (!o.eye.empty()) job.camera.eye = parseVec3(o.eye);
+  if (!o.target.empty()) job.camera.target = parseVec3(o.target);
+  if (!o.up.empty()) job.camera.up = parseVec3(o.up);
+  job.params = collectParams(o);
+  validateJob(job);
+  return job;
+}
+
+}  // namespace atelier::cli
