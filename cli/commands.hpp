@@ -14,5 +14,6 @@ Run addInfoCommand(CLI::App& app);
 Run addStylesCommand(CLI::App& app);
 Run addServeCommand(CLI::App& app);
 Run addBatchCommand(CLI::App& app);
+Run addTurntableCommand(CLI::App& app);
 
 }  // namespace atelier::cli

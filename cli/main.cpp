@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   const Run styles = addStylesCommand(app);
   const Run serve = addServeCommand(app);
   const Run batch = addBatchCommand(app);
+  const Run turntable = addTurntableCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("styles")) return styles();
     if (app.got_subcommand("serve")) return serve();
     if (app.got_subcommand("batch")) return batch();
+    if (app.got_subcommand("turntable")) return turntable();
     return info();
   } catch (const atelier::Error& e) {
     std::fprintf(stderr, "atelier: error: %s\n", e.what());

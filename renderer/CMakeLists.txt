@@ -14,6 +14,7 @@ add_library(atelier_core STATIC
   src/render_job.cpp
   src/png_codec.cpp
   src/image_format.cpp
+  src/animation.cpp
   src/texture_paths.cpp
   src/texture_decode.cpp
   src/scene_import.cpp
@@ -38,7 +39,7 @@ add_library(atelier_core STATIC
   ${ATELIER_PRESETS_CPP})
 target_include_directories(atelier_core PUBLIC include PRIVATE src)
 find_package(nlohmann_json 3.11 CONFIG REQUIRED)
-target_link_libraries(atelier_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE assimp::assimp PNG::PNG PkgConfig::STB JPEG::JPEG PkgConfig::WEBP)
+target_link_libraries(atelier_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE assimp::assimp PNG::PNG PkgConfig::STB JPEG::JPEG PkgConfig::WEBP PkgConfig::WEBPMUX)
 
 # GL: EGL context, GPU resources, passes, readback.
 add_library(atelier_renderer STATIC
