@@ -8,7 +8,7 @@ target_link_libraries(atelier_batch_plan PUBLIC atelier_core nlohmann_json::nloh
 add_executable(atelier-bin main.cpp render_command.cpp info_command.cpp styles_command.cpp
                            serve_command.cpp batch_command.cpp batch/batch_runner.cpp
                            job_flags.cpp turntable_command.cpp)
-target_link_libraries(atelier-bin PRIVATE atelier_server atelier_renderer atelier_batch_plan
+target_link_libraries(atelier-bin PRIVATE atelier_server atelier_renderer atelier_batch_plan atelier_video
                                           CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(atelier launcher.c)

@@ -16,6 +16,7 @@
 #include "atelier/renderer.hpp"
 #include "atelier/scene.hpp"
 #include "atelier/styles.hpp"
+#include "atelier/video.hpp"
 #include "batch/batch_plan.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
@@ -58,13 +59,16 @@ int run(const TurntableOptions& o) {
     validateEncodeOptions(still);
   } else {
     const std::string ext = std::filesystem::path(o.output).extension().string();
-    if (ext != ".webp")
+    VideoFormat video;
+    if (ext != ".webp" && !videoFormatOfPath(o.output, video))
       throw Error(ErrorCode::kInvalidArgument,
                   o.output +
-                      ": turntables are written as animated .webp or numbered stills "
-                      "('frames/{frame:03}.png'); '" +
+                      ": turntables are written as .webp (animated), .mp4, .gif or "
+                      "numbered stills ('frames/{frame:03}.png'); '" +
                       ext + "' is not supported",
                   "output");
+    if (ext == ".mp4" && (job.width % 2 || job.height % 2))
+      throw Error(ErrorCode::kInvalidArgument, "MP4 needs an even width and height", "size");
   }
   if (o.quality < -1 || o.quality > 100)
     throw Error(ErrorCode::kInvalidArgument, "--quality must be in [0, 100]", "quality");
@@ -110,7 +114,16 @@ int run(const TurntableOptions& o) {
       }
     }
   }
-  if (!stills) {
+  VideoFormat video;
+  if (!stills && videoFormatOfPath(o.output, video)) {
+    const auto e0 = std::chrono::steady_clock::now();
+    VideoOptions v;
+    v.format = video;
+    v.fps = fps;
+    v.matte = matteOf(job.background);
+    writeVideo(frames, o.output, v);
+    encodeMs += msSince(e0);
+  } else if (!stills) {
     const auto e0 = std::chrono::steady_clock::now();
     AnimationOptions a;
     a.fps = fps;
@@ -133,10 +146,12 @@ int run(const TurntableOptions& o) {
 Run addTurntableCommand(CLI::App& app) {
   auto o = std::make_shared<TurntableOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "turntable", "Render the model spinning once about its up axis (animated WebP or stills)");
+      "turntable",
+      "Render the model spinning once about its up axis (animated WebP, MP4, GIF or stills)");
   cmd->add_option("model", o->model, "Model file (any format Assimp reads)")->required();
   cmd->add_option("-o,--output", o->output,
-                  "spin.webp (animated), or numbered stills: 'frames/{frame:03}.png'")
+                  "spin.webp (animated), spin.mp4 (H.264), spin.gif, or numbered stills: "
+                  "'frames/{frame:03}.png'")
       ->required();
   o->flags.size = "512x512";  // before the flags: --help shows it as the default
   addJobFlags(cmd, o->flags, "sphere");

@@ -61,3 +61,8 @@ add_library(atelier_renderer STATIC
   ${ATELIER_SHADERS_CPP})
 target_include_directories(atelier_renderer PUBLIC include PRIVATE src)
 target_link_libraries(atelier_renderer PUBLIC atelier_core nlohmann_json::nlohmann_json PRIVATE GLEW::GLEW OpenGL::OpenGL OpenGL::EGL)
+
+# Video files through FFmpeg's libraries (MP4/H.264, GIF): only the CLI links this.
+add_library(atelier_video STATIC src/video.cpp)
+target_include_directories(atelier_video PUBLIC include)
+target_link_libraries(atelier_video PUBLIC atelier_core PRIVATE PkgConfig::FFMPEG)

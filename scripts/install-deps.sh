@@ -13,6 +13,8 @@ PACKAGES=(
   libglm-dev libassimp-dev libpng-dev libstb-dev libcli11-dev nlohmann-json3-dev
   # still formats beside PNG: WebP (lossless and lossy), JPEG
   libwebp-dev libjpeg62-turbo-dev
+  # turntables as video: FFmpeg's libraries (H.264 through libx264, GIF with a palette)
+  libavcodec-dev libavformat-dev libavfilter-dev libswscale-dev libavutil-dev
   # HTTP: the server on Boost.Beast/Asio (headers); cpp-httplib is the tests' client
   libboost1.81-dev libcpp-httplib-dev
   # the importer sandbox: a syscall allow-list

@@ -47,7 +47,7 @@ gtest_discover_tests(atelier_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60 PRO
 
 # The atelier executable as users run it: exit codes, messages, output files.
 add_executable(atelier_cli_tests cli/cli_test.cpp cli/batch_test.cpp cli/turntable_test.cpp)
-target_link_libraries(atelier_cli_tests PRIVATE atelier_test_support nlohmann_json::nlohmann_json PkgConfig::WEBPDEMUX GTest::gtest_main)
+target_link_libraries(atelier_cli_tests PRIVATE atelier_test_support nlohmann_json::nlohmann_json PkgConfig::WEBPDEMUX PkgConfig::FFMPEG GTest::gtest_main)
 add_dependencies(atelier_cli_tests atelier)
 gtest_discover_tests(atelier_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

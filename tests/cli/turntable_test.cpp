@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 #include <webp/demux.h>
 
+extern "C" {
+#include <libavformat/avformat.h>
+}
+
 #include <fstream>
 
 #include "atelier/png.hpp"
@@ -83,10 +87,84 @@ TEST_F(Turntable, NumberedStillsAndUnsupportedFormats) {
   for (const char* name : {"000.png", "001.png", "002.png", "003.png"})
     EXPECT_EQ(decodeImage(readBytes(dir / "f" / name)).width, 64) << name;
   EXPECT_FALSE(fs::exists(dir / "f/004.png"));
-  const ProcessResult mp4 = atelier({"turntable", knot, "-o", (dir / "spin.mp4").string()});
-  EXPECT_EQ(mp4.exitCode, 2);
-  EXPECT_NE(mp4.err.find("'.mp4' is not supported"), std::string::npos) << mp4.err;
-  EXPECT_FALSE(fs::exists(dir / "spin.mp4"));
+  const ProcessResult avi = atelier({"turntable", knot, "-o", (dir / "spin.avi").string()});
+  EXPECT_EQ(avi.exitCode, 2);
+  EXPECT_NE(avi.err.find("'.avi' is not supported"), std::string::npos) << avi.err;
+  EXPECT_FALSE(fs::exists(dir / "spin.avi"));
+}
+
+// Frames (packets) and duration of a video file, read back with libavformat.
+struct VideoFacts {
+  int frames = 0;
+  double seconds = 0;
+  std::string codec;
+  int width = 0, height = 0;
+};
+
+VideoFacts readVideo(const fs::path& path) {
+  VideoFacts v;
+  AVFormatContext* ctx = nullptr;
+  if (avformat_open_input(&ctx, path.c_str(), nullptr, nullptr) < 0) return v;
+  avformat_find_stream_info(ctx, nullptr);
+  const int s = av_find_best_stream(ctx, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+  if (s >= 0) {
+    AVStream* st = ctx->streams[s];
+    v.codec = avcodec_get_name(st->codecpar->codec_id);
+    v.width = st->codecpar->width;
+    v.height = st->codecpar->height;
+    AVPacket* p = av_packet_alloc();
+    std::int64_t end = 0;
+    while (av_read_frame(ctx, p) >= 0) {
+      if (p->stream_index == s) {
+        ++v.frames;
+        end = std::max<std::int64_t>(end, p->pts + p->duration);
+      }
+      av_packet_unref(p);
+    }
+    av_packet_free(&p);
+    v.seconds = end * av_q2d(st->time_base);
+  }
+  avformat_close_input(&ctx);
+  return v;
+}
+
+TEST_F(Turntable, Mp4AndGifHaveTheFramesAndTheDuration) {
+  const std::string knot = samplePath("knot.obj").string();
+  const fs::path mp4 = dir / "spin.mp4", gif = dir / "spin.gif";
+  for (const fs::path& out : {mp4, gif}) {
+    const ProcessResult r = atelier({"turntable", knot, "-o", out.string(), "--frames", "24",
+                                     "--fps", "12", "--size", "128x96", "--style", "cel"});
+    ASSERT_EQ(r.exitCode, 0) << out << ": " << r.err;
+  }
+  const VideoFacts m = readVideo(mp4);
+  EXPECT_EQ(m.codec, "h264");
+  EXPECT_EQ(m.frames, 24);
+  EXPECT_NEAR(m.seconds, 2.0, 0.01);
+  EXPECT_EQ(m.width, 128);
+  const VideoFacts g = readVideo(gif);
+  EXPECT_EQ(g.codec, "gif");
+  EXPECT_EQ(g.frames, 24);
+  EXPECT_NEAR(g.seconds, 2.0, 0.05);  // GIF delays are in hundredths of a second
+  // The GIF's first frame looks like the still: its palette is made from the frames.
+  const Image first = decodeImage(readBytes(gif));
+  const fs::path still = dir / "still.png";
+  ASSERT_EQ(atelier({"render", knot, "-o", still.string(), "--size", "128x96", "--style", "cel",
+                     "--fit", "sphere"})
+                .exitCode,
+            0);
+  const Image expected = decodeImage(readBytes(still));
+  ASSERT_EQ(first.width, expected.width);
+  double diff = 0;
+  for (std::size_t i = 0; i < first.rgba.size(); i += 4)
+    for (int c = 0; c < 3; ++c) diff += std::abs(first.rgba[i + c] - expected.rgba[i + c]);
+  // Mean difference per channel, in levels: palette quantisation and dithering stay small
+  // on a cel image of a few flat tones; a wrong frame or a broken palette is far off.
+  EXPECT_LT(diff / (first.rgba.size() / 4 * 3), 3.0);
+  // Odd sizes cannot be 4:2:0 H.264: refused before rendering.
+  const ProcessResult odd =
+      atelier({"turntable", knot, "-o", (dir / "odd.mp4").string(), "--size", "101x100"});
+  EXPECT_EQ(odd.exitCode, 2);
+  EXPECT_FALSE(fs::exists(dir / "odd.mp4"));
 }
 
 }  // namespace
