@@ -27,7 +27,7 @@ done=$(grep -c '"status":"done"' "$out/events" || true)
 failed=$(grep -c '"status":"failed"' "$out/events" || true)
 batch_rate=$(echo "$done / ($end - $start)" | bc -l)
 printf "batch: %d images (%d jobs failed: models Assimp cannot read) in %.1f s = %.2f images/s, peak RSS %d MB\n" \
-  "$done" "$failed" "$(echo "$end - $start" | bc -l)" "$batch_rate" $(($(cat "$out/rss") / 1024))
+  "$done" "$failed" "$(echo "$end - $start" | bc -l)" "$batch_rate" $(($(tail -1 "$out/rss") / 1024))
 # The same jobs, one process each (the first $per that the batch rendered).
 mapfile -t jobs < <(grep '"status":"done"' "$out/events" | head -n "$per" |
   python3 -c 'import json,sys
