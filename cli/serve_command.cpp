@@ -129,6 +129,10 @@ Run addServeCommand(CLI::App& app) {
   cmd->add_option("--max-pixels", s.maxPixels, "Largest width x height")
       ->envname("ATELIER_MAX_PIXELS")
       ->capture_default_str();
+  cmd->add_option("--max-turntable-pixels", s.maxTurntablePixels,
+                  "Largest frames x width x height of a turntable")
+      ->envname("ATELIER_MAX_TURNTABLE_PIXELS")
+      ->capture_default_str();
   cmd->add_option("--max-samples", s.maxSamples, "Largest MSAA sample count")
       ->envname("ATELIER_MAX_SAMPLES")
       ->capture_default_str();

@@ -38,6 +38,7 @@ target_link_libraries(atelier_import PUBLIC atelier_core nlohmann_json::nlohmann
 add_library(atelier_api STATIC
   api_server.cpp
   memory_budget.cpp
+  turntable_handler.cpp
   info_routes.cpp
   model_routes.cpp
   render_routes.cpp

@@ -12,6 +12,7 @@ class ModelStore;
 class RenderService;
 class Metrics;
 class RenderHandler;
+class TurntableHandler;
 class ImporterPool;
 
 struct ApiContext {
@@ -20,6 +21,7 @@ struct ApiContext {
   RenderService& renderer;
   Metrics& metrics;
   RenderHandler& renders;
+  TurntableHandler& turntables;
   const ImporterPool* importers;  // null: imports in this process
   const std::atomic<bool>& stopping;
   std::chrono::steady_clock::time_point started;

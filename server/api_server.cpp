@@ -16,6 +16,7 @@
 #include "metrics.hpp"
 #include "model_store.hpp"
 #include "render_handler.hpp"
+#include "turntable_handler.hpp"
 
 namespace atelier::server {
 
@@ -68,8 +69,10 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<RenderService> rende
   if (!renderer_) throw Error(ErrorCode::kInternal, "ApiServer needs a render service");
   timer_ = std::make_unique<DeadlineTimer>();
   renders_ = std::make_unique<RenderHandler>(options_, *models_, *renderer_, *metrics_, *timer_);
-  context_ = std::make_unique<ApiContext>(ApiContext{
-      options_, *models_, *renderer_, *metrics_, *renders_, importers_.get(), stopping_, started_});
+  turntables_ = std::make_unique<TurntableHandler>(options_, *models_, *renderer_, *timer_);
+  context_ =
+      std::make_unique<ApiContext>(ApiContext{options_, *models_, *renderer_, *metrics_, *renders_,
+                                              *turntables_, importers_.get(), stopping_, started_});
   metrics_->addGauge("atelier_queue_depth", "Jobs waiting for a render worker.",
                      [this] { return static_cast<double>(renderer_->queueDepth()); });
   metrics_->addGauge("atelier_models_loaded", "Imported models in the model cache.",

@@ -20,6 +20,7 @@ namespace atelier::server {
 class ModelStore;
 class ImporterPool;
 class RenderHandler;
+class TurntableHandler;
 class Metrics;
 class DeadlineTimer;
 struct ApiContext;
@@ -58,6 +59,7 @@ class ApiServer final : public http::Application {
   std::unique_ptr<RenderService> renderer_;
   std::unique_ptr<DeadlineTimer> timer_;
   std::unique_ptr<RenderHandler> renders_;
+  std::unique_ptr<TurntableHandler> turntables_;
   std::unique_ptr<ApiContext> context_;
   http::Router router_;
   std::unique_ptr<http::HttpServer> http_;

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <optional>
 
+#include "atelier/camera.hpp"
 #include "atelier/error.hpp"
 #include "atelier/job_json.hpp"
 #include "atelier/styles.hpp"
@@ -217,6 +218,78 @@ RenderRequest parseRenderRequest(const http::Request& req, bool sheet) {
   }
   out.canonical = canonicalJob(out.job);
   return out;
+}
+
+TurntableRequest parseTurntableRequest(const http::Request& req) {
+  TurntableRequest out;
+  http::Request still = req;
+  json turn = json::object();
+  bool fitGiven = false;
+  if (req.method == "POST") {
+    json doc = json::parse(req.body, nullptr, false);
+    if (doc.is_object()) {
+      for (const char* k : {"frames", "fps", "format", "quality"})
+        if (doc.contains(k)) {
+          turn[k] = doc[k];
+          doc.erase(k);
+        }
+      fitGiven =
+          doc.contains("camera") && doc["camera"].is_object() && doc["camera"].contains("fit");
+      still.body = doc.dump();
+    }
+  } else {
+    still.query.clear();
+    for (const auto& [key, value] : req.query) {
+      if (key == "frames" || key == "quality")
+        turn[key] = integer(key, value);
+      else if (key == "fps")
+        turn[key] = number(key, value);
+      else if (key == "format")
+        turn[key] = value;
+      else
+        still.query.emplace_back(key, value);
+      fitGiven |= key == "fit";
+    }
+  }
+  out.still = parseRenderRequest(still, false);
+  if (turn.contains("frames")) {
+    if (!turn["frames"].is_number_integer()) invalid("frames", "must be an integer");
+    const long long f = turn["frames"].get<long long>();
+    if (f < 2 || f > 360) invalid("frames", "must be in [2, 360]");
+    out.frames = static_cast<int>(f);
+  }
+  if (turn.contains("fps")) {
+    if (!turn["fps"].is_number()) invalid("fps", "must be a number");
+    out.fps = turn["fps"].get<double>();
+    if (!(out.fps > 0 && out.fps <= 60)) invalid("fps", "must be in (0, 60]");
+  }
+  if (turn.contains("format") &&
+      !(turn["format"].is_string() && turn["format"].get<std::string>() == "webp"))
+    invalid("format", "must be webp (animated; MP4 and GIF: atelier turntable)");
+  if (turn.contains("quality")) {
+    if (!turn["quality"].is_number_integer()) invalid("quality", "must be an integer");
+    const long long q = turn["quality"].get<long long>();
+    if (q < 0 || q > 100) invalid("quality", "must be in [0, 100]");
+    out.quality = static_cast<int>(q);
+  }
+  // The turn keeps one scale from every side: the bounding sphere frames it.
+  if (!fitGiven) {
+    out.still.job.camera.fit = CameraSpec::Fit::kSphere;
+    out.still.canonical = canonicalJob(out.still.job);
+  }
+  return out;
+}
+
+void checkServerLimits(const TurntableRequest& r, const ServerOptions& o) {
+  checkServerLimits(r.still, o);
+  const long long pixels =
+      static_cast<long long>(r.still.job.width) * r.still.job.height * r.frames;
+  if (pixels > o.maxTurntablePixels)
+    throw Error(ErrorCode::kLimitExceeded,
+                "frames x width x height (" + std::to_string(pixels) + ") is limited to " +
+                    std::to_string(o.maxTurntablePixels) +
+                    " pixels on this server (--max-turntable-pixels)",
+                "frames");
 }
 
 void checkServerLimits(const RenderRequest& r, const ServerOptions& o) {

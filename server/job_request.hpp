@@ -38,9 +38,24 @@ std::vector<std::string> renderQueryParameters(bool sheet);
 // the field) for a job that is invalid, names an unknown style or has an invalid parameter.
 RenderRequest parseRenderRequest(const http::Request& request, bool sheet);
 
+// A turntable: the still's request (its azimuth is the first frame's) and the turn.
+struct TurntableRequest {
+  RenderRequest still;
+  int frames = 24;
+  double fps = 12;
+  int quality = -1;  // animated WebP: -1 lossless, 0-100 lossy
+};
+
+// GET query or POST body of /api/v1/turntable: the render fields plus "frames" (2-360),
+// "fps" (0-60] and "format" ("webp", the only one the server writes). The camera is fitted on
+// the bounding sphere unless the request says otherwise. Throws like parseRenderRequest.
+TurntableRequest parseTurntableRequest(const http::Request& request);
+
 // The server's limits (--max-side, --max-pixels counting every sheet cell, --max-samples).
 // Throws Error(kLimitExceeded / kInvalidArgument) naming the field.
 void checkServerLimits(const RenderRequest& request, const ServerOptions& options);
+// A turntable's too: the still's, and frames x width x height within --max-turntable-pixels.
+void checkServerLimits(const TurntableRequest& request, const ServerOptions& options);
 
 // "1"/"true"/"yes"/"on" and "0"/"false"/"no"/"off" (as style parameters accept them); throws
 // Error(kInvalidArgument, field) for anything else.

@@ -450,10 +450,13 @@ void RenderPool::renderItem(Renderer& renderer, Item& item,
   {
     std::lock_guard lock(encodeMutex_);
     encodeQueue_.push_back([this, outcome, done = std::move(item.done), shared, images,
-                            encoding = task.encoding]() mutable {
+                            encoding = task.encoding, raw = task.rawImage]() mutable {
       const auto t = std::chrono::steady_clock::now();
       try {
-        outcome->encoded = encodeImage(*shared, encoding);
+        if (raw)
+          outcome->image = std::move(*shared);
+        else
+          outcome->encoded = encodeImage(*shared, encoding);
       } catch (const Error& e) {
         outcome->error = e;
       } catch (const std::bad_alloc&) {

@@ -1,6 +1,7 @@
 // GET and POST /api/v1/render and /api/v1/sheet (RenderHandler does the work).
 #include "api_context.hpp"
 #include "render_handler.hpp"
+#include "turntable_handler.hpp"
 
 namespace atelier::server {
 
@@ -14,6 +15,11 @@ void addRenderRoutes(http::Router& router, ApiContext& api) {
     router.add("GET", path, handler, json);
     router.add("POST", path, handler, json);
   }
+  const auto turntable = [&api](http::Request& req, http::Responder respond) {
+    api.turntables.handle(req, std::move(respond));
+  };
+  router.add("GET", "/api/v1/turntable", turntable, json);
+  router.add("POST", "/api/v1/turntable", turntable, json);
 }
 
 }  // namespace atelier::server

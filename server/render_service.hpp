@@ -12,6 +12,7 @@
 
 #include "atelier/error.hpp"
 #include "atelier/gl_context.hpp"
+#include "atelier/image.hpp"
 #include "atelier/image_format.hpp"
 #include "atelier/render_job.hpp"
 #include "atelier/scene.hpp"
@@ -27,6 +28,7 @@ struct RenderTask {
   std::shared_ptr<const std::atomic<bool>> clientGone;  // set: drop the task if still queued
   std::string client;      // who asked (the peer address): queued jobs are taken fairly among them
   EncodeOptions encoding;  // the image format the encoder writes
+  bool rawImage = false;   // answer the RGBA image itself (a turntable's frame), not encoded
 };
 
 // The frame memory budget (--render-memory-mb) and what it holds now / held at most.
@@ -36,6 +38,7 @@ struct FrameMemory {
 
 struct RenderOutcome {
   std::vector<std::uint8_t> encoded;  // the image in the task's format
+  Image image;                        // with RenderTask::rawImage, instead
   std::optional<Error> error;
   bool timedOut = false;      // still queued at its deadline: never rendered
   bool shuttingDown = false;  // still queued when the shutdown grace ran out

@@ -24,6 +24,7 @@ struct ServerOptions {
   std::string token;                 // bearer token; empty = none
   int maxSide = 4096;                // largest width or height a request may ask for
   long long maxPixels = 16LL << 20;  // largest width x height
+  long long maxTurntablePixels = 16LL << 20;  // largest frames x width x height of a turntable
   int maxSamples = 8;
   std::size_t maxBodyKb = 256;        // JSON request bodies
   std::size_t maxBodyMemoryMb = 256;  // request bodies held at once, all connections (503 beyond)

@@ -32,7 +32,7 @@ gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60
 
 # The HTTP side without sockets or GL (a render service that answers at once).
 add_executable(atelier_server_tests server/server_test.cpp server/memory_budget_test.cpp)
-target_link_libraries(atelier_server_tests PRIVATE atelier_api atelier_test_support GTest::gtest_main)
+target_link_libraries(atelier_server_tests PRIVATE atelier_api atelier_test_support PkgConfig::WEBPDEMUX GTest::gtest_main)
 gtest_discover_tests(atelier_server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60)
 
 # Offscreen renders on llvmpipe (or a GPU): golden images and image properties.

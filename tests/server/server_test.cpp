@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <webp/demux.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -256,6 +257,44 @@ TEST(Exchange, FormatsAreNamedOrNegotiatedByAccept) {
   EXPECT_EQ(statusesOf(get("&format=tiff")), std::vector<int>{400});
   EXPECT_EQ(statusesOf(get("&quality=80")), std::vector<int>{400}) << "quality without a format";
   EXPECT_EQ(statusesOf(get("&format=webp&quality=101")), std::vector<int>{400});
+}
+
+// A turntable: an animated WebP of the asked frames (each a job of the render service),
+// cached with an ETag; its limits and formats are checked before any frame is queued.
+TEST(Exchange, TurntablesAreAnimatedWebpsOfTheAskedFrames) {
+  const http::ServerLimits limits;
+  const auto get = [&](const std::string& query, const std::string& extra = "") {
+    return http::exchange("GET /api/v1/turntable?model=knot.obj&width=8&height=8&seed=4" + query +
+                              " HTTP/1.1\r\n" + extra + "\r\n",
+                          api(), limits);
+  };
+  const std::string ok = get("&frames=5&fps=10");
+  ASSERT_EQ(statusesOf(ok), std::vector<int>{200}) << ok.substr(0, 300);
+  const std::size_t body = ok.find("\r\n\r\n") + 4;
+  EXPECT_NE(ok.find("Content-Type: image/webp"), std::string::npos);
+  const std::string webp = ok.substr(body);
+  WebPData data{reinterpret_cast<const std::uint8_t*>(webp.data()), webp.size()};
+  WebPAnimDecoderOptions opts;
+  ASSERT_TRUE(WebPAnimDecoderOptionsInit(&opts));
+  WebPAnimDecoder* dec = WebPAnimDecoderNew(&data, &opts);
+  ASSERT_NE(dec, nullptr);
+  WebPAnimInfo info;
+  ASSERT_TRUE(WebPAnimDecoderGetInfo(dec, &info));
+  EXPECT_EQ(info.frame_count, 5u);
+  WebPAnimDecoderDelete(dec);
+  // Cached and revalidated like stills.
+  const std::size_t at = ok.find("ETag: ") + 6;
+  const std::string etag = ok.substr(at, ok.find("\r\n", at) - at);
+  EXPECT_EQ(statusesOf(get("&frames=5&fps=10", "If-None-Match: " + etag + "\r\n")),
+            std::vector<int>{304});
+  EXPECT_EQ(statusesOf(get("&frames=1")), std::vector<int>{400});
+  EXPECT_EQ(statusesOf(get("&frames=5&format=gif")), std::vector<int>{400});
+  EXPECT_EQ(statusesOf(get("&frames=5&fps=0")), std::vector<int>{400});
+  // frames x width x height past --max-turntable-pixels: 413 before anything is queued.
+  const std::string big = http::exchange(
+      "GET /api/v1/turntable?model=knot.obj&width=4096&height=4096&frames=2 HTTP/1.1\r\n\r\n",
+      api(), limits);
+  EXPECT_EQ(statusesOf(big), std::vector<int>{413});
 }
 
 }  // namespace

@@ -17,8 +17,12 @@ class InstantRenders final : public server::RenderService {
       out.error = Error(ErrorCode::kLimitExceeded, "pretend the render ran out of memory");
     } else {
       Image image(2, 2);
-      image.rgba.assign(16, static_cast<std::uint8_t>(task.job.seed));
-      out.encoded = encodeImage(image, task.encoding);
+      // The seed and the azimuth show in the pixels: a turntable's frames differ.
+      image.rgba.assign(16, static_cast<std::uint8_t>(task.job.seed + task.job.camera.azimuth));
+      if (task.rawImage)
+        out.image = image;
+      else
+        out.encoded = encodeImage(image, task.encoding);
     }
     done(std::move(out));
     return true;

@@ -1,0 +1,42 @@
+#pragma once
+// GET/POST /api/v1/turntable: the frames of one turn rendered as separate jobs on the render
+// queue (the workers share them), gathered and encoded as an animated WebP, cached and ETagged
+// like stills. At most kInFlight turntables are gathered at once: their frames wait in memory.
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "http/router.hpp"
+#include "lru_cache.hpp"
+#include "server_options.hpp"
+
+namespace atelier::server {
+
+class ModelStore;
+class RenderService;
+class DeadlineTimer;
+
+class TurntableHandler {
+ public:
+  static constexpr int kInFlight = 2;
+
+  TurntableHandler(const ServerOptions& options, ModelStore& models, RenderService& renderer,
+                   DeadlineTimer& timer);
+
+  // Answers one request; throws Error / HttpError for a bad one (the caller maps them) and
+  // answers 429 (queue or turntables full), 503 and 504 itself.
+  void handle(const http::Request& request, http::Responder respond);
+
+ private:
+  struct Cached {
+    std::string bytes, etag;
+  };
+  const ServerOptions& options_;
+  ModelStore& models_;
+  RenderService& renderer_;
+  DeadlineTimer& timer_;
+  LruCache<std::string, std::shared_ptr<const Cached>> cache_;
+  std::shared_ptr<std::atomic<int>> inFlight_ = std::make_shared<std::atomic<int>>(0);
+};
+
+}  // namespace atelier::server
