@@ -482,6 +482,10 @@ TEST(HostileServer, ConnectionCapClosesIdleFirstThenAnswers503) {
     idle.emplace_back(s.port());
     idle.back().send(get("/api/v1/health"));
     idle.back().receive(5s, hasCompleteResponse);
+    // The server marks a connection idle when its write completes, which the client cannot
+    // see: a pause keeps "oldest idle" the first one even when I/O threads are busy (a loaded
+    // CI machine once completed connection 1's write before connection 0's).
+    std::this_thread::sleep_for(20ms);
   }
   // At the cap with idle connections: the newcomer is served, the oldest idle one closed.
   EXPECT_EQ(rawRequest(s.port(), get("/api/v1/health")).status, 200);
