@@ -276,6 +276,30 @@ async function compare() {
   }));
 }
 
+// One turn of the current view as an animated WebP (24 frames at half size, 12 per second,
+// lossy at quality 80: a preview, a fifth of the lossless size):
+// the server renders the frames on its queue and answers with the animation.
+async function turntable() {
+  const fig = $('turntable'), img = $('turntable-image'), cap = $('turntable-caption');
+  fig.hidden = false;
+  cap.textContent = 'Rendering 24 frames...';
+  const body = job(false);
+  body.width = Math.round(body.width / 2);
+  body.height = Math.round(body.height / 2);
+  body.samples = 1;
+  const started = performance.now();
+  const r = await fetch('/api/v1/turntable', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ ...body, frames: 24, fps: 12, quality: 80 }) });
+  if (!r.ok) {
+    img.removeAttribute('src');
+    cap.textContent = `Turntable: ${await errorMessage(r)}`;
+    return;
+  }
+  const blob = await r.blob();
+  if (img.src.startsWith('blob:')) URL.revokeObjectURL(img.src);
+  img.src = URL.createObjectURL(blob);
+  cap.textContent = `24 frames, ${(blob.size / 1024).toFixed(0)} KB, ${((performance.now() - started) / 1000).toFixed(1)} s`;
+}
+
 async function upload(file) {
   const bar = $('upload-progress');
   bar.hidden = false;
@@ -351,6 +375,7 @@ async function main() {
   for (const id of ['width', 'height', 'background', 'transparent', 'samples', 'seed']) $(id).addEventListener('change', () => render(false));
   $('reset').addEventListener('click', () => { buildParamControls(); render(false); });
   $('compare').addEventListener('click', compare);
+  $('spin').addEventListener('click', turntable);
   $('upload').addEventListener('change', (e) => { if (e.target.files[0]) upload(e.target.files[0]); });
   $('copy-curl').addEventListener('click', (e) => copy($('curl').textContent, e.target));
   $('copy-json').addEventListener('click', (e) => copy($('json').textContent, e.target));

@@ -220,6 +220,23 @@ try {
     assert.equal(job.style, 'watercolor');
   });
 
+  await test('the turntable button shows an animated WebP of the current view', async () => {
+    const request = page.waitForRequest((r) => r.url().endsWith('/api/v1/turntable') && r.method() === 'POST');
+    await page.click('#spin');
+    const sent = JSON.parse((await request).postData());
+    assert.equal(sent.frames, 24);
+    assert.equal(sent.model, await page.inputValue('#model'));
+    await page.waitForFunction(() => {
+      const i = document.querySelector('#turntable-image');
+      return i.complete && i.naturalWidth > 0 && i.src.startsWith('blob:');
+    }, null, { timeout: 120000 });
+    const width = await page.$eval('#turntable-image', (i) => i.naturalWidth);
+    assert.equal(width, Math.round(Number(await page.inputValue('#width')) / 2));
+    assert.match(await page.textContent('#turntable-caption'), /^24 frames, \d+ KB/);
+    await page.$eval('#turntable', (f) => f.scrollIntoView());
+    await page.screenshot({ path: join(outputDir, 'turntable.png') });
+  });
+
   await test('transparent background shows the checkerboard; download link is the PNG', async () => {
     const { job } = await nextRender(page, () => page.check('#transparent'));
     assert.equal(job.background, 'transparent');
