@@ -277,7 +277,7 @@ async function compare() {
 }
 
 // One turn of the current view as an animated WebP (24 frames at half size, 12 per second,
-// lossy at quality 80: a preview, a fifth of the lossless size):
+// lossy at quality 80: a preview, an eighth of the lossless size for the sample crate):
 // the server renders the frames on its queue and answers with the animation.
 async function turntable() {
   const fig = $('turntable'), img = $('turntable-image'), cap = $('turntable-caption');
