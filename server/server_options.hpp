@@ -21,9 +21,9 @@ struct ServerOptions {
   std::size_t recycleRssMb = 1024;    // a worker restarts its GL context above this RSS (0 = never)
   bool allowUpload = false;
   std::size_t maxUploadMb = 64;
-  std::string token;                 // bearer token; empty = none
-  int maxSide = 4096;                // largest width or height a request may ask for
-  long long maxPixels = 16LL << 20;  // largest width x height
+  std::string token;                          // bearer token; empty = none
+  int maxSide = 4096;                         // largest width or height a request may ask for
+  long long maxPixels = 16LL << 20;           // largest width x height
   long long maxTurntablePixels = 16LL << 20;  // largest frames x width x height of a turntable
   int maxSamples = 8;
   std::size_t maxBodyKb = 256;        // JSON request bodies

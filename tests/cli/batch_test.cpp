@@ -8,8 +8,7 @@
 #include <set>
 
 #include "atelier/png.hpp"
-#include "run_process.hpp"
-#include "test_paths.hpp"
+#include "cli_fixture.hpp"
 
 namespace atelier::test {
 namespace {
@@ -17,22 +16,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::vector<std::uint8_t> readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
-}
-
-class Batch : public ::testing::Test {
+class Batch : public CliFixture {
  protected:
-  void SetUp() override {
-    dir = outputDir("batch") / ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ProcessResult atelier(std::vector<std::string> args) {
-    args.insert(args.begin(), atelierBinary().string());
-    return runProcess(args, 300);
-  }
+  Batch() { timeoutSeconds = 300; }  // whole batches
   // The --json stream: job events and the summary.
   static std::vector<json> events(const std::string& out, json* summary = nullptr) {
     std::vector<json> e;
@@ -75,7 +61,6 @@ class Batch : public ::testing::Test {
             (dir / out).string() + "/{model}/{style}-{view}.{ext}",
             "--json"};
   }
-  fs::path dir;
 };
 
 TEST_F(Batch, FaultsAreReportedAndTheBatchGoesOn) {
@@ -114,7 +99,7 @@ TEST_F(Batch, FaultsAreReportedAndTheBatchGoesOn) {
             std::string::npos);
   EXPECT_EQ(summary["done"], 2);
   EXPECT_EQ(summary["failed"], 2);
-  EXPECT_EQ(decodeImage(readBytes(dir / "out/knot-cel.png")).width, 64);
+  EXPECT_EQ(decodeImage(fileBytes(dir / "out/knot-cel.png")).width, 64);
   EXPECT_FALSE(fs::exists(dir / "out/broken.png"));
   // --fail-fast stops at the first failure: the gear after it is never rendered.
   const ProcessResult fast = atelier({"batch", (dir / "jobs.jsonl").string(), "--json",
@@ -174,7 +159,7 @@ TEST_F(Batch, AnInterruptLeavesNoPartialFileAndARerunFinishes) {
   for (const std::string& f : files(dir / "out")) {
     if (fs::path(f).extension() != ".png") continue;
     ++images;
-    EXPECT_NO_THROW(decodeImage(readBytes(dir / "out" / f))) << f;
+    EXPECT_NO_THROW(decodeImage(fileBytes(dir / "out" / f))) << f;
   }
   EXPECT_EQ(images, done);
   // The rerun does the rest and redoes none of them.

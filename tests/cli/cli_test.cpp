@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "cli_fixture.hpp"
 #include "image_compare.hpp"
 #include "run_process.hpp"
 #include "test_paths.hpp"
@@ -13,21 +14,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Cli : public ::testing::Test {
+class Cli : public CliFixture {
  protected:
   static void SetUpTestSuite() {
     // Headless means headless: no window system may be needed.
     unsetenv("DISPLAY");
     unsetenv("WAYLAND_DISPLAY");
-  }
-  void SetUp() override {
-    dir = outputDir("cli") / ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ProcessResult atelier(std::vector<std::string> args, const std::vector<std::string>& env = {}) {
-    args.insert(args.begin(), atelierBinary().string());
-    return runProcess(args, 120, env);
   }
   // A failure prints exactly one line on stderr, prefixed, and no output file exists.
   void expectCleanFailure(const ProcessResult& r, int code, const std::string& mentions,
@@ -41,7 +33,6 @@ class Cli : public ::testing::Test {
     for (const auto& e : fs::directory_iterator(output.parent_path()))
       EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   }
-  fs::path dir;
 };
 
 TEST_F(Cli, HelpEverywhere) {

@@ -10,31 +10,16 @@ extern "C" {
 #include <fstream>
 
 #include "atelier/png.hpp"
-#include "run_process.hpp"
-#include "test_paths.hpp"
+#include "cli_fixture.hpp"
 
 namespace atelier::test {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::uint8_t> readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
-}
-
-class Turntable : public ::testing::Test {
+class Turntable : public CliFixture {
  protected:
-  void SetUp() override {
-    dir = outputDir("turntable") / ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ProcessResult atelier(std::vector<std::string> args) {
-    args.insert(args.begin(), atelierBinary().string());
-    return runProcess(args, 300);
-  }
-  fs::path dir;
+  Turntable() { timeoutSeconds = 300; }  // dozens of frames
 };
 
 TEST_F(Turntable, FramesAreTheStillsOfTheirAzimuthsAndLoop) {
@@ -44,7 +29,7 @@ TEST_F(Turntable, FramesAreTheStillsOfTheirAzimuthsAndLoop) {
       atelier({"turntable", knot, "-o", spin.string(), "--frames", "6", "--size", "96x72",
                "--style", "cel", "--azimuth", "10", "--elevation", "25", "--seconds", "2"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
-  const std::vector<std::uint8_t> bytes = readBytes(spin);
+  const std::vector<std::uint8_t> bytes = fileBytes(spin);
   WebPData data{bytes.data(), bytes.size()};
   WebPAnimDecoderOptions opts;
   ASSERT_TRUE(WebPAnimDecoderOptionsInit(&opts));
@@ -68,7 +53,7 @@ TEST_F(Turntable, FramesAreTheStillsOfTheirAzimuthsAndLoop) {
         atelier({"render", knot, "-o", still.string(), "--size", "96x72", "--style", "cel", "--fit",
                  "sphere", "--azimuth", std::to_string(azimuth), "--elevation", "25"});
     ASSERT_EQ(s.exitCode, 0) << s.err;
-    const Image expected = decodeImage(readBytes(still));
+    const Image expected = decodeImage(fileBytes(still));
     EXPECT_TRUE(std::equal(expected.rgba.begin(), expected.rgba.end(), rgba))
         << "frame " << index << " differs from the still at azimuth " << azimuth;
     lastTimestamp = timestamp;
@@ -85,7 +70,7 @@ TEST_F(Turntable, NumberedStillsAndUnsupportedFormats) {
                                    "--frames", "4", "--size", "64x64"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   for (const char* name : {"000.png", "001.png", "002.png", "003.png"})
-    EXPECT_EQ(decodeImage(readBytes(dir / "f" / name)).width, 64) << name;
+    EXPECT_EQ(decodeImage(fileBytes(dir / "f" / name)).width, 64) << name;
   EXPECT_FALSE(fs::exists(dir / "f/004.png"));
   const ProcessResult avi = atelier({"turntable", knot, "-o", (dir / "spin.avi").string()});
   EXPECT_EQ(avi.exitCode, 2);
@@ -146,13 +131,13 @@ TEST_F(Turntable, Mp4AndGifHaveTheFramesAndTheDuration) {
   EXPECT_EQ(g.frames, 24);
   EXPECT_NEAR(g.seconds, 2.0, 0.05);  // GIF delays are in hundredths of a second
   // The GIF's first frame looks like the still: its palette is made from the frames.
-  const Image first = decodeImage(readBytes(gif));
+  const Image first = decodeImage(fileBytes(gif));
   const fs::path still = dir / "still.png";
   ASSERT_EQ(atelier({"render", knot, "-o", still.string(), "--size", "128x96", "--style", "cel",
                      "--fit", "sphere"})
                 .exitCode,
             0);
-  const Image expected = decodeImage(readBytes(still));
+  const Image expected = decodeImage(fileBytes(still));
   ASSERT_EQ(first.width, expected.width);
   double diff = 0;
   for (std::size_t i = 0; i < first.rgba.size(); i += 4)
