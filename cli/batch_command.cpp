@@ -16,6 +16,7 @@
 #include "batch/batch_runner.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "split_list.hpp"
 
 namespace atelier::cli {
 
@@ -38,14 +39,6 @@ struct BatchOptions {
   std::string shard;  // "K/N", K in [0, N)
   int shardIndex = -1, shardCount = 0;
 };
-
-std::vector<std::string> splitCommas(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 // The shard to run: --shard K/N, else --shard-index/--shard-count, else JOB_COMPLETION_INDEX
 // (a Kubernetes Indexed Job) with --shard-count; {0, 1} = everything.
@@ -98,8 +91,8 @@ int run(BatchOptions& o) {
     if (o.fit != "box" && o.fit != "sphere")
       throw Error(ErrorCode::kInvalidArgument, "--fit must be box or sphere", "fit");
     base.camera.fit = o.fit == "box" ? CameraSpec::Fit::kBox : CameraSpec::Fit::kSphere;
-    o.spec.styles = splitCommas(o.styles);
-    o.spec.views = splitCommas(o.views);
+    o.spec.styles = splitList(o.styles, ',');
+    o.spec.views = splitList(o.views, ',');
     jobs = batch::planCartesian(o.spec);
   }
   const auto [k, n] = shardOf(o);

@@ -30,6 +30,7 @@
 #include "import/importer_pool.hpp"
 #include "job_flags.hpp"
 #include "quiet_stderr.hpp"
+#include "split_list.hpp"
 
 namespace atelier::cli {
 
@@ -52,17 +53,9 @@ struct RenderOptions {
   int columns = 0;
 };
 
-std::vector<std::string> splitCommas(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 // The styles a sheet shows: the --styles list, or every style and preset.
 std::vector<std::string> sheetStyleNames(const RenderOptions& o) {
-  if (!o.sheetStyles.empty()) return splitCommas(o.sheetStyles);
+  if (!o.sheetStyles.empty()) return splitList(o.sheetStyles, ',');
   return styleAndPresetNames();
 }
 

@@ -11,6 +11,7 @@
 #include "atelier/error.hpp"
 #include "atelier/job_json.hpp"
 #include "atelier/styles.hpp"
+#include "split_list.hpp"
 
 namespace atelier::batch {
 
@@ -27,11 +28,7 @@ bool hasWildcard(const std::string& s) {
 }
 
 std::vector<std::string> segments(const std::string& path) {
-  std::vector<std::string> out;
-  std::stringstream in(path);
-  for (std::string part; std::getline(in, part, '/');)
-    if (!part.empty()) out.push_back(part);
-  return out;
+  return cli::splitList(path, '/');
 }
 
 // Matches path segments against pattern segments; "**" takes zero or more segments.

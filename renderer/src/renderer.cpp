@@ -322,23 +322,15 @@ class Frame final : public StyleContext {
   // Error(kTimeout) once the deadline has passed, so a render past it stops at the next pass
   // boundary instead of running on. Without a deadline nothing is waited for.
   void checkDeadline() {
-    if (deadline_ == std::chrono::steady_clock::time_point::max()) return;
-    if (fence_) {
-      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
-          deadline_ - std::chrono::steady_clock::now());
-      const GLenum waited =
-          glClientWaitSync(fence_, GL_SYNC_FLUSH_COMMANDS_BIT,
-                           static_cast<GLuint64>(std::max<long long>(0, left.count())));
-      glDeleteSync(fence_);
-      fence_ = nullptr;
-      if (waited == GL_TIMEOUT_EXPIRED) throwPastDeadline();
-    }
-    if (std::chrono::steady_clock::now() > deadline_) throwPastDeadline();
+    if (!hasDeadline()) return;
+    GLsync previous = fence_;
+    fence_ = nullptr;
+    waitThenCheck(previous);
   }
 
   // After a pass's commands: the fence the next checkDeadline waits on.
   void markPassEnd() {
-    if (deadline_ == std::chrono::steady_clock::time_point::max()) return;
+    if (!hasDeadline()) return;
     if (fence_) glDeleteSync(fence_);
     fence_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
   }
@@ -349,16 +341,7 @@ class Frame final : public StyleContext {
   void checkpoint() {
     GLsync previous = fence_;
     fence_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
-    if (previous) {
-      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
-          deadline_ - std::chrono::steady_clock::now());
-      const GLenum waited =
-          glClientWaitSync(previous, GL_SYNC_FLUSH_COMMANDS_BIT,
-                           static_cast<GLuint64>(std::max<long long>(0, left.count())));
-      glDeleteSync(previous);
-      if (waited == GL_TIMEOUT_EXPIRED) throwPastDeadline();
-    }
-    if (std::chrono::steady_clock::now() > deadline_) throwPastDeadline();
+    waitThenCheck(previous);
   }
   bool hasDeadline() const { return deadline_ != std::chrono::steady_clock::time_point::max(); }
 
@@ -507,6 +490,21 @@ class Frame final : public StyleContext {
       glScissor(0, y, width(), rows);
       glDrawArrays(GL_TRIANGLES, 0, 3);
     }
+  }
+
+  // Waits for `fence` (if any) at most until the deadline and deletes it; throws
+  // Error(kTimeout) once the deadline has passed.
+  void waitThenCheck(GLsync fence) const {
+    if (fence) {
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(
+          deadline_ - std::chrono::steady_clock::now());
+      const GLenum waited =
+          glClientWaitSync(fence, GL_SYNC_FLUSH_COMMANDS_BIT,
+                           static_cast<GLuint64>(std::max<long long>(0, left.count())));
+      glDeleteSync(fence);
+      if (waited == GL_TIMEOUT_EXPIRED) throwPastDeadline();
+    }
+    if (std::chrono::steady_clock::now() > deadline_) throwPastDeadline();
   }
 
   [[noreturn]] static void throwPastDeadline() {
