@@ -87,6 +87,9 @@ bench: deps
 	KV=$(BUILD)/bench/results.kv RSS_NAME=nocache SERVER_ARGS="--response-cache-mb 0" bench/server_rss.sh $(BUILD) | tee $(BUILD)/bench/rss.txt
 	KV=$(BUILD)/bench/results.kv RSS_NAME=default bench/server_rss.sh $(BUILD) | tee -a $(BUILD)/bench/rss.txt
 	KV=$(BUILD)/bench/results.kv bench/peers.sh $(BUILD) | tee $(BUILD)/bench/peers.txt
+	KV=$(BUILD)/bench/results.kv bench/batch_catalogue.sh $(BUILD) | tee $(BUILD)/bench/catalogue.txt
+	KV=$(BUILD)/bench/results.kv bench/batch_rss_curve.sh $(BUILD) | tee $(BUILD)/bench/batch_rss.txt
+	KV=$(BUILD)/bench/results.kv bench/turntable.sh $(BUILD) | tee $(BUILD)/bench/turntable.txt
 	bench/report.py $(BUILD)/bench
 
 # Renders the bundled samples into build/samples/ (a first look without the server).

@@ -102,6 +102,34 @@ def targets(render, kv):
     return rows
 
 
+def pipeline_targets(kv):
+    """Issue 13: the catalogue batch against the warm server and f3d, its memory, turntables."""
+    rows = []
+    for style in ("phong", "cel", "pencil"):
+        batch, server = num(kv, f"catalogue.batch_{style}_per_s"), num(kv, f"catalogue.server_{style}_per_s")
+        if batch and server:
+            rows.append((f"catalogue batch {style} >= 90% of the warm server on the same jobs",
+                         f"{batch:.1f} vs {server:.1f} images/s: {batch / server:.0%}", verdict(batch >= 0.9 * server)))
+    batch, f3d, proc = num(kv, "catalogue.batch_phong_per_s"), num(kv, "catalogue.f3d_per_s"), num(kv, "catalogue.per_process_per_s")
+    if batch and f3d:
+        rows.append(("catalogue batch phong >= 20x one f3d process per image",
+                     f"{batch:.1f} vs {f3d:.2f} images/s: {batch / f3d:.1f}x", verdict(batch >= 20 * f3d)))
+    if batch and proc:
+        rows.append(("... against one `atelier render` process per image", f"{proc:.2f} images/s: {batch / proc:.1f}x", "-"))
+    start, middle, end = (num(kv, f"batch_rss.{k}_mb") for k in ("start", "middle", "end"))
+    if start and middle and end:
+        rows.append(("peak RSS of a 1,000-model batch stays flat", f"{start:.0f} / {middle:.0f} / {end:.0f} MB at "
+                     f"10% / 50% / 90%", verdict(end <= 1.25 * start)))
+    for ext in ("webp", "mp4", "gif"):
+        share, total = num(kv, f"turntable.{ext}_encode_share"), num(kv, f"turntable.{ext}_total_ms")
+        if share is not None and total:
+            stills = num(kv, "turntable.stills_ms")
+            against = f"; 36 stills in one process {stills:.0f} ms" if stills else ""
+            rows.append((f"36-frame turntable to {ext}: encoding <= a fifth of the total",
+                         f"total {total:.0f} ms, encoding {share:.0f}%{against}", verdict(share <= 20)))
+    return rows
+
+
 def main():
     out_dir = Path(sys.argv[1] if len(sys.argv) > 1 else "build/bench")
     render = load_render(out_dir / "render.json")
@@ -110,6 +138,8 @@ def main():
 
     lines += ["## Targets (issue 6)", "", "| target | measured | met |", "|---|---|---|"]
     lines += [f"| {a} | {b} | {c} |" for a, b, c in targets(render, kv)]
+    lines += ["", "## Targets (issue 13: pipelines)", "", "| target | measured | met |", "|---|---|---|"]
+    lines += [f"| {a} | {b} | {c} |" for a, b, c in pipeline_targets(kv)]
 
     lines += ["", "## Load (every request a cache miss)", "", f"query: {kv.get('load.query', '?')}", "",
               "| clients | req/s | p50 ms | p90 ms | p99 ms | errors |", "|---|---|---|---|---|---|"]

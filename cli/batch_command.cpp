@@ -16,6 +16,7 @@
 #include "batch/batch_runner.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "job_flags.hpp"
 #include "split_list.hpp"
 
 namespace atelier::cli {
@@ -34,7 +35,8 @@ void onSignal(int) {
 struct BatchOptions {
   std::string manifest;
   batch::CartesianSpec spec;
-  std::string styles, views, size = "512x512", background = "#ffffff", fit = "box";
+  std::string styles, views;
+  JobFlags job;  // size, camera, light, background, samples, seed, parameters: every job's
   batch::RunOptions run;
   std::string shard;  // "K/N", K in [0, N)
   int shardIndex = -1, shardCount = 0;
@@ -85,12 +87,7 @@ int run(BatchOptions& o) {
     if (!in) throw Error(ErrorCode::kInvalidArgument, "cannot read the manifest " + o.manifest);
     jobs = batch::planManifest(in, std::filesystem::path(o.manifest).parent_path());
   } else {
-    RenderJob& base = o.spec.base;
-    parseSize(o.size, base.width, base.height);
-    base.background = parseBackground(o.background);
-    if (o.fit != "box" && o.fit != "sphere")
-      throw Error(ErrorCode::kInvalidArgument, "--fit must be box or sphere", "fit");
-    base.camera.fit = o.fit == "box" ? CameraSpec::Fit::kBox : CameraSpec::Fit::kSphere;
+    o.spec.base = jobFromFlags(o.job);
     o.spec.styles = splitList(o.styles, ',');
     o.spec.views = splitList(o.views, ',');
     jobs = batch::planCartesian(o.spec);
@@ -136,19 +133,10 @@ Run addBatchCommand(CLI::App& app) {
   cmd->add_option("-o,--output", o->spec.outputTemplate,
                   "Output template: {model} {name} {style} {view} {azimuth} {width} {height} "
                   "{seed} {ext} {index}, {index:04} zero-pads");
-  cmd->add_option("--size", o->size, "WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--format", o->spec.format, "png, webp or jpeg (default: the extension)");
   cmd->add_option("--quality", o->spec.quality, "WebP 0-100 lossy (default lossless); JPEG 1-100");
-  cmd->add_option("--azimuth", o->spec.base.camera.azimuth, "Orbit azimuth without --views")
-      ->capture_default_str();
-  cmd->add_option("--elevation", o->spec.base.camera.elevation, "Orbit elevation without --views")
-      ->capture_default_str();
-  cmd->add_option("--fit", o->fit, "box or sphere")->capture_default_str();
-  cmd->add_option("--margin", o->spec.base.camera.margin, "With --fit box")->capture_default_str();
-  cmd->add_option("--background", o->background, "'#rrggbb' or 'transparent'")
-      ->capture_default_str();
-  cmd->add_option("--samples", o->spec.base.samples, "MSAA samples")->capture_default_str();
-  cmd->add_option("--seed", o->spec.base.seed, "Procedural texture seed")->capture_default_str();
+  o->job.size = "512x512";
+  addJobFlags(cmd, o->job, "box", JobFlagScope::kEveryJob);
   cmd->add_option("--workers", o->run.workers, "Render workers, each with its own GL context")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();

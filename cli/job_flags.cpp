@@ -38,24 +38,29 @@ std::map<std::string, ParamInput> collectParams(const JobFlags& o) {
 
 }  // namespace
 
-void addJobFlags(CLI::App* cmd, JobFlags& o, const std::string& fit) {
+void addJobFlags(CLI::App* cmd, JobFlags& o, const std::string& fit, JobFlagScope scope) {
+  const bool one = scope == JobFlagScope::kOneJob;
   o.fit = fit;
-  cmd->add_option("--style", o.job.style, "Style or preset (atelier styles lists them)")
-      ->capture_default_str();
+  if (one)
+    cmd->add_option("--style", o.job.style, "Style or preset (atelier styles lists them)")
+        ->capture_default_str();
   cmd->add_option("--param", o.params,
                   "Style parameter key=value (repeatable; atelier styles --json lists them)");
   cmd->add_option("--params", o.paramsFile, "JSON file of style parameters {\"name\": value}");
   cmd->add_option("--size", o.size, "Image size WIDTHxHEIGHT (max 8192 a side)")
       ->capture_default_str();
-  CLI::Option* view = cmd->add_option(
-      "--view", o.view, "Named view: front, back, left, right, top, bottom, iso, iso-back");
-  cmd->add_option("--azimuth", o.job.camera.azimuth,
-                  "Orbit azimuth, degrees (0 = front, +90 = right side)")
-      ->excludes(view)
-      ->capture_default_str();
-  cmd->add_option("--elevation", o.job.camera.elevation, "Orbit elevation, degrees in [-90, 90]")
-      ->excludes(view)
-      ->capture_default_str();
+  CLI::Option* view =
+      one ? cmd->add_option("--view", o.view,
+                            "Named view: front, back, left, right, top, bottom, iso, iso-back")
+          : nullptr;
+  CLI::Option* azimuth = cmd->add_option("--azimuth", o.job.camera.azimuth,
+                                         "Orbit azimuth, degrees (0 = front, +90 = right side)");
+  CLI::Option* elevation = cmd->add_option("--elevation", o.job.camera.elevation,
+                                           "Orbit elevation, degrees in [-90, 90]");
+  for (CLI::Option* angle : {azimuth, elevation}) {
+    angle->capture_default_str();
+    if (view) angle->excludes(view);
+  }
   cmd->add_option("--fit", o.fit,
                   "box: the model's projected extent fills the image up to --margin (stills); "
                   "sphere: its bounding sphere fits (the same scale from every side)")

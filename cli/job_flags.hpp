@@ -1,6 +1,6 @@
 #pragma once
 // The flags that describe one render job (style and parameters, size, camera, light,
-// background, samples, seed), shared by `atelier render` and `atelier turntable`.
+// background, samples, seed), shared by `atelier render`, `atelier turntable` and `atelier batch`.
 #include <string>
 #include <vector>
 
@@ -22,8 +22,14 @@ struct JobFlags {
   RenderJob job;
 };
 
-// Registers the job's flags on `cmd`; `fit` is the default --fit ("box" for stills).
-void addJobFlags(CLI::App* cmd, JobFlags& flags, const std::string& fit);
+// kOneJob registers --style and --view too; kEveryJob leaves them out, for a command that
+// takes lists of styles and views and applies the other flags to every job (batch).
+enum class JobFlagScope { kOneJob, kEveryJob };
+
+// Registers the job's flags on `cmd`; `fit` is the default --fit ("box" for stills). The
+// defaults shown are those already in `flags` (set flags.size first for another default).
+void addJobFlags(CLI::App* cmd, JobFlags& flags, const std::string& fit,
+                 JobFlagScope scope = JobFlagScope::kOneJob);
 
 // The job the flags describe, validated (camera, light, size, parameters read). The style is
 // not resolved here (a sheet resolves each of its own). Throws Error(kInvalidArgument).

@@ -1,4 +1,6 @@
 // `atelier`: render models in artistic styles from the command line.
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -8,8 +10,21 @@
 #include "exit_codes.hpp"
 #include "import/import_worker.hpp"
 
+namespace {
+
+// glibc gives each new thread its own malloc arena, up to 8 a core, and an arena keeps what was
+// freed in it. A batch imports each model on a fresh thread, so its resident memory grew from 385
+// to 600 MB over 1,000 models (bench/batch_rss_curve.sh); with two arenas it stays at 260-285 MB.
+// MALLOC_ARENA_MAX in the environment still wins.
+void limitMallocArenas() {
+  if (std::getenv("MALLOC_ARENA_MAX") == nullptr) mallopt(M_ARENA_MAX, 2);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace atelier::cli;
+  limitMallocArenas();
   // The server's sandboxed importer (server/import/import_worker.hpp): not a user command.
   if (argc == 2 && std::string(argv[1]) == "import-worker")
     return atelier::server::runImportWorker();

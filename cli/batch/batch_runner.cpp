@@ -171,7 +171,7 @@ Summary runBatch(const std::vector<BatchJob>& jobs, const RunOptions& o) {
   std::unique_ptr<server::ImporterPool> importer;
   if (o.isolate) {
     server::ImporterOptions io;
-    io.workers = 1;
+    io.workers = 2;  // as many as imports run ahead
     io.timeout = std::chrono::milliseconds(o.importTimeoutMs);
     io.limits.cpuSeconds = o.importTimeoutMs / 1000 + 5;
     importer = std::make_unique<server::ImporterPool>(io);
@@ -191,18 +191,29 @@ Summary runBatch(const std::vector<BatchJob>& jobs, const RunOptions& o) {
   bool failedOnce = false;
   const auto stopping = [&] { return (o.stop && o.stop->load()) || (o.failFast && failedOnce); };
 
-  // The next model imports while the current one renders.
-  std::future<std::shared_ptr<const Scene>> next =
-      std::async(std::launch::async, import, models[0].first);
+  // The next kImportsAhead models import while the current one renders: a fast style renders a
+  // model's jobs in less time than one import takes, so one import ahead left the workers idle
+  // (phong at 87% of the warm server's rate, whose two sandboxed importers run side by side).
+  // At most kImportsAhead + 1 scenes are held at once.
+  constexpr std::size_t kImportsAhead = 2;
+  std::deque<std::future<std::shared_ptr<const Scene>>> ahead;
+  std::size_t nextImport = 0;
+  const auto importMore = [&] {
+    while (nextImport < models.size() && ahead.size() < kImportsAhead)
+      ahead.push_back(std::async(std::launch::async, import, models[nextImport++].first));
+  };
+  importMore();
   for (std::size_t m = 0; m < models.size() && !stopping(); ++m) {
     std::shared_ptr<const Scene> scene;
     std::string importError;
     try {
-      scene = next.get();
+      auto current = std::move(ahead.front());
+      ahead.pop_front();
+      importMore();
+      scene = current.get();
     } catch (const std::exception& e) {
       importError = e.what();
     }
-    if (m + 1 < models.size()) next = std::async(std::launch::async, import, models[m + 1].first);
     for (const BatchJob* b : models[m].second) {
       if (stopping()) break;
       if (!scene) {
@@ -255,7 +266,7 @@ Summary runBatch(const std::vector<BatchJob>& jobs, const RunOptions& o) {
       }
     }
   }
-  if (next.valid()) next.wait();
+  for (auto& f : ahead) f.wait();
   {
     std::unique_lock lock(mutex);
     changed.wait(lock, [&] { return inFlight == 0; });

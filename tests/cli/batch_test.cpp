@@ -228,5 +228,34 @@ TEST_F(Batch, ProgressLinesTemplatesAndCollisions) {
   EXPECT_TRUE(fs::exists(dir / "pad/knot-0000.webp"));
 }
 
+// Every flag of a single render (parameters, light, lens) applies to each job of a batch: the
+// batch's image is the one `atelier render` makes with the same flags, byte for byte.
+TEST_F(Batch, TheJobFlagsOfRenderApplyToEveryJob) {
+  const std::vector<std::string> flags = {"--param",         "shade_color=#aa2244",
+                                          "--light-azimuth", "60",
+                                          "--ambient",       "0.05",
+                                          "--fov",           "25",
+                                          "--size",          "80x64",
+                                          "--background",    "#336699"};
+  std::vector<std::string> batch = {
+      "batch", "--models", samplePath("knot.obj").string(),  "--styles", "cel", "--views",
+      "iso",   "-o",       (dir / "b-{style}.png").string(), "-q"};
+  batch.insert(batch.end(), flags.begin(), flags.end());
+  ASSERT_EQ(atelier(batch).exitCode, 0);
+  std::vector<std::string> render = {
+      "render", samplePath("knot.obj").string(), "--style", "cel", "--view", "iso",
+      "-o",     (dir / "r.png").string(),        "-q"};
+  render.insert(render.end(), flags.begin(), flags.end());
+  ASSERT_EQ(atelier(render).exitCode, 0);
+  EXPECT_EQ(fileBytes(dir / "b-cel.png"), fileBytes(dir / "r.png"));
+  // And they do change the image: the default flags give another one.
+  ASSERT_EQ(
+      atelier({"batch", "--models", samplePath("knot.obj").string(), "--styles", "cel", "--views",
+               "iso", "--size", "80x64", "-o", (dir / "d-{style}.png").string(), "-q"})
+          .exitCode,
+      0);
+  EXPECT_NE(fileBytes(dir / "d-cel.png"), fileBytes(dir / "r.png"));
+}
+
 }  // namespace
 }  // namespace atelier::test
