@@ -108,7 +108,7 @@ if command -v f3d >/dev/null && command -v Xvfb >/dev/null; then
     read -r model view <<< "$j"
     rm -f "$out/f.png"
     # f3d 1.3.1 segfaults on a few corpus models: counted as images it did not make.
-    (DISPLAY=:98 f3d --output "$out/f.png" --resolution "$w,$h" "$model" >/dev/null 2>&1) 2>/dev/null || true
+    (DISPLAY=:98 f3d --output "$out/f.png" --resolution "$w,$h" "$model" >/dev/null 2>&1; true) 2>/dev/null
     [ -s "$out/f.png" ] && ok=$((ok + 1))
   done
   end=$(now)
