@@ -7,7 +7,7 @@ FUZZ_TARGETS := query_job json_job style_params multipart request scene_blob tex
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build browser-deps test test-sanitize demo serve bench clean format fuzz soak
+.PHONY: all deps configure build browser-deps test test-fleet test-sanitize demo serve bench clean format fuzz soak
 
 all: build
 
@@ -29,6 +29,10 @@ browser-deps:
 test: build browser-deps
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 	@$(MAKE) --no-print-directory test-sanitize
+
+# The fleet alone (also part of make test): three servers behind HAProxy on loopback.
+test-fleet: build
+	cd $(BUILD) && ctest -R '^fleet\.' --output-on-failure
 
 test-sanitize: deps
 	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DATELIER_SANITIZE=ON > $(ASAN_BUILD).configure.log || (cat $(ASAN_BUILD).configure.log; exit 1)

@@ -2,6 +2,7 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -52,10 +53,6 @@ int run(ServeOptions& o) {
 
   int sig = 0;
   sigwait(&signals, &sig);
-  std::fprintf(stderr,
-               "atelier: signal %d, finishing in-flight requests (up to %d s; a second "
-               "signal exits at once)\n",
-               sig, o.s.graceSeconds);
   // A second signal ends the process at once, whatever is still running.
   std::thread second([signals]() mutable {
     int again = 0;
@@ -65,6 +62,19 @@ int run(ServeOptions& o) {
     }
   });
   second.detach();
+  // SIGTERM is a rolling update's (Kubernetes, systemd): first report not-ready while still
+  // serving, so that balancers probing /api/v1/health/ready stop sending; then close. SIGINT
+  // (Ctrl-C) closes at once.
+  if (sig == SIGTERM && o.s.drainDelaySeconds > 0) {
+    std::fprintf(stderr, "atelier: SIGTERM, not ready for %d s while serving, then closing\n",
+                 o.s.drainDelaySeconds);
+    api.beginDrain();
+    std::this_thread::sleep_for(std::chrono::seconds(o.s.drainDelaySeconds));
+  }
+  std::fprintf(stderr,
+               "atelier: signal %d, finishing in-flight requests (up to %d s; a second "
+               "signal exits at once)\n",
+               sig, o.s.graceSeconds);
   api.stop();
   std::fprintf(stderr, "atelier: stopped\n");
   return kExitOk;
@@ -194,6 +204,15 @@ Run addServeCommand(CLI::App& app) {
       ->envname("ATELIER_GRACE")
       ->check(CLI::Range(0, 3600))
       ->capture_default_str();
+  cmd->add_option("--drain-delay", s.drainDelaySeconds,
+                  "SIGTERM: seconds of answering not-ready on /api/v1/health/ready while still "
+                  "serving, before --grace begins (SIGINT skips it)")
+      ->envname("ATELIER_DRAIN_DELAY")
+      ->check(CLI::Range(0, 3600))
+      ->capture_default_str();
+  cmd->add_option("--instance", s.instance,
+                  "This server's name in the X-Atelier-Instance header (default: the host name)")
+      ->envname("ATELIER_INSTANCE");
   cmd->add_option("--keep-alive", s.keepAliveSeconds, "Idle keep-alive timeout, seconds")
       ->envname("ATELIER_KEEP_ALIVE")
       ->check(CLI::Range(1, 3600))

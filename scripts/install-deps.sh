@@ -19,8 +19,8 @@ PACKAGES=(
   libboost1.81-dev libcpp-httplib-dev
   # the importer sandbox: a syscall allow-list
   libseccomp-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks; the fleet test puts Debian's HAProxy in front of three servers
+  libgtest-dev libgmock-dev libbenchmark-dev haproxy python3
   # real-world model corpus for the corpus test
   assimp-testmodels
   # browser tests: Debian's Chromium, driven by npm's playwright-core

@@ -2,6 +2,7 @@
 // What the API's route handlers share; each routes file adds its routes with it.
 #include <atomic>
 #include <chrono>
+#include <string>
 
 #include "http/router.hpp"
 #include "server_options.hpp"
@@ -24,8 +25,14 @@ struct ApiContext {
   TurntableHandler& turntables;
   const ImporterPool* importers;  // null: imports in this process
   const std::atomic<bool>& stopping;
+  const std::atomic<bool>& draining;  // SIGTERM's drain delay: not ready, still serving
   std::chrono::steady_clock::time_point started;
+  std::string instance;  // this server's name in X-Atelier-Instance
 };
+
+// Why this server should get no new traffic now ("shutting_down", "draining",
+// "warmup_failed", "warming_up", "queue_full"), or an empty string when it is ready.
+std::string notReadyReason(const ApiContext& api);
 
 // /api/v1/health, /api/v1/styles, /api/v1/openapi.json, /metrics and the web client's files.
 void addInfoRoutes(http::Router& router, ApiContext& api);

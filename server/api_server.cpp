@@ -1,5 +1,7 @@
 #include "api_server.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <ctime>
 
@@ -33,7 +35,15 @@ std::string nowIso() {
   return buf;
 }
 
-http::ServerLimits limitsFrom(const ServerOptions& o) {
+// --instance, else the host name (a pod's name in Kubernetes), else "atelier".
+std::string instanceName(const ServerOptions& o) {
+  if (!o.instance.empty()) return o.instance;
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) == 0 && host[0] != '\0') return host;
+  return "atelier";
+}
+
+http::ServerLimits limitsFrom(const ServerOptions& o, const std::string& instance) {
   http::ServerLimits l;
   l.maxConnections = o.maxConnections;
   l.maxHeaders = o.maxHeaders;
@@ -43,6 +53,7 @@ http::ServerLimits limitsFrom(const ServerOptions& o) {
   l.keepAlive = std::chrono::seconds(o.keepAliveSeconds);
   l.handlerThreads = o.threads;
   l.maxBodyMemory = o.maxBodyMemoryMb << 20;
+  l.responseHeaders = {{"X-Atelier-Instance", instance}};
   return l;
 }
 
@@ -53,6 +64,7 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<RenderService> rende
       metrics_(std::make_unique<Metrics>()),
       renderer_(std::move(renderer)),
       started_(std::chrono::steady_clock::now()) {
+  instance_ = instanceName(options_);
   ImportOptions import;
   import.maxTriangles = options_.maxTriangles;
   if (options_.isolateImports) {
@@ -70,9 +82,9 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<RenderService> rende
   timer_ = std::make_unique<DeadlineTimer>();
   renders_ = std::make_unique<RenderHandler>(options_, *models_, *renderer_, *metrics_, *timer_);
   turntables_ = std::make_unique<TurntableHandler>(options_, *models_, *renderer_, *timer_);
-  context_ =
-      std::make_unique<ApiContext>(ApiContext{options_, *models_, *renderer_, *metrics_, *renders_,
-                                              *turntables_, importers_.get(), stopping_, started_});
+  context_ = std::make_unique<ApiContext>(ApiContext{options_, *models_, *renderer_, *metrics_,
+                                                     *renders_, *turntables_, importers_.get(),
+                                                     stopping_, draining_, started_, instance_});
   metrics_->addGauge("atelier_queue_depth", "Jobs waiting for a render worker.",
                      [this] { return static_cast<double>(renderer_->queueDepth()); });
   metrics_->addGauge("atelier_models_loaded", "Imported models in the model cache.",
@@ -95,7 +107,7 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<RenderService> rende
   addInfoRoutes(router_, *context_);
   addModelRoutes(router_, *context_);
   addRenderRoutes(router_, *context_);
-  http_ = std::make_unique<http::HttpServer>(*this, limitsFrom(options_));
+  http_ = std::make_unique<http::HttpServer>(*this, limitsFrom(options_, instance_));
 }
 
 ApiServer::~ApiServer() {
@@ -108,6 +120,10 @@ int ApiServer::bind() {
 
 void ApiServer::start() {
   http_->start();
+}
+
+void ApiServer::beginDrain() {
+  draining_ = true;
 }
 
 void ApiServer::stop() {

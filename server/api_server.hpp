@@ -41,6 +41,11 @@ class ApiServer final : public http::Application {
   // their connections are closed), queued renders still waiting then are answered 503, and
   // the workers destroy their contexts.
   void stop();
+  // The start of a rolling update's drain (any thread): /api/v1/health/ready answers 503 so
+  // balancers stop sending, while every request is still served as before. stop() follows.
+  void beginDrain();
+  // The name in X-Atelier-Instance: --instance, else the host name.
+  const std::string& instance() const { return instance_; }
 
   // http::Application
   std::optional<http::Response> admit(http::Request& request) override;
@@ -64,6 +69,8 @@ class ApiServer final : public http::Application {
   http::Router router_;
   std::unique_ptr<http::HttpServer> http_;
   std::atomic<bool> stopping_{false};
+  std::atomic<bool> draining_{false};
+  std::string instance_;
   std::atomic<bool> stopped_{false};
   std::chrono::steady_clock::time_point started_;
 };

@@ -47,18 +47,52 @@ nlohmann::json frameMemoryJson(const FrameMemory& m) {
 
 }  // namespace
 
+std::string notReadyReason(const ApiContext& api) {
+  const RenderService& r = api.renderer;
+  if (api.stopping) return "shutting_down";
+  if (api.draining) return "draining";
+  if (r.warmupFailures() > 0) return "warmup_failed";
+  if (r.warmWorkers() < r.workers()) return "warming_up";
+  if (r.queueDepth() >= r.capacity()) return "queue_full";  // a render now would be a 429
+  return "";
+}
+
 void addInfoRoutes(http::Router& router, ApiContext& api) {
   const http::RouteOptions cheap{.bodyLimit = 0, .runInline = true};
+  // Liveness: the process answers (a balancer's or kubelet's restart decision). Never blocks.
+  router.add(
+      "GET", "/api/v1/health/live",
+      [&api](http::Request&, http::Responder respond) {
+        respond(jsonResponse({{"status", "live"}, {"instance", api.instance}}));
+      },
+      cheap);
+  // Readiness: whether to send this server traffic now; 503 names the reason.
+  router.add(
+      "GET", "/api/v1/health/ready",
+      [&api](http::Request&, http::Responder respond) {
+        const std::string reason = notReadyReason(api);
+        nlohmann::json body = {{"ready", reason.empty()}, {"instance", api.instance}};
+        if (!reason.empty()) body["reason"] = reason;
+        http::Response r = jsonResponse(body, reason.empty() ? 200 : 503);
+        r.set("Cache-Control", "no-store");
+        respond(std::move(r));
+      },
+      cheap);
   router.add(
       "GET", "/api/v1/health",
       [&api](http::Request&, http::Responder respond) {
         const RenderService& r = api.renderer;
         const GlInfo& gl = r.glInfo();
-        const bool warm = r.warmWorkers() >= r.workers();
         const int failures = r.warmupFailures();
-        const char* status = api.stopping ? "shutting_down" : failures > 0 ? "degraded" : "ok";
+        const std::string reason = notReadyReason(api);
+        const char* status = api.stopping   ? "shutting_down"
+                             : api.draining ? "draining"
+                             : failures > 0 ? "degraded"
+                                            : "ok";
         respond(jsonResponse({{"status", status},
-                              {"ready", !api.stopping && warm && failures == 0},
+                              {"ready", reason.empty()},
+                              {"not_ready_reason", reason},
+                              {"instance", api.instance},
                               {"gl",
                                {{"vendor", gl.vendor},
                                 {"renderer", gl.renderer},

@@ -41,6 +41,8 @@ struct ServerOptions {
   int importWorkers = 2;
   int importTimeoutMs = 10000;  // an import running longer is killed (422)
   int graceSeconds = 20;        // SIGTERM: time given to in-flight requests before closing
+  int drainDelaySeconds = 5;    // SIGTERM: not ready (still serving) this long before closing
+  std::string instance;         // X-Atelier-Instance on every response (empty: the host name)
   std::optional<int> gpu;       // EGL device
   bool quiet = false;           // no per-request log lines
   bool warmup = true;           // workers render every style once before taking requests

@@ -55,7 +55,7 @@ gtest_discover_tests(atelier_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 P
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(atelier_http_tests http/http_test.cpp http/hostile_test.cpp http/deadline_test.cpp
-  http/import_isolation_test.cpp http/memory_test.cpp)
+  http/import_isolation_test.cpp http/memory_test.cpp http/drain_test.cpp)
 target_link_libraries(atelier_http_tests PRIVATE atelier_test_support PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(atelier_http_tests atelier)
 gtest_discover_tests(atelier_http_tests TEST_PREFIX "http." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -68,6 +68,14 @@ find_program(NODE node REQUIRED)
 add_test(NAME browser.client
   COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/client.test.mjs $<TARGET_FILE:atelier> ${PROJECT_SOURCE_DIR}/samples ${ATELIER_TEST_OUTPUT}/browser)
 set_tests_properties(browser.client PROPERTIES TIMEOUT 600)
+
+# Three servers behind Debian's HAProxy with deploy/haproxy/haproxy.cfg: affinity, failover on
+# kill -9, a rolling restart with no failed request, uploads shared through one data folder.
+find_program(PYTHON3 python3 REQUIRED)
+find_program(HAPROXY haproxy PATHS /usr/sbin REQUIRED)
+add_test(NAME fleet.load_balancer
+  COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/fleet/fleet_test.py $<TARGET_FILE:atelier> ${PROJECT_SOURCE_DIR} ${ATELIER_TEST_OUTPUT}/fleet)
+set_tests_properties(fleet.load_balancer PROPERTIES TIMEOUT 300 ENVIRONMENT "PATH=/usr/sbin:/usr/bin:/bin")
 
 # Every file of Debian's assimp-testmodels: renders or fails cleanly, never crashes or hangs.
 add_executable(atelier_corpus_sweep corpus/corpus_sweep.cpp)

@@ -87,6 +87,10 @@ std::optional<Response> responseForReadError(const boost::system::error_code& ec
   return errorResponse(400, "bad_request", "malformed HTTP request (" + ec.message() + ")");
 }
 
+void addResponseHeaders(Response& response, const ServerLimits& limits) {
+  for (const auto& [name, value] : limits.responseHeaders) response.set(name, value);
+}
+
 bhttp::response<bhttp::string_body> toBeast(Response response, bool keepAlive) {
   bhttp::response<bhttp::string_body> res;
   res.version(11);

@@ -30,6 +30,9 @@ std::optional<Response> admitHead(BeastParser& parser, Application& app, const S
 std::optional<Response> responseForReadError(const boost::system::error_code& ec,
                                              const ServerLimits& limits, std::size_t bodyLimit);
 
+// Sets limits.responseHeaders (X-Atelier-Instance) on a response about to be sent.
+void addResponseHeaders(Response& response, const ServerLimits& limits);
+
 // Response -> Beast's message (Content-Type, Content-Length, keep-alive as given).
 boost::beast::http::response<boost::beast::http::string_body> toBeast(Response response,
                                                                       bool keepAlive);

@@ -12,7 +12,8 @@ namespace bhttp = boost::beast::http;
 
 namespace {
 
-std::string serialise(Response r, bool keep) {
+std::string serialise(Response r, bool keep, const ServerLimits& limits) {
+  addResponseHeaders(r, limits);
   std::ostringstream out;
   out << toBeast(std::move(r), keep);
   return out.str();
@@ -57,7 +58,7 @@ std::string exchange(std::string_view bytes, Application& app, const ServerLimit
       // As the transport does: the connection goes on only when no body is left unread.
       const bool goOn = parser.is_done() && parser.keep_alive() && !early->close;
       app.completed(request, *early, early->body.size(), 0);
-      out += serialise(std::move(*early), goOn);
+      out += serialise(std::move(*early), goOn, limits);
       if (!goOn) return out;
       continue;
     }
@@ -65,7 +66,7 @@ std::string exchange(std::string_view bytes, Application& app, const ServerLimit
     feed(parser, bytes, ec, [](const BeastParser& p) { return p.is_done(); });
     if (ec && ec != bhttp::error::need_more) {
       early = responseForReadError(ec, limits, request.bodyLimit);
-      if (early) out += serialise(std::move(*early), false);
+      if (early) out += serialise(std::move(*early), false, limits);
       return out;
     }
     if (!parser.is_done()) return out;  // the body has not all arrived
@@ -88,7 +89,7 @@ std::string exchange(std::string_view bytes, Application& app, const ServerLimit
                      : errorResponse(504, "timeout", "the handler did not answer");
     const bool close = r.close || !keep;
     app.completed(request, r, r.body.size(), 0);
-    out += serialise(std::move(r), !close);
+    out += serialise(std::move(r), !close, limits);
     if (close) return out;
   }
   return out;

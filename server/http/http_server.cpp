@@ -263,6 +263,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     if (state_ == State::kClosed) return;
     state_ = State::kBusy;
     const bool keep = keepAlive_ && !r.close && !server_.draining_;
+    addResponseHeaders(r, server_.limits_);
     response_ = std::make_shared<bhttp::response<bhttp::string_body>>(toBeast(r, keep));
     bytes_ = response_->body().size();
     r.body.clear();

@@ -2,6 +2,9 @@
 // What one client may cost the server: every bound the transport enforces.
 #include <chrono>
 #include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace atelier::http {
 
@@ -18,6 +21,9 @@ struct ServerLimits {
   std::size_t maxBodyMemory = std::size_t{256} << 20;
   int ioThreads = 2;        // socket work: reads, writes, cheap inline routes
   int handlerThreads = 16;  // handlers that may block (imports, uploads)
+  // Set on every response (X-Atelier-Instance) but the fixed 503 written to a connection over
+  // maxConnections.
+  std::vector<std::pair<std::string, std::string>> responseHeaders;
 };
 
 }  // namespace atelier::http

@@ -17,7 +17,7 @@ mkdirSync(outputDir, { recursive: true });
 
 function startServer() {
   return new Promise((resolve, reject) => {
-    const child = spawn(binary, ['serve', '--port', '0', '--models', modelsDir, '-q'], { stdio: ['ignore', 'pipe', 'inherit'] });
+    const child = spawn(binary, ['serve', '--port', '0', '--drain-delay', '0', '--models', modelsDir, '-q'], { stdio: ['ignore', 'pipe', 'inherit'] });
     let out = '';
     const timer = setTimeout(() => reject(new Error('server did not start: ' + out)), 60000);
     child.stdout.on('data', (d) => {

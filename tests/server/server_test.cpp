@@ -199,6 +199,54 @@ std::vector<int> statusesOf(const std::string& responses) {
   return out;
 }
 
+// Readiness says why an instance should get no traffic: warming up, a failed warm-up, a full
+// queue, SIGTERM's drain (while every other route still answers), shutting down. Liveness
+// stays 200 throughout.
+TEST(Readiness, NamesWhyAnInstanceShouldGetNoTraffic) {
+  server::ServerOptions o;
+  o.models = sourceDir() / "samples";
+  o.quiet = true;
+  o.isolateImports = false;
+  o.instance = "unit-a";
+  auto renders = std::make_unique<InstantRenders>();
+  InstantRenders& pool = *renders;
+  server::ApiServer server(o, std::move(renders));
+  const http::ServerLimits limits;
+  const auto ready = [&] {
+    const std::string out =
+        http::exchange("GET /api/v1/health/ready HTTP/1.1\r\n\r\n", server, limits);
+    const auto body = out.find("\r\n\r\n");
+    return std::pair{statusesOf(out).at(0), json::parse(out.substr(body + 4))};
+  };
+  const auto live = [&] {
+    return statusesOf(http::exchange("GET /api/v1/health/live HTTP/1.1\r\n\r\n", server, limits));
+  };
+  auto [status, doc] = ready();
+  EXPECT_EQ(status, 200);
+  EXPECT_EQ(doc["ready"], true);
+  EXPECT_EQ(doc["instance"], "unit-a");
+  const auto reasonWhen = [&](auto change, auto undo) {
+    change();
+    auto [s, d] = ready();
+    undo();
+    EXPECT_EQ(s, 503);
+    EXPECT_EQ(d["ready"], false);
+    EXPECT_EQ(live(), std::vector<int>{200});
+    return d.value("reason", std::string());
+  };
+  EXPECT_EQ(reasonWhen([&] { pool.warm = 0; }, [&] { pool.warm = 1; }), "warming_up");
+  EXPECT_EQ(reasonWhen([&] { pool.failures = 1; }, [&] { pool.failures = 0; }), "warmup_failed");
+  EXPECT_EQ(reasonWhen([&] { pool.queued = 8; }, [&] { pool.queued = 0; }), "queue_full");
+  EXPECT_EQ(ready().first, 200);
+  server.beginDrain();
+  EXPECT_EQ(ready().second["reason"], "draining");
+  const std::string render = http::exchange(
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=1 HTTP/1.1\r\n\r\n", server, limits);
+  EXPECT_EQ(statusesOf(render), std::vector<int>{200});  // draining still serves
+  const std::string health = http::exchange("GET /api/v1/health HTTP/1.1\r\n\r\n", server, limits);
+  EXPECT_NE(health.find("\"status\": \"draining\""), std::string::npos) << health;
+}
+
 TEST(Exchange, AnswersPipelinedRequestsInOrderAndClosesOnlyWhenItMust) {
   const http::ServerLimits limits;
   const std::string out = http::exchange(

@@ -28,14 +28,17 @@ class InstantRenders final : public server::RenderService {
     return true;
   }
   void shutdown(std::chrono::steady_clock::time_point) override {}
-  std::size_t queueDepth() const override { return 0; }
+  std::size_t queueDepth() const override { return queued; }
   std::size_t capacity() const override { return 8; }
   int workers() const override { return 1; }
-  int warmWorkers() const override { return 1; }
-  int warmupFailures() const override { return 0; }
+  int warmWorkers() const override { return warm; }
+  int warmupFailures() const override { return failures; }
   const GlInfo& glInfo() const override { return info_; }
 
   std::atomic<int> submitted{0};
+  // What the pool reports, set by readiness tests.
+  std::atomic<std::size_t> queued{0};
+  std::atomic<int> warm{1}, failures{0};
 
  private:
   GlInfo info_;

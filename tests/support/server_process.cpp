@@ -26,6 +26,9 @@ ServerProcess::ServerProcess(const std::vector<std::string>& args) {
     // Warm-up adds up to a second to each test server; the test of it asks for it.
     if (std::find(args.begin(), args.end(), "--warmup") == args.end())
       argv.push_back("--no-warmup");
+    // SIGTERM's drain delay would add 5 s to every terminate(); the test of it asks for it.
+    if (std::find(args.begin(), args.end(), "--drain-delay") == args.end())
+      argv.insert(argv.end(), {"--drain-delay", "0"});
     argv.insert(argv.end(), args.begin(), args.end());
     std::vector<char*> c;
     for (auto& a : argv) c.push_back(a.data());
@@ -79,6 +82,11 @@ std::string ServerProcess::log() {
 int ServerProcess::terminate(double seconds) {
   if (pid_ <= 0) return -1;
   kill(pid_, SIGTERM);
+  return wait(seconds);
+}
+
+int ServerProcess::wait(double seconds) {
+  if (pid_ <= 0) return -1;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   int status = 0;
   while (std::chrono::steady_clock::now() < deadline) {

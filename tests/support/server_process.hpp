@@ -9,8 +9,8 @@ namespace atelier::test {
 
 class ServerProcess {
  public:
-  // Starts `atelier serve --port 0 --no-warmup <args>` (no --no-warmup when args hold
-  // --warmup) and waits until it prints its URL.
+  // Starts `atelier serve --port 0 --no-warmup --drain-delay 0 <args>` (without those when args
+  // hold --warmup or --drain-delay) and waits until it prints its URL.
   // Throws std::runtime_error when it exits or stays silent for 60 s.
   explicit ServerProcess(const std::vector<std::string>& args);
   ~ServerProcess();  // SIGKILL if still running
@@ -21,6 +21,8 @@ class ServerProcess {
   pid_t pid() const { return pid_; }
   // Sends SIGTERM and waits (up to `seconds`); returns the exit status, -1 on timeout or signal.
   int terminate(double seconds = 30);
+  // Waits (up to `seconds`) for an exit the test caused; the exit status, -1 as above.
+  int wait(double seconds = 30);
   // What the server wrote to stderr so far (the request log).
   std::string log();
 
