@@ -7,7 +7,7 @@ FUZZ_TARGETS := query_job json_job style_params multipart request scene_blob tex
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build browser-deps test test-fleet test-sanitize demo serve bench clean format fuzz soak
+.PHONY: all deps configure build browser-deps test test-fleet test-image test-sanitize demo serve bench clean format fuzz soak
 
 all: build
 
@@ -33,6 +33,13 @@ test: build browser-deps
 # The fleet alone (also part of make test): three servers behind HAProxy on loopback.
 test-fleet: build
 	cd $(BUILD) && ctest -R '^fleet\.' --output-on-failure
+
+# The runtime image's packages tested for real without a container engine: a fresh Debian 12
+# root (debootstrap from the configured mirror, chroot; needs root), only the runtime packages,
+# the built binaries; render, turntable and serve inside it. WITH_VIDEO=1 adds FFmpeg.
+test-image: build
+	@scripts/install-deps.sh image
+	scripts/test-image.sh $(BUILD)
 
 test-sanitize: deps
 	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DATELIER_SANITIZE=ON > $(ASAN_BUILD).configure.log || (cat $(ASAN_BUILD).configure.log; exit 1)

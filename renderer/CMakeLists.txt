@@ -62,7 +62,18 @@ add_library(atelier_renderer STATIC
 target_include_directories(atelier_renderer PUBLIC include PRIVATE src)
 target_link_libraries(atelier_renderer PUBLIC atelier_core nlohmann_json::nlohmann_json PRIVATE GLEW::GLEW OpenGL::OpenGL OpenGL::EGL)
 
-# Video files through FFmpeg's libraries (MP4/H.264, GIF): only the CLI links this.
-add_library(atelier_video STATIC src/video.cpp)
+# Video files (MP4/H.264, GIF) through FFmpeg's libraries, in a module that atelier_video (the
+# CLI's) loads on the first video: without FFmpeg installed everything else still runs
+# (src/video_loader.cpp). Built beside atelier-bin, where the loader looks first.
+add_library(atelier_video_ffmpeg MODULE src/video.cpp src/error.cpp)
+target_include_directories(atelier_video_ffmpeg PRIVATE include)
+target_link_libraries(atelier_video_ffmpeg PRIVATE PkgConfig::FFMPEG)
+if(NOT ATELIER_SANITIZE)  # the sanitizers' runtimes are the executable's
+  target_link_options(atelier_video_ffmpeg PRIVATE -Wl,--no-undefined)
+endif()
+set_target_properties(atelier_video_ffmpeg PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/cli
+                                                      CXX_VISIBILITY_PRESET hidden)
+add_library(atelier_video STATIC src/video_loader.cpp)
 target_include_directories(atelier_video PUBLIC include)
-target_link_libraries(atelier_video PUBLIC atelier_core PRIVATE PkgConfig::FFMPEG)
+target_link_libraries(atelier_video PUBLIC atelier_core PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(atelier_video atelier_video_ffmpeg)

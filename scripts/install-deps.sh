@@ -4,7 +4,22 @@
 # and prints what it installs. The Makefile, the Dockerfile and CI all call it.
 set -euo pipefail
 
+# What the built `atelier` needs to run (the container image's runtime stage, `make
+# test-image`): the shared libraries of the -dev packages below, nothing to build or test with.
+RUNTIME_PACKAGES=(
+  # headless OpenGL: GLVND's EGL/OpenGL/GL, Mesa's EGL and llvmpipe, GLEW
+  libegl1 libopengl0 libgl1 libegl-mesa0 libgl1-mesa-dri libglew2.2
+  # scene import, PNG/WebP/JPEG
+  libassimp5 libpng16-16 libwebp7 libwebpmux3 libjpeg62-turbo
+  # the importer sandbox; SHA-256 for upload ids
+  libseccomp2 libssl3
+)
+# MP4 and GIF turntables: FFmpeg's libraries, loaded by libatelier_video_ffmpeg.so only when a
+# video is asked for. With their codecs they are ~230 MB, so the slim image leaves them out.
+VIDEO_RUNTIME_PACKAGES=(libavcodec59 libavformat59 libavfilter8 libswscale6 libavutil57)
+
 PACKAGES=(
+  "${RUNTIME_PACKAGES[@]}" "${VIDEO_RUNTIME_PACKAGES[@]}"
   # toolchain
   build-essential cmake pkg-config
   # headless OpenGL: EGL + libOpenGL (GLVND), Mesa's llvmpipe, GLEW for entry points
@@ -26,13 +41,22 @@ PACKAGES=(
   # browser tests: Debian's Chromium, driven by npm's playwright-core
   chromium
 )
+# `install-deps.sh runtime [video]` installs only RUNTIME_PACKAGES (the image's runtime stage),
+# with VIDEO_RUNTIME_PACKAGES when `video` follows; `install-deps.sh image` adds debootstrap
+# for `make test-image`.
 # `install-deps.sh fuzz` adds clang and its libFuzzer runtime for `make fuzz` (make test replays
 # the fuzz corpora with g++ and needs neither).
 if [ "${1:-}" = "fuzz" ]; then PACKAGES+=(clang libclang-rt-14-dev); fi
-# Node.js and npm run the browser tests; machines of this kind may already have them from
-# another source, so Debian's are added only when there are none.
-command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
-command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
+if [ "${1:-}" = "image" ]; then PACKAGES+=(debootstrap); fi
+if [ "${1:-}" = "runtime" ]; then
+  PACKAGES=("${RUNTIME_PACKAGES[@]}")
+  if [ "${2:-}" = "video" ]; then PACKAGES+=("${VIDEO_RUNTIME_PACKAGES[@]}"); fi
+else
+  # Node.js and npm run the browser tests; machines of this kind may already have them from
+  # another source, so Debian's are added only when there are none.
+  command -v node >/dev/null 2>&1 || PACKAGES+=(nodejs)
+  command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,3 +1,5 @@
+// MP4 and GIF through FFmpeg's libraries: built as a module (libatelier_video_ffmpeg.so) that
+// video_loader.cpp loads on the first video, so that a runtime without FFmpeg still runs.
 #include "atelier/video.hpp"
 
 extern "C" {
@@ -84,20 +86,14 @@ void encode(AVCodecContext* codec, AVFrame* frame, AVFormatContext* out, AVStrea
 
 }  // namespace
 
-bool videoFormatOfPath(const std::filesystem::path& path, VideoFormat& format) {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".mp4")
-    format = VideoFormat::kMp4;
-  else if (ext == ".gif")
-    format = VideoFormat::kGif;
-  else
-    return false;
-  return true;
-}
+}  // namespace atelier
 
-void writeVideo(const std::vector<Image>& frames, const std::filesystem::path& path,
-                const VideoOptions& o) {
+// The module's one entry point, found by video_loader.cpp with dlsym (C linkage: an
+// unmangled name); it throws atelier::Error as writeVideo documents.
+extern "C" __attribute__((visibility("default"))) void atelierWriteVideo(
+    const std::vector<atelier::Image>& frames, const std::filesystem::path& path,
+    const atelier::VideoOptions& o) {
+  using namespace atelier;
   if (frames.empty()) throw Error(ErrorCode::kInvalidArgument, "a video needs frames");
   const int w = frames[0].width, h = frames[0].height;
   for (const Image& f : frames)
@@ -234,5 +230,3 @@ void writeVideo(const std::vector<Image>& frames, const std::filesystem::path& p
     throw;
   }
 }
-
-}  // namespace atelier

@@ -152,5 +152,25 @@ TEST_F(Turntable, Mp4AndGifHaveTheFramesAndTheDuration) {
   EXPECT_FALSE(fs::exists(dir / "odd.mp4"));
 }
 
+// FFmpeg is a module loaded for the first video (the slim runtime image leaves it out): when
+// it cannot be loaded, a video is a usage error naming what is missing, nothing is written,
+// and animated WebP still works.
+TEST_F(Turntable, WithoutFfmpegAVideoIsAClearErrorAndWebpStillWorks) {
+  const std::string knot = samplePath("knot.obj").string();
+  const std::vector<std::string> env = {"ATELIER_VIDEO_PLUGIN=" + (dir / "absent.so").string()};
+  const ProcessResult mp4 = atelier(
+      {"turntable", knot, "-o", (dir / "spin.mp4").string(), "--frames", "4", "--size", "64x64"},
+      env);
+  EXPECT_EQ(mp4.exitCode, 2);
+  EXPECT_NE(mp4.err.find("MP4 and GIF need FFmpeg's libraries"), std::string::npos) << mp4.err;
+  EXPECT_NE(mp4.err.find("absent.so"), std::string::npos) << mp4.err;
+  EXPECT_FALSE(fs::exists(dir / "spin.mp4"));
+  const ProcessResult webp = atelier(
+      {"turntable", knot, "-o", (dir / "spin.webp").string(), "--frames", "4", "--size", "64x64"},
+      env);
+  EXPECT_EQ(webp.exitCode, 0) << webp.err;
+  EXPECT_TRUE(fs::exists(dir / "spin.webp"));
+}
+
 }  // namespace
 }  // namespace atelier::test
