@@ -35,7 +35,7 @@ PACKAGES=(
   # the importer sandbox: a syscall allow-list
   libseccomp-dev
   # tests and benchmarks; the fleet test puts Debian's HAProxy in front of three servers
-  libgtest-dev libgmock-dev libbenchmark-dev haproxy python3
+  libgtest-dev libgmock-dev libbenchmark-dev haproxy python3 python3-yaml
   # real-world model corpus for the corpus test
   assimp-testmodels
   # browser tests: Debian's Chromium, driven by npm's playwright-core

@@ -77,6 +77,12 @@ add_test(NAME fleet.load_balancer
   COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/fleet/fleet_test.py $<TARGET_FILE:atelier> ${PROJECT_SOURCE_DIR} ${ATELIER_TEST_OUTPUT}/fleet)
 set_tests_properties(fleet.load_balancer PROPERTIES TIMEOUT 300 ENVIRONMENT "PATH=/usr/sbin:/usr/bin:/bin")
 
+# deploy/ and docker/ checked offline: manifests parse and build (kubectl kustomize where
+# installed), their flags, variables, ports and probe paths exist in the binary.
+add_test(NAME deploy.manifests
+  COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/deploy/manifests_test.py $<TARGET_FILE:atelier> ${PROJECT_SOURCE_DIR})
+set_tests_properties(deploy.manifests PROPERTIES TIMEOUT 120 ENVIRONMENT "PATH=/usr/sbin:/usr/bin:/bin")
+
 # Every file of Debian's assimp-testmodels: renders or fails cleanly, never crashes or hangs.
 add_executable(atelier_corpus_sweep corpus/corpus_sweep.cpp)
 target_link_libraries(atelier_corpus_sweep PRIVATE atelier_test_support)
