@@ -109,6 +109,11 @@ void main() {
                          r.covered ? dot(c.normal, r.normal) : 1.0),
                      min(d.covered ? dot(c.normal, d.normal) : 1.0,
                          u.covered ? dot(c.normal, u.normal) : 1.0));
+  // Across the pixel too: where a crease passes through it, its resolved normal is the blend of
+  // both faces and is within the crease angle of each neighbour; the opposite neighbours are
+  // not. Without this a sloping crease was drawn only where it missed pixel centres: dashes.
+  if (l.covered && r.covered) minCos = min(minCos, dot(l.normal, r.normal));
+  if (d.covered && u.covered) minCos = min(minCos, dot(d.normal, u.normal));
   // Only the nearer side draws, so contact lines stay one line wide.
   float idEdge = float(differentSurface(c, l) || differentSurface(c, r) ||
                        differentSurface(c, d) || differentSurface(c, u));

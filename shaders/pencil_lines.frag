@@ -50,6 +50,15 @@ void main() {
   }
   float line = 1.0 - untouched;
   line *= mix(1.0, smoothstep(0.1, 0.7, paper) * 1.3, uGrain);
+  // Heavier on the shadow side, lighter where the drawing beside the line is paper: the tone
+  // a few pixels around (the line itself sits on the silhouette, half on the background).
+  float shade = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    vec2 d = vec2(k < 2 ? 1.0 : -1.0, k % 2 == 0 ? 1.0 : -1.0) * (uWidth + 2.0) * uTexel;
+    vec4 c = texture(uColor, vUv + d);
+    shade = max(shade, c.a * (1.0 - dot(c.rgb / max(c.a, 1e-3), vec3(0.333))));
+  }
+  line *= mix(0.55, 1.25, smoothstep(0.05, 0.5, shade));
   float lineValue = uDarkest;
 #if PENCIL_DARK_STROKES
   vec2 uv = frag / (256.0 * max(uGrainScale, 0.2));

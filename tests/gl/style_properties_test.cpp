@@ -9,6 +9,7 @@
 #include "atelier/styles.hpp"
 #include "gl_test_environment.hpp"
 #include "style.hpp"
+#include "test_paths.hpp"
 
 namespace atelier::test {
 namespace {
@@ -122,6 +123,60 @@ TEST(Outlines, SilhouetteRingIsDarkerThanJustInside) {
     ASSERT_GT(ringCount, 100) << style;
     ASSERT_GT(insideCount, 100) << style;
     EXPECT_LT(ring / ringCount, 0.6 * inside / insideCount) << style;
+  }
+}
+
+// Lines never break into dashes, even on the web client's 224x168 previews: along every one
+// of 720 rays from the sphere's centre, a line pixel at its silhouette is clearly darker (by
+// `contrast`) than the surface 5 px inside. cel's lines are a darker shade of the region they
+// border (0.35 of it), pencil's graphite is lighter on the lit side.
+TEST(Lines, ASilhouetteStaysContinuousAt224x168) {
+  for (const auto& [style, contrast] :
+       {std::pair<std::string, double>{"cel", 0.7}, {"pencil", 0.85}}) {
+    RenderJob j = job(style, 0);
+    j.width = 224;
+    j.height = 168;
+    const Image img = renderSphere(j);
+    j.background.transparent = true;
+    const Image mask = renderSphere(j);
+    // The darkest pixel within `reach` of the ray's point: a ray may slip between two line
+    // pixels that touch only at a corner, and the line is continuous there.
+    const auto lumAt = [&](double t, double th, int reach) {
+      const int x0 = static_cast<int>(112 + t * std::cos(th)),
+                y0 = static_cast<int>(84 + t * std::sin(th));
+      double lowest = 255.0;
+      for (int y = y0 - reach; y <= y0 + reach; ++y)
+        for (int x = x0 - reach; x <= x0 + reach; ++x)
+          if (x >= 0 && y >= 0 && x < 224 && y < 168) {
+            const std::uint8_t* p = img.pixel(x, y);
+            lowest = std::min(lowest, 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]);
+          }
+      return lowest;
+    };
+    int gaps = 0;
+    for (int a = 0; a < 720; ++a) {
+      const double th = a * M_PI / 360;
+      double r = 0;  // the silhouette: the last covered pixel along the ray
+      for (double t = 0; t < 84; t += 0.25) {
+        const int x = static_cast<int>(112 + t * std::cos(th)),
+                  y = static_cast<int>(84 + t * std::sin(th));
+        if (x < 0 || y < 0 || x >= 224 || y >= 168) break;
+        if (mask.pixel(x, y)[3] > 127) r = t;
+      }
+      double darkest = 255;
+      for (double t = r - 3; t <= r + 1.5; t += 0.25) darkest = std::min(darkest, lumAt(t, th, 1));
+      const double inside = lumAt(r - 5, th, 0);
+      if (darkest > contrast * inside) {
+        ++gaps;
+        ADD_FAILURE() << style << ": a gap at " << a / 2.0 << " degrees (darkest " << darkest
+                      << ", inside " << inside << ")";
+      }
+    }
+    EXPECT_EQ(gaps, 0) << style << ": rays that cross no line at the silhouette";
+    if (gaps > 0) {  // kept to be looked at
+      std::filesystem::create_directories(outputDir("lines"));
+      writeFileAtomic(outputDir("lines") / (style + "-224x168.png"), encodePng(img));
+    }
   }
 }
 

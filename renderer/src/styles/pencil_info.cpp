@@ -6,18 +6,24 @@ namespace atelier {
 StyleInfo pencilStyleInfo() {
   StyleInfo info{"pencil",
                  "Pencil sketch",
-                 "Hatching from a nested tonal art map (cross-hatched in the darks), sketchy "
-                 "multi-stroke outlines, paper grain; never pure black",
+                 "Threshold hatching that follows the form and the light: paper in the lights, "
+                 "strokes building tone, cross-hatching only in the darks; sketchy outlines, "
+                 "paper grain; never pure black",
                  {}};
   auto& p = info.params;
   p.push_back(enumParam("shading", "hatching", {"hatching", "thesis"},
                         "hatching: tonal art map with continuous tone; thesis: stroke texture as "
                         "diffuse, dark strokes for black areas (F5)"));
-  p.push_back(enumParam("stroke_space", "screen", {"screen", "surface"},
-                        "Strokes fixed on the screen, or on the surface (follow the form)"));
+  p.push_back(enumParam("stroke_space", "surface", {"surface", "screen"},
+                        "surface: strokes follow the form (fixed on it as the camera moves); "
+                        "screen: straight strokes at stroke_angle"));
   p.push_back(
       numberParam("stroke_angle", 45, -90, 90, "deg", "Hatching direction (screen strokes)"));
   p.push_back(numberParam("stroke_scale", 1.0, 0.25, 4, "", "Stroke length and spacing"));
+  p.push_back(numberParam("paper_light", 0.85, 0.3, 1, "",
+                          "Lighting (ambient + N.L) from which the surface is left as paper"));
+  p.push_back(numberParam("cross_from", 0.55, 0, 1, "",
+                          "Darkness (0 paper .. 1 deepest shadow) where cross-hatching starts"));
   p.push_back(
       numberParam("contrast", 1.0, 0.2, 3, "", "Tone contrast: above 1 darkens the midtones"));
   p.push_back(numberParam("grain", 0.5, 0, 1, "", "How much the paper tooth breaks the graphite"));

@@ -15,8 +15,12 @@ void renderPencil(StyleContext& c, const ParamSet& p) {
   const GBuffer g = c.drawScene(scene, kGColor | kGNormalDepth, [&](const gl::Program& prog) {
     c.bindProcedural(prog);
     prog.set("uStrokeAngle", p.number("stroke_angle") * M_PI / 180.0);
+    const glm::dvec3 extent = c.scene().bounds.max - c.scene().bounds.min;
+    prog.set("uFallbackAxis", extent.z <= extent.x ? glm::vec3(0, 0, 1) : glm::vec3(1, 0, 0));
     setNumbers(prog, p,
                {{"uStrokeScale", "stroke_scale"},
+                {"uPaperLight", "paper_light"},
+                {"uCrossFrom", "cross_from"},
                 {"uContrast", "contrast"},
                 {"uGrain", "grain"},
                 {"uTint", "tint"},
