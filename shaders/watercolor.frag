@@ -7,16 +7,33 @@
 #include "gbuffer.glsl"
 
 uniform int uTextureBlur;
-uniform vec3 uShadeColor;  // linear: the hue shadows take
-uniform float uShadeMix;   // 0 darken only .. 1 full shade colour
+uniform vec3 uShadeColor;   // linear: the hue shadows take
+uniform float uShadeMix;    // 0 darken only .. 1 full shade colour
+uniform float uPaperLight;  // lighting from which the wash thins to bare paper (highlights)
+uniform vec3 uGreyPigment;  // linear: the wash a grey, untextured surface gets
+uniform float uGreyPalette; // 0 grey stays grey .. 1 full pigment
 
 void main() {
   vec3 v = viewDirection();
   vec3 n = facingNormal(v);
   vec3 base = albedoBlurred(uTextureBlur).rgb;
+  // A grey, untextured surface is painted, not photographed: a wash of uGreyPigment at its
+  // lightness, and its shadows mostly in shade_color (a limited palette, as a painter would
+  // use). A texture's own greys are the model's colours and stay.
+  float hi = max(base.r, max(base.g, base.b)), lo = min(base.r, min(base.g, base.b));
+  float grey = (1.0 - smoothstep(0.06, 0.2, hi > 1e-4 ? (hi - lo) / hi : 0.0)) * uGreyPalette *
+               (uHasTexture ? 0.0 : 1.0);
+  vec3 pigment = uGreyPigment * (luminance(base) / max(luminance(uGreyPigment), 1e-3));
+  base = mix(base, clamp(pigment, 0.0, 1.0), grey);
+  float shadeMix = mix(uShadeMix, max(uShadeMix, 0.8), grey);
   float nDotL = lambert(n);
-  float band = bandValue(clamp(uAmbient + nDotL * uLightIntensity, 0.0, 1.0));
-  vec3 shadow = mix(base, base * uShadeColor * 1.6, uShadeMix);
+  float light = clamp(uAmbient + nDotL * uLightIntensity, 0.0, 1.0);
+  float band = bandValue(light);
+  vec3 shadow = mix(base, base * uShadeColor * 1.6, shadeMix);
   vec3 lit = mix(shadow * band, base, smoothstep(0.0, 1.0, band) * band);
+  // Highlights are left as paper: the wash thins to nothing where the light is strongest.
+  float shine = phongSpecular(n, v, uShininess) * dot(uSpecularColor, vec3(0.333));
+  float raw = uAmbient + nDotL * uLightIntensity;  // unclamped: the lightest stay apart
+  lit = mix(lit, vec3(1.0), smoothstep(uPaperLight, uPaperLight + 0.06, raw + 0.6 * shine));
   writeGBuffer(lit, base, n, nDotL, band);
 }

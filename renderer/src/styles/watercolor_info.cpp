@@ -16,6 +16,13 @@ StyleInfo watercolorStyleInfo() {
   p.push_back(numberParam("band_feather", 0.12, 0, 0.5, "", "Softness of band transitions"));
   p.push_back(colorParam("shade_color", {0.45f, 0.42f, 0.7f}, "Hue the shadows take"));
   p.push_back(numberParam("shade_mix", 0.5, 0, 1, "", "How much shadows take shade_color"));
+  p.push_back(numberParam("paper_light", 1.06, 0.5, 2, "",
+                          "Lighting (ambient + N.L + highlight) from which the wash thins to "
+                          "bare paper; 2: never"));
+  p.push_back(colorParam("grey_pigment", {0.78f, 0.6f, 0.4f},
+                         "The wash a grey, untextured surface is painted in (raw sienna)"));
+  p.push_back(numberParam("grey_palette", 0.8, 0, 1, "",
+                          "How much grey surfaces take grey_pigment (0: they stay grey)"));
   p.push_back(integerParam("texture_blur", 2, 0, 8, "texels",
                            "Box-blur radius on textures (tiny detail cannot be painted)"));
   p.push_back(enumParam(
@@ -23,13 +30,20 @@ StyleInfo watercolorStyleInfo() {
       "kuwahara: the thesis's square filter; generalized: 8 smooth sectors, no block artefacts"));
   p.push_back(numberParam("abstraction_radius", 6, 1, 16, "px",
                           "Abstraction radius at a 1080-pixel-high image"));
-  p.push_back(numberParam("bleed", 0.6, 0, 1, "", "Colour bleeding across band borders"));
+  p.push_back(
+      numberParam("bleed", 0.6, 0, 1, "", "Colour bleeding (wet-in-wet) across some band borders"));
   p.push_back(numberParam("bleed_radius", 8, 1, 40, "px", "How far colours bleed (at 1080 px)"));
   p.push_back(numberParam("turbulence", 0.5, 0, 1, "", "Low-frequency pigment density variation"));
   p.push_back(
-      numberParam("dispersion", 0.35, 0, 1, "", "High-frequency pigment density variation"));
-  p.push_back(
-      numberParam("edge_darkening", 1.2, 0, 2, "", "Pigment gathering at the edges of washes"));
+      numberParam("dispersion", 0.25, 0, 1, "", "High-frequency pigment density variation"));
+  p.push_back(numberParam("edge_darkening", 1.2, 0, 2, "",
+                          "Pigment pooling along the boundary of each wash (strength)"));
+  p.push_back(numberParam("edge_width", 8, 1, 24, "px",
+                          "Width of the pooled pigment along a wash's boundary (at 1080 px)"));
+  p.push_back(numberParam("gaps", 0.5, 0, 1, "",
+                          "Threads of paper left, or darker overlaps, where two washes meet"));
+  p.push_back(numberParam("dry_brush", 0.3, 0, 1, "",
+                          "The brush skipping the paper's peaks near a wash's edge"));
   p.push_back(
       numberParam("wobble", 2.5, 0, 6, "px", "Distortion by the paper's gradient (at 1080 px)"));
   p.push_back(

@@ -17,6 +17,9 @@ void renderWatercolor(StyleContext& c, const ParamSet& p) {
     prog.set("uTextureBlur", p.integer("texture_blur"));
     prog.set("uShadeColor", srgbToLinear(p.color("shade_color")));
     prog.set("uShadeMix", p.number("shade_mix"));
+    prog.set("uPaperLight", p.number("paper_light"));
+    prog.set("uGreyPigment", srgbToLinear(p.color("grey_pigment")));
+    prog.set("uGreyPalette", p.number("grey_palette"));
   });
   GLuint color = g.color;
   const std::string abstraction = p.choice("abstraction");
@@ -35,19 +38,29 @@ void renderWatercolor(StyleContext& c, const ParamSet& p) {
                      prog.set("uSharpness", 8.0);
                    });
   }
-  const int bleedRadius =
-      std::max(1, static_cast<int>(std::lround(c.scaledPixels(p.number("bleed_radius"), 1.0))));
-  const GLuint blurH =
-      c.pass("blur_box.frag", {{"uInput", color}}, GL_RGBA8, [&](const gl::Program& prog) {
-        prog.set("uDirection", glm::vec2(1, 0));
-        prog.set("uRadius", bleedRadius);
-      });
-  const GLuint blurred =
-      c.pass("blur_box.frag", {{"uInput", blurH}}, GL_RGBA8, [&](const gl::Program& prog) {
-        prog.set("uDirection", glm::vec2(0, 1));
-        prog.set("uRadius", bleedRadius);
-      });
-  c.present(c.pass("watercolor_pigment.frag", {{"uInput", color}, {"uBlurred", blurred}}, GL_RGBA8,
+  // A separable box blur of the abstracted colour over `param` px (at 1080 lines).
+  const auto blurred = [&](const char* param) {
+    const int radius =
+        std::max(1, static_cast<int>(std::lround(c.scaledPixels(p.number(param), 1.0))));
+    const GLuint h =
+        c.pass("blur_box.frag", {{"uInput", color}}, GL_RGBA8, [&](const gl::Program& prog) {
+          prog.set("uDirection", glm::vec2(1, 0));
+          prog.set("uRadius", radius);
+        });
+    return c.pass("blur_box.frag", {{"uInput", h}}, GL_RGBA8, [&](const gl::Program& prog) {
+      prog.set("uDirection", glm::vec2(0, 1));
+      prog.set("uRadius", radius);
+    });
+  };
+  const GLuint bleedBlur = blurred("bleed_radius");
+  // The edge effects' own blur (two more passes) only when one of them is on or it differs.
+  const bool edges =
+      p.number("edge_darkening") > 0 || p.number("gaps") > 0 || p.number("dry_brush") > 0;
+  const GLuint edgeBlur = edges && p.number("edge_width") != p.number("bleed_radius")
+                              ? blurred("edge_width")
+                              : bleedBlur;
+  c.present(c.pass("watercolor_pigment.frag",
+                   {{"uInput", color}, {"uBlurred", bleedBlur}, {"uEdgeBlur", edgeBlur}}, GL_RGBA8,
                    [&](const gl::Program& prog) {
                      c.bindProcedural(prog);
                      prog.set("uPaperColor", p.color("paper_color"));
@@ -59,7 +72,9 @@ void renderWatercolor(StyleContext& c, const ParamSet& p) {
                                  {"uEdgeDarkening", "edge_darkening"},
                                  {"uGranulation", "granulation"},
                                  {"uPaperStrength", "paper"},
-                                 {"uDilution", "dilution"}});
+                                 {"uDilution", "dilution"},
+                                 {"uGaps", "gaps"},
+                                 {"uDryBrush", "dry_brush"}});
                    }));
 }
 
