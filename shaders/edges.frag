@@ -89,7 +89,7 @@ void main() {
   }
   float value = hi - lo;
 #endif
-  outEdge = vec4(ramp(value, uThreshold), 0.0, 0.0, 1.0);
+  outEdge = vec4(ramp(value, uThreshold), 1.0, 0.0, 1.0);  // the thesis's lines: one weight
 #else
 
   Sample c = fetch(p);
@@ -122,6 +122,15 @@ void main() {
 #else
   float normalEdge = 1.0 - smoothstep(uCreaseCos - 0.08, uCreaseCos + 0.02, minCos);
 #endif
-  outEdge = vec4(max(depthEdge, max(normalEdge, idEdge)), 0.0, 0.0, 1.0);
+  // The kind, for the line's weight (outline.frag): a depth edge 0.5-1 by the size of its step
+  // (1 against the background or a far surface), a crease or material boundary 0.
+  // A crease also kinks the depth (its Laplacian fires): it counts as a depth edge only with a
+  // real step behind it.
+  float step = max(max(l.depth, r.depth), max(d.depth, u.depth)) - c.depth;
+  bool occlusion = depthEdge > 0.0 && step > 0.04;
+  float kind = occlusion || (depthEdge > max(normalEdge, idEdge))
+                   ? 0.5 + 0.5 * smoothstep(0.05, 0.6, step)
+                   : 0.0;
+  outEdge = vec4(max(depthEdge, max(normalEdge, idEdge)), kind, 0.0, 1.0);
 #endif
 }

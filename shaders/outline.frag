@@ -19,6 +19,9 @@ uniform vec3 uLineColor;   // sRGB
 #endif
 uniform float uDarken;     // darker shade = region colour * uDarken
 uniform float uOpacity;
+uniform float uMinWidth;      // pixels: no line is thinner
+uniform float uCreaseWeight;  // creases' width / the silhouette's
+uniform float uDepthWeight;   // the smallest depth step's width / the silhouette's
 
 uniform vec2 uSize;
 
@@ -30,9 +33,14 @@ void main() {
   ivec2 source = p;
   for (int y = -OUTLINE_REACH; y <= OUTLINE_REACH; ++y)
     for (int x = -OUTLINE_REACH; x <= OUTLINE_REACH; ++x) {
-      float w = clamp(radius + 0.5 - length(vec2(x, y)), 0.0, 1.0);
       ivec2 q = clamp(p + ivec2(x, y), ivec2(0), last);
-      float e = texelFetch(uEdges, q, 0).r * w;
+      vec2 edge = texelFetch(uEdges, q, 0).rg;
+      // Each edge pixel's own line weight: silhouettes heaviest, contours over near surfaces
+      // lighter with their depth step, creases lighter still; never under the minimum width.
+      float weight = edge.g >= 0.25 ? mix(uDepthWeight, 1.0, edge.g * 2.0 - 1.0) : uCreaseWeight;
+      float r = max(radius * weight, 0.5 * uMinWidth);
+      float w = clamp(r + 0.5 - length(vec2(x, y)), 0.0, 1.0);
+      float e = edge.r * w;
       if (e > coverage) {
         coverage = e;
         source = q;

@@ -11,7 +11,7 @@ GLuint detectEdges(StyleContext& c, const GBuffer& g, const EdgeSettings& e) {
                                                {"EDGE_HARD", e.hard ? 1 : 0}});
   return c.pass(shader,
                 {{"uColor", g.color}, {"uNormalDepth", g.normalDepth}, {"uSurface", g.surface}},
-                GL_R8, [&](const gl::Program& p) {  // one channel: a quarter of the memory
+                GL_RG8, [&](const gl::Program& p) {  // strength and kind: half the memory of RGBA
                   p.set("uThreshold", e.threshold);
                   p.set("uCreaseCos", std::cos(e.creaseDegrees * M_PI / 180.0));
                 });
@@ -28,12 +28,18 @@ GLuint drawLines(StyleContext& c, GLuint color, GLuint edgeMask, const LineSetti
                   p.set("uLineColor", l.color);
                   p.set("uDarken", l.darken);
                   p.set("uOpacity", l.opacity);
+                  p.set("uMinWidth", l.minWidthPx);
+                  p.set("uCreaseWeight", l.creaseWeight);
+                  p.set("uDepthWeight", l.depthWeight);
                 });
 }
 
 LineSettings lineSettings(const StyleContext& c, const ParamSet& p) {
   LineSettings l;
   l.widthPx = c.scaledPixels(p.number("line_width"), p.number("line_min_width"));
+  l.minWidthPx = std::min(l.widthPx, p.number("line_min_width"));
+  l.creaseWeight = p.number("line_crease_weight");
+  l.depthWeight = p.number("line_depth_weight");
   l.color = p.color("line_color");
   l.darkerShade = p.choice("line_mode") == "darker";
   l.darken = p.number("line_darken");

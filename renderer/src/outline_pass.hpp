@@ -21,9 +21,16 @@ struct LineSettings {
   bool darkerShade = false;
   double darken = 0.35;
   double opacity = 1.0;
+  // Weight (a fraction of widthPx, never under minWidthPx): silhouettes against the background
+  // or far surfaces 1; contours over nearby surfaces down to depthWeight as their depth step
+  // shrinks; creases and material boundaries creaseWeight.
+  double minWidthPx = 1;
+  double creaseWeight = 1;
+  double depthWeight = 1;
 };
 
-// Edge mask (r channel) from the G-buffer (needs color, normalDepth and surface).
+// Edge mask from the G-buffer (needs color, normalDepth and surface): r the strength, g the
+// kind (0 a crease or material boundary; 0.5-1 a depth edge, 1 for the largest depth steps).
 GLuint detectEdges(StyleContext& context, const GBuffer& g, const EdgeSettings& edges);
 // `color` with lines drawn along `edgeMask`.
 GLuint drawLines(StyleContext& context, GLuint color, GLuint edgeMask, const LineSettings& lines);

@@ -41,6 +41,7 @@ double bytesPerPixel(GLenum format) {
     case GL_RGBA16F: return 8;
     case GL_RGBA32F: return 16;
     case GL_R8: return 1;
+    case GL_RG8: return 2;
     default: return 4;
   }
 }

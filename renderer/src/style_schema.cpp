@@ -67,6 +67,12 @@ void addLineParams(std::vector<ParamSpec>& params, double width, const std::stri
   params.push_back(
       numberParam("line_darken", 0.35, 0, 1, "",
                   "Brightness of the darker shade relative to the region (line_mode darker)"));
+  params.push_back(numberParam("line_crease_weight", 0.6, 0.1, 1, "",
+                               "Width of creases and material boundaries, relative to the "
+                               "silhouette's"));
+  params.push_back(numberParam("line_depth_weight", 0.7, 0.1, 1, "",
+                               "Width of contours over nearby surfaces (small depth steps), "
+                               "relative to the outer silhouette's"));
 }
 
 }  // namespace atelier

@@ -180,6 +180,31 @@ TEST(Lines, ASilhouetteStaysContinuousAt224x168) {
   }
 }
 
+// Line weight varies: creases (the crate's cube edges) are drawn thinner than at full weight,
+// so fewer pixels are line, and silhouettes keep theirs. Lines in a fixed colour, counted as
+// the pixels that are nearly black.
+TEST(Lines, CreasesAreLighterThanSilhouettes) {
+  const auto linePixels = [](double creaseWeight, double depthWeight) {
+    RenderJob j;
+    j.style = "cel";
+    j.width = 640;
+    j.height = 480;
+    j.params = {{"line_mode", std::string("color")},
+                {"line_width", 8.0},  // 3.6 px here: well above the 1 px minimum
+                {"line_crease_weight", creaseWeight},
+                {"line_depth_weight", depthWeight}};
+    const Image img = renderSample("crate.gltf", j).image;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < img.rgba.size(); i += 4)
+      n += img.rgba[i] < 40 && img.rgba[i + 1] < 40 && img.rgba[i + 2] < 40;
+    return n;
+  };
+  const std::size_t full = linePixels(1.0, 1.0), light = linePixels(0.3, 1.0);
+  EXPECT_LT(light, full * 0.9) << "crease weight changed no line";
+  // The silhouette alone (creases at the minimum weight) still has lines all round it.
+  EXPECT_GT(light, full * 0.3);
+}
+
 TEST(Seeds, SameJobSameBytesDifferentSeedDifferentBytes) {
   for (const std::string style : {"pencil", "watercolor"}) {
     RenderJob j = job(style, 128);
