@@ -132,7 +132,7 @@ void main() {
   // darkness grows to 1 in the deepest shadow (ambient only); dark materials darken it a
   // little; contrast
   // pushes the midtones apart.
-  float light = clamp(uAmbient + diffuse, 0.0, 1.0) * mix(0.7, 1.0, lum);
+  float light = clamp(uAmbient + diffuse, 0.0, 1.0) * mix(0.45, 1.0, lum);
   float shadow = uAmbient * 0.7;  // the lighting of the deepest shadow: darkness 1
   float t = clamp((uPaperLight - light) / max(uPaperLight - shadow, 0.05), 0.0, 1.0);
   t = pow(t, 1.0 / max(uContrast, 0.05));
