@@ -125,8 +125,11 @@ def pipeline_targets(kv):
         if share is not None and total:
             stills = num(kv, "turntable.stills_ms")
             against = f"; 36 stills in one process {stills:.0f} ms" if stills else ""
-            rows.append((f"36-frame turntable to {ext}: encoding <= a fifth of the total",
-                         f"total {total:.0f} ms, encoding {share:.0f}%{against}", verdict(share <= 20)))
+            target = ext != "gif"  # the bound names WebP and MP4; GIF is for reference
+            rows.append((f"36-frame turntable to {ext}: encoding <= a fifth of the total"
+                         + ("" if target else " (not a target)"),
+                         f"total {total:.0f} ms, encoding {share:.0f}%{against}",
+                         verdict(share <= 20) if target else "-"))
     return rows
 
 
