@@ -103,9 +103,10 @@ std::string Metrics::render() const {
   o << "# HELP atelier_response_cache_misses_total Renders not in the response cache.\n"
        "# TYPE atelier_response_cache_misses_total counter\natelier_response_cache_misses_total "
     << misses_ << "\n";
-  o << "# HELP atelier_renders_dropped_total Renders not finished: client gone while queued, or "
-       "stopped at their deadline.\n# TYPE atelier_renders_dropped_total counter\n";
-  for (const char* reason : {"client_gone", "deadline"}) {
+  o << "# HELP atelier_renders_dropped_total Renders not finished: client gone while queued, "
+       "superseded on their X-Atelier-Stream while queued, or stopped at their deadline.\n"
+       "# TYPE atelier_renders_dropped_total counter\n";
+  for (const char* reason : {"client_gone", "superseded", "deadline"}) {
     const auto it = dropped_.find(reason);
     o << "atelier_renders_dropped_total{reason=\"" << reason << "\"} "
       << (it == dropped_.end() ? 0 : it->second) << "\n";

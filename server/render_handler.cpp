@@ -21,6 +21,20 @@ namespace atelier::server {
 
 namespace {
 
+// The client's stream (X-Atelier-Stream: up to 64 of [A-Za-z0-9_-]) keyed by its address, or
+// "" when none is named. Anything else in the header is a 400 naming it.
+std::string streamKey(const http::Request& req) {
+  const auto name = req.header("x-atelier-stream");
+  if (!name || name->empty()) return "";
+  if (name->size() > 64 ||
+      name->find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+          std::string::npos)
+    throw Error(ErrorCode::kInvalidArgument,
+                "X-Atelier-Stream must be 1-64 letters, digits, '_' or '-'",
+                "header.x-atelier-stream");
+  return req.peer + "|" + *name;
+}
+
 using Clock = std::chrono::steady_clock;
 
 std::string timingHeader(const RenderOutcome& o, double importMs) {
@@ -165,14 +179,25 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
   task.deadline = start + std::chrono::milliseconds(options_.timeoutMs);
   task.clientGone = req.clientGone;
   task.client = req.peer;
+  // A named stream: this request supersedes the stream's previous one (dropped if queued).
+  const std::string stream = streamKey(req);
+  RenderStreams::Flag superseded;
+  if (!stream.empty()) task.superseded = superseded = streams_.next(stream);
 
   const bool queued = renderer_.submit(std::move(task), [this, race, fail, key, etag, style,
-                                                         logStyle, start, importMs,
-                                                         encoding](RenderOutcome out) {
-    if (out.abandoned) metrics_.countDropped("client_gone");
+                                                         logStyle, start, importMs, encoding,
+                                                         stream, superseded](RenderOutcome out) {
+    if (!stream.empty()) streams_.done(stream, superseded);
+    if (out.superseded)
+      metrics_.countDropped("superseded");
+    else if (out.abandoned)
+      metrics_.countDropped("client_gone");
     if (out.error && out.error->code() == ErrorCode::kTimeout) metrics_.countDropped("deadline");
     if (!race->claim()) return;  // the deadline answered already
-    if (out.abandoned)           // nobody is listening; the log shows what became of it
+    if (out.superseded)          // the client asked for a newer view of the same stream
+      return fail(http::errorResponse(409, "superseded",
+                                      "a newer request of this X-Atelier-Stream replaced it"));
+    if (out.abandoned)  // nobody is listening; the log shows what became of it
       return fail(http::errorResponse(499, "client_closed", "the client closed the connection"));
     if (out.shuttingDown)
       return fail(http::errorResponse(503, "shutting_down", "the server is shutting down"));

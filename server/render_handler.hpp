@@ -7,6 +7,7 @@
 
 #include "http/router.hpp"
 #include "lru_cache.hpp"
+#include "render_streams.hpp"
 #include "server_options.hpp"
 
 namespace atelier::server {
@@ -45,6 +46,7 @@ class RenderHandler {
   LruCache<std::string, std::shared_ptr<const CachedResponse>> responses_;
   // Keys of every image this server produced recently: a 304 only ever revalidates one.
   LruCache<std::string, bool> produced_;
+  RenderStreams streams_;  // X-Atelier-Stream: the latest request of each client's stream
 };
 
 }  // namespace atelier::server

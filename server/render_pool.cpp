@@ -271,10 +271,11 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
     const auto start = std::chrono::steady_clock::now();
     auto outcome = std::make_shared<RenderOutcome>();
     outcome->queueMs = msBetween(item.queued, start);
-    const bool gone = item.task.clientGone && item.task.clientGone->load();
+    const bool gone = item.task.unwanted();
     if (abandon || gone || start > item.task.deadline) {
       outcome->shuttingDown = abandon;
       outcome->abandoned = !abandon && gone;
+      outcome->superseded = outcome->abandoned && item.task.wasSuperseded();
       outcome->timedOut = !abandon && !gone;
       deliver(item.done, std::move(*outcome));
       continue;
@@ -384,8 +385,7 @@ void RenderPool::renderItem(Renderer& renderer, Item& item,
     const bool heavy = !isCheap(task);
     const bool taken = memory_.take(bytes, task.deadline, [&] {
       std::lock_guard lock(mutex_);
-      return stopping_ || (task.clientGone && task.clientGone->load()) ||
-             (heavy && !cheap_.empty());
+      return stopping_ || task.unwanted() || (heavy && !cheap_.empty());
     });
     if (taken) held = bytes;
     return taken;
@@ -394,14 +394,15 @@ void RenderPool::renderItem(Renderer& renderer, Item& item,
     {
       std::lock_guard lock(mutex_);
       outcome->shuttingDown = stopping_;
-      const bool gone = task.clientGone && task.clientGone->load();
+      const bool gone = task.unwanted();
       if (!stopping_ && !gone && std::chrono::steady_clock::now() < task.deadline) {
         heavy_.push_front(std::move(item));  // a cheap job came first: back to the lane's head
         wake_.notify_one();
         return;
       }
     }
-    outcome->abandoned = !outcome->shuttingDown && task.clientGone && task.clientGone->load();
+    outcome->abandoned = !outcome->shuttingDown && task.unwanted();
+    outcome->superseded = outcome->abandoned && task.wasSuperseded();
     outcome->timedOut = !outcome->shuttingDown && !outcome->abandoned;
     return deliver(item.done, std::move(*outcome));
   }

@@ -26,9 +26,18 @@ struct RenderTask {
   int sheetColumns = 0;
   std::chrono::steady_clock::time_point deadline;  // the render stops at the next pass after it
   std::shared_ptr<const std::atomic<bool>> clientGone;  // set: drop the task if still queued
+  // Set when a newer request of the same client and stream (X-Atelier-Stream) arrived: an
+  // interactive client wants only its latest view, so this one is dropped if still queued.
+  std::shared_ptr<const std::atomic<bool>> superseded;
   std::string client;      // who asked (the peer address): queued jobs are taken fairly among them
   EncodeOptions encoding;  // the image format the encoder writes
   bool rawImage = false;   // answer the RGBA image itself (a turntable's frame), not encoded
+
+  // Nobody wants it any more: its client left, or a newer request superseded it.
+  bool unwanted() const {
+    return (clientGone && clientGone->load()) || (superseded && superseded->load());
+  }
+  bool wasSuperseded() const { return superseded && superseded->load(); }
 };
 
 // The frame memory budget (--render-memory-mb) and what it holds now / held at most.
@@ -42,7 +51,8 @@ struct RenderOutcome {
   std::optional<Error> error;
   bool timedOut = false;      // still queued at its deadline: never rendered
   bool shuttingDown = false;  // still queued when the shutdown grace ran out
-  bool abandoned = false;     // still queued when its client went away: never rendered
+  bool abandoned = false;     // still queued when nobody wanted it any more: never rendered
+  bool superseded = false;    // ... because a newer request of its stream arrived
   double queueMs = 0, renderMs = 0, readbackMs = 0, encodeMs = 0;
   int samplesUsed = 1;
 };

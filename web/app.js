@@ -9,6 +9,9 @@ const state = {
   params: {},            // current values of the selected style's parameters
   camera: { azimuth: 30, elevation: 20, distance: 1 },
   generation: 0,         // increases with every request; older responses are dropped
+  // X-Atelier-Stream: the server drops this page's older renders still queued (behind a proxy
+  // that keeps an aborted request going, the abort alone would not reach it).
+  stream: `view-${Math.random().toString(36).slice(2, 10)}`,
   controller: null,      // AbortController of the request in flight
   objectUrl: null,
   settleTimer: null,
@@ -142,7 +145,10 @@ async function render(preview) {
   $('spinner').hidden = false;
   try {
     const response = await fetch('/api/v1/render', {
-      method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(j), signal: controller.signal,
+      method: 'POST',
+      headers: { 'Content-Type': 'application/json', 'X-Atelier-Stream': state.stream },
+      body: JSON.stringify(j),
+      signal: controller.signal,
     });
     if (generation !== state.generation) return;  // a newer request owns the view
     if (!response.ok) {

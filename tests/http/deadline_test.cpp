@@ -71,6 +71,47 @@ TEST(Deadlines, ARenderPastItsDeadlineStopsBetweenPasses) {
   EXPECT_EQ(status, 200);
 }
 
+// An interactive client names its stream (X-Atelier-Stream): each request supersedes the one
+// before, and those still queued are dropped before a GL worker sees them (answered 409). A
+// drag of 6 views behind a busy worker renders only the last; another client's stream of the
+// same name is its own.
+TEST(Deadlines, ARequestSupersededOnItsStreamIsDroppedFromTheQueue) {
+  ServerProcess s({"--models", sourceDir().string() + "/samples", "-q", "--workers", "1"});
+  const auto ask = [&](const std::string& target, const std::string& stream, const char* from) {
+    return std::async(std::launch::async, [&s, target, stream, from] {
+      RawConnection c(s.port(), from);
+      c.send("GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" +
+             (stream.empty() ? "" : "X-Atelier-Stream: " + stream + "\r\n") +
+             "Connection: close\r\n\r\n");
+      const std::string out = c.receive(120s);
+      return out.size() > 12 ? std::atoi(out.c_str() + 9) : 0;
+    });
+  };
+  // The worker is busy for a second or two with an unrelated heavy render.
+  auto busy =
+      ask("/api/v1/render?model=knot.obj&style=watercolor&width=1536&height=1536", "", nullptr);
+  std::this_thread::sleep_for(200ms);
+  std::vector<std::future<int>> drag;
+  for (int i = 0; i < 6; ++i) {
+    drag.push_back(
+        ask("/api/v1/render?model=knot.obj&width=96&height=72&azimuth=" + std::to_string(10 * i),
+            "drag-1", nullptr));
+    std::this_thread::sleep_for(30ms);  // queued in this order
+  }
+  auto other =
+      ask("/api/v1/render?model=knot.obj&width=96&height=72&azimuth=5", "drag-1", "127.0.0.2");
+  EXPECT_EQ(busy.get(), 200);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(drag[i].get(), 409) << "view " << i;
+  EXPECT_EQ(drag[5].get(), 200);
+  EXPECT_EQ(other.get(), 200);
+  EXPECT_EQ(dropped(s.port(), "superseded"), 5);
+  // A malformed stream name is a 400 naming the header.
+  const RawResponse bad = rawRequest(
+      s.port(), "GET /api/v1/render?model=knot.obj HTTP/1.1\r\nX-Atelier-Stream: a b\r\n\r\n");
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_NE(bad.body.find("header.x-atelier-stream"), std::string::npos) << bad.body;
+}
+
 // Fair queueing: a small render queued behind heavy ones is taken as soon as the worker is
 // free (the cheap lane), not after all of them.
 TEST(Deadlines, ASmallRenderDoesNotWaitBehindHeavyOnes) {
