@@ -23,6 +23,7 @@
 #include "instant_renders.hpp"
 #include "job_request.hpp"
 #include "metrics.hpp"
+#include "render_streams.hpp"
 #include "test_paths.hpp"
 
 namespace atelier::test {
@@ -144,6 +145,26 @@ TEST(JobRequest, SheetCellsCountTowardMaxPixels) {
   const Error e = jobError("model=k.obj&width=4096&height=4096&styles=cel,phong", true);
   EXPECT_EQ(e.code(), ErrorCode::kLimitExceeded);
   EXPECT_EQ(e.field(), "styles");
+}
+
+// X-Atelier-Stream's bookkeeping: a request supersedes only the previous one of its own key,
+// an answered request's stream is forgotten unless a newer one took it, and the number of
+// streams remembered is bounded.
+TEST(RenderStreams, EachRequestSupersedesThePreviousOfItsStreamOnly) {
+  server::RenderStreams streams;
+  const auto a1 = streams.next("1.2.3.4|drag");
+  const auto b1 = streams.next("5.6.7.8|drag");
+  const auto a2 = streams.next("1.2.3.4|drag");
+  EXPECT_TRUE(a1->load());
+  EXPECT_FALSE(a2->load());
+  EXPECT_FALSE(b1->load());
+  streams.done("1.2.3.4|drag", a1);  // superseded: a2 is still the latest
+  EXPECT_EQ(streams.size(), 2u);
+  streams.done("1.2.3.4|drag", a2);
+  EXPECT_EQ(streams.size(), 1u);
+  for (std::size_t i = 0; i < server::RenderStreams::kMaxStreams + 10; ++i)
+    streams.next("client|" + std::to_string(i));
+  EXPECT_EQ(streams.size(), server::RenderStreams::kMaxStreams);
 }
 
 TEST(Metrics, LabelValuesAreEscaped) {
