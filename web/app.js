@@ -32,11 +32,12 @@ function defaultsFor(name) {
   return values;
 }
 
-function buildParamControls() {
+// `overrides`: values to start from instead of the defaults (a shared link's p.NAME).
+function buildParamControls(overrides = {}) {
   const name = $('style').value;
   const { style, preset } = styleInfo(name);
   $('style-description').textContent = (preset ? preset.description : style.description) || '';
-  state.params = defaultsFor(name);
+  state.params = { ...defaultsFor(name), ...overrides };
   const box = $('params');
   box.replaceChildren();
   for (const p of style.params) {
@@ -135,13 +136,54 @@ async function errorMessage(response) {
   }
 }
 
+// The view as the query of GET /api/v1/render (the same names: model, style, azimuth,
+// elevation, distance, width, height, background, samples, seed, p.NAME for each parameter
+// that differs from its default): kept in the address bar, so a reload or a shared link
+// shows the same view.
+function viewQuery() {
+  const j = job(false);
+  const q = new URLSearchParams({ model: j.model, style: j.style });
+  for (const k of ['azimuth', 'elevation', 'distance']) q.set(k, String(Math.round(j.camera[k] * 100) / 100));
+  for (const k of ['width', 'height', 'background', 'samples', 'seed']) q.set(k, String(j[k]));
+  for (const [k, v] of Object.entries(j.params || {})) q.set(`p.${k}`, Array.isArray(v) ? v.join(',') : String(v));
+  return q;
+}
+
+// Sets the controls from a query like viewQuery's; unknown models, styles and values are
+// left at their defaults (the server would name them; a stale link should still open).
+function applyQuery(q) {
+  if ([...$('model').options].some((o) => o.value === q.get('model'))) $('model').value = q.get('model');
+  if (q.get('style') && styleInfo(q.get('style'))) $('style').value = q.get('style');
+  for (const k of ['azimuth', 'elevation', 'distance']) {
+    const v = Number(q.get(k));
+    if (q.has(k) && Number.isFinite(v)) state.camera[k] = v;
+  }
+  for (const k of ['width', 'height', 'seed']) if (q.has(k) && Number.isFinite(Number(q.get(k)))) $(k).value = q.get(k);
+  if ([...$('samples').options].some((o) => o.value === q.get('samples'))) $('samples').value = q.get('samples');
+  const background = q.get('background') || '';
+  $('transparent').checked = background === 'transparent';
+  if (/^#[0-9a-f]{6}$/i.test(background)) $('background').value = background;
+  const overrides = {};
+  for (const p of styleInfo($('style').value).style.params) {
+    const raw = q.get(`p.${p.name}`);
+    if (raw === null) continue;
+    overrides[p.name] = p.type === 'number' || p.type === 'integer' ? Number(raw)
+      : p.type === 'boolean' ? raw === 'true' || raw === '1'
+      : p.type === 'number_list' ? raw.split(',').map(Number) : raw;
+  }
+  buildParamControls(overrides);
+}
+
 async function render(preview) {
   const generation = ++state.generation;
   if (state.controller) state.controller.abort();
   const controller = new AbortController();
   state.controller = controller;
   const j = job(preview);
-  if (!preview) showRequest(j);
+  if (!preview) {
+    showRequest(j);
+    history.replaceState(null, '', `?${viewQuery()}`);
+  }
   $('spinner').hidden = false;
   try {
     const response = await fetch('/api/v1/render', {
@@ -348,7 +390,8 @@ async function copy(text, button) {
     button.textContent = 'Select the text below';
     $('curl').closest('details').open = true;
   }
-  setTimeout(() => { button.textContent = button.id === 'copy-curl' ? 'Copy curl' : 'Copy JSON'; }, 1500);
+  const labels = { 'copy-curl': 'Copy curl', 'copy-json': 'Copy JSON', 'copy-link': 'Copy link' };
+  setTimeout(() => { button.textContent = labels[button.id]; }, 1500);
 }
 
 async function main() {
@@ -375,6 +418,7 @@ async function main() {
     $('compare-styles').append(label);
   }
   buildParamControls();
+  applyQuery(new URLSearchParams(location.search));  // a reload or a shared link
   setupViewport();
   styleSel.addEventListener('change', () => { buildParamControls(); render(false); });
   $('model').addEventListener('change', () => render(false));
@@ -385,6 +429,7 @@ async function main() {
   $('upload').addEventListener('change', (e) => { if (e.target.files[0]) upload(e.target.files[0]); });
   $('copy-curl').addEventListener('click', (e) => copy($('curl').textContent, e.target));
   $('copy-json').addEventListener('click', (e) => copy($('json').textContent, e.target));
+  $('copy-link').addEventListener('click', (e) => copy(location.href, e.target));
   updateCameraReadout();
   render(false);
 }

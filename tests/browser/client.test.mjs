@@ -245,6 +245,33 @@ try {
     assert.match(await page.getAttribute('#download', 'download'), /\.png$/);
   });
 
+  await test('the view lives in the URL: a shared link opens it, changes update it, reload keeps it', async () => {
+    const linked = await context.newPage();
+    const query = '?model=gear.obj&style=pencil&azimuth=60&elevation=10&distance=1.2&width=320&height=240&p.stroke_scale=1.5';
+    const { job } = await nextRender(linked, () => linked.goto(url + '/' + query));
+    assert.equal(job.model, 'gear.obj');
+    assert.equal(job.style, 'pencil');
+    assert.equal(job.camera.azimuth, 60);
+    assert.equal(job.camera.elevation, 10);
+    assert.equal(job.camera.distance, 1.2);
+    assert.equal(job.width, 320);
+    assert.deepEqual(job.params, { stroke_scale: 1.5 });
+    assert.equal(await linked.inputValue('#param-stroke_scale'), '1.5');
+    // A change is in the address bar (with the API's names), and a reload shows it again.
+    await nextRender(linked, () => linked.selectOption('#style', 'cel'), (b) => b.style === 'cel');
+    const search = new URLSearchParams(new URL(linked.url()).search);
+    assert.equal(search.get('style'), 'cel');
+    assert.equal(search.get('model'), 'gear.obj');
+    assert.equal(search.get('p.stroke_scale'), null, 'a parameter of the old style stayed in the link');
+    const again = await nextRender(linked, () => linked.reload());
+    assert.equal(again.job.style, 'cel');
+    assert.equal(again.job.camera.azimuth, 60);
+    // The server renders the link's query as a GET with the same result (same names).
+    const get = await linked.request.get(`${url}/api/v1/render${new URL(linked.url()).search}`);
+    assert.equal(get.status(), 200);
+    await linked.close();
+  });
+
   await test('phone width: no horizontal scrolling, controls usable', async () => {
     const phone = await context.newPage();
     await phone.setViewportSize({ width: 390, height: 844 });
