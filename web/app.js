@@ -110,7 +110,11 @@ function job(preview) {
     model: $('model').value,
     style: preset ? preset.name : style.name,
     // Orbiting keeps the bounding-sphere framing: the box fit would zoom with every turn.
-    camera: { ...state.camera, fit: 'sphere' },
+    camera: { ...state.camera, fit: 'sphere', fov: Number($('fov').value), ortho: $('ortho').checked },
+    light: {
+      azimuth: Number($('light_azimuth').value), elevation: Number($('light_elevation').value),
+      intensity: Number($('light_intensity').value), ambient: Number($('ambient').value),
+    },
     width: Math.max(16, Math.round(width * scale)),
     height: Math.max(16, Math.round(height * scale)),
     background: $('transparent').checked ? 'transparent' : $('background').value,
@@ -145,6 +149,10 @@ function viewQuery() {
   const q = new URLSearchParams({ model: j.model, style: j.style });
   for (const k of ['azimuth', 'elevation', 'distance']) q.set(k, String(Math.round(j.camera[k] * 100) / 100));
   for (const k of ['width', 'height', 'background', 'samples', 'seed']) q.set(k, String(j[k]));
+  q.set('fov', String(j.camera.fov));
+  if (j.camera.ortho) q.set('ortho', 'true');
+  for (const k of ['azimuth', 'elevation', 'intensity']) q.set(`light_${k}`, String(j.light[k]));
+  q.set('ambient', String(j.light.ambient));
   for (const [k, v] of Object.entries(j.params || {})) q.set(`p.${k}`, Array.isArray(v) ? v.join(',') : String(v));
   return q;
 }
@@ -158,7 +166,9 @@ function applyQuery(q) {
     const v = Number(q.get(k));
     if (q.has(k) && Number.isFinite(v)) state.camera[k] = v;
   }
-  for (const k of ['width', 'height', 'seed']) if (q.has(k) && Number.isFinite(Number(q.get(k)))) $(k).value = q.get(k);
+  for (const k of ['width', 'height', 'seed', 'fov', 'light_azimuth', 'light_elevation', 'light_intensity', 'ambient'])
+    if (q.has(k) && Number.isFinite(Number(q.get(k)))) $(k).value = q.get(k);
+  $('ortho').checked = q.get('ortho') === 'true' || q.get('ortho') === '1';
   if ([...$('samples').options].some((o) => o.value === q.get('samples'))) $('samples').value = q.get('samples');
   const background = q.get('background') || '';
   $('transparent').checked = background === 'transparent';
@@ -422,7 +432,8 @@ async function main() {
   setupViewport();
   styleSel.addEventListener('change', () => { buildParamControls(); render(false); });
   $('model').addEventListener('change', () => render(false));
-  for (const id of ['width', 'height', 'background', 'transparent', 'samples', 'seed']) $(id).addEventListener('change', () => render(false));
+  for (const id of ['width', 'height', 'background', 'transparent', 'samples', 'seed', 'light_azimuth',
+    'light_elevation', 'light_intensity', 'ambient', 'fov', 'ortho']) $(id).addEventListener('change', () => render(false));
   $('reset').addEventListener('click', () => { buildParamControls(); render(false); });
   $('compare').addEventListener('click', compare);
   $('spin').addEventListener('click', turntable);

@@ -247,7 +247,8 @@ try {
 
   await test('the view lives in the URL: a shared link opens it, changes update it, reload keeps it', async () => {
     const linked = await context.newPage();
-    const query = '?model=gear.obj&style=pencil&azimuth=60&elevation=10&distance=1.2&width=320&height=240&p.stroke_scale=1.5';
+    const query = '?model=gear.obj&style=pencil&azimuth=60&elevation=10&distance=1.2&width=320&height=240' +
+      '&light_azimuth=20&ambient=0.3&fov=50&ortho=true&p.stroke_scale=1.5';
     const { job } = await nextRender(linked, () => linked.goto(url + '/' + query));
     assert.equal(job.model, 'gear.obj');
     assert.equal(job.style, 'pencil');
@@ -256,6 +257,10 @@ try {
     assert.equal(job.camera.distance, 1.2);
     assert.equal(job.width, 320);
     assert.deepEqual(job.params, { stroke_scale: 1.5 });
+    assert.equal(job.light.azimuth, 20);
+    assert.equal(job.light.ambient, 0.3);
+    assert.equal(job.camera.fov, 50);
+    assert.equal(job.camera.ortho, true);
     assert.equal(await linked.inputValue('#param-stroke_scale'), '1.5');
     // A change is in the address bar (with the API's names), and a reload shows it again.
     await nextRender(linked, () => linked.selectOption('#style', 'cel'), (b) => b.style === 'cel');
