@@ -13,6 +13,9 @@ const state = {
   // that keeps an aborted request going, the abort alone would not reach it).
   stream: `view-${Math.random().toString(36).slice(2, 10)}`,
   controller: null,      // AbortController of the request in flight
+  inFlight: null,        // { preview } of the request in flight, or null
+  pending: null,         // { preview } of the newest wish while one is in flight
+  previewScale: 0.35,    // of the output size; follows how long previews take
   objectUrl: null,
   settleTimer: null,
 };
@@ -64,7 +67,8 @@ function buildParamControls(overrides = {}) {
       num.type = 'number'; num.className = 'num'; num.id = id;
       num.step = p.type === 'integer' ? 1 : 'any';
       num.value = current;
-      range.addEventListener('input', () => { num.value = range.value; set(Number(range.value)); });
+      // Dragging a slider previews as it goes, like dragging the view.
+      range.addEventListener('input', () => { num.value = range.value; state.params[p.name] = Number(range.value); scheduleRender(true); });
       // The number box accepts anything: the server's validation message is what users see.
       num.addEventListener('change', () => { range.value = num.value; set(num.value === '' ? num.value : Number(num.value)); });
       value.append(range, num);
@@ -76,7 +80,7 @@ function buildParamControls(overrides = {}) {
     } else if (p.type === 'color') {
       const c = document.createElement('input');
       c.type = 'color'; c.id = id; c.value = current;
-      c.addEventListener('input', () => set(c.value));
+      c.addEventListener('input', () => { state.params[p.name] = c.value; scheduleRender(true); });
       value.append(c);
     } else if (p.type === 'enum') {
       const sel = document.createElement('select');
@@ -100,7 +104,7 @@ function buildParamControls(overrides = {}) {
 
 function job(preview) {
   const width = Number($('width').value) || 640, height = Number($('height').value) || 480;
-  const scale = preview ? 0.35 : 1;
+  const scale = preview ? state.previewScale : 1;
   const { style, preset } = styleInfo($('style').value);
   // Only parameters that differ from the style/preset defaults are sent: short, readable jobs.
   const defaults = defaultsFor($('style').value), params = {};
@@ -184,11 +188,34 @@ function applyQuery(q) {
   buildParamControls(overrides);
 }
 
-async function render(preview) {
+// Pacing: at most one request in flight. While it runs, only the newest wish waits (a preview
+// while dragging, or the full image once the motion stops); the views in between are never
+// sent, so a heavy model still shows previews during a drag. The full image does not wait for
+// a preview: it aborts it (the server then drops it from its queue).
+function render(preview) {
+  if (state.inFlight) {
+    if (!(state.inFlight.preview && !preview)) {
+      if (!state.pending || preview === state.pending.preview || !preview) state.pending = { preview };
+      return;
+    }
+    state.controller.abort();
+  }
+  send(preview);
+}
+
+// Previews take what the last ones took into account: smaller when slow (a heavy model keeps
+// moving), larger when fast, between 15% and 50% of the output size.
+function adaptPreview(ms) {
+  if (ms > 180) state.previewScale = Math.max(0.15, state.previewScale * 0.8);
+  else if (ms < 70) state.previewScale = Math.min(0.5, state.previewScale * 1.15);
+}
+
+async function send(preview) {
   const generation = ++state.generation;
-  if (state.controller) state.controller.abort();
   const controller = new AbortController();
   state.controller = controller;
+  state.inFlight = { preview };
+  const sent = performance.now();
   const j = job(preview);
   if (!preview) {
     showRequest(j);
@@ -229,6 +256,13 @@ async function render(preview) {
     }
   } finally {
     if (generation === state.generation) $('spinner').hidden = true;
+    if (state.controller === controller) {
+      state.inFlight = null;
+      if (preview) adaptPreview(performance.now() - sent);
+      const next = state.pending;
+      state.pending = null;
+      if (next) send(next.preview);
+    }
   }
 }
 
@@ -237,7 +271,8 @@ function scheduleRender(continuous) {
   updateCameraReadout();
   clearTimeout(state.settleTimer);
   if (continuous) render(true);
-  state.settleTimer = setTimeout(() => render(false), continuous ? 250 : 120);
+  // Discrete changes (a key, a typed value) render at once; a motion settles for 250 ms.
+  state.settleTimer = setTimeout(() => render(false), continuous ? 250 : 0);
 }
 
 function updateCameraReadout() {

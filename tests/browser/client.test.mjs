@@ -142,6 +142,29 @@ try {
     assert.ok(small[0].width < job.width, 'previews are not smaller than the final image');
   });
 
+  await test('a fast drag sends at most one preview at a time and skips the views in between', async () => {
+    const box = await page.locator('#viewport').boundingBox();
+    let inFlight = 0, most = 0, sent = 0;
+    const isRender = (r) => r.url().endsWith('/api/v1/render') && r.method() === 'POST';
+    const started = (r) => { if (isRender(r)) { ++sent; most = Math.max(most, ++inFlight); } };
+    const ended = (r) => { if (isRender(r)) --inFlight; };
+    page.on('request', started);
+    page.on('requestfinished', ended);
+    page.on('requestfailed', ended);
+    const moves = 40;
+    await nextRender(page, async () => {
+      await page.mouse.move(box.x + 40, box.y + box.height / 2);
+      await page.mouse.down();
+      for (let i = 1; i <= moves; ++i) await page.mouse.move(box.x + 40 + i * 8, box.y + box.height / 2);
+      await page.mouse.up();
+    });
+    for (const [event, f] of [['request', started], ['requestfinished', ended], ['requestfailed', ended]]) page.off(event, f);
+    // The final image may start while an aborted preview is still being torn down: two.
+    assert.ok(most <= 2, `${most} render requests were in flight at once`);
+    assert.ok(sent < moves, `${sent} requests for ${moves} moves: the views in between were sent`);
+    console.log(`      ${moves} moves: ${sent} render requests, at most ${most} in flight`);
+  });
+
   await test('keyboard and wheel change the camera', async () => {
     await page.focus('#viewport');
     const before = JSON.parse(await page.textContent('#json')).camera;
