@@ -103,7 +103,7 @@ function buildParamControls(overrides = {}) {
 }
 
 function job(preview) {
-  const width = Number($('width').value) || 640, height = Number($('height').value) || 480;
+  const width = Number($('width').value), height = Number($('height').value);
   const scale = preview ? state.previewScale : 1;
   const { style, preset } = styleInfo($('style').value);
   // Only parameters that differ from the style/preset defaults are sent: short, readable jobs.
@@ -119,8 +119,9 @@ function job(preview) {
       azimuth: Number($('light_azimuth').value), elevation: Number($('light_elevation').value),
       intensity: Number($('light_intensity').value), ambient: Number($('ambient').value),
     },
-    width: Math.max(16, Math.round(width * scale)),
-    height: Math.max(16, Math.round(height * scale)),
+    // A full image is sent as asked (the server names a size it refuses); previews keep 16 px.
+    width: preview ? Math.max(16, Math.round(width * scale)) : width,
+    height: preview ? Math.max(16, Math.round(height * scale)) : height,
     background: $('transparent').checked ? 'transparent' : $('background').value,
     samples: preview ? 1 : Number($('samples').value),
     seed: Number($('seed').value),
@@ -242,13 +243,22 @@ async function send(preview) {
     $('render').src = state.objectUrl;
     $('render').dataset.style = j.style;
     $('render').dataset.generation = String(generation);
-    $('download').href = state.objectUrl;
-    $('download').download = `${j.model.replace(/[^a-z0-9]+/gi, '-')}-${j.style}.png`;
+    if (!preview) {  // the download is always the full image, never a preview
+      if (state.downloadUrl) URL.revokeObjectURL(state.downloadUrl);
+      state.downloadUrl = URL.createObjectURL(blob);
+      $('download').href = state.downloadUrl;
+      $('download').download = `${j.model.replace(/[^a-z0-9]+/gi, '-')}-${j.style}.png`;
+      $('download').removeAttribute('aria-disabled');
+    }
     $('error').hidden = true;
     const timing = response.headers.get('Server-Timing') || '';
     const total = [...timing.matchAll(/dur=([0-9.]+)/g)].reduce((a, m) => a + Number(m[1]), 0);
-    $('timing').textContent = `${preview ? 'preview' : `${j.width}x${j.height}`} in ${total.toFixed(0)} ms` +
-      (response.headers.get('X-Atelier-Cache') === 'hit' ? ' (cached)' : '');
+    const used = Number(response.headers.get('X-Atelier-Samples') || j.samples);
+    const elapsed = performance.now() - sent;
+    $('timing').textContent = `${preview ? 'preview' : `${j.width}x${j.height}`} ` +
+      (response.headers.get('X-Atelier-Cache') === 'hit' ? `from the cache in ${elapsed.toFixed(0)} ms`
+        : `in ${total.toFixed(0)} ms`) +
+      (!preview && used < j.samples ? ` (${used} of ${j.samples} samples: the server's memory budget)` : '');
   } catch (e) {
     if (e.name !== 'AbortError' && generation === state.generation) {
       $('error').textContent = `Request failed: ${e.message}`;
@@ -476,6 +486,9 @@ async function main() {
   $('copy-curl').addEventListener('click', (e) => copy($('curl').textContent, e.target));
   $('copy-json').addEventListener('click', (e) => copy($('json').textContent, e.target));
   $('copy-link').addEventListener('click', (e) => copy(location.href, e.target));
+  const syncBackground = () => { $('background').disabled = $('transparent').checked; };
+  $('transparent').addEventListener('change', syncBackground);
+  syncBackground();
   updateCameraReadout();
   render(false);
 }

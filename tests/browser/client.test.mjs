@@ -144,13 +144,17 @@ try {
 
   await test('a fast drag sends at most one preview at a time and skips the views in between', async () => {
     const box = await page.locator('#viewport').boundingBox();
-    let inFlight = 0, most = 0, sent = 0;
+    const open = new Set();  // the requests this drag sent, until they end
+    let most = 0, sent = 0;
     const isRender = (r) => r.url().endsWith('/api/v1/render') && r.method() === 'POST';
-    const started = (r) => { if (isRender(r)) { ++sent; most = Math.max(most, ++inFlight); } };
-    const ended = (r) => { if (isRender(r)) --inFlight; };
+    const started = (r) => { if (isRender(r)) { ++sent; open.add(r); most = Math.max(most, open.size); } };
+    const ended = (r) => { open.delete(r); };
     page.on('request', started);
     page.on('requestfinished', ended);
     page.on('requestfailed', ended);
+    // A heavy style, so that renders take longer than the moves: the pacing is what skips.
+    const style = await page.inputValue('#style');
+    await nextRender(page, () => page.selectOption('#style', 'watercolor'), (b) => b.style === 'watercolor');
     const moves = 40;
     await nextRender(page, async () => {
       await page.mouse.move(box.x + 40, box.y + box.height / 2);
@@ -163,6 +167,7 @@ try {
     assert.ok(most <= 2, `${most} render requests were in flight at once`);
     assert.ok(sent < moves, `${sent} requests for ${moves} moves: the views in between were sent`);
     console.log(`      ${moves} moves: ${sent} render requests, at most ${most} in flight`);
+    await nextRender(page, () => page.selectOption('#style', style), (b) => b.style === style);
   });
 
   await test('keyboard and wheel change the camera', async () => {
@@ -300,6 +305,34 @@ try {
     await linked.close();
   });
 
+  await test('download is the shown full image; sizes are not silently changed; dark mode', async () => {
+    await nextRender(page, async () => { await page.fill('#seed', '7'); await page.dispatchEvent('#seed', 'change'); });
+    const same = await page.evaluate(async () => {
+      const bytes = async (u) => new Uint8Array(await (await fetch(u)).arrayBuffer());
+      const [a, b] = await Promise.all([bytes(document.getElementById('download').href), bytes(document.getElementById('render').src)]);
+      return a.length > 0 && a.length === b.length && a.every((x, i) => x === b[i]);
+    });
+    assert.ok(same, 'the download is not the image shown');
+    // Width 5 is sent as 5 (it used to become 16), and a width the server refuses shows its
+    // message naming the width.
+    const five = await nextRender(page, async () => { await page.fill('#width', '5'); await page.dispatchEvent('#width', 'change'); });
+    assert.equal(five.job.width, 5);
+    const failed = page.waitForResponse((r) => r.url().endsWith('/api/v1/render') && r.status() === 400);
+    await page.fill('#width', '0');
+    await page.dispatchEvent('#width', 'change');
+    const r = await failed;
+    assert.equal(JSON.parse(r.request().postData()).width, 0);
+    await page.waitForSelector('#error:not([hidden])');
+    assert.match(await page.textContent('#error'), /width must be/);
+    await nextRender(page, async () => { await page.fill('#width', '640'); await page.dispatchEvent('#width', 'change'); });
+    await page.emulateMedia({ colorScheme: 'dark' });
+    const bg = await page.evaluate(() => getComputedStyle(document.body).backgroundColor);
+    const [rr, gg, bb] = bg.match(/[0-9]+/g).map(Number);
+    assert.ok(rr + gg + bb < 3 * 60, `dark mode background is ${bg}`);
+    await page.screenshot({ path: join(outputDir, 'dark.png') });
+    await page.emulateMedia({ colorScheme: 'light' });
+  });
+
   await test('phone width: no horizontal scrolling, controls usable', async () => {
     const phone = await context.newPage();
     await phone.setViewportSize({ width: 390, height: 844 });
@@ -311,7 +344,7 @@ try {
   });
 
   await test('no console errors during the whole session', async () => {
-    const real = consoleErrors.filter((e) => !/status of 400/.test(e));  // the deliberate invalid parameter
+    const real = consoleErrors.filter((e) => !/status of 400/.test(e));  // the deliberate invalid parameter and width
     assert.deepEqual(real, []);
   });
 } finally {
