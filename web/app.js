@@ -211,7 +211,16 @@ function adaptPreview(ms) {
   else if (ms < 70) state.previewScale = Math.min(0.5, state.previewScale * 1.15);
 }
 
+// The image box takes the output's size and aspect (CSS scales previews into it).
+function sizeViewport() {
+  const w = Number($('width').value), h = Number($('height').value);
+  if (!(w > 0 && h > 0)) return;
+  $('viewport').style.setProperty('--box-width', `${w}px`);
+  $('viewport').style.setProperty('--box-aspect', `${w} / ${h}`);
+}
+
 async function send(preview) {
+  sizeViewport();
   const generation = ++state.generation;
   const controller = new AbortController();
   state.controller = controller;

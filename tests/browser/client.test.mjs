@@ -128,12 +128,23 @@ try {
     const previews = [];
     const listener = (r) => { if (r.url().endsWith('/api/v1/render')) previews.push(JSON.parse(r.postData())); };
     page.on('request', listener);
+    const sizes = [];
+    const measure = async () => { const b = await page.locator('#viewport').boundingBox(); sizes.push([b.width, b.height]); };
+    await measure();
     const { job } = await nextRender(page, async () => {
       await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
       await page.mouse.down();
-      for (let i = 1; i <= 8; ++i) await page.mouse.move(box.x + box.width / 2 + i * 15, box.y + box.height / 2 + i * 4);
+      for (let i = 1; i <= 8; ++i) {
+        await page.mouse.move(box.x + box.width / 2 + i * 15, box.y + box.height / 2 + i * 4);
+        await page.waitForTimeout(40);  // previews arrive and are shown
+        await measure();
+      }
       await page.mouse.up();
     });
+    await measure();
+    // A steady box: previews are scaled into it, nothing below moves.
+    for (const [w, h] of sizes) assert.ok(Math.abs(w - sizes[0][0]) <= 1 && Math.abs(h - sizes[0][1]) <= 1,
+      `the image box changed size during the drag: ${JSON.stringify(sizes)}`);
     page.off('request', listener);
     assert.notEqual(job.camera.azimuth, before.azimuth, 'azimuth unchanged by dragging');
     assert.notEqual(job.camera.elevation, before.elevation, 'elevation unchanged by dragging');
