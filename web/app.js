@@ -98,6 +98,13 @@ function buildParamControls(overrides = {}) {
       value.append(t);
     }
     row.append(value);
+    // The description is visible, and tied to the control for screen readers.
+    const help = document.createElement('p');
+    help.className = 'help';
+    help.id = `help-${p.name}`;
+    help.textContent = p.description;
+    row.append(help);
+    for (const control of value.querySelectorAll('input, select')) control.setAttribute('aria-describedby', help.id);
     box.append(row);
   }
 }

@@ -301,6 +301,9 @@ try {
     assert.equal(job.camera.fov, 50);
     assert.equal(job.camera.ortho, true);
     assert.equal(await linked.inputValue('#param-stroke_scale'), '1.5');
+    // Each control's description is on the page and names it for screen readers.
+    const described = await linked.getAttribute('#param-stroke_scale', 'aria-describedby');
+    assert.match(await linked.textContent(`#${described}`), /spacing/i);
     // A change is in the address bar (with the API's names), and a reload shows it again.
     await nextRender(linked, () => linked.selectOption('#style', 'cel'), (b) => b.style === 'cel');
     const search = new URLSearchParams(new URL(linked.url()).search);
