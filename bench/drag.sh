@@ -23,8 +23,8 @@ for mode in plain stream; do
   for i in $(seq 1 "$views"); do
     header=()
     [ $mode = stream ] && header=(-H "X-Atelier-Stream: drag-$mode")
-    curl -s -o /dev/null -w '%{http_code}\n' "${header[@]}" \
-      "localhost:$port/api/v1/render?model=$model&width=224&height=168&samples=1&azimuth=$((i * 3 + RANDOM % 2))&seed=$RANDOM" >> /tmp/drag-$mode.$$ &
+    curl -s -o /dev/null "${header[@]}" \
+      "localhost:$port/api/v1/render?model=$model&width=224&height=168&samples=1&azimuth=$((i * 3 + RANDOM % 2))&seed=$RANDOM" &
     sleep "$(echo "$gap / 1000" | bc -l)"
   done
   wait $(jobs -p | grep -v "^$pid$") 2>/dev/null
@@ -33,5 +33,4 @@ for mode in plain stream; do
   dropped=$((${after%.*} - ${before%.*}))
   printf "%-7s %d views: %d rendered, %d dropped as superseded, the last answered %.2f s after the first was sent\n" \
     "$mode" "$views" $((views - dropped)) "$dropped" "$(echo "$end - $start" | bc -l)"
-  rm -f /tmp/drag-$mode.$$
 done

@@ -202,8 +202,10 @@ function applyQuery(q) {
 // a preview: it aborts it (the server then drops it from its queue).
 function render(preview) {
   if (state.inFlight) {
-    if (!(state.inFlight.preview && !preview)) {
-      if (!state.pending || preview === state.pending.preview || !preview) state.pending = { preview };
+    const fullOverPreview = state.inFlight.preview && !preview;
+    if (!fullOverPreview) {
+      const waitingFull = state.pending && !state.pending.preview;
+      if (!(preview && waitingFull)) state.pending = { preview };  // a preview never replaces it
       return;
     }
     state.controller.abort();

@@ -9,9 +9,9 @@
 #include <cmath>
 #include <numeric>
 
-#include "atelier/png.hpp"
 #include "atelier/scene.hpp"
 #include "gl_test_environment.hpp"
+#include "image_compare.hpp"
 #include "scene_ids.hpp"
 #include "test_paths.hpp"
 
@@ -78,9 +78,7 @@ RenderJob job(const std::string& style, bool transparent = false) {
 
 // Kept to be looked at: build/test-output/pencil_tone/NAME.png.
 Image kept(Image img, const std::string& name) {
-  const auto dir = outputDir("pencil_tone");
-  std::filesystem::create_directories(dir);
-  writeFileAtomic(dir / (name + ".png"), encodePng(img));
+  writePng(img, outputDir("pencil_tone") / (name + ".png"));
   return img;
 }
 

@@ -8,6 +8,7 @@
 #include "atelier/png.hpp"
 #include "atelier/styles.hpp"
 #include "gl_test_environment.hpp"
+#include "image_compare.hpp"
 #include "style.hpp"
 #include "test_paths.hpp"
 
@@ -173,10 +174,7 @@ TEST(Lines, ASilhouetteStaysContinuousAt224x168) {
       }
     }
     EXPECT_EQ(gaps, 0) << style << ": rays that cross no line at the silhouette";
-    if (gaps > 0) {  // kept to be looked at
-      std::filesystem::create_directories(outputDir("lines"));
-      writeFileAtomic(outputDir("lines") / (style + "-224x168.png"), encodePng(img));
-    }
+    if (gaps > 0) writePng(img, outputDir("lines") / (style + "-224x168.png"));  // to look at
   }
 }
 

@@ -8,9 +8,9 @@
 #include <map>
 #include <numeric>
 
-#include "atelier/png.hpp"
 #include "atelier/scene.hpp"
 #include "gl_test_environment.hpp"
+#include "image_compare.hpp"
 #include "test_paths.hpp"
 
 namespace atelier::test {
@@ -36,9 +36,7 @@ Image render(const Scene& scene, const std::string& style,
 }
 
 void keep(const Image& img, const std::string& name) {
-  const auto dir = outputDir("watercolor");
-  std::filesystem::create_directories(dir);
-  writeFileAtomic(dir / (name + ".png"), encodePng(img));
+  writePng(img, outputDir("watercolor") / (name + ".png"));
 }
 
 double lum(const std::uint8_t* p) {
