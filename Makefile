@@ -3,7 +3,7 @@ BUILD ?= build
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS := query_job json_job style_params multipart request scene_blob texture_decode texture_paths scene_import
+FUZZ_TARGETS := query_job json_job style_params multipart request scene_blob texture_decode texture_paths scene_import upload_zip
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 

@@ -67,7 +67,11 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("turntable")) return turntable();
     return info();
   } catch (const atelier::Error& e) {
-    std::fprintf(stderr, "atelier: error: %s\n", e.what());
+    // The CLI's users are the files' authors and pipelines: the importer's own words too.
+    if (e.detail().empty())
+      std::fprintf(stderr, "atelier: error: %s\n", e.what());
+    else
+      std::fprintf(stderr, "atelier: error: %s (importer: %s)\n", e.what(), e.detail().c_str());
     return exitCodeFor(e.code());
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "atelier: error: out of memory\n");

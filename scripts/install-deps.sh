@@ -11,8 +11,8 @@ RUNTIME_PACKAGES=(
   libegl1 libopengl0 libgl1 libegl-mesa0 libgl1-mesa-dri libglew2.2
   # scene import, PNG/WebP/JPEG
   libassimp5 libpng16-16 libwebp7 libwebpmux3 libjpeg62-turbo
-  # the importer sandbox; SHA-256 for upload ids
-  libseccomp2 libssl3
+  # the importer sandbox; SHA-256 for upload ids; .zip uploads
+  libseccomp2 libssl3 libarchive13
 )
 # MP4 and GIF turntables: FFmpeg's libraries, loaded by libatelier_video_ffmpeg.so only when a
 # video is asked for. With their codecs they are ~230 MB, so the slim image leaves them out.
@@ -34,6 +34,8 @@ PACKAGES=(
   libboost1.81-dev libcpp-httplib-dev
   # the importer sandbox: a syscall allow-list
   libseccomp-dev
+  # .zip uploads (a model with its .bin, .mtl and textures): libarchive's zip reader
+  libarchive-dev
   # tests and benchmarks; the fleet test puts Debian's HAProxy in front of three servers
   libgtest-dev libgmock-dev libbenchmark-dev haproxy python3 python3-yaml
   # real-world model corpus for the corpus test

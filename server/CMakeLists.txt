@@ -47,11 +47,12 @@ add_library(atelier_api STATIC
   json_response.cpp
   deadline_timer.cpp
   model_store.cpp
+  upload_bundle.cpp
   metrics.cpp
   sha256.cpp
   ${ATELIER_WEB_CPP})
 target_include_directories(atelier_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(atelier_api PUBLIC atelier_core atelier_http atelier_import PRIVATE OpenSSL::Crypto)
+target_link_libraries(atelier_api PUBLIC atelier_core atelier_http atelier_import PRIVATE OpenSSL::Crypto PkgConfig::LIBARCHIVE)
 
 # The service `atelier serve` runs: the API with GL render workers. Depends on the renderer,
 # never the reverse.

@@ -1,6 +1,7 @@
 #include "json_response.hpp"
 
 #include "http/error_response.hpp"
+#include "http/utf8.hpp"
 
 namespace atelier::server {
 
@@ -28,7 +29,14 @@ int statusFor(ErrorCode code) {
 }
 
 http::Response errorResponseFor(const Error& e) {
-  return http::errorResponse(statusFor(e.code()), errorCodeName(e.code()), e.what(), e.field());
+  http::Response r =
+      http::errorResponse(statusFor(e.code()), errorCodeName(e.code()), e.what(), e.field());
+  if (!e.detail().empty()) {  // for developers: the message alone says what is wrong
+    nlohmann::json body = nlohmann::json::parse(r.body);
+    body["error"]["detail"] = http::printable(e.detail(), 1000);
+    r.body = body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+  return r;
 }
 
 }  // namespace atelier::server

@@ -5,32 +5,73 @@
 #include "http/multipart.hpp"
 #include "json_response.hpp"
 #include "model_store.hpp"
+#include "upload_bundle.hpp"
+#include "http/utf8.hpp"
 
 namespace atelier::server {
 
 namespace {
 
-// The upload's file name and bytes: a multipart "file" field, or the raw body (any content
-// type) with ?filename=.
-std::pair<std::string, std::string_view> uploadOf(const http::Request& req) {
+// The upload's files: multipart "file" fields (one or several), or the raw body (any content
+// type) with ?filename=. Files named *.zip are unpacked in their place.
+struct Upload {
+  std::vector<UploadFile> files;
+  bool single = false;  // one plain file: stored as before, named by its content alone
+  std::string main;     // ?main= or a "main" field: which model to render
+};
+
+Upload uploadOf(const http::Request& req, const UploadLimits& limits) {
+  Upload up;
+  up.main = req.param("main").value_or("");
+  std::vector<std::pair<std::string, std::string_view>> parts;
   const std::optional<std::string> boundary =
       http::multipartBoundary(req.header("content-type").value_or(""));
   if (!boundary) {
     const auto name = req.param("filename");
     if (!name || name->empty())
       throw Error(ErrorCode::kInvalidArgument,
-                  "raw uploads need ?filename=NAME.ext (or send multipart/form-data with a "
-                  "'file' field)",
+                  "raw uploads need ?filename=NAME.ext (or send multipart/form-data with "
+                  "'file' fields)",
                   "filename");
-    return {*name, req.body};
-  }
-  for (const http::FormPart& part : http::parseMultipart(req.body, *boundary))
-    if (part.name == "file") {
+    parts.emplace_back(*name, req.body);
+  } else {
+    for (const http::FormPart& part :
+         http::parseMultipart(req.body, *boundary, limits.maxFiles + 1)) {
+      if (part.name == "main" && part.filename.empty()) up.main = std::string(part.content);
+      if (part.name != "file") continue;
       if (part.filename.empty())
-        throw Error(ErrorCode::kInvalidArgument, "the 'file' field has no filename", "file");
-      return {part.filename, part.content};
+        throw Error(ErrorCode::kInvalidArgument, "a 'file' field has no filename", "file");
+      parts.emplace_back(part.filename, part.content);
     }
-  throw Error(ErrorCode::kInvalidArgument, "multipart upload needs a 'file' field", "file");
+    if (parts.empty())
+      throw Error(ErrorCode::kInvalidArgument, "multipart upload needs a 'file' field", "file");
+  }
+  const auto isZip = [](const std::string& name) {
+    return name.size() > 4 && (name.ends_with(".zip") || name.ends_with(".ZIP"));
+  };
+  up.single = parts.size() == 1 && !isZip(parts[0].first);
+  std::size_t total = 0;
+  for (const auto& [name, bytes] : parts) {
+    if (bytes.empty())
+      throw Error(ErrorCode::kInvalidArgument, "the uploaded file '" + http::printable(name) +
+                                                   "' is empty", "file");
+    if (!isZip(name)) {
+      // A browser sends file names alone; the model's references are to names beside it.
+      const std::string path = up.single ? name : uploadPath(name);
+      if (!path.empty()) up.files.push_back({path, std::string(bytes)});
+      continue;
+    }
+    UploadLimits left = limits;
+    left.maxBytes = limits.maxBytes - std::min(total, limits.maxBytes);
+    left.maxFiles = limits.maxFiles - std::min(up.files.size(), limits.maxFiles);
+    for (UploadFile& f : unpackZip(bytes, left)) up.files.push_back(std::move(f));
+    for (const UploadFile& f : up.files) total += f.bytes.size();
+  }
+  if (up.files.size() > limits.maxFiles)
+    throw Error(ErrorCode::kLimitExceeded,
+                "the upload holds more than " + std::to_string(limits.maxFiles) + " files",
+                "file");
+  return up;
 }
 
 }  // namespace
@@ -43,6 +84,8 @@ void addModelRoutes(http::Router& router, ApiContext& api) {
                  std::string ext = m.file.extension().string();
                  std::error_code ec;
                  list.push_back({{"id", m.id},
+                                 {"name", displayName(m.id)},
+                                 {"uploaded", m.id.rfind("uploads/", 0) == 0},
                                  {"format", ext.empty() ? "" : ext.substr(1)},
                                  {"bytes", std::filesystem::file_size(m.file, ec)}});
                }
@@ -61,9 +104,12 @@ void addModelRoutes(http::Router& router, ApiContext& api) {
         if (!api.options.allowUpload)
           return respond(http::errorResponse(
               403, "uploads_disabled", "uploads are off (start the server with --allow-upload)"));
-        const auto [name, bytes] = uploadOf(req);
-        if (bytes.empty()) throw Error(ErrorCode::kInvalidArgument, "the upload is empty", "file");
-        const ModelRef ref = api.models.storeUpload(name, std::string(bytes));
+        const UploadLimits limits{.maxFiles = 256, .maxBytes = api.options.maxUploadMb << 20};
+        Upload up = uploadOf(req, limits);
+        const ModelRef ref =
+            up.single && up.main.empty()
+                ? api.models.storeUpload(up.files[0].path, up.files[0].bytes)
+                : api.models.storeBundle(up.files, mainModelIndex(up.files, up.main));
         respond(jsonResponse(api.models.describe(ref), 201));
       },
       // Without uploads the body is refused unread (403 comes from the handler for small ones).

@@ -61,7 +61,24 @@ std::string sanitise(const std::string& name) {
   return out.substr(0, 100);
 }
 
+// Writes all of `bytes` to `fd`: 0, or the errno that stopped it.
+int writeAll(int fd, std::string_view bytes) {
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return n < 0 ? errno : EIO;
+    done += static_cast<std::size_t>(n);
+  }
+  return 0;
+}
+
 }  // namespace
+
+std::string displayName(const std::string& id) {
+  if (id.rfind("uploads/", 0) != 0) return id;
+  const std::size_t slash = id.find('/', 8);
+  return slash == std::string::npos ? id : id.substr(slash + 1);
+}
 
 ModelStore::ModelStore(fs::path modelsDir, fs::path uploadsDir, std::size_t cacheBytes,
                        ImportOptions options, ImporterPool* importer)
@@ -86,8 +103,11 @@ std::vector<ModelRef> ModelStore::list() const {
     for (auto it = fs::recursive_directory_iterator(root, ec);
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
       if (++seen > 20000) break;
+      if (it->path().filename().string()[0] == '.') {  // uploads being written
+        if (it->is_directory()) it.disable_recursion_pending();
+        continue;
+      }
       if (!it->is_regular_file() || !isModelFile(it->path())) continue;
-      if (it->path().filename().string()[0] == '.') continue;  // uploads being written
       std::error_code real;
       if (!inside(root, fs::canonical(it->path(), real)) || real)
         continue;  // symlinks out are not served
@@ -140,7 +160,7 @@ std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* impo
     const auto start = std::chrono::steady_clock::now();
     try {
       ImportOptions options = options_;
-      options.displayName = ref.id;  // messages name the id, never the server's path
+      options.displayName = displayName(ref.id);  // never the server's path
       // In a sandbox that may read only the model's own directory tree.
       auto scene = importer_ ? importer_->import(ref.file, ref.file.parent_path(), options)
                              : loadScene(ref.file, options);
@@ -202,16 +222,10 @@ ModelRef ModelStore::storeUpload(const std::string& filename, const std::string&
     std::error_code ignored;
     fs::remove(tmp, ignored);  // only our own file
   };
-  for (std::size_t done = 0; done < bytes.size();) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = n < 0 ? errno : EIO;
-      ::close(fd);
-      discard();
-      storeFailed(err);
-    }
-    done += static_cast<std::size_t>(n);
+  if (const int err = writeAll(fd, bytes)) {
+    ::close(fd);
+    discard();
+    storeFailed(err);
   }
   if (::close(fd) != 0) {
     const int err = errno;
@@ -235,10 +249,67 @@ ModelRef ModelStore::storeUpload(const std::string& filename, const std::string&
   return {id, file, versionOf(file)};
 }
 
+ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main) {
+  if (uploadsDir_.empty()) throw Error(ErrorCode::kInternal, "uploads are not configured");
+  const std::string mainPath = files.at(main).path;
+  std::sort(files.begin(), files.end(),
+            [](const UploadFile& a, const UploadFile& b) { return a.path < b.path; });
+  // The id is the hash of every path and content, so the same bundle is stored once.
+  std::string identity = "bundle";
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (i && files[i].path == files[i - 1].path)
+      throw Error(ErrorCode::kInvalidArgument,
+                  "two uploaded files are both named '" + files[i].path + "'", "file");
+    identity += '\0' + files[i].path + '\0' + sha256Hex(files[i].bytes);
+  }
+  const std::string hash = sha256Hex(identity).substr(0, 32);
+  const std::string id = "uploads/" + hash + "/" + mainPath;
+  const fs::path dir = uploadsDir_ / hash;
+  std::error_code ec;
+  if (fs::exists(dir / mainPath, ec)) {  // published before: validated then, never replaced
+    ModelRef ref{id, dir / mainPath, versionOf(dir / mainPath)};
+    scene(ref);
+    return ref;
+  }
+  // Written into a hidden folder of our own, validated there, then published whole by one
+  // rename: no reader ever sees half a bundle.
+  std::string tmpl = (uploadsDir_ / ".tmp-XXXXXX").string();
+  if (!::mkdtemp(tmpl.data())) storeFailed(errno);
+  const fs::path tmp = tmpl;
+  const auto discard = [&] {
+    std::error_code ignored;
+    fs::remove_all(tmp, ignored);
+  };
+  for (const UploadFile& f : files) {
+    const fs::path target = tmp / f.path;
+    fs::create_directories(target.parent_path(), ec);
+    const int fd = ec ? -1 : ::open(target.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    int err = fd < 0 ? (ec ? ec.value() : errno) : writeAll(fd, f.bytes);
+    if (fd >= 0 && ::close(fd) != 0 && !err) err = errno;
+    if (err) {
+      discard();
+      storeFailed(err);
+    }
+  }
+  try {
+    scene({id, tmp / mainPath, versionOf(tmp / mainPath)});  // a bundle that does not import
+  } catch (...) {                                            // is refused
+    discard();
+    throw;
+  }
+  if (::rename(tmp.c_str(), dir.c_str()) != 0) {
+    const int err = errno;
+    discard();
+    if (err != EEXIST && err != ENOTEMPTY) storeFailed(err);  // else a concurrent upload won
+  }
+  return {id, dir / mainPath, versionOf(dir / mainPath)};
+}
+
 nlohmann::json ModelStore::describe(const ModelRef& ref) {
   nlohmann::json d = describeScene(*scene(ref));
   std::error_code ec;
   d["id"] = ref.id;
+  d["name"] = displayName(ref.id);
   d["bytes"] = fs::file_size(ref.file, ec);
   return d;
 }

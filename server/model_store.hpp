@@ -14,6 +14,7 @@
 
 #include "atelier/scene.hpp"
 #include "lru_cache.hpp"
+#include "upload_bundle.hpp"
 
 namespace atelier::server {
 
@@ -24,6 +25,10 @@ struct ModelRef {
   std::filesystem::path file;  // canonical path inside a root
   std::string version;         // changes when the file changes (size + mtime)
 };
+
+// The name people read for a model: its id, or for uploads the path after the hash
+// ("uploads/<hash>/duck/duck.gltf" is "duck/duck.gltf").
+std::string displayName(const std::string& id);
 
 class ModelStore {
  public:
@@ -50,7 +55,14 @@ class ModelStore {
   // model is imported to check it (a rejected upload is removed). Returns its ref.
   ModelRef storeUpload(const std::string& filename, const std::string& bytes);
 
-  // {id, format, bytes, triangles, meshes, materials, bounds, textures found/missing} (imports).
+  // Stores a model with its companions under uploads/<hash of every path and content>/, keeping
+  // their relative paths (so the model finds its .bin, .mtl and textures). `main` indexes the
+  // model to import; it is validated before the bundle is published whole (a rejected one
+  // leaves nothing). Returns the main model's ref. Throws Error(kInvalidArgument) for two files
+  // of one path, the import's errors, and Error(kNoSpace / kIo) when it cannot be written.
+  ModelRef storeBundle(std::vector<UploadFile> files, std::size_t main);
+
+  // {id, name, format, bytes, triangles, meshes, materials, bounds, textures found/missing} (imports).
   nlohmann::json describe(const ModelRef& ref);
 
   std::size_t loaded() const { return cache_.size(); }

@@ -8,11 +8,12 @@ set(ATELIER_TEST_DEFINES
   ATELIER_TEST_OUTPUT="${ATELIER_TEST_OUTPUT}"
   ATELIER_BINARY="$<TARGET_FILE:atelier>")
 
+find_package(PkgConfig REQUIRED)
 add_library(atelier_test_support STATIC support/image_compare.cpp support/test_paths.cpp support/run_process.cpp
-  support/server_process.cpp support/raw_http.cpp)
+  support/server_process.cpp support/raw_http.cpp support/zip_archive.cpp)
 target_include_directories(atelier_test_support PUBLIC support)
 target_compile_definitions(atelier_test_support PUBLIC ${ATELIER_TEST_DEFINES})
-target_link_libraries(atelier_test_support PUBLIC atelier_core GTest::gtest)
+target_link_libraries(atelier_test_support PUBLIC atelier_core GTest::gtest PRIVATE PkgConfig::LIBARCHIVE)
 
 # Pure logic: no GL context, safe under the sanitizers.
 add_executable(atelier_unit_tests
@@ -31,7 +32,8 @@ target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_test_suppo
 gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 # The HTTP side without sockets or GL (a render service that answers at once).
-add_executable(atelier_server_tests server/server_test.cpp server/memory_budget_test.cpp)
+add_executable(atelier_server_tests server/server_test.cpp server/memory_budget_test.cpp
+  server/upload_bundle_test.cpp)
 target_link_libraries(atelier_server_tests PRIVATE atelier_api atelier_test_support PkgConfig::WEBPDEMUX GTest::gtest_main)
 gtest_discover_tests(atelier_server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60)
 
@@ -52,10 +54,9 @@ add_dependencies(atelier_cli_tests atelier)
 gtest_discover_tests(atelier_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The HTTP API against a real `atelier serve` on a loopback port.
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(atelier_http_tests http/http_test.cpp http/hostile_test.cpp http/deadline_test.cpp
-  http/import_isolation_test.cpp http/memory_test.cpp http/drain_test.cpp)
+  http/import_isolation_test.cpp http/memory_test.cpp http/drain_test.cpp http/upload_test.cpp)
 target_link_libraries(atelier_http_tests PRIVATE atelier_test_support PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(atelier_http_tests atelier)
 gtest_discover_tests(atelier_http_tests TEST_PREFIX "http." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -14,6 +14,8 @@
 #include <string>
 
 #include "allocation_budget.hpp"
+#include "import_reasons.hpp"
+#include "material_libraries.hpp"
 #include "atelier/error.hpp"
 #include "atelier/scene.hpp"
 #include "scene_ids.hpp"
@@ -159,7 +161,9 @@ class Importer {
     if (auto it = textureByReference_.find(reference); it != textureByReference_.end())
       return it->second;
     TextureReport report{reference, "", false};
-    std::string why = "not found inside " + (dir_.empty() ? std::string(".") : dir_.string());
+    // A server names no folder of its own (the display name is set): "beside the model".
+    std::string why = !tDisplayName.empty() ? std::string("not found beside the model")
+                      : "not found inside " + (dir_.empty() ? std::string(".") : dir_.string());
     std::optional<TextureImage> image;
     if (const aiTexture* embedded = ai_.GetEmbeddedTexture(reference.c_str())) {
       report.resolved = "embedded";
@@ -366,8 +370,8 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   }
   if (!ai && budget.exceeded()) memoryExceeded();
   if (!ai) {
-    // Assimp's words are for its developers ("aiScene::mNumMeshes is 0"): a sentence for
-    // people first, theirs after it as the detail.
+    // Assimp's words are for its developers ("aiScene::mNumMeshes is 0"): the message is a
+    // sentence for people, theirs the error's detail.
     std::string detail = importer.GetErrorString();
     for (char& c : detail)
       if (c == '\n' || c == '\r') c = ' ';
@@ -376,11 +380,10 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
         detail.replace(at, file.string().size(), options.displayName);
     std::string ext = file.extension().string();
     for (char& c : ext) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    std::string why = "the file could not be read as " +
-                      (ext.size() > 1 ? ext.substr(1) : std::string("a model")) +
-                      ": it is corrupt, truncated or not in the format its name says";
-    if (!detail.empty()) why += " (importer: " + detail + ")";
-    invalidModel(file, why);
+    const std::string why = "the file could not be read as " +
+                            (ext.size() > 1 ? ext.substr(1) : std::string("a model")) + ": " +
+                            importFailureReason(detail);
+    throw Error(ErrorCode::kInvalidModel, nameOf(file) + ": " + why, {}, detail);
   }
   if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
     invalidModel(file, "the file is incomplete (no geometry)");
@@ -397,6 +400,12 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   } catch (const std::bad_alloc&) {
     memoryExceeded();
   }
+  if (ext == "obj")
+    for (const std::string& library : missingMaterialLibraries(file))
+      scene->warnings.insert(scene->warnings.begin(),
+                             "material library '" + library +
+                                 "' (named by mtllib) is not beside the file: its materials "
+                                 "are plain grey");
   if (options.maxTriangles && scene->stats.triangles > options.maxTriangles)
     throw Error(ErrorCode::kLimitExceeded,
                 nameOf(file) + ": " + std::to_string(scene->stats.triangles) +

@@ -1,8 +1,8 @@
 #pragma once
 // Frames between the server and an import worker, over pipes: a kind byte, a 64-bit length,
 // the payload. Request 'Q' (JSON: file, root, display, max_triangles, max_memory,
-// cpu_seconds); answers 'S' (a scene blob), 'E' (JSON: code, message: the import's own
-// error), 'C' (JSON: signal or exit status: the importer died).
+// cpu_seconds); answers 'S' (a scene blob), 'E' (JSON: code, message, detail: the
+// import's own error), 'C' (JSON: signal or exit status: the importer died).
 #include <chrono>
 #include <cstdint>
 #include <string>

@@ -157,7 +157,8 @@ std::shared_ptr<const Scene> ImporterPool::import(const std::filesystem::path& f
                        code == static_cast<int>(ErrorCode::kLimitExceeded);
     throw Error(known ? static_cast<ErrorCode>(code) : ErrorCode::kInvalidModel,
                 e.is_object() ? e.value("message", name + ": the import failed")
-                              : name + ": the import failed");
+                              : name + ": the import failed",
+                {}, e.is_object() ? e.value("detail", std::string()) : std::string());
   }
   if (answer.kind != 'S')
     throw Error(ErrorCode::kInvalidModel, name + ": the importer's answer is corrupt");

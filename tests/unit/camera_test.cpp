@@ -201,7 +201,7 @@ TEST(BoxFit, FramesTheExtentNotTheSphere) {
   Mesh mesh;
   for (const glm::vec3 p :
        {glm::vec3(-2, 0, 0), glm::vec3(2, 0, 0), glm::vec3(2, 0.5f, 0), glm::vec3(-2, 0.5f, 0)})
-    mesh.vertices.push_back(Vertex{p});
+    mesh.vertices.push_back(Vertex{p, {}, {}, {}});
   mesh.indices = {0, 1, 2, 0, 2, 3};
   scene->meshes.push_back(mesh);
   scene->instances.push_back(Instance{});

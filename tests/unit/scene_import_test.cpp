@@ -4,6 +4,8 @@
 
 #include "atelier/error.hpp"
 #include "atelier/scene.hpp"
+#include "import_reasons.hpp"
+#include "material_libraries.hpp"
 #include "test_paths.hpp"
 
 namespace atelier {
@@ -143,6 +145,42 @@ TEST(SceneImport, SampleCrateHasItsTextureAndMirroredWrap) {
   EXPECT_EQ(m.texture, 0);
   EXPECT_EQ(m.wrapU, WrapMode::kRepeat);
   EXPECT_EQ(m.wrapV, WrapMode::kMirroredRepeat);
+}
+
+}  // namespace
+}  // namespace atelier
+
+namespace atelier {
+namespace {
+
+TEST(ImportFailureReason, SaysWhatIsWrongInPeoplesWords) {
+  EXPECT_EQ(importFailureReason("GLTF: could not open referenced file \"sub/Box0.bin\""),
+            "it needs the file 'Box0.bin', which is not beside it (upload the files together, "
+            "or as one .zip)")
+      << "the file's name without any folder";
+  EXPECT_EQ(importFailureReason("File /srv/x/empty.ply is empty."), "the file is empty or cut short");
+  EXPECT_EQ(importFailureReason("OBJ-file is too small."), "the file is empty or cut short");
+  EXPECT_EQ(importFailureReason("Validation failed: aiScene::mNumMeshes is 0"),
+            "it contains no meshes: there is nothing to draw");
+  EXPECT_EQ(importFailureReason("OBJ: Invalid face index."),
+            "its faces name vertices that the file does not have");
+  EXPECT_EQ(importFailureReason("No suitable reader found for the file format of file \"x\"."),
+            "no importer reads this kind of file");
+  EXPECT_EQ(importFailureReason("aiMaterial::mNumProperties: bogus"),
+            "it is corrupt, truncated or not in the format its name says");
+}
+
+TEST(MissingMaterialLibraries, NamesTheMtlFilesThatAreNotBeside) {
+  const fs::path dir = test::outputDir("mtllib");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "here.mtl") << "newmtl a\n";
+  std::ofstream(dir / "with space.mtl") << "newmtl b\n";
+  std::ofstream(dir / "m.obj") << "mtllib here.mtl\r\n  mtllib gone.mtl\nmtllib with space.mtl\n"
+                                  "mtllib here.mtl gone2.mtl\nmtllib gone.mtl\nv 0 0 0\n";
+  EXPECT_EQ(missingMaterialLibraries(dir / "m.obj"),
+            (std::vector<std::string>{"gone.mtl", "here.mtl gone2.mtl"}));
+  EXPECT_TRUE(missingMaterialLibraries(dir / "absent.obj").empty());
 }
 
 }  // namespace

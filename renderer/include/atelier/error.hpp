@@ -26,15 +26,23 @@ const char* errorCodeName(ErrorCode code);
 
 class Error : public std::runtime_error {
  public:
-  Error(ErrorCode code, const std::string& message, std::string field = {})
-      : std::runtime_error(message), code_(code), field_(std::move(field)) {}
+  Error(ErrorCode code, const std::string& message, std::string field = {},
+        std::string detail = {})
+      : std::runtime_error(message),
+        code_(code),
+        field_(std::move(field)),
+        detail_(std::move(detail)) {}
   ErrorCode code() const { return code_; }
   // The request field at fault ("width", "params.line_width", ...), empty when none.
   const std::string& field() const { return field_; }
+  // Words for developers behind the message, e.g. Assimp's own ("aiScene::mNumMeshes is 0");
+  // empty when none. The message never needs it to be understood.
+  const std::string& detail() const { return detail_; }
 
  private:
   ErrorCode code_;
   std::string field_;
+  std::string detail_;
 };
 
 }  // namespace atelier
