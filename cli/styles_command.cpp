@@ -1,4 +1,5 @@
 // `atelier styles [--json]`: the styles (techniques), their parameters, and the presets.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -35,13 +36,23 @@ int run(bool json) {
   std::puts("Styles (atelier render --style NAME --param key=value):");
   for (const StyleInfo& s : styleCatalogue()) {
     std::printf("\n  %s: %s\n    %s\n", s.name.c_str(), s.title.c_str(), s.description.c_str());
+    // By group, in the order the groups first appear; the advanced ones are marked.
+    std::vector<std::string> groups;
     for (const ParamSpec& p : s.params)
-      std::printf("      %-18s %-8s %s\n        %s\n", p.name.c_str(), paramTypeName(p.type),
-                  describe(p).c_str(), p.description.c_str());
+      if (std::find(groups.begin(), groups.end(), p.group) == groups.end())
+        groups.push_back(p.group);
+    for (const std::string& group : groups) {
+      std::printf("    %s:\n", group.c_str());
+      for (const ParamSpec& p : s.params)
+        if (p.group == group)
+          std::printf("      %-18s %-8s %s%s\n        %s\n", p.name.c_str(), paramTypeName(p.type),
+                      describe(p).c_str(), p.advanced ? " (advanced)" : "", p.description.c_str());
+    }
   }
   std::puts("\nPresets (atelier render --style PRESET):");
   for (const Preset& p : presetCatalogue())
-    std::printf("  %-20s (%s) %s\n", p.name.c_str(), p.style.c_str(), p.description.c_str());
+    std::printf("  %-20s %s (%s)\n    %s\n", p.name.c_str(), p.title.c_str(), p.style.c_str(),
+                p.description.c_str());
   return kExitOk;
 }
 

@@ -45,6 +45,16 @@ nlohmann::json frameMemoryJson(const FrameMemory& m) {
   return {{"budget_mb", mib(m.budget)}, {"used_mb", mib(m.used)}, {"peak_mb", mib(m.peak)}};
 }
 
+// What a request may ask for, as this server enforces it (clients show these, not their own).
+nlohmann::json limitsJson(const ServerOptions& o) {
+  return {{"max_side", o.maxSide},
+          {"max_pixels", o.maxPixels},
+          {"max_samples", o.maxSamples},
+          {"max_turntable_pixels", o.maxTurntablePixels},
+          {"uploads", o.allowUpload},
+          {"max_upload_mb", o.maxUploadMb}};
+}
+
 }  // namespace
 
 std::string notReadyReason(const ApiContext& api) {
@@ -105,6 +115,7 @@ void addInfoRoutes(http::Router& router, ApiContext& api) {
                               {"queue_depth", r.queueDepth()},
                               {"queue_capacity", r.capacity()},
                               {"models_loaded", api.models.loaded()},
+                              {"limits", limitsJson(api.options)},
                               {"render_memory", frameMemoryJson(r.frameMemory())},
                               {"rss_mb", static_cast<double>(residentBytes()) / (1 << 20)},
                               {"imports", importsJson(api.importers)},

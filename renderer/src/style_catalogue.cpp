@@ -79,6 +79,8 @@ json paramSpecToJson(const ParamSpec& s) {
     j["max"] = s.max;
   }
   if (!s.unit.empty()) j["unit"] = s.unit;
+  j["group"] = s.group;
+  j["advanced"] = s.advanced;
   if (s.type == ParamType::kEnum) j["choices"] = s.choices;
   if (s.type == ParamType::kNumberList) {
     j["min_items"] = s.minItems;
@@ -108,6 +110,7 @@ const std::vector<Preset>& presetCatalogue() {
       const json j = json::parse(presets::find(file));
       Preset p;
       p.name = j.at("name").get<std::string>();
+      p.title = j.at("title").get<std::string>();
       p.style = j.at("style").get<std::string>();
       p.description = j.at("description").get<std::string>();
       p.params = paramInputsFromJson(j.value("params", json::object()));
@@ -171,7 +174,11 @@ std::string styleSchemaJson() {
     const ResolvedStyle r = resolveStyle(p.name, {});
     for (const auto& [k, v] : p.params) values[k] = paramValueToJson(r.params.values.at(k));
     presets.push_back(
-        {{"name", p.name}, {"style", p.style}, {"description", p.description}, {"params", values}});
+        {{"name", p.name},
+         {"title", p.title},
+         {"style", p.style},
+         {"description", p.description},
+         {"params", values}});
   }
   return json{{"version", 1}, {"styles", styles}, {"presets", presets}}.dump(2);
 }

@@ -1,11 +1,13 @@
 #include "style_schema.hpp"
 
+#include "atelier/error.hpp"
+
 namespace atelier {
 
 ParamSpec numberParam(std::string name, double def, double min, double max, std::string unit,
                       std::string description) {
   ParamSpec s{std::move(name), ParamType::kNumber,     def, min, max,
-              std::move(unit), std::move(description), {},  0,   0};
+              std::move(unit), std::move(description), {},  0,   0, "", false};
   return s;
 }
 
@@ -18,11 +20,11 @@ ParamSpec integerParam(std::string name, int def, int min, int max, std::string 
 }
 
 ParamSpec boolParam(std::string name, bool def, std::string description) {
-  return {std::move(name), ParamType::kBoolean, def, 0, 1, "", std::move(description), {}, 0, 0};
+  return {std::move(name), ParamType::kBoolean, def, 0, 1, "", std::move(description), {}, 0, 0, "", false};
 }
 
 ParamSpec colorParam(std::string name, glm::vec3 def, std::string description) {
-  return {std::move(name), ParamType::kColor, def, 0, 1, "", std::move(description), {}, 0, 0};
+  return {std::move(name), ParamType::kColor, def, 0, 1, "", std::move(description), {}, 0, 0, "", false};
 }
 
 ParamSpec enumParam(std::string name, std::string def, std::vector<std::string> choices,
@@ -36,7 +38,9 @@ ParamSpec enumParam(std::string name, std::string def, std::vector<std::string> 
           std::move(description),
           std::move(choices),
           0,
-          0};
+          0,
+          "",
+          false};
 }
 
 ParamSpec listParam(std::string name, std::vector<double> def, double min, double max,
@@ -50,7 +54,25 @@ ParamSpec listParam(std::string name, std::vector<double> def, double min, doubl
           std::move(description),
           {},
           minItems,
-          maxItems};
+          maxItems,
+          "",
+          false};
+}
+
+void groupParams(std::vector<ParamSpec>& params, const std::string& group,
+                 std::initializer_list<std::string_view> basic,
+                 std::initializer_list<std::string_view> advanced) {
+  const auto set = [&](std::string_view name, bool isAdvanced) {
+    for (ParamSpec& p : params)
+      if (p.name == name) {
+        p.group = group;
+        p.advanced = isAdvanced;
+        return;
+      }
+    throw Error(ErrorCode::kInternal, "groupParams: no parameter '" + std::string(name) + "'");
+  };
+  for (std::string_view name : basic) set(name, false);
+  for (std::string_view name : advanced) set(name, true);
 }
 
 void addLineParams(std::vector<ParamSpec>& params, double width, const std::string& mode,
@@ -73,6 +95,8 @@ void addLineParams(std::vector<ParamSpec>& params, double width, const std::stri
   params.push_back(numberParam("line_depth_weight", 0.7, 0.1, 1, "",
                                "Width of contours over nearby surfaces (small depth steps), "
                                "relative to the outer silhouette's"));
+  groupParams(params, "Lines", {"line_width", "line_mode", "line_color"},
+              {"line_min_width", "line_darken", "line_crease_weight", "line_depth_weight"});
 }
 
 }  // namespace atelier

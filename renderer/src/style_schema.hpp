@@ -1,7 +1,9 @@
 #pragma once
 // Declaring a style's parameters, GL-free (atelier_core): the helpers, and each technique's
 // schema (styles/*_info.cpp), which the catalogue lists and the GL styles take as their info.
+#include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -20,6 +22,12 @@ ParamSpec enumParam(std::string name, std::string def, std::vector<std::string> 
                     std::string description);
 ParamSpec listParam(std::string name, std::vector<double> def, double min, double max,
                     std::size_t minItems, std::size_t maxItems, std::string description);
+
+// Puts the named parameters in `group`, the `advanced` ones marked so (clients fold them away).
+// Throws Error(kInternal) for a name not in `params`: a typo must not leave one ungrouped.
+void groupParams(std::vector<ParamSpec>& params, const std::string& group,
+                 std::initializer_list<std::string_view> basic,
+                 std::initializer_list<std::string_view> advanced = {});
 
 // Declares the common line parameters (line_width, line_min_width, line_color, line_mode,
 // line_darken) into `params`; outline_pass.hpp's lineSettings reads them for a frame.

@@ -74,6 +74,30 @@ std::string errorOf(const std::string& style, const std::map<std::string, ParamI
   return "";
 }
 
+TEST(StyleSchema, EveryParameterHasAGroupAndEveryPresetATitle) {
+  const auto schema = nlohmann::json::parse(styleSchemaJson());
+  for (const auto& style : schema["styles"]) {
+    std::set<std::string> groups;
+    std::size_t basic = 0;
+    for (const auto& p : style["params"]) {
+      EXPECT_FALSE(p["group"].get<std::string>().empty()) << style["name"] << "." << p["name"];
+      groups.insert(p["group"].get<std::string>());
+      basic += !p["advanced"].get<bool>();
+    }
+    // A style's first screen shows its basic controls: at least one, and never every one of a
+    // long list (cel's 27 were the complaint).
+    EXPECT_GE(basic, 1u) << style["name"];
+    if (style["params"].size() > 8) {
+      EXPECT_LT(basic, style["params"].size()) << style["name"];
+    }
+  }
+  for (const auto& preset : schema["presets"]) {
+    const std::string title = preset["title"];
+    EXPECT_FALSE(title.empty()) << preset["name"];
+    EXPECT_NE(title, preset["name"].get<std::string>()) << "a title is for people";
+  }
+}
+
 TEST(StyleSchema, ValidationNamesTheParameterAndWhatItAccepts) {
   EXPECT_NE(
       errorOf("cel", {{"line_width", 99.0}}).find("'line_width' must be in [0, 24] px, got 99"),

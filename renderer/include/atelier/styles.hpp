@@ -18,6 +18,7 @@ struct StyleInfo {
 
 struct Preset {
   std::string name;
+  std::string title;  // for people: "Pencil cross-hatching"
   std::string style;
   std::string description;
   std::map<std::string, ParamInput> params;

@@ -20,6 +20,8 @@ StyleInfo goochStyleInfo() {
   p.push_back(numberParam("crease_angle", 50, 1, 180, "deg",
                           "Normals turning by more than this draw a crease line"));
   addLineParams(p, 2.0, "color", {0.0f, 0.0f, 0.0f});
+  groupParams(p, "Shading", {"cool", "warm", "alpha", "beta", "highlight"});
+  groupParams(p, "Lines", {}, {"crease_angle"});
   return info;
 }
 

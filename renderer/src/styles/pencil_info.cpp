@@ -41,6 +41,11 @@ StyleInfo pencilStyleInfo() {
   p.push_back(numberParam("crease_angle", 50, 1, 180, "deg",
                           "Normals turning by more than this draw a line"));
   p.push_back(numberParam("paper", 0.6, 0, 1, "", "How much the paper's grain shades the sheet"));
+  groupParams(p, "Tone", {"shading", "paper_light", "cross_from", "contrast"}, {"darkest"});
+  groupParams(p, "Strokes", {"stroke_space", "stroke_scale"}, {"stroke_angle"});
+  groupParams(p, "Outlines", {"outline_strokes", "outline_width"},
+              {"outline_wobble", "outline_pressure", "crease_angle"});
+  groupParams(p, "Paper", {"paper", "grain"}, {"tint"});
   return info;
 }
 

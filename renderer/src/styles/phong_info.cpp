@@ -11,6 +11,7 @@ StyleInfo phongStyleInfo() {
   info.params.push_back(
       numberParam("specular", 1.0, 0, 4, "", "Multiplies the material's specular colour"));
   info.params.push_back(boolParam("texture", true, "Use the model's base-colour textures"));
+  groupParams(info.params, "Shading", {"specular", "texture"});
   return info;
 }
 

@@ -54,6 +54,13 @@ StyleInfo watercolorStyleInfo() {
       numberParam("paper", 0.7, 0, 1, "", "Strength of the paper texture over the whole image"));
   p.push_back(
       colorParam("paper_color", {0.98f, 0.96f, 0.9f}, "Paper colour (multiplies the background)"));
+  groupParams(p, "Washes", {"bands", "shade_color", "shade_mix", "paper_light"},
+              {"band_edges", "band_feather"});
+  groupParams(p, "Pigment", {"grey_pigment", "dilution"},
+              {"grey_palette", "texture_blur", "abstraction", "abstraction_radius"});
+  groupParams(p, "Effects", {"edge_darkening", "granulation", "turbulence", "bleed", "wobble"},
+              {"edge_width", "gaps", "dry_brush", "bleed_radius", "dispersion"});
+  groupParams(p, "Paper", {"paper", "paper_color"});
   return info;
 }
 
