@@ -18,6 +18,9 @@ const state = {
   previewScale: 0.35,    // of the output size; follows how long previews take
   objectUrl: null,
   settleTimer: null,
+  limits: { max_side: 4096, max_pixels: 16 << 20, max_samples: 8 },  // GET /api/v1/health's
+  models: [],            // GET /api/v1/models
+  modelInfo: new Map(),  // id -> GET /api/v1/models/{id}
 };
 
 function styleInfo(name) {
@@ -43,6 +46,7 @@ function buildParamControls(overrides = {}) {
   state.params = { ...defaultsFor(name), ...overrides };
   const box = $('params');
   box.replaceChildren();
+  const groups = groupedControls(box, style.params);
   for (const p of style.params) {
     const row = document.createElement('div');
     row.className = 'param';
@@ -105,12 +109,63 @@ function buildParamControls(overrides = {}) {
     help.textContent = p.description;
     row.append(help);
     for (const control of value.querySelectorAll('input, select')) control.setAttribute('aria-describedby', help.id);
-    box.append(row);
+    groups(p).append(row);
   }
+  // Each group's folded settings come after its basic ones.
+  for (const more of box.querySelectorAll('fieldset.group > details')) more.parentElement.append(more);
+}
+
+// One fieldset per group (in the schema's order), the advanced parameters folded in a
+// "More" inside it. Returns where a parameter's row goes.
+function groupedControls(box, params) {
+  const places = new Map();
+  for (const p of params) {
+    const group = p.group || 'Parameters';
+    if (!places.has(group)) {
+      const set = document.createElement('fieldset');
+      set.className = 'group';
+      const legend = document.createElement('legend');
+      legend.textContent = group;
+      set.append(legend);
+      const more = document.createElement('details');
+      const summary = document.createElement('summary');
+      more.append(summary);
+      box.append(set);
+      places.set(group, { set, more, summary, count: 0 });
+    }
+    const place = places.get(group);
+    if (p.advanced && !place.count++) place.set.append(place.more);
+    place.summary.textContent = `More ${group.toLowerCase()} settings (${place.count})`;
+  }
+  return (p) => {
+    const place = places.get(p.group || 'Parameters');
+    return p.advanced ? place.more : place.set;
+  };
+}
+
+// The output size: in "fit" mode the image box fills the stage (4:3, within the window's
+// height) and the image is rendered at the box's size times the device pixel ratio, so it is
+// sharp on a phone and fills a desktop; both within the server's limits.
+function outputSize() {
+  if ($('size-mode').value !== 'fit') return { width: Number($('width').value), height: Number($('height').value) };
+  const v = $('viewport');
+  const stageWidth = v.parentElement.clientWidth - 2 * parseFloat(getComputedStyle(v.parentElement).paddingLeft || 0);
+  const room = window.innerHeight - Math.max(0, v.getBoundingClientRect().top + window.scrollY) - 110;
+  const boxWidth = Math.max(120, Math.min(stageWidth, Math.max(160, room) * 4 / 3));
+  const boxHeight = Math.round(boxWidth * 3 / 4);
+  const dpr = window.devicePixelRatio || 1;
+  let width = Math.round(boxWidth * dpr), height = Math.round(boxHeight * dpr);
+  const { max_side: side, max_pixels: pixels } = state.limits;
+  const scale = Math.min(1, side / width, side / height, Math.sqrt(pixels / (width * height)));
+  width = Math.max(16, Math.floor(width * scale));
+  height = Math.max(16, Math.floor(height * scale));
+  $('width').value = width;
+  $('height').value = height;
+  return { width, height, boxWidth: Math.round(boxWidth), boxHeight };
 }
 
 function job(preview) {
-  const width = Number($('width').value), height = Number($('height').value);
+  const { width, height } = outputSize();
   const scale = preview ? state.previewScale : 1;
   const { style, preset } = styleInfo($('style').value);
   // Only parameters that differ from the style/preset defaults are sent: short, readable jobs.
@@ -160,7 +215,10 @@ function viewQuery() {
   const j = job(false);
   const q = new URLSearchParams({ model: j.model, style: j.style });
   for (const k of ['azimuth', 'elevation', 'distance']) q.set(k, String(Math.round(j.camera[k] * 100) / 100));
-  for (const k of ['width', 'height', 'background', 'samples', 'seed']) q.set(k, String(j[k]));
+  // A fitted size is the viewer's screen, not part of the view: a link opens fitted to the
+  // screen that opens it. A custom size is kept.
+  const sizes = $('size-mode').value === 'fit' ? [] : ['width', 'height'];
+  for (const k of [...sizes, 'background', 'samples', 'seed']) q.set(k, String(j[k]));
   q.set('fov', String(j.camera.fov));
   if (j.camera.ortho) q.set('ortho', 'true');
   for (const k of ['azimuth', 'elevation', 'intensity']) q.set(`light_${k}`, String(j.light[k]));
@@ -180,6 +238,7 @@ function applyQuery(q) {
   }
   for (const k of ['width', 'height', 'seed', 'fov', 'light_azimuth', 'light_elevation', 'light_intensity', 'ambient'])
     if (q.has(k) && Number.isFinite(Number(q.get(k)))) $(k).value = q.get(k);
+  if (q.has('width') || q.has('height')) $('size-mode').value = 'custom';
   $('ortho').checked = q.get('ortho') === 'true' || q.get('ortho') === '1';
   if ([...$('samples').options].some((o) => o.value === q.get('samples'))) $('samples').value = q.get('samples');
   const background = q.get('background') || '';
@@ -222,7 +281,8 @@ function adaptPreview(ms) {
 
 // The image box takes the output's size and aspect (CSS scales previews into it).
 function sizeViewport() {
-  const w = Number($('width').value), h = Number($('height').value);
+  const fit = outputSize();
+  const w = fit.boxWidth || Number($('width').value), h = fit.boxHeight || Number($('height').value);
   if (!(w > 0 && h > 0)) return;
   $('viewport').style.setProperty('--box-width', `${w}px`);
   $('viewport').style.setProperty('--box-aspect', `${w} / ${h}`);
@@ -265,8 +325,9 @@ async function send(preview) {
       if (state.downloadUrl) URL.revokeObjectURL(state.downloadUrl);
       state.downloadUrl = URL.createObjectURL(blob);
       $('download').href = state.downloadUrl;
-      $('download').download = `${j.model.replace(/[^a-z0-9]+/gi, '-')}-${j.style}.png`;
+      $('download').download = `${modelName(j.model).replace(/\.[^.]*$/, '').replace(/[^a-z0-9]+/gi, '-')}-${j.style}.png`;
       $('download').removeAttribute('aria-disabled');
+      renderCompare();  // the side by side follows the model, view and parameters
     }
     $('error').hidden = true;
     const timing = response.headers.get('Server-Timing') || '';
@@ -369,31 +430,87 @@ function setupViewport() {
   });
 }
 
-async function compare() {
-  const names = [...document.querySelectorAll('#compare-styles input:checked')].map((x) => x.value);
+// Side by side: every chosen style of the current model, view, light, size and background;
+// the current style's tile carries its changed parameters. While open it follows each new
+// full image (one request per tile in flight, the older dropped by the server), marks the
+// current style and closes with its button or Escape.
+function compareNames() {
+  return [...document.querySelectorAll('#compare-styles input:checked')].map((x) => x.value);
+}
+
+function openCompare() {
+  $('compare-box').hidden = false;
+  renderCompare();
+  $('compare-box').scrollIntoView({ block: 'nearest' });
+}
+
+function closeCompare() {
+  $('compare-box').hidden = true;
+  $('compare-grid').replaceChildren();
+  for (const c of state.compareControllers || []) c.abort();
+  state.compareControllers = [];
+}
+
+function compareTile(name) {
   const grid = $('compare-grid');
-  grid.replaceChildren();
-  grid.hidden = names.length === 0;
+  let fig = grid.querySelector(`figure[data-style="${CSS.escape(name)}"]`);
+  if (fig) return fig;
+  fig = document.createElement('figure');
+  fig.tabIndex = 0;
+  fig.dataset.style = name;
+  const img = document.createElement('img');
+  img.alt = `${name} render`;
+  const cap = document.createElement('figcaption');
+  cap.textContent = name;
+  fig.append(img, cap);
+  const choose = () => {
+    $('style').value = name;
+    buildParamControls();
+    render(false);
+  };
+  fig.addEventListener('click', choose);
+  fig.addEventListener('keydown', (e) => { if (e.key === 'Enter') choose(); });
+  grid.append(fig);
+  return fig;
+}
+
+async function renderCompare() {
+  if ($('compare-box').hidden) return;
+  const names = compareNames();
+  for (const fig of [...$('compare-grid').children]) if (!names.includes(fig.dataset.style)) fig.remove();
+  for (const c of state.compareControllers || []) c.abort();
+  state.compareControllers = [];
+  const current = $('style').value;
   const base = job(false);
-  delete base.params;
-  base.width = Math.round(base.width / 2);
-  base.height = Math.round(base.height / 2);
+  // Tiles of about 260 CSS pixels, sharp at this screen's pixel ratio, in the image's aspect.
+  const tile = Math.round(Math.min(260 * (window.devicePixelRatio || 1), base.width));
+  const height = Math.max(16, Math.round((tile * base.height) / base.width));
   await Promise.all(names.map(async (name) => {
-    const fig = document.createElement('figure');
-    fig.tabIndex = 0;
-    fig.dataset.style = name;
-    const img = document.createElement('img');
-    img.alt = `${name} render`;
-    const cap = document.createElement('figcaption');
-    cap.textContent = name;
-    fig.append(img, cap);
-    grid.append(fig);
-    const choose = () => { $('style').value = name; buildParamControls(); render(false); };
-    fig.addEventListener('click', choose);
-    fig.addEventListener('keydown', (e) => { if (e.key === 'Enter') choose(); });
-    const r = await fetch('/api/v1/render', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ ...base, style: name }) });
-    if (r.ok) img.src = URL.createObjectURL(await r.blob());
-    else cap.textContent = `${name}: ${await errorMessage(r)}`;
+    const fig = compareTile(name);
+    fig.setAttribute('aria-current', String(name === current));
+    const body = { ...base, style: name, width: tile, height, samples: Math.min(base.samples, 2) };
+    if (name !== current) delete body.params;  // another style: its own defaults
+    const controller = new AbortController();
+    state.compareControllers.push(controller);
+    try {
+      const r = await fetch('/api/v1/render', {
+        method: 'POST', signal: controller.signal,
+        headers: { 'Content-Type': 'application/json', 'X-Atelier-Stream': `${state.stream}-${name}` },
+        body: JSON.stringify(body),
+      });
+      const img = fig.querySelector('img'), cap = fig.querySelector('figcaption');
+      if (r.ok) {
+        if (img.src.startsWith('blob:')) URL.revokeObjectURL(img.src);
+        img.src = URL.createObjectURL(await r.blob());
+        img.dataset.azimuth = String(base.camera.azimuth);
+        img.dataset.model = base.model;
+        cap.textContent = name;
+      } else if (r.status !== 409) {
+        cap.textContent = `${name}: ${await errorMessage(r)}`;
+      }
+    } catch (e) {
+      if (e.name !== 'AbortError') fig.querySelector('figcaption').textContent = `${name}: ${e.message}`;
+    }
   }));
 }
 
@@ -421,12 +538,16 @@ async function turntable() {
   cap.textContent = `24 frames, ${(blob.size / 1024).toFixed(0)} KB, ${((performance.now() - started) / 1000).toFixed(1)} s`;
 }
 
-async function upload(file) {
+// Uploads a model with its files (or a .zip of them) in one request; the server says what is
+// wrong with it in words meant for people, shown as they are.
+function upload(files) {
+  files = [...files];
+  if (!files.length) return;
   const bar = $('upload-progress');
   bar.hidden = false;
   bar.value = 0;
   const form = new FormData();
-  form.append('file', file);
+  for (const f of files) form.append('file', f, f.name);
   const xhr = new XMLHttpRequest();
   xhr.open('POST', '/api/v1/models');
   xhr.upload.onprogress = (e) => { if (e.lengthComputable) bar.value = (100 * e.loaded) / e.total; };
@@ -434,23 +555,83 @@ async function upload(file) {
     bar.hidden = true;
     if (xhr.status === 201) {
       const model = JSON.parse(xhr.responseText);
+      state.modelInfo.set(model.id, model);
       await loadModels(model.id);
+      showModelInfo();
       render(false);
     } else {
-      let message = `upload failed (HTTP ${xhr.status})`;
+      let message = `The upload failed (HTTP ${xhr.status}).`;
       try { message = JSON.parse(xhr.responseText).error.message; } catch {}
-      $('error').textContent = message;
-      $('error').hidden = false;
+      showError(`Upload of ${files.map((f) => f.name).join(', ')}: ${message}`);
     }
   };
-  xhr.onerror = () => { bar.hidden = true; $('error').textContent = 'upload failed'; $('error').hidden = false; };
+  xhr.onerror = () => { bar.hidden = true; showError('The upload did not reach the server.'); };
   xhr.send(form);
+}
+
+function showError(message) {
+  $('error').textContent = message;
+  $('error').hidden = false;
+}
+
+function modelName(id) {
+  const m = state.models.find((x) => x.id === id);
+  return m ? m.name : id;
+}
+
+// Format, size, materials, textures found and missing, and the importer's warnings of the
+// selected model (GET /api/v1/models/{id}, once per model).
+async function showModelInfo() {
+  const id = $('model').value;
+  const box = $('model-info');
+  let info = state.modelInfo.get(id);
+  if (!info) {
+    const r = await fetch(`/api/v1/models/${id.split('/').map(encodeURIComponent).join('/')}`);
+    if ($('model').value !== id) return;
+    if (!r.ok) {
+      box.replaceChildren();
+      return;
+    }
+    info = await r.json();
+    state.modelInfo.set(id, info);
+  }
+  const facts = [
+    ['Format', `${(info.format || '?').toUpperCase()}, ${(info.bytes / 1024).toFixed(info.bytes < 10240 ? 1 : 0)} KB`],
+    ['Triangles', Number(info.triangles).toLocaleString('en')],
+    ['Meshes', `${info.meshes}${info.instances > info.meshes ? ` (${info.instances} placed)` : ''}`],
+    ['Materials', String(info.materials.length)],
+    ['Textures', `${info.textures.found} found, ${info.textures.missing} missing`],
+  ];
+  const missing = info.textures.list.filter((t) => !t.found).map((t) => t.reference);
+  box.replaceChildren();
+  const add = (term, value, warn) => {
+    const dt = document.createElement('dt');
+    dt.textContent = term;
+    const dd = document.createElement('dd');
+    dd.textContent = value;
+    if (warn) dd.className = 'warn';
+    box.append(dt, dd);
+  };
+  for (const [t, v] of facts) add(t, v);
+  if (missing.length) add('Missing', missing.join(', '), true);
+  for (const w of info.warnings || []) add('Warning', w, true);
 }
 
 async function loadModels(select) {
   const models = await (await fetch('/api/v1/models')).json();
+  state.models = models.models;
   const sel = $('model');
-  sel.replaceChildren(...models.models.map((m) => new Option(m.id, m.id)));
+  const shipped = document.createElement('optgroup');
+  shipped.label = 'Models';
+  const uploaded = document.createElement('optgroup');
+  uploaded.label = 'Uploaded';
+  for (const m of models.models) {
+    // Two uploads of one name differ by content: the short hash tells them apart.
+    const twin = models.models.filter((x) => x.name === m.name).length > 1;
+    const label = m.uploaded && twin ? `${m.name} (${m.id.slice(8, 14)})` : m.name;
+    (m.uploaded ? uploaded : shipped).append(new Option(label, m.id));
+  }
+  sel.replaceChildren(...[shipped, uploaded].filter((g) => g.children.length));
   if (select) sel.value = select;
   $('upload-box').hidden = !models.uploads;
 }
@@ -467,10 +648,41 @@ async function copy(text, button) {
   setTimeout(() => { button.textContent = labels[button.id]; }, 1500);
 }
 
+// The server's own limits: the size inputs' bounds, the samples offered, and a line saying them.
+function applyLimits(limits) {
+  if (limits) state.limits = limits;
+  const l = state.limits;
+  for (const id of ['width', 'height']) $(id).max = l.max_side;
+  for (const o of [...$('samples').options]) o.disabled = Number(o.value) > l.max_samples;
+  $('limits').textContent = `This server renders up to ${l.max_side} px a side and ` +
+    `${(l.max_pixels / 1e6).toFixed(1)} million pixels, with at most ${l.max_samples} samples` +
+    (l.uploads ? `; uploads up to ${l.max_upload_mb} MB.` : '.');
+}
+
+// Files dropped on the image are uploaded together (a model with its .bin, .mtl, textures).
+function setupDrop() {
+  const v = $('viewport');
+  const accepts = (e) => !$('upload-box').hidden && [...(e.dataTransfer?.types || [])].includes('Files');
+  v.addEventListener('dragover', (e) => {
+    if (!accepts(e)) return;
+    e.preventDefault();
+    e.dataTransfer.dropEffect = 'copy';
+    v.classList.add('dropping');
+  });
+  v.addEventListener('dragleave', () => v.classList.remove('dropping'));
+  v.addEventListener('drop', (e) => {
+    v.classList.remove('dropping');
+    if (!accepts(e)) return;
+    e.preventDefault();
+    upload(e.dataTransfer.files);
+  });
+}
+
 async function main() {
   const [health, schema] = await Promise.all([fetch('/api/v1/health').then((r) => r.json()), fetch('/api/v1/styles').then((r) => r.json())]);
   state.schema = schema;
   $('gl-info').textContent = `${health.gl.renderer} · ${health.workers} worker(s)`;
+  applyLimits(health.limits);
   await loadModels();
   const styleSel = $('style');
   const styles = document.createElement('optgroup');
@@ -478,29 +690,40 @@ async function main() {
   for (const s of schema.styles) styles.append(new Option(s.title || s.name, s.name));
   const presets = document.createElement('optgroup');
   presets.label = 'Presets';
-  for (const p of schema.presets) presets.append(new Option(p.name, p.name));
+  for (const p of schema.presets) presets.append(new Option(p.title || p.name, p.name));
   styleSel.append(styles, presets);
   styleSel.value = schema.styles.some((s) => s.name === 'cel') ? 'cel' : schema.styles[0].name;
-  for (const name of [...schema.styles.map((s) => s.name), ...schema.presets.map((p) => p.name)]) {
+  for (const item of [...schema.styles, ...schema.presets]) {
     const label = document.createElement('label');
     const box = document.createElement('input');
     box.type = 'checkbox';
-    box.value = name;
-    box.checked = schema.styles.some((s) => s.name === name);
-    label.append(box, ' ' + name);
+    box.value = item.name;
+    box.checked = schema.styles.some((s) => s.name === item.name);
+    box.addEventListener('change', renderCompare);
+    label.append(box, ' ' + (item.title || item.name));
     $('compare-styles').append(label);
   }
   buildParamControls();
   applyQuery(new URLSearchParams(location.search));  // a reload or a shared link
   setupViewport();
+  setupDrop();
   styleSel.addEventListener('change', () => { buildParamControls(); render(false); });
-  $('model').addEventListener('change', () => render(false));
-  for (const id of ['width', 'height', 'background', 'transparent', 'samples', 'seed', 'light_azimuth',
+  $('model').addEventListener('change', () => { showModelInfo(); render(false); });
+  // Typing a width or height chooses a custom size; "fit" follows the window.
+  for (const id of ['width', 'height']) $(id).addEventListener('input', () => { $('size-mode').value = 'custom'; });
+  for (const id of ['size-mode', 'width', 'height', 'background', 'transparent', 'samples', 'seed', 'light_azimuth',
     'light_elevation', 'light_intensity', 'ambient', 'fov', 'ortho']) $(id).addEventListener('change', () => render(false));
+  let resized = null;
+  window.addEventListener('resize', () => {
+    clearTimeout(resized);
+    if ($('size-mode').value === 'fit') resized = setTimeout(() => render(false), 300);
+  });
   $('reset').addEventListener('click', () => { buildParamControls(); render(false); });
-  $('compare').addEventListener('click', compare);
+  $('compare').addEventListener('click', openCompare);
+  $('compare-close').addEventListener('click', closeCompare);
+  document.addEventListener('keydown', (e) => { if (e.key === 'Escape' && !$('compare-box').hidden) closeCompare(); });
   $('spin').addEventListener('click', turntable);
-  $('upload').addEventListener('change', (e) => { if (e.target.files[0]) upload(e.target.files[0]); });
+  $('upload').addEventListener('change', (e) => { upload(e.target.files); e.target.value = ''; });
   $('copy-curl').addEventListener('click', (e) => copy($('curl').textContent, e.target));
   $('copy-json').addEventListener('click', (e) => copy($('json').textContent, e.target));
   $('copy-link').addEventListener('click', (e) => copy(location.href, e.target));
@@ -508,6 +731,7 @@ async function main() {
   $('transparent').addEventListener('change', syncBackground);
   syncBackground();
   updateCameraReadout();
+  showModelInfo();
   render(false);
 }
 

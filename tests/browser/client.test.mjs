@@ -17,7 +17,10 @@ mkdirSync(outputDir, { recursive: true });
 
 function startServer() {
   return new Promise((resolve, reject) => {
-    const child = spawn(binary, ['serve', '--port', '0', '--drain-delay', '0', '--models', modelsDir, '-q'], { stdio: ['ignore', 'pipe', 'inherit'] });
+    const data = join(outputDir, 'data');
+    rmSync(data, { recursive: true, force: true });
+    const child = spawn(binary, ['serve', '--port', '0', '--drain-delay', '0', '--models', modelsDir, '-q', '--allow-upload', '--data-dir', data],
+      { stdio: ['ignore', 'pipe', 'inherit'] });
     let out = '';
     const timer = setTimeout(() => reject(new Error('server did not start: ' + out)), 60000);
     child.stdout.on('data', (d) => {
@@ -253,7 +256,10 @@ try {
     }, chosen.length, { timeout: 120000 });
     const labels = await page.$$eval('#compare-grid figcaption', (c) => c.map((x) => x.textContent));
     assert.deepEqual(labels, chosen);
-    await page.screenshot({ path: join(outputDir, 'compare.png'), fullPage: true });
+    // The window scrolled to the tiles: the controls stay beside them (the README's picture).
+    await page.$eval('#compare-box', (e) => e.scrollIntoView({ block: 'end' }));
+    await page.screenshot({ path: join(outputDir, 'compare.png') });
+    await page.evaluate(() => window.scrollTo(0, 0));
     const { job } = await nextRender(page, () => page.click('#compare-grid figure[data-style="watercolor"]'), (b) => b.style === 'watercolor');
     assert.equal(await page.inputValue('#style'), 'watercolor');
     assert.equal(job.style, 'watercolor');
@@ -347,6 +353,126 @@ try {
     await page.emulateMedia({ colorScheme: 'light' });
   });
 
+  await test('the render size is the image box times the device pixel ratio, within the server limits', async () => {
+    for (const { viewport, deviceScaleFactor } of [{ viewport: { width: 1400, height: 900 }, deviceScaleFactor: 1 },
+      { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3 }]) {
+      const ctx = await browser.newContext({ viewport, deviceScaleFactor });
+      const p = await ctx.newPage();
+      const { job } = await nextRender(p, () => p.goto(url + '/'));
+      const box = await p.locator('#viewport').boundingBox();
+      // The border is 1 CSS pixel each side; rounding gives at most a pixel or two more.
+      assert.ok(Math.abs(job.width - (box.width - 2) * deviceScaleFactor) <= 2 * deviceScaleFactor + 2,
+        `${viewport.width}px at ${deviceScaleFactor}x: rendered ${job.width} wide for a ${box.width}px box`);
+      assert.ok(Math.abs(job.height - (box.height - 2) * deviceScaleFactor) <= 2 * deviceScaleFactor + 2,
+        `rendered ${job.height} high for a ${box.height}px box`);
+      const limits = (await (await fetch(url + '/api/v1/health')).json()).limits;
+      assert.ok(job.width <= limits.max_side && job.width * job.height <= limits.max_pixels);
+      if (viewport.width > 1000) assert.ok(box.width > 800, `the box does not fill the desktop (${box.width}px)`);
+      // A typed width is a custom size, kept as typed and in the link.
+      const custom = await nextRender(p, async () => { await p.fill('#width', '300'); await p.dispatchEvent('#width', 'change'); });
+      assert.equal(custom.job.width, 300);
+      assert.equal(await p.inputValue('#size-mode'), 'custom');
+      assert.equal(new URL(p.url()).searchParams.get('width'), '300');
+      await ctx.close();
+    }
+  });
+
+  await test('parameters come in groups with the advanced ones folded; limits are the server\'s', async () => {
+    await nextRender(page, () => page.selectOption('#style', 'cel'), (b) => b.style === 'cel');
+    const legends = await page.$$eval('#params fieldset legend', (l) => l.map((x) => x.textContent));
+    const schema = await (await fetch(url + '/api/v1/styles')).json();
+    const cel = schema.styles.find((s) => s.name === 'cel');
+    assert.deepEqual(legends, [...new Set(cel.params.map((p) => p.group))]);
+    const advanced = cel.params.find((p) => p.advanced);
+    const basic = cel.params.find((p) => !p.advanced);
+    assert.ok(!(await page.isVisible(`#param-${advanced.name}`)), `${advanced.name} is not folded away`);
+    assert.ok(await page.isVisible(`#param-${basic.name}`), `${basic.name} is hidden`);
+    const more = page.locator(`#params fieldset:has(#param-${advanced.name}) summary`);
+    await more.click();
+    assert.ok(await page.isVisible(`#param-${advanced.name}`), 'opening "More" does not show it');
+    const presets = await page.$$eval('#style optgroup[label="Presets"] option', (o) => o.map((x) => x.textContent));
+    assert.deepEqual(presets, schema.presets.map((p) => p.title));
+    const limits = (await (await fetch(url + '/api/v1/health')).json()).limits;
+    assert.match(await page.textContent('#limits'), new RegExp(`up to ${limits.max_side} px a side`));
+    assert.match(await page.textContent('#limits'), new RegExp(`at most ${limits.max_samples} samples`));
+    assert.equal(await page.getAttribute('#width', 'max'), String(limits.max_side));
+  });
+
+  await test('a model panel: format, triangles, materials, textures found and missing', async () => {
+    await nextRender(page, () => page.selectOption('#model', 'knot.obj'), (b) => b.model === 'knot.obj');
+    await page.waitForFunction(() => /OBJ/.test(document.getElementById('model-info').textContent));
+    const facts = await page.$$eval('#model-info dt, #model-info dd', (x) => x.map((e) => e.textContent));
+    const info = await (await fetch(url + '/api/v1/models/knot.obj')).json();
+    assert.equal(facts[facts.indexOf('Triangles') + 1], info.triangles.toLocaleString('en'));
+    assert.ok(facts.includes('Materials') && facts.includes('Textures'), JSON.stringify(facts));
+  });
+
+  await test('uploads: several files at once, a dropped file, readable names, errors for people', async () => {
+    const box = '/usr/share/assimp/models/glTF2/BoxTextured-glTF';
+    const uploaded = nextRender(page, () => page.setInputFiles('#upload',
+      ['BoxTextured.gltf', 'BoxTextured0.bin', 'CesiumLogoFlat.png'].map((f) => join(box, f))), (b) => b.model.startsWith('uploads/'));
+    const { job, response } = await uploaded;
+    assert.equal(response.status(), 200);
+    assert.match(job.model, /^uploads\/[0-9a-f]{32}\/BoxTextured\.gltf$/);
+    assert.equal(await page.$eval('#model', (s) => s.selectedOptions[0].textContent), 'BoxTextured.gltf');
+    assert.ok((await page.$$eval('#model optgroup[label="Uploaded"] option', (o) => o.length)) >= 1);
+    await page.waitForFunction(() => /1 found, 0 missing/.test(document.getElementById('model-info').textContent));
+    // A glTF without its .bin: the message names the missing file, no server path or internals.
+    await page.setInputFiles('#upload', [join(box, 'BoxTextured.gltf')]);
+    await page.waitForSelector('#error:not([hidden])');
+    const message = await page.textContent('#error');
+    assert.match(message, /BoxTextured0\.bin/);
+    for (const internal of ['uploads/', 'referenced file', 'importer', '/tmp', outputDir]) assert.ok(!message.includes(internal), `"${internal}" in: ${message}`);
+    // Dropped on the image: an OBJ without its .mtl renders, and the panel says the .mtl is missing.
+    const obj = readFileSync('/usr/share/assimp/models/OBJ/spider.obj').toString('base64');
+    const transfer = await page.evaluateHandle((b64) => {
+      const t = new DataTransfer();
+      t.items.add(new File([Uint8Array.from(atob(b64), (c) => c.charCodeAt(0))], 'spider.obj'));
+      return t;
+    }, obj);
+    await page.dispatchEvent('#viewport', 'dragover', { dataTransfer: transfer });
+    const dropped = await nextRender(page, () => page.dispatchEvent('#viewport', 'drop', { dataTransfer: transfer }),
+      (b) => b.model.endsWith('/spider.obj'));
+    assert.equal(dropped.response.status(), 200);
+    await page.waitForFunction(() => /spider\.mtl/.test(document.getElementById('model-info').textContent));
+    await page.screenshot({ path: join(outputDir, 'upload.png') });
+  });
+
+  await test('compare follows the camera and the current parameters, marks the current style, closes', async () => {
+    await nextRender(page, () => page.selectOption('#model', 'knot.obj'), (b) => b.model === 'knot.obj');
+    await nextRender(page, () => page.selectOption('#style', 'cel'), (b) => b.style === 'cel');
+    const tiles = () => page.$$eval('#compare-grid figure', (f) => f.map((x) => ({ style: x.dataset.style, current: x.getAttribute('aria-current'),
+      azimuth: x.querySelector('img').dataset.azimuth, model: x.querySelector('img').dataset.model })));
+    await page.click('#compare');
+    await page.waitForFunction(() => [...document.querySelectorAll('#compare-grid img')].every((i) => i.dataset.model === 'knot.obj'));
+    const before = await tiles();
+    assert.deepEqual(before.filter((t) => t.current === 'true').map((t) => t.style), ['cel']);
+    // Orbit: every tile is rendered again from the new view.
+    const sent = [];
+    const listen = (r) => { if (r.url().endsWith('/api/v1/render')) sent.push(JSON.parse(r.postData())); };
+    page.on('request', listen);
+    await page.focus('#viewport');
+    await nextRender(page, () => page.keyboard.press('ArrowRight'));
+    const azimuth = JSON.parse(await page.textContent('#json')).camera.azimuth;
+    await page.waitForFunction((a) => [...document.querySelectorAll('#compare-grid img')].every((i) => Number(i.dataset.azimuth) === a), azimuth);
+    // A changed parameter reaches the current style's tile only.
+    await nextRender(page, async () => { await page.fill('#param-line_width', '6'); await page.dispatchEvent('#param-line_width', 'change'); });
+    await page.waitForFunction(() => true);
+    await page.waitForTimeout(300);
+    page.off('request', listen);
+    const tilesSent = sent.filter((b) => b.width <= 300 && b.samples !== 1);
+    assert.ok(tilesSent.some((b) => b.style === 'cel' && b.params && b.params.line_width === 6), 'the cel tile lacks the changed parameter');
+    assert.ok(tilesSent.filter((b) => b.style !== 'cel').every((b) => !b.params), 'another style got cel\'s parameters');
+    // The controls stay beside the image when the page scrolls down to the tiles.
+    await page.evaluate(() => window.scrollTo(0, document.body.scrollHeight));
+    const aside = await page.evaluate(() => { const r = document.getElementById('controls').getBoundingClientRect(); return { top: r.top, bottom: r.bottom }; });
+    assert.ok(aside.top >= -1 && aside.top < 50, `the controls scrolled away (top ${aside.top})`);
+    await page.screenshot({ path: join(outputDir, 'compare-follows.png') });
+    await page.click('#compare-close');
+    assert.ok(await page.isHidden('#compare-box'));
+    await page.evaluate(() => window.scrollTo(0, 0));
+  });
+
   await test('phone width: no horizontal scrolling, controls usable', async () => {
     const phone = await context.newPage();
     await phone.setViewportSize({ width: 390, height: 844 });
@@ -358,7 +484,8 @@ try {
   });
 
   await test('no console errors during the whole session', async () => {
-    const real = consoleErrors.filter((e) => !/status of 400/.test(e));  // the deliberate invalid parameter and width
+    // The deliberate invalid parameter and width (400) and the glTF uploaded without its .bin (422).
+    const real = consoleErrors.filter((e) => !/status of (400|422)/.test(e));
     assert.deepEqual(real, []);
   });
 } finally {
