@@ -17,6 +17,10 @@ uniform vec3 uLineColor;   // sRGB
 #ifndef OUTLINE_DARKER
 #define OUTLINE_DARKER 0
 #endif
+#ifndef OUTLINE_TAPER  // 1: uEdges is line_ends.frag's, its b the taper along each line
+#define OUTLINE_TAPER 0
+#endif
+uniform float uTaper;  // share of the width lost at a line's end
 uniform float uDarken;     // darker shade = region colour * uDarken
 uniform float uOpacity;
 uniform float uMinWidth;      // pixels: no line is thinner
@@ -34,10 +38,13 @@ void main() {
   for (int y = -OUTLINE_REACH; y <= OUTLINE_REACH; ++y)
     for (int x = -OUTLINE_REACH; x <= OUTLINE_REACH; ++x) {
       ivec2 q = clamp(p + ivec2(x, y), ivec2(0), last);
-      vec2 edge = texelFetch(uEdges, q, 0).rg;
+      vec4 edge = texelFetch(uEdges, q, 0);
       // Each edge pixel's own line weight: silhouettes heaviest, contours over near surfaces
       // lighter with their depth step, creases lighter still; never under the minimum width.
       float weight = edge.g >= 0.25 ? mix(uDepthWeight, 1.0, edge.g * 2.0 - 1.0) : uCreaseWeight;
+#if OUTLINE_TAPER
+      weight *= 1.0 - uTaper * (1.0 - edge.b);
+#endif
       float r = max(radius * weight, 0.5 * uMinWidth);
       float w = clamp(r + 0.5 - length(vec2(x, y)), 0.0, 1.0);
       float e = edge.r * w;

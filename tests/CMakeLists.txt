@@ -42,7 +42,8 @@ add_executable(atelier_gl_tests
   gl/gl_test_environment.cpp
   gl/golden_test.cpp
   gl/render_properties_test.cpp
-  gl/style_properties_test.cpp gl/pencil_tone_test.cpp gl/watercolor_test.cpp)
+  gl/style_properties_test.cpp gl/pencil_tone_test.cpp gl/watercolor_test.cpp
+  gl/line_ends_test.cpp)
 target_include_directories(atelier_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)
 target_link_libraries(atelier_gl_tests PRIVATE atelier_renderer atelier_test_support GTest::gtest)
 gtest_discover_tests(atelier_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -17,11 +17,28 @@ GLuint detectEdges(StyleContext& c, const GBuffer& g, const EdgeSettings& e) {
                 });
 }
 
+GLuint findLineEnds(StyleContext& c, GLuint edgeMask, double taperLengthPx, int overshootPx) {
+  GLuint ends = c.pass(gl::ShaderSource("line_ends.frag", {}), {{"uEdges", edgeMask}}, GL_RGBA8,
+                       [&](const gl::Program& p) { p.set("uTaperLength", taperLengthPx); });
+  const gl::ShaderSource extend("line_extend.frag", {});
+  for (int i = 0; i < overshootPx; ++i) {
+    const GLuint grown = c.pass(extend, {{"uEnds", ends}}, GL_RGBA8, [](const gl::Program&) {});
+    c.releasePass(ends);  // two textures, whatever the overshoot
+    ends = grown;
+  }
+  return ends;
+}
+
+double taperLength(double widthPx) { return std::clamp(4.0 * widthPx, 4.0, 32.0); }
+
 GLuint drawLines(StyleContext& c, GLuint color, GLuint edgeMask, const LineSettings& l) {
   // Taps farther than this have zero weight (see outline.frag).
   const int reach = std::max(0, static_cast<int>(std::ceil(0.5 * l.widthPx - 0.5)));
-  const gl::ShaderSource shader(
-      "outline.frag", {{"OUTLINE_REACH", reach}, {"OUTLINE_DARKER", l.darkerShade ? 1 : 0}});
+  const bool taper = l.taper > 0;
+  if (taper) edgeMask = findLineEnds(c, edgeMask, taperLength(l.widthPx), 0);
+  const gl::ShaderSource shader("outline.frag", {{"OUTLINE_REACH", reach},
+                                                 {"OUTLINE_DARKER", l.darkerShade ? 1 : 0},
+                                                 {"OUTLINE_TAPER", taper ? 1 : 0}});
   return c.pass(shader, {{"uColor", color}, {"uEdges", edgeMask}}, GL_RGBA8,
                 [&](const gl::Program& p) {
                   p.set("uWidth", l.widthPx);
@@ -31,6 +48,7 @@ GLuint drawLines(StyleContext& c, GLuint color, GLuint edgeMask, const LineSetti
                   p.set("uMinWidth", l.minWidthPx);
                   p.set("uCreaseWeight", l.creaseWeight);
                   p.set("uDepthWeight", l.depthWeight);
+                  p.set("uTaper", l.taper);
                 });
 }
 
@@ -40,6 +58,7 @@ LineSettings lineSettings(const StyleContext& c, const ParamSet& p) {
   l.minWidthPx = std::min(l.widthPx, p.number("line_min_width"));
   l.creaseWeight = p.number("line_crease_weight");
   l.depthWeight = p.number("line_depth_weight");
+  l.taper = p.number("line_taper");
   l.color = p.color("line_color");
   l.darkerShade = p.choice("line_mode") == "darker";
   l.darken = p.number("line_darken");

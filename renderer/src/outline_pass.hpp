@@ -27,11 +27,21 @@ struct LineSettings {
   double minWidthPx = 1;
   double creaseWeight = 1;
   double depthWeight = 1;
+  // Lines thin toward their ends by this share of their width (never under minWidthPx), over
+  // taperLength(widthPx) pixels; 0 draws them at full width to the end.
+  double taper = 0;
 };
 
 // Edge mask from the G-buffer (needs color, normalDepth and surface): r the strength, g the
 // kind (0 a crease or material boundary; 0.5-1 a depth edge, 1 for the largest depth steps).
 GLuint detectEdges(StyleContext& context, const GBuffer& g, const EdgeSettings& edges);
+// The edge mask with where its lines end (line_ends.frag): r, g as the mask; b the taper, 1
+// along a line and 0 at its ends over `taperLengthPx`; a the end's outward direction. Each of
+// `overshootPx` passes extends every line one pixel past its ends (line_extend.frag).
+GLuint findLineEnds(StyleContext& context, GLuint edgeMask, double taperLengthPx, int overshootPx);
+// How far from its end a line of `widthPx` starts to taper: four widths, 4-32 pixels.
+double taperLength(double widthPx);
+
 // `color` with lines drawn along `edgeMask`.
 GLuint drawLines(StyleContext& context, GLuint color, GLuint edgeMask, const LineSettings& lines);
 

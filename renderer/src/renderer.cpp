@@ -442,6 +442,11 @@ class Frame final : public StyleContext {
     return out.texture.id();
   }
 
+  void releasePass(GLuint texture) override {
+    for (PooledTexture& p : r_.pool)
+      if (p.busy && p.texture.id() == texture) p.busy = false;
+  }
+
   void bindProcedural(const gl::Program& program) override {
     const ProceduralSet& set = r_.proceduralFor(job_.seed);
     const std::pair<const char*, const gl::Texture*> textures[] = {{"uPaper", &set.paper},

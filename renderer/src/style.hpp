@@ -65,6 +65,10 @@ class StyleContext {
   // frame ends.
   virtual GLuint pass(const gl::ShaderSource& fragmentShader, Inputs inputs, GLenum format,
                       const Uniforms& uniforms = {}) = 0;
+  // Hands a pass's texture back before the frame ends, for a later pass to write (passes
+  // repeated N times ping-pong two textures instead of holding N). The caller no longer reads
+  // it; textures that are not this frame's passes are ignored.
+  virtual void releasePass(GLuint texture) = 0;
 
   // Binds the paper, noise and hatching textures of the job's seed to `program`'s uPaper,
   // uNoiseLow, uNoiseHigh, uHatchA, uHatchB on the next free texture units of the draw or pass

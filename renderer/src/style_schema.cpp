@@ -95,8 +95,12 @@ void addLineParams(std::vector<ParamSpec>& params, double width, const std::stri
   params.push_back(numberParam("line_depth_weight", 0.7, 0.1, 1, "",
                                "Width of contours over nearby surfaces (small depth steps), "
                                "relative to the outer silhouette's"));
+  params.push_back(numberParam("line_taper", 0, 0, 1, "",
+                               "How much lines thin toward their ends, over four line widths "
+                               "(0 = full width to the end; 1 = down to line_min_width)"));
   groupParams(params, "Lines", {"line_width", "line_mode", "line_color"},
-              {"line_min_width", "line_darken", "line_crease_weight", "line_depth_weight"});
+              {"line_min_width", "line_darken", "line_crease_weight", "line_depth_weight",
+               "line_taper"});
 }
 
 }  // namespace atelier

@@ -38,13 +38,20 @@ StyleInfo pencilStyleInfo() {
   p.push_back(numberParam("outline_pressure", 0.55, 0, 1, "", "Darkness of one outline stroke"));
   p.push_back(numberParam("outline_width", 2.0, 0.5, 12, "px",
                           "Outline stroke width at a 1080-pixel-high image"));
+  // Both off by default: on llvmpipe they cost +60% and more at 1024x1024 (docs/STYLES.md).
+  p.push_back(numberParam("outline_taper", 0, 0, 1, "",
+                          "How much outline strokes thin toward their ends, as a lifted pencil"));
+  p.push_back(numberParam("outline_overshoot", 0, 0, 16, "px",
+                          "How far outline strokes run on past where the outline ends, at a "
+                          "1080-pixel-high image (a quick hand's overshoot)"));
   p.push_back(numberParam("crease_angle", 50, 1, 180, "deg",
                           "Normals turning by more than this draw a line"));
   p.push_back(numberParam("paper", 0.6, 0, 1, "", "How much the paper's grain shades the sheet"));
   groupParams(p, "Tone", {"shading", "paper_light", "cross_from", "contrast"}, {"darkest"});
   groupParams(p, "Strokes", {"stroke_space", "stroke_scale"}, {"stroke_angle"});
   groupParams(p, "Outlines", {"outline_strokes", "outline_width"},
-              {"outline_wobble", "outline_pressure", "crease_angle"});
+              {"outline_wobble", "outline_pressure", "outline_taper", "outline_overshoot",
+               "crease_angle"});
   groupParams(p, "Paper", {"paper", "grain"}, {"tint"});
   return info;
 }
