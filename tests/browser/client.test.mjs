@@ -52,6 +52,8 @@ async function test(name, fn) {
 async function nextRender(page, trigger, predicate = () => true) {
   const response = page.waitForResponse((r) => {
     if (!r.url().endsWith('/api/v1/render') || r.request().method() !== 'POST') return false;
+    // The view's own stream ("view-<id>"); compare tiles are on "view-<id>-<style>".
+    if (!/^view-[a-z0-9]+$/.test(r.request().headers()['x-atelier-stream'] || '')) return false;
     const body = JSON.parse(r.request().postData());
     return body.samples !== 1 && predicate(body);
   }, { timeout: 60000 });
@@ -263,6 +265,7 @@ try {
     const { job } = await nextRender(page, () => page.click('#compare-grid figure[data-style="watercolor"]'), (b) => b.style === 'watercolor');
     assert.equal(await page.inputValue('#style'), 'watercolor');
     assert.equal(job.style, 'watercolor');
+    await page.click('#compare-close');  // the tests after this one see only the view's renders
   });
 
   await test('the turntable button shows an animated WebP of the current view', async () => {
