@@ -39,9 +39,13 @@ std::string importFailureReason(const std::string& m) {
     if (const std::string missing = quotedAfter(m, marker); !missing.empty())
       return "it needs the file '" + missing +
              "', which is not beside it (upload the files together, or as one .zip)";
-  static constexpr std::array kEmpty = {"is empty", "file is too small", "too small to contain",
-                                        "eof is already reached", "unexpected end of file",
-                                        "unexpected eof", "end of file"};
+  static constexpr std::array kEmpty = {"is empty",
+                                        "file is too small",
+                                        "too small to contain",
+                                        "eof is already reached",
+                                        "unexpected end of file",
+                                        "unexpected eof",
+                                        "end of file"};
   for (std::string_view e : kEmpty)
     if (has(m, e)) return "the file is empty or cut short";
   if (has(m, "mNumMeshes is 0") || has(m, "no meshes") || has(m, "unable to read a mesh"))

@@ -29,7 +29,9 @@ GLuint findLineEnds(StyleContext& c, GLuint edgeMask, double taperLengthPx, int 
   return ends;
 }
 
-double taperLength(double widthPx) { return std::clamp(4.0 * widthPx, 4.0, 32.0); }
+double taperLength(double widthPx) {
+  return std::clamp(4.0 * widthPx, 4.0, 32.0);
+}
 
 GLuint drawLines(StyleContext& c, GLuint color, GLuint edgeMask, const LineSettings& l) {
   // Taps farther than this have zero weight (see outline.frag).

@@ -14,10 +14,10 @@
 #include <string>
 
 #include "allocation_budget.hpp"
-#include "import_reasons.hpp"
-#include "material_libraries.hpp"
 #include "atelier/error.hpp"
 #include "atelier/scene.hpp"
+#include "import_reasons.hpp"
+#include "material_libraries.hpp"
 #include "scene_ids.hpp"
 #include "texture_decode.hpp"
 #include "texture_paths.hpp"
@@ -162,8 +162,9 @@ class Importer {
       return it->second;
     TextureReport report{reference, "", false};
     // A server names no folder of its own (the display name is set): "beside the model".
-    std::string why = !tDisplayName.empty() ? std::string("not found beside the model")
-                      : "not found inside " + (dir_.empty() ? std::string(".") : dir_.string());
+    std::string why = !tDisplayName.empty()
+                          ? std::string("not found beside the model")
+                          : "not found inside " + (dir_.empty() ? std::string(".") : dir_.string());
     std::optional<TextureImage> image;
     if (const aiTexture* embedded = ai_.GetEmbeddedTexture(reference.c_str())) {
       report.resolved = "embedded";

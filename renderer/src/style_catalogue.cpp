@@ -173,12 +173,11 @@ std::string styleSchemaJson() {
     json values = json::object();
     const ResolvedStyle r = resolveStyle(p.name, {});
     for (const auto& [k, v] : p.params) values[k] = paramValueToJson(r.params.values.at(k));
-    presets.push_back(
-        {{"name", p.name},
-         {"title", p.title},
-         {"style", p.style},
-         {"description", p.description},
-         {"params", values}});
+    presets.push_back({{"name", p.name},
+                       {"title", p.title},
+                       {"style", p.style},
+                       {"description", p.description},
+                       {"params", values}});
   }
   return json{{"version", 1}, {"styles", styles}, {"presets", presets}}.dump(2);
 }

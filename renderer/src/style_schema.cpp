@@ -6,8 +6,18 @@ namespace atelier {
 
 ParamSpec numberParam(std::string name, double def, double min, double max, std::string unit,
                       std::string description) {
-  ParamSpec s{std::move(name), ParamType::kNumber,     def, min, max,
-              std::move(unit), std::move(description), {},  0,   0, "", false};
+  ParamSpec s{std::move(name),
+              ParamType::kNumber,
+              def,
+              min,
+              max,
+              std::move(unit),
+              std::move(description),
+              {},
+              0,
+              0,
+              "",
+              false};
   return s;
 }
 
@@ -20,11 +30,33 @@ ParamSpec integerParam(std::string name, int def, int min, int max, std::string 
 }
 
 ParamSpec boolParam(std::string name, bool def, std::string description) {
-  return {std::move(name), ParamType::kBoolean, def, 0, 1, "", std::move(description), {}, 0, 0, "", false};
+  return {std::move(name),
+          ParamType::kBoolean,
+          def,
+          0,
+          1,
+          "",
+          std::move(description),
+          {},
+          0,
+          0,
+          "",
+          false};
 }
 
 ParamSpec colorParam(std::string name, glm::vec3 def, std::string description) {
-  return {std::move(name), ParamType::kColor, def, 0, 1, "", std::move(description), {}, 0, 0, "", false};
+  return {std::move(name),
+          ParamType::kColor,
+          def,
+          0,
+          1,
+          "",
+          std::move(description),
+          {},
+          0,
+          0,
+          "",
+          false};
 }
 
 ParamSpec enumParam(std::string name, std::string def, std::vector<std::string> choices,
@@ -98,9 +130,9 @@ void addLineParams(std::vector<ParamSpec>& params, double width, const std::stri
   params.push_back(numberParam("line_taper", 0, 0, 1, "",
                                "How much lines thin toward their ends, over four line widths "
                                "(0 = full width to the end; 1 = down to line_min_width)"));
-  groupParams(params, "Lines", {"line_width", "line_mode", "line_color"},
-              {"line_min_width", "line_darken", "line_crease_weight", "line_depth_weight",
-               "line_taper"});
+  groupParams(
+      params, "Lines", {"line_width", "line_mode", "line_color"},
+      {"line_min_width", "line_darken", "line_crease_weight", "line_depth_weight", "line_taper"});
 }
 
 }  // namespace atelier

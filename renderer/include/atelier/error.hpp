@@ -26,8 +26,7 @@ const char* errorCodeName(ErrorCode code);
 
 class Error : public std::runtime_error {
  public:
-  Error(ErrorCode code, const std::string& message, std::string field = {},
-        std::string detail = {})
+  Error(ErrorCode code, const std::string& message, std::string field = {}, std::string detail = {})
       : std::runtime_error(message),
         code_(code),
         field_(std::move(field)),

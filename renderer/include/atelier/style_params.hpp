@@ -33,8 +33,8 @@ struct ParamSpec {
   std::string description;
   std::vector<std::string> choices;        // enums
   std::size_t minItems = 0, maxItems = 0;  // lists
-  std::string group;       // what it acts on, for people: "Bands", "Lines", "Paper", ...
-  bool advanced = false;   // fine-tuning most users leave alone (clients fold these away)
+  std::string group;      // what it acts on, for people: "Bands", "Lines", "Paper", ...
+  bool advanced = false;  // fine-tuning most users leave alone (clients fold these away)
 };
 
 // Validated parameters of one style: every declared parameter has a value.

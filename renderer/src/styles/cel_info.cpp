@@ -57,7 +57,8 @@ StyleInfo celStyleInfo() {
   addLineParams(p, 2.5, "darker", {0.0f, 0.0f, 0.0f});
   groupParams(p, "Bands", {"bands", "band_edges", "band_feather"}, {"band_mode"});
   groupParams(p, "Colour", {"shading", "shade_color", "ambient"}, {"texture_blur"});
-  groupParams(p, "Highlight", {"specular", "specular_scale"}, {"specular_size", "specular_hardness"});
+  groupParams(p, "Highlight", {"specular", "specular_scale"},
+              {"specular_size", "specular_hardness"});
   groupParams(p, "Rim light", {"rim", "rim_color"}, {"rim_width"});
   groupParams(p, "Lines", {"outline"},
               {"edge_method", "edge_threshold", "crease_angle", "facing_threshold"});
