@@ -1,6 +1,6 @@
 #version 330 core
-// Pencil outlines: several overlapping copies of the edge mask (line_ends.frag's, tapered and
-// run on past the ends), each displaced by its own
+// Pencil outlines: several overlapping copies of the edge mask (with its ends faded and run on
+// past, outline_pass.hpp's findLineEnds), each displaced by its own
 // low-frequency wobble and slightly different width and pressure, drawn over the drawing and
 // broken by the paper's tooth; the final pass also lays the paper under everything.
 #include "procedural.glsl"
@@ -25,25 +25,13 @@ uniform float uPressure;   // 0-1 darkness of one stroke
 uniform float uGrain;
 uniform float uDarkest;
 uniform float uPaperTone;  // how much the paper's grain shades the sheet
-uniform float uTaper;      // share of a stroke's width lost at its ends (uEdges' b, line_ends)
-#ifndef PENCIL_TAPER  // 1: uEdges is line_ends.frag's (tapers in b, run on past the ends)
-#define PENCIL_TAPER 0
-#endif
-
-// The mask widened to `radius`, each edge pixel's own radius thinned toward the line's ends.
 float dilated(vec2 uv, float radius) {
   int reach = int(ceil(radius));
   float c = 0.0;
   for (int y = -reach; y <= reach; ++y)
     for (int x = -reach; x <= reach; ++x) {
-#if PENCIL_TAPER
-      vec4 e = texture(uEdges, uv + vec2(x, y) * uTexel);
-      float r = max(radius * (1.0 - uTaper * (1.0 - e.b)), 0.5);
-      c = max(c, e.r * clamp(r + 0.5 - length(vec2(x, y)), 0.0, 1.0));
-#else
       float w = clamp(radius + 0.5 - length(vec2(x, y)), 0.0, 1.0);
       c = max(c, texture(uEdges, uv + vec2(x, y) * uTexel).r * w);
-#endif
     }
   return c;
 }

@@ -17,27 +17,30 @@ GLuint detectEdges(StyleContext& c, const GBuffer& g, const EdgeSettings& e) {
                 });
 }
 
-GLuint findLineEnds(StyleContext& c, GLuint edgeMask, double taperLengthPx, int overshootPx) {
-  GLuint ends = c.pass(gl::ShaderSource("line_ends.frag", {}), {{"uEdges", edgeMask}}, GL_RGBA8,
-                       [&](const gl::Program& p) { p.set("uTaperLength", taperLengthPx); });
-  const gl::ShaderSource extend("line_extend.frag", {});
-  for (int i = 0; i < overshootPx; ++i) {
-    const GLuint grown = c.pass(extend, {{"uEnds", ends}}, GL_RGBA8, [](const gl::Program&) {});
-    c.releasePass(ends);  // two textures, whatever the overshoot
-    ends = grown;
-  }
-  return ends;
+GLuint findLineEnds(StyleContext& c, GLuint edgeMask, const LineEndSettings& s) {
+  // Each pixel looks for ends in its 2x2 nearest cells: every end within half a cell.
+  constexpr int kCell = 16, kReach = kCell / 2;
+  const GLuint ends =
+      c.pass(gl::ShaderSource("line_ends.frag", {}), {{"uEdges", edgeMask}}, GL_RGBA8);
+  const GLuint cells = c.pass(
+      gl::ShaderSource("line_end_cells.frag", {{"CELL", kCell}}), {{"uEnds", ends}}, GL_RGBA16F,
+      [&](const gl::Program& p) { p.set("uFullSize", glm::vec2(c.width(), c.height())); }, kCell);
+  return c.pass(gl::ShaderSource("line_runon.frag", {{"CELL", kCell}}),
+                {{"uEnds", ends}, {"uCells", cells}}, s.widthTaper ? GL_RGBA8 : GL_RG8,
+                [&](const gl::Program& p) {
+                  p.set("uTaperLength", std::clamp(s.taperLengthPx, 1.0, double{kReach}));
+                  p.set("uFade", s.fade);
+                  p.set("uRunOn", std::clamp(s.runOnPx, 0.0, double{kReach}));
+                });
 }
 
-double taperLength(double widthPx) {
-  return std::clamp(4.0 * widthPx, 4.0, 32.0);
-}
+double taperLength(double widthPx) { return std::clamp(4.0 * widthPx, 4.0, 8.0); }
 
 GLuint drawLines(StyleContext& c, GLuint color, GLuint edgeMask, const LineSettings& l) {
   // Taps farther than this have zero weight (see outline.frag).
   const int reach = std::max(0, static_cast<int>(std::ceil(0.5 * l.widthPx - 0.5)));
   const bool taper = l.taper > 0;
-  if (taper) edgeMask = findLineEnds(c, edgeMask, taperLength(l.widthPx), 0);
+  if (taper) edgeMask = findLineEnds(c, edgeMask, {.taperLengthPx = taperLength(l.widthPx), .widthTaper = true});
   const gl::ShaderSource shader("outline.frag", {{"OUTLINE_REACH", reach},
                                                  {"OUTLINE_DARKER", l.darkerShade ? 1 : 0},
                                                  {"OUTLINE_TAPER", taper ? 1 : 0}});

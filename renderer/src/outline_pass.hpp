@@ -35,11 +35,20 @@ struct LineSettings {
 // Edge mask from the G-buffer (needs color, normalDepth and surface): r the strength, g the
 // kind (0 a crease or material boundary; 0.5-1 a depth edge, 1 for the largest depth steps).
 GLuint detectEdges(StyleContext& context, const GBuffer& g, const EdgeSettings& edges);
-// The edge mask with where its lines end (line_ends.frag): r, g as the mask; b the taper, 1
-// along a line and 0 at its ends over `taperLengthPx`; a the end's outward direction. Each of
-// `overshootPx` passes extends every line one pixel past its ends (line_extend.frag).
-GLuint findLineEnds(StyleContext& context, GLuint edgeMask, double taperLengthPx, int overshootPx);
-// How far from its end a line of `widthPx` starts to taper: four widths, 4-32 pixels.
+struct LineEndSettings {
+  double taperLengthPx = 8;  // how far from an end a line starts to taper (at most 8)
+  double fade = 0;           // share of its strength a line loses at its end
+  double runOnPx = 0;        // how far a line runs on past its end (at most 8)
+  bool widthTaper = false;   // keep b, the taper, for a line pass that narrows by it
+};
+
+// The edge mask with its lines' ends worked in (line_ends, line_end_cells, line_runon.frag):
+// r the strength (faded by `fade` toward each end, with run-ons past the ends), g the kind, and
+// with widthTaper b the taper, 1 along a line and 0 at its end (else RG8: half the reads). A
+// closed outline has no ends. One end per 16x16 block is kept (the outermost); others in the
+// same block get neither taper nor run-on.
+GLuint findLineEnds(StyleContext& context, GLuint edgeMask, const LineEndSettings& settings);
+// How far from its end a line of `widthPx` starts to taper: four widths, 4-8 pixels.
 double taperLength(double widthPx);
 
 // `color` with lines drawn along `edgeMask`.

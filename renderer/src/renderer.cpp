@@ -196,7 +196,7 @@ struct Renderer::Impl {
     // one's (large ones are hundreds of MB; previews and full images alternate).
     pool.remove_if([&](const PooledTexture& p) {
       const std::pair<int, int> s{p.width, p.height};
-      return !p.busy && s != std::pair{w, h} && s != previousSize;
+      return !p.busy && s != std::pair{w, h} && s != size && s != previousSize;
     });
     makeRoom(static_cast<double>(w) * h * bytesPerPixel(format));
     PooledTexture& p = pool.emplace_back(PooledTexture{gl::makeRenderTexture(format, w, h),
@@ -411,12 +411,14 @@ class Frame final : public StyleContext {
   }
 
   GLuint pass(const gl::ShaderSource& fragmentShader, Inputs inputs, GLenum format,
-              const Uniforms& uniforms) override {
+              const Uniforms& uniforms, int divisor) override {
     checkDeadline();
     PassTimer timer(fragmentShader);
-    PooledTexture& out = r_.acquire(width(), height(), format);
+    divisor = std::max(1, divisor);
+    const int w = (width() + divisor - 1) / divisor, h = (height() + divisor - 1) / divisor;
+    PooledTexture& out = r_.acquire(w, h, format);
     glBindFramebuffer(GL_FRAMEBUFFER, out.fbo.id());
-    glViewport(0, 0, width(), height());
+    glViewport(0, 0, w, h);
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
     const gl::Program& program = r_.program("fullscreen.vert", fragmentShader);
@@ -428,23 +430,18 @@ class Frame final : public StyleContext {
       glBindTexture(GL_TEXTURE_2D, texture);
       program.set(name, unit);
     }
-    program.set("uTexel", glm::vec2(1.0f / width(), 1.0f / height()));
-    program.set("uSize", glm::vec2(width(), height()));
+    program.set("uTexel", glm::vec2(1.0f / w, 1.0f / h));
+    program.set("uSize", glm::vec2(w, h));
     program.set("uGrainScale", height() / 1080.0);
     setBackground(program);
     if (uniforms) uniforms(program);
     glBindVertexArray(r_.emptyVao.id());
-    drawFullscreen();
+    drawFullscreen(w, h);
     glBindVertexArray(0);
     glActiveTexture(GL_TEXTURE0);
     gl::checkError(fragmentShader.file.c_str());
     markPassEnd();
     return out.texture.id();
-  }
-
-  void releasePass(GLuint texture) override {
-    for (PooledTexture& p : r_.pool)
-      if (p.busy && p.texture.id() == texture) p.busy = false;
   }
 
   void bindProcedural(const gl::Program& program) override {
@@ -479,8 +476,8 @@ class Frame final : public StyleContext {
   GLsync fence_ = nullptr;  // after the last pass, while a deadline is set
 
   // The full-screen triangle; with a deadline, large passes in stripes with checkpoints.
-  void drawFullscreen() {
-    const double pixels = static_cast<double>(width()) * height();
+  void drawFullscreen(int width, int height) {
+    const double pixels = static_cast<double>(width) * height;
     if (!hasDeadline() || pixels <= kStripePixels) {
       glDrawArrays(GL_TRIANGLES, 0, 3);
       return;
@@ -489,10 +486,10 @@ class Frame final : public StyleContext {
       ~NoScissor() { glDisable(GL_SCISSOR_TEST); }
     } noScissor;
     glEnable(GL_SCISSOR_TEST);
-    const int rows = std::max(1, static_cast<int>(kStripePixels / width()));
-    for (int y = 0; y < height(); y += rows) {
+    const int rows = std::max(1, static_cast<int>(kStripePixels / width));
+    for (int y = 0; y < height; y += rows) {
       if (y > 0) checkpoint();
-      glScissor(0, y, width(), rows);
+      glScissor(0, y, width, rows);
       glDrawArrays(GL_TRIANGLES, 0, 3);
     }
   }

@@ -61,14 +61,11 @@ class StyleContext {
 
   // A full-screen pass: shaders/fullscreen.vert + `fragmentShader`, each input texture bound
   // to its sampler uniform, writing a new texture of `format` (GL_RGBA8, GL_RGBA16F, GL_R8) at the
-  // output size. uTexel (1/size) and uSize are set. Returns the texture, valid until the
-  // frame ends.
+  // output size divided by `divisor` (rounded up: one texel per divisor x divisor block).
+  // uTexel (1/size) and uSize are the pass's own. Returns the texture, valid until the frame
+  // ends.
   virtual GLuint pass(const gl::ShaderSource& fragmentShader, Inputs inputs, GLenum format,
-                      const Uniforms& uniforms = {}) = 0;
-  // Hands a pass's texture back before the frame ends, for a later pass to write (passes
-  // repeated N times ping-pong two textures instead of holding N). The caller no longer reads
-  // it; textures that are not this frame's passes are ignored.
-  virtual void releasePass(GLuint texture) = 0;
+                      const Uniforms& uniforms = {}, int divisor = 1) = 0;
 
   // Binds the paper, noise and hatching textures of the job's seed to `program`'s uPaper,
   // uNoiseLow, uNoiseHigh, uHatchA, uHatchB on the next free texture units of the draw or pass

@@ -38,12 +38,11 @@ StyleInfo pencilStyleInfo() {
   p.push_back(numberParam("outline_pressure", 0.55, 0, 1, "", "Darkness of one outline stroke"));
   p.push_back(numberParam("outline_width", 2.0, 0.5, 12, "px",
                           "Outline stroke width at a 1080-pixel-high image"));
-  // Both off by default: on llvmpipe they cost +60% and more at 1024x1024 (docs/STYLES.md).
-  p.push_back(numberParam("outline_taper", 0, 0, 1, "",
-                          "How much outline strokes thin toward their ends, as a lifted pencil"));
-  p.push_back(numberParam("outline_overshoot", 0, 0, 16, "px",
+  p.push_back(numberParam("outline_taper", 0.7, 0, 1, "",
+                          "How much outline strokes fade toward their ends, as a lifted pencil (within 8 px)"));
+  p.push_back(numberParam("outline_overshoot", 6, 0, 16, "px",
                           "How far outline strokes run on past where the outline ends, at a "
-                          "1080-pixel-high image (a quick hand's overshoot)"));
+                          "1080-pixel-high image (a quick hand's overshoot; at most 8 px)"));
   p.push_back(numberParam("crease_angle", 50, 1, 180, "deg",
                           "Normals turning by more than this draw a line"));
   p.push_back(numberParam("paper", 0.6, 0, 1, "", "How much the paper's grain shades the sheet"));

@@ -1,6 +1,5 @@
 // pencil: hatching with tonal art maps and sketchy outlines on paper; the thesis's F5 as the
 // pencil-thesis preset (shading thesis).
-#include <algorithm>
 #include <cmath>
 
 #include "outline_pass.hpp"
@@ -30,21 +29,21 @@ void renderPencil(StyleContext& c, const ParamSet& p) {
   EdgeSettings e;
   e.creaseDegrees = p.number("crease_angle");
   const double width = c.scaledPixels(p.number("outline_width"), 1.0);
-  // Strokes taper and run on past the outline's ends (the mask grows one pixel a pass).
-  // At most 16 passes: at 4096 rows a 16 px (at 1080) run-on would be 61 full-screen passes.
-  const int overshoot = std::min(
-      16, static_cast<int>(std::lround(c.scaledPixels(p.number("outline_overshoot"), 0.0))));
-  const bool ends = overshoot > 0 || p.number("outline_taper") > 0;
+  // Strokes fade toward the outline's ends and run on past them (both up to 16 px).
+  const double runOn = c.scaledPixels(p.number("outline_overshoot"), 0.0);
+  const double fade = p.number("outline_taper");
   const GLuint mask = detectEdges(c, g, e);
-  const GLuint edges = ends ? findLineEnds(c, mask, taperLength(width), overshoot) : mask;
-  const gl::ShaderSource lines("pencil_lines.frag", {{"PENCIL_STROKES", p.integer("outline_strokes")},
-                                                     {"PENCIL_DARK_STROKES", thesis ? 1 : 0},
-                                                     {"PENCIL_TAPER", ends ? 1 : 0}});
+  const GLuint edges =
+      runOn > 0 || fade > 0
+          ? findLineEnds(c, mask, {.taperLengthPx = taperLength(width), .fade = fade, .runOnPx = runOn})
+          : mask;
+  const gl::ShaderSource lines(
+      "pencil_lines.frag",
+      {{"PENCIL_STROKES", p.integer("outline_strokes")}, {"PENCIL_DARK_STROKES", thesis ? 1 : 0}});
   c.present(c.pass(lines, {{"uColor", g.color}, {"uEdges", edges}}, GL_RGBA8,
                    [&](const gl::Program& prog) {
                      c.bindProcedural(prog);
                      prog.set("uWidth", width);
-                     prog.set("uTaper", p.number("outline_taper"));
                      prog.set("uWobble", c.scaledPixels(p.number("outline_wobble"), 0.0));
                      setNumbers(prog, p,
                                 {{"uPressure", "outline_pressure"},
