@@ -3,10 +3,10 @@
 #include "http/error_response.hpp"
 #include "http/http_error.hpp"
 #include "http/multipart.hpp"
+#include "http/utf8.hpp"
 #include "json_response.hpp"
 #include "model_store.hpp"
 #include "upload_bundle.hpp"
-#include "http/utf8.hpp"
 
 namespace atelier::server {
 
@@ -50,27 +50,29 @@ Upload uploadOf(const http::Request& req, const UploadLimits& limits) {
     return name.size() > 4 && (name.ends_with(".zip") || name.ends_with(".ZIP"));
   };
   up.single = parts.size() == 1 && !isZip(parts[0].first);
-  std::size_t total = 0;
+  std::size_t total = 0;  // bytes of up.files: a zip may unpack only to what the limit leaves
   for (const auto& [name, bytes] : parts) {
     if (bytes.empty())
-      throw Error(ErrorCode::kInvalidArgument, "the uploaded file '" + http::printable(name) +
-                                                   "' is empty", "file");
+      throw Error(ErrorCode::kInvalidArgument,
+                  "the uploaded file '" + http::printable(name) + "' is empty", "file");
     if (!isZip(name)) {
       // A browser sends file names alone; the model's references are to names beside it.
       const std::string path = up.single ? name : uploadPath(name);
       if (!path.empty()) up.files.push_back({path, std::string(bytes)});
+      total += bytes.size();
       continue;
     }
     UploadLimits left = limits;
     left.maxBytes = limits.maxBytes - std::min(total, limits.maxBytes);
     left.maxFiles = limits.maxFiles - std::min(up.files.size(), limits.maxFiles);
-    for (UploadFile& f : unpackZip(bytes, left)) up.files.push_back(std::move(f));
-    for (const UploadFile& f : up.files) total += f.bytes.size();
+    for (UploadFile& f : unpackZip(bytes, left)) {
+      total += f.bytes.size();
+      up.files.push_back(std::move(f));
+    }
   }
   if (up.files.size() > limits.maxFiles)
     throw Error(ErrorCode::kLimitExceeded,
-                "the upload holds more than " + std::to_string(limits.maxFiles) + " files",
-                "file");
+                "the upload holds more than " + std::to_string(limits.maxFiles) + " files", "file");
   return up;
 }
 
