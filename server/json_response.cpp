@@ -1,7 +1,6 @@
 #include "json_response.hpp"
 
 #include "http/error_response.hpp"
-#include "http/utf8.hpp"
 
 namespace atelier::server {
 
@@ -29,14 +28,9 @@ int statusFor(ErrorCode code) {
 }
 
 http::Response errorResponseFor(const Error& e) {
-  http::Response r =
-      http::errorResponse(statusFor(e.code()), errorCodeName(e.code()), e.what(), e.field());
-  if (!e.detail().empty()) {  // for developers: the message alone says what is wrong
-    nlohmann::json body = nlohmann::json::parse(r.body);
-    body["error"]["detail"] = http::printable(e.detail(), 1000);
-    r.body = body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  }
-  return r;
+  // The detail (the importer's own words) is for developers: the message alone says what is wrong.
+  return http::errorResponse(statusFor(e.code()), errorCodeName(e.code()), e.what(), e.field(),
+                             e.detail());
 }
 
 }  // namespace atelier::server

@@ -8,9 +8,10 @@
 namespace atelier::http {
 
 Response errorResponse(int status, const std::string& code, const std::string& message,
-                       const std::string& field) {
+                       const std::string& field, const std::string& detail) {
   nlohmann::json err = {{"code", code}, {"message", printable(message, 1000)}};
   if (!field.empty()) err["field"] = printable(field);
+  if (!detail.empty()) err["detail"] = printable(detail, 1000);
   Response r;
   r.status = status;
   r.contentType = "application/json";
