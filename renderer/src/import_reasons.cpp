@@ -9,19 +9,21 @@ namespace atelier {
 
 namespace {
 
-bool has(std::string_view text, std::string_view needle) {
+// Where `needle` first occurs in `text`, ignoring ASCII case; npos when it does not.
+std::size_t findNoCase(std::string_view text, std::string_view needle) {
   const auto lower = [](char c) { return std::tolower(static_cast<unsigned char>(c)); };
-  return std::search(text.begin(), text.end(), needle.begin(), needle.end(),
-                     [&](char a, char b) { return lower(a) == lower(b); }) != text.end();
+  const auto at = std::search(text.begin(), text.end(), needle.begin(), needle.end(),
+                              [&](char a, char b) { return lower(a) == lower(b); });
+  return at == text.end() ? std::string_view::npos : static_cast<std::size_t>(at - text.begin());
+}
+
+bool has(std::string_view text, std::string_view needle) {
+  return findNoCase(text, needle) != std::string_view::npos;
 }
 
 // The file name quoted after `marker` ("could not open referenced file \"a.bin\""), or empty.
 std::string quotedAfter(const std::string& text, std::string_view marker) {
-  const auto lowered = [](std::string s) {
-    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-  };
-  const std::size_t at = lowered(text).find(lowered(std::string(marker)));
+  const std::size_t at = findNoCase(text, marker);
   if (at == std::string::npos) return {};
   const std::size_t open = text.find_first_of("\"'", at + marker.size());
   if (open == std::string::npos) return {};
