@@ -34,13 +34,17 @@ GLuint findLineEnds(StyleContext& c, GLuint edgeMask, const LineEndSettings& s) 
                 });
 }
 
-double taperLength(double widthPx) { return std::clamp(4.0 * widthPx, 4.0, 8.0); }
+double taperLength(double widthPx) {
+  return std::clamp(4.0 * widthPx, 4.0, 8.0);
+}
 
 GLuint drawLines(StyleContext& c, GLuint color, GLuint edgeMask, const LineSettings& l) {
   // Taps farther than this have zero weight (see outline.frag).
   const int reach = std::max(0, static_cast<int>(std::ceil(0.5 * l.widthPx - 0.5)));
   const bool taper = l.taper > 0;
-  if (taper) edgeMask = findLineEnds(c, edgeMask, {.taperLengthPx = taperLength(l.widthPx), .widthTaper = true});
+  if (taper)
+    edgeMask =
+        findLineEnds(c, edgeMask, {.taperLengthPx = taperLength(l.widthPx), .widthTaper = true});
   const gl::ShaderSource shader("outline.frag", {{"OUTLINE_REACH", reach},
                                                  {"OUTLINE_DARKER", l.darkerShade ? 1 : 0},
                                                  {"OUTLINE_TAPER", taper ? 1 : 0}});

@@ -6,14 +6,26 @@
 
 namespace atelier {
 
+std::shared_ptr<Scene> makeMeshScene(const std::string& name, Mesh mesh, const Material& material,
+                                     const Bounds& bounds) {
+  auto scene = std::make_shared<Scene>();
+  scene->id = newSceneId();
+  scene->source = "generated:" + name;
+  scene->stats.format = "generated";
+  scene->stats.meshes = scene->stats.instances = 1;
+  scene->stats.triangles = mesh.indices.size() / 3;
+  scene->meshes.push_back(std::move(mesh));
+  scene->instances.push_back({0, glm::dmat4(1.0)});
+  scene->materials.push_back(material);
+  scene->bounds = bounds;
+  return scene;
+}
+
 std::shared_ptr<const Scene> makeSphereScene(int rings, int segments, const Material& material) {
   if (rings < 2 || segments < 3 || rings > 4096 || segments > 8192)
     throw Error(ErrorCode::kInvalidArgument,
                 "a sphere needs 2-4096 rings and 3-8192 segments, got " + std::to_string(rings) +
                     " and " + std::to_string(segments));
-  auto scene = std::make_shared<Scene>();
-  scene->id = newSceneId();
-  scene->source = "generated:sphere";
   Mesh mesh;
   for (int r = 0; r <= rings; ++r)
     for (int s = 0; s <= segments; ++s) {  // the seam column is doubled for its own uv
@@ -33,14 +45,8 @@ std::shared_ptr<const Scene> makeSphereScene(int rings, int segments, const Mate
       if (r < rings - 1)
         mesh.indices.insert(mesh.indices.end(), {at(r, s), at(r + 1, s + 1), at(r + 1, s)});
     }
-  scene->stats.format = "generated";
-  scene->stats.meshes = scene->stats.instances = 1;
-  scene->stats.triangles = mesh.indices.size() / 3;
-  scene->meshes.push_back(std::move(mesh));
-  scene->instances.push_back({0, glm::dmat4(1.0)});
-  scene->materials.push_back(material);
-  scene->bounds = {glm::dvec3(-1.0), glm::dvec3(1.0), glm::dvec3(0.0), 1.0};
-  return scene;
+  return makeMeshScene("sphere", std::move(mesh), material,
+                       {glm::dvec3(-1.0), glm::dvec3(1.0), glm::dvec3(0.0), 1.0});
 }
 
 }  // namespace atelier

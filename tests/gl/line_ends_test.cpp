@@ -8,7 +8,6 @@
 #include "atelier/scene.hpp"
 #include "gl_test_environment.hpp"
 #include "image_compare.hpp"
-#include "scene_ids.hpp"
 #include "test_paths.hpp"
 
 namespace atelier::test {
@@ -21,9 +20,6 @@ constexpr int kWidth = 480, kHeight = 360;
 // 90 degrees at the left and flat at the right: past about x = 0.07 the fold is under
 // pencil's 50 degree crease angle, so the crease line ends there.
 std::shared_ptr<const Scene> fadingRidge() {
-  auto scene = std::make_shared<Scene>();
-  scene->id = newSceneId();
-  scene->source = "generated:fading-ridge";
   Mesh mesh;
   const int columns = 128;
   for (int side = 0; side < 2; ++side) {
@@ -46,35 +42,46 @@ std::shared_ptr<const Scene> fadingRidge() {
         mesh.indices.insert(mesh.indices.end(), {a, d, b, a, c, d});
     }
   }
-  scene->stats.format = "generated";
-  scene->stats.meshes = scene->stats.instances = 1;
-  scene->stats.triangles = mesh.indices.size() / 3;
-  scene->meshes.push_back(std::move(mesh));
-  scene->instances.push_back({0, glm::dmat4(1.0)});
   Material grey;
   grey.specularColor = glm::vec3(0.0f);
-  scene->materials.push_back(grey);
-  scene->bounds = {glm::dvec3(-1, 0, -0.5), glm::dvec3(1, 0.5, 0.5), glm::dvec3(0, 0.25, 0),
-                   std::sqrt(1.0 + 0.0625 + 0.25)};
-  return scene;
+  return makeMeshScene("fading-ridge", std::move(mesh), grey,
+                       {glm::dvec3(-1, 0, -0.5), glm::dvec3(1, 0.5, 0.5), glm::dvec3(0, 0.25, 0),
+                        std::sqrt(1.0 + 0.0625 + 0.25)});
 }
 
-// Lines only: one straight stroke, no hatching (lit all over: paper everywhere), no grain.
-Image lines(double overshoot, double taper, const std::string& name) {
+// The roof seen from above and in front, the crease across the middle, lit all over.
+RenderJob ridgeJob(const std::string& style) {
   RenderJob j;
-  j.style = "pencil";
+  j.style = style;
   j.width = kWidth;
   j.height = kHeight;
   j.camera.azimuth = 0;
   j.camera.elevation = 70;
   j.light.ambient = 1.0;
-  j.params = {{"outline_strokes", 1.0}, {"outline_wobble", 0.0}, {"outline_pressure", 1.0},
-              {"outline_width", 6.0},   {"paper_light", 0.3},    {"paper", 0.0},
-              {"grain", 0.0},           {"outline_overshoot", overshoot},
-              {"outline_taper", taper}};
-  Image img = sharedRenderer().render(*fadingRidge(), j).image;
+  return j;
+}
+
+// The render of `job`, kept to be looked at: build/test-output/line_ends/NAME.png.
+Image kept(const RenderJob& job, const std::string& name) {
+  Image img = sharedRenderer().render(*fadingRidge(), job).image;
   writePng(img, outputDir("line_ends") / (name + ".png"));
   return img;
+}
+
+// Pencil's lines only: one straight stroke, no hatching (lit all over: paper everywhere), no
+// grain.
+Image lines(double overshoot, double taper, const std::string& name) {
+  RenderJob j = ridgeJob("pencil");
+  j.params = {{"outline_strokes", 1.0},
+              {"outline_wobble", 0.0},
+              {"outline_pressure", 1.0},
+              {"outline_width", 6.0},
+              {"paper_light", 0.3},
+              {"paper", 0.0},
+              {"grain", 0.0},
+              {"outline_overshoot", overshoot},
+              {"outline_taper", taper}};
+  return kept(j, name);
 }
 
 double lum(const Image& img, int x, int y) {
@@ -99,6 +106,12 @@ std::vector<double> creaseInk(const Image& img) {
 
 // The last column (from the left) whose band holds visible ink (a sixth of the line's ~370
 // per column in full), before the roof's right outline (the last 60 columns).
+double inkBetween(const std::vector<double>& columns, int from, int to) {
+  double sum = 0;
+  for (int x = from; x < to; ++x) sum += columns[x];
+  return sum;
+}
+
 int lineEnd(const std::vector<double>& columns) {
   int end = -1;
   for (int x = 60; x < kWidth - 60; ++x)
@@ -115,17 +128,13 @@ TEST(LineEnds, PencilStrokesRunOnPastTheEndOfACrease) {
   EXPECT_GE(overEnd - plainEnd, 3) << "the stroke does not run on past the crease's end";
   EXPECT_LE(overEnd - plainEnd, 9) << "it runs on farther than asked (5 px)";
   // Elsewhere the line is as it was: the run-on adds ink only near the end.
-  double before = 0, after = 0;
-  for (int x = 80; x < plainEnd - 20; ++x) {
-    before += plain[x];
-    after += over[x];
-  }
-  EXPECT_NEAR(after / before, 1.0, 0.05);
+  EXPECT_NEAR(inkBetween(over, 80, plainEnd - 20) / inkBetween(plain, 80, plainEnd - 20), 1.0,
+              0.05);
 }
 
 TEST(LineEnds, ALongRunOnOnALargeImageStaysWithinTheFramesPassTextures) {
-  // 16 px at 1080 rows is 17 one-pixel passes at 1152 (capped at 16): each hands its input
-  // back, so the frame holds two textures for them, not one each (it used to fail here).
+  // The longest run-on on a large image: a frame has at most 8 pass textures (a first version
+  // used one per pixel of run-on and failed here).
   RenderJob j;
   j.style = "pencil";
   j.width = 1536;
@@ -141,53 +150,37 @@ TEST(LineEnds, PencilStrokesThinTowardTheirEnds) {
   ASSERT_GT(end, kWidth / 4);
   // Ink of the last 6 columns against 6 columns well back along the line (the taper starts four
   // widths, ~8 px here, from the end).
-  const auto sum = [](const std::vector<double>& c, int from, int to) {
-    double s = 0;
-    for (int x = from; x < to; ++x) s += c[x];
-    return s;
-  };
-  const double fullTip = sum(full, end - 6, end), fullBody = sum(full, end - 46, end - 40);
-  const double taperTip = sum(tapered, end - 6, end), taperBody = sum(tapered, end - 46, end - 40);
+  const double fullTip = inkBetween(full, end - 6, end);
+  const double fullBody = inkBetween(full, end - 46, end - 40);
+  const double taperTip = inkBetween(tapered, end - 6, end);
+  const double taperBody = inkBetween(tapered, end - 46, end - 40);
   EXPECT_NEAR(taperBody / fullBody, 1.0, 0.1) << "the taper thinned the line far from its end";
   EXPECT_LT(taperTip / taperBody, 0.8 * fullTip / fullBody) << "the tip is not thinner";
 }
 
-}  // namespace
-}  // namespace atelier::test
-
-namespace atelier::test {
-namespace {
-
 TEST(LineEnds, CelLinesTaperWhenAsked) {
   const auto render = [](double taper, const std::string& name) {
-    RenderJob j;
-    j.style = "cel";
-    j.width = kWidth;
-    j.height = kHeight;
-    j.camera.azimuth = 0;
-    j.camera.elevation = 70;
-    j.light.ambient = 1.0;
+    RenderJob j = ridgeJob("cel");
     // Flat white (one band, no highlight or rim): only the lines are ink.
-    j.params = {{"bands", std::vector<double>{1.0}}, {"band_edges", std::vector<double>{}},
-                {"specular", std::string("none")},   {"rim", 0.0},
-                {"line_mode", std::string("color")}, {"line_width", 6.0},
-                {"crease_angle", 50.0},              {"line_crease_weight", 1.0},
+    j.params = {{"bands", std::vector<double>{1.0}},
+                {"band_edges", std::vector<double>{}},
+                {"specular", std::string("none")},
+                {"rim", 0.0},
+                {"line_mode", std::string("color")},
+                {"line_width", 6.0},
+                {"crease_angle", 50.0},
+                {"line_crease_weight", 1.0},
                 {"line_taper", taper}};
-    Image img = sharedRenderer().render(*fadingRidge(), j).image;
-    writePng(img, outputDir("line_ends") / (name + ".png"));
-    return creaseInk(img);
+    return creaseInk(kept(j, name));
   };
   const auto full = render(0, "cel-full"), tapered = render(1, "cel-tapered");
   const int end = lineEnd(full);
   ASSERT_GT(end, kWidth / 4);
   ASSERT_LT(end, kWidth - 100);
-  const auto sum = [](const std::vector<double>& c, int from, int to) {
-    double s = 0;
-    for (int x = from; x < to; ++x) s += c[x];
-    return s;
-  };
-  EXPECT_NEAR(sum(tapered, end - 46, end - 40) / sum(full, end - 46, end - 40), 1.0, 0.1);
-  EXPECT_LT(sum(tapered, end - 6, end), 0.8 * sum(full, end - 6, end)) << "the tip is not thinner";
+  EXPECT_NEAR(inkBetween(tapered, end - 46, end - 40) / inkBetween(full, end - 46, end - 40), 1.0,
+              0.1);
+  EXPECT_LT(inkBetween(tapered, end - 6, end), 0.8 * inkBetween(full, end - 6, end))
+      << "the tip is not thinner";
 }
 
 }  // namespace

@@ -12,7 +12,6 @@
 #include "atelier/scene.hpp"
 #include "gl_test_environment.hpp"
 #include "image_compare.hpp"
-#include "scene_ids.hpp"
 #include "test_paths.hpp"
 
 namespace atelier::test {
@@ -28,9 +27,6 @@ std::shared_ptr<const Scene> greySphere() {
 
 // An open cylinder of radius 0.5 and length 2 along `axis` (x or y), smooth normals.
 std::shared_ptr<const Scene> cylinder(char axis) {
-  auto scene = std::make_shared<Scene>();
-  scene->id = newSceneId();
-  scene->source = "generated:cylinder";
   Mesh mesh;
   const int segments = 256, rows = 32;
   for (int r = 0; r <= rows; ++r)
@@ -52,17 +48,11 @@ std::shared_ptr<const Scene> cylinder(char axis) {
       mesh.indices.insert(mesh.indices.end(), {at(r, s), at(r + 1, s), at(r + 1, s + 1), at(r, s),
                                                at(r + 1, s + 1), at(r, s + 1)});
     }
-  scene->stats.format = "generated";
-  scene->stats.meshes = scene->stats.instances = 1;
-  scene->stats.triangles = mesh.indices.size() / 3;
-  scene->meshes.push_back(std::move(mesh));
-  scene->instances.push_back({0, glm::dmat4(1.0)});
   Material grey;
   grey.specularColor = glm::vec3(0.0f);
-  scene->materials.push_back(grey);
   const glm::dvec3 half = axis == 'x' ? glm::dvec3(1.0, 0.5, 0.5) : glm::dvec3(0.5, 1.0, 0.5);
-  scene->bounds = {-half, half, glm::dvec3(0.0), std::sqrt(1.25)};
-  return scene;
+  return makeMeshScene("cylinder", std::move(mesh), grey,
+                       {-half, half, glm::dvec3(0.0), std::sqrt(1.25)});
 }
 
 RenderJob job(const std::string& style, bool transparent = false) {

@@ -113,6 +113,12 @@ bool isModelFile(const std::filesystem::path& file);
 std::shared_ptr<const Scene> loadScene(const std::filesystem::path& file,
                                        const ImportOptions& options = {});
 
+// A scene of one mesh drawn once, in `material`, with the given bounds (exact, so generated
+// shapes frame as their maths says): what makeSphereScene and the tests' generated shapes share.
+// `name` becomes the source "generated:NAME".
+std::shared_ptr<Scene> makeMeshScene(const std::string& name, Mesh mesh, const Material& material,
+                                     const Bounds& bounds);
+
 // A UV sphere of radius 1 at the origin, 2 x (rings - 1) x segments triangles, in `material`:
 // a model without a file (the server's warm-up, benchmarks,
 // tests). Throws Error(kInvalidArgument) outside 2-4096 rings or 3-8192 segments.

@@ -38,8 +38,9 @@ StyleInfo pencilStyleInfo() {
   p.push_back(numberParam("outline_pressure", 0.55, 0, 1, "", "Darkness of one outline stroke"));
   p.push_back(numberParam("outline_width", 2.0, 0.5, 12, "px",
                           "Outline stroke width at a 1080-pixel-high image"));
-  p.push_back(numberParam("outline_taper", 0.7, 0, 1, "",
-                          "How much outline strokes fade toward their ends, as a lifted pencil (within 8 px)"));
+  p.push_back(numberParam(
+      "outline_taper", 0.7, 0, 1, "",
+      "How much outline strokes fade toward their ends, as a lifted pencil (within 8 px)"));
   p.push_back(numberParam("outline_overshoot", 6, 0, 16, "px",
                           "How far outline strokes run on past where the outline ends, at a "
                           "1080-pixel-high image (a quick hand's overshoot; at most 8 px)"));
@@ -48,9 +49,9 @@ StyleInfo pencilStyleInfo() {
   p.push_back(numberParam("paper", 0.6, 0, 1, "", "How much the paper's grain shades the sheet"));
   groupParams(p, "Tone", {"shading", "paper_light", "cross_from", "contrast"}, {"darkest"});
   groupParams(p, "Strokes", {"stroke_space", "stroke_scale"}, {"stroke_angle"});
-  groupParams(p, "Outlines", {"outline_strokes", "outline_width"},
-              {"outline_wobble", "outline_pressure", "outline_taper", "outline_overshoot",
-               "crease_angle"});
+  groupParams(
+      p, "Outlines", {"outline_strokes", "outline_width"},
+      {"outline_wobble", "outline_pressure", "outline_taper", "outline_overshoot", "crease_angle"});
   groupParams(p, "Paper", {"paper", "grain"}, {"tint"});
   return info;
 }

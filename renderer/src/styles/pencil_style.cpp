@@ -35,7 +35,8 @@ void renderPencil(StyleContext& c, const ParamSet& p) {
   const GLuint mask = detectEdges(c, g, e);
   const GLuint edges =
       runOn > 0 || fade > 0
-          ? findLineEnds(c, mask, {.taperLengthPx = taperLength(width), .fade = fade, .runOnPx = runOn})
+          ? findLineEnds(c, mask,
+                         {.taperLengthPx = taperLength(width), .fade = fade, .runOnPx = runOn})
           : mask;
   const gl::ShaderSource lines(
       "pencil_lines.frag",
