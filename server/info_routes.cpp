@@ -47,12 +47,9 @@ nlohmann::json frameMemoryJson(const FrameMemory& m) {
 
 // What a request may ask for, as this server enforces it (clients show these, not their own).
 nlohmann::json limitsJson(const ServerOptions& o) {
-  return {{"max_side", o.maxSide},
-          {"max_pixels", o.maxPixels},
-          {"max_samples", o.maxSamples},
-          {"max_turntable_pixels", o.maxTurntablePixels},
-          {"uploads", o.allowUpload},
-          {"max_upload_mb", o.maxUploadMb}};
+  return {{"max_side", o.maxSide},       {"max_pixels", o.maxPixels},
+          {"max_samples", o.maxSamples}, {"max_turntable_pixels", o.maxTurntablePixels},
+          {"uploads", o.allowUpload},    {"max_upload_mb", o.maxUploadMb}};
 }
 
 }  // namespace

@@ -62,7 +62,8 @@ class ModelStore {
   // of one path, the import's errors, and Error(kNoSpace / kIo) when it cannot be written.
   ModelRef storeBundle(std::vector<UploadFile> files, std::size_t main);
 
-  // {id, name, format, bytes, triangles, meshes, materials, bounds, textures found/missing} (imports).
+  // {id, name, format, bytes, triangles, meshes, materials, bounds, textures found/missing}
+  // (imports).
   nlohmann::json describe(const ModelRef& ref);
 
   std::size_t loaded() const { return cache_.size(); }

@@ -17,7 +17,9 @@ namespace {
   throw Error(ErrorCode::kInvalidArgument, why, "file");
 }
 
-std::string named(std::string_view name) { return "'" + http::printable(name, 120) + "'"; }
+std::string named(std::string_view name) {
+  return "'" + http::printable(name, 120) + "'";
+}
 
 }  // namespace
 
@@ -73,8 +75,7 @@ std::vector<UploadFile> unpackZip(std::string_view zip, const UploadLimits& limi
     if (path.empty()) continue;
     if (files.size() >= limits.maxFiles)
       throw Error(ErrorCode::kLimitExceeded,
-                  "the .zip holds more than " + std::to_string(limits.maxFiles) + " files",
-                  "file");
+                  "the .zip holds more than " + std::to_string(limits.maxFiles) + " files", "file");
     UploadFile file{path, {}};
     char block[64 * 1024];
     for (;;) {

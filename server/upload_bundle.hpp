@@ -10,7 +10,7 @@
 namespace atelier::server {
 
 struct UploadFile {
-  std::string path;   // relative, '/'-separated, checked by uploadPath
+  std::string path;  // relative, '/'-separated, checked by uploadPath
   std::string bytes;
 };
 

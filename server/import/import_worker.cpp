@@ -38,7 +38,8 @@ constexpr std::size_t kMaxBlob = std::size_t{8} << 30;
     import::writeFrame(out, 'E',
                        json{{"code", static_cast<int>(e.code())},
                             {"message", e.what()},
-                            {"detail", e.detail()}}
+                            { "detail",
+                              e.detail() }}
                            .dump(-1, ' ', false, json::error_handler_t::replace));
   } catch (const std::bad_alloc&) {
     import::writeFrame(out, 'E',

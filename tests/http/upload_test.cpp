@@ -65,8 +65,9 @@ ServerProcess* Uploads::server_ = nullptr;
 
 TEST_F(Uploads, AGltfWithItsBinAndTextureAsFilesOrAsAZipIsOneModel) {
   auto c = client();
-  auto files = c.Post("/api/v1/models",
-                      filesOf(kBox, {"BoxTextured.gltf", "BoxTextured0.bin", "CesiumLogoFlat.png"}));
+  auto files =
+      c.Post("/api/v1/models",
+             filesOf(kBox, {"BoxTextured.gltf", "BoxTextured0.bin", "CesiumLogoFlat.png"}));
   ASSERT_TRUE(files);
   ASSERT_EQ(files->status, 201) << files->body;
   const json model = json::parse(files->body);
@@ -77,8 +78,7 @@ TEST_F(Uploads, AGltfWithItsBinAndTextureAsFilesOrAsAZipIsOneModel) {
                                    {"box/BoxTextured0.bin", read(kBox / "BoxTextured0.bin")},
                                    {"box/CesiumLogoFlat.png", read(kBox / "CesiumLogoFlat.png")},
                                    {"__MACOSX/box/._BoxTextured.gltf", "resource fork"}});
-  auto zipped =
-      c.Post("/api/v1/models", {{"file", zip, "BoxTextured.zip", "application/zip"}});
+  auto zipped = c.Post("/api/v1/models", {{"file", zip, "BoxTextured.zip", "application/zip"}});
   ASSERT_TRUE(zipped);
   ASSERT_EQ(zipped->status, 201) << zipped->body;
   const json fromZip = json::parse(zipped->body);
@@ -132,8 +132,9 @@ TEST_F(Uploads, ErrorsSayWhatIsWrongWithoutPathsOrImporterInternals) {
   auto empty = c.Post("/api/v1/models?filename=empty.obj", std::string("# nothing\n"), "model/obj");
   ASSERT_TRUE(empty);
   EXPECT_EQ(empty->status, 422);
-  EXPECT_NE(json::parse(empty->body)["error"]["message"].get<std::string>().find("empty or cut short"),
-            std::string::npos)
+  EXPECT_NE(
+      json::parse(empty->body)["error"]["message"].get<std::string>().find("empty or cut short"),
+      std::string::npos)
       << empty->body;
 
   auto two = c.Post("/api/v1/models", filesOf(kObj, {"spider.obj", "box.obj"}));
@@ -148,14 +149,14 @@ TEST_F(Uploads, ErrorsSayWhatIsWrongWithoutPathsOrImporterInternals) {
   EXPECT_EQ(chosen->status, 201) << chosen->body;
   EXPECT_EQ(json::parse(chosen->body)["name"], "box.obj");
 
-  auto slip = c.Post("/api/v1/models",
-                     {{"file", makeZip({{"../../outside.obj", read(kObj / "box.obj")}}), "evil.zip",
-                       "application/zip"}});
+  auto slip =
+      c.Post("/api/v1/models", {{"file", makeZip({{"../../outside.obj", read(kObj / "box.obj")}}),
+                                 "evil.zip", "application/zip"}});
   ASSERT_TRUE(slip);
   EXPECT_EQ(slip->status, 400) << slip->body;
   EXPECT_FALSE(fs::exists(data_->parent_path() / "outside.obj"));
-  auto damaged = c.Post("/api/v1/models", {{"file", std::string("PK\x03\x04junk", 8), "a.zip",
-                                            "application/zip"}});
+  auto damaged = c.Post("/api/v1/models",
+                        {{"file", std::string("PK\x03\x04junk", 8), "a.zip", "application/zip"}});
   ASSERT_TRUE(damaged);
   EXPECT_EQ(damaged->status, 400);
   EXPECT_EQ(temporaries(), 0u) << "a refused upload left files behind";

@@ -43,8 +43,7 @@ TEST(UploadPath, RefusesPathsThatLeaveTheFolderOrCannotBeFiles) {
       EXPECT_EQ(e.field(), "file");
     }
   }
-  EXPECT_EQ(codeOf([] { s::uploadPath(std::string("bad\xff.obj")); }),
-            ErrorCode::kInvalidArgument);
+  EXPECT_EQ(codeOf([] { s::uploadPath(std::string("bad\xff.obj")); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(codeOf([] { s::uploadPath(std::string(300, 'a') + ".obj"); }),
             ErrorCode::kInvalidArgument);
 }
@@ -63,7 +62,9 @@ TEST(UnpackZip, GivesTheFilesWithTheirPaths) {
 }
 
 TEST(UnpackZip, RefusesSlipsBombsAndDamage) {
-  EXPECT_EQ(codeOf([] { s::unpackZip(makeZip({{"../../evil.obj", "v 0 0 0"}}), {}); }),
+  EXPECT_EQ(codeOf([] {
+              s::unpackZip(makeZip({{"../../evil.obj", "v 0 0 0"}}), {});
+            }),
             ErrorCode::kInvalidArgument);
   // 8 MiB of zeros deflate to a few KiB: stopped at the limit while inflating.
   const std::string bomb = makeZip({{"zeros.bin", std::string(8u << 20, '\0')}});
@@ -74,8 +75,7 @@ TEST(UnpackZip, RefusesSlipsBombsAndDamage) {
   for (int i = 0; i < 12; ++i) many.emplace_back("f" + std::to_string(i) + ".png", "x");
   EXPECT_EQ(codeOf([&] { s::unpackZip(makeZip(many), {.maxFiles = 10, .maxBytes = 1u << 20}); }),
             ErrorCode::kLimitExceeded);
-  EXPECT_EQ(codeOf([] { s::unpackZip("PK\x03\x04 not really", {}); }),
-            ErrorCode::kInvalidArgument);
+  EXPECT_EQ(codeOf([] { s::unpackZip("PK\x03\x04 not really", {}); }), ErrorCode::kInvalidArgument);
   std::string cut = makeZip({{"a.obj", std::string(50000, 'v')}});
   cut.resize(cut.size() / 2);
   EXPECT_EQ(codeOf([&] { s::unpackZip(cut, {}); }), ErrorCode::kInvalidArgument);
@@ -95,6 +95,8 @@ TEST(MainModel, IsTheOneModelFileOrTheNamedOne) {
   EXPECT_EQ(s::mainModelIndex(two, "b.obj"), 1u);
   EXPECT_EQ(s::mainModelIndex(two, "b/b.obj"), 1u);
   EXPECT_EQ(codeOf([&] { s::mainModelIndex(two, "c.obj"); }), ErrorCode::kInvalidArgument);
-  EXPECT_EQ(codeOf([] { s::mainModelIndex({{"notes.txt", "x"}}, ""); }),
+  EXPECT_EQ(codeOf([] {
+              s::mainModelIndex({{"notes.txt", "x"}}, "");
+            }),
             ErrorCode::kInvalidArgument);
 }

@@ -158,7 +158,8 @@ TEST(ImportFailureReason, SaysWhatIsWrongInPeoplesWords) {
             "it needs the file 'Box0.bin', which is not beside it (upload the files together, "
             "or as one .zip)")
       << "the file's name without any folder";
-  EXPECT_EQ(importFailureReason("File /srv/x/empty.ply is empty."), "the file is empty or cut short");
+  EXPECT_EQ(importFailureReason("File /srv/x/empty.ply is empty."),
+            "the file is empty or cut short");
   EXPECT_EQ(importFailureReason("OBJ-file is too small."), "the file is empty or cut short");
   EXPECT_EQ(importFailureReason("Validation failed: aiScene::mNumMeshes is 0"),
             "it contains no meshes: there is nothing to draw");
