@@ -18,6 +18,7 @@ add_library(atelier_core STATIC
   src/texture_paths.cpp
   src/texture_decode.cpp
   src/scene_import.cpp
+  src/confined_io.cpp
   src/import_reasons.cpp
   src/material_libraries.cpp
   src/sphere_scene.cpp

@@ -13,11 +13,11 @@ namespace atelier::server {
 namespace {
 
 // The upload's files: multipart "file" fields (one or several), or the raw body (any content
-// type) with ?filename=. Files named *.zip are unpacked in their place.
+// type) with ?filename=. Files named *.zip are unpacked in their place. Every name a client
+// sent, whatever the form, goes through uploadPath before anything else sees it.
 struct Upload {
   std::vector<UploadFile> files;
-  bool single = false;  // one plain file: stored as before, named by its content alone
-  std::string main;     // ?main= or a "main" field: which model to render
+  std::string main;  // ?main= or a "main" field: which model to render
 };
 
 Upload uploadOf(const http::Request& req, const UploadLimits& limits) {
@@ -49,15 +49,13 @@ Upload uploadOf(const http::Request& req, const UploadLimits& limits) {
   const auto isZip = [](const std::string& name) {
     return name.size() > 4 && (name.ends_with(".zip") || name.ends_with(".ZIP"));
   };
-  up.single = parts.size() == 1 && !isZip(parts[0].first);
   std::size_t total = 0;  // bytes of up.files: a zip may unpack only to what the limit leaves
   for (const auto& [name, bytes] : parts) {
     if (bytes.empty())
       throw Error(ErrorCode::kInvalidArgument,
                   "the uploaded file '" + http::printable(name) + "' is empty", "file");
     if (!isZip(name)) {
-      // A browser sends file names alone; the model's references are to names beside it.
-      const std::string path = up.single ? name : uploadPath(name);
+      const std::string path = uploadPath(name);
       if (!path.empty()) up.files.push_back({path, std::string(bytes)});
       total += bytes.size();
       continue;
@@ -108,10 +106,8 @@ void addModelRoutes(http::Router& router, ApiContext& api) {
               403, "uploads_disabled", "uploads are off (start the server with --allow-upload)"));
         const UploadLimits limits{.maxFiles = 256, .maxBytes = api.options.maxUploadMb << 20};
         Upload up = uploadOf(req, limits);
-        const ModelRef ref =
-            up.single && up.main.empty()
-                ? api.models.storeUpload(up.files[0].path, up.files[0].bytes)
-                : api.models.storeBundle(up.files, mainModelIndex(up.files, up.main));
+        const std::size_t main = mainModelIndex(up.files, up.main);
+        const ModelRef ref = api.models.storeBundle(std::move(up.files), main);
         respond(jsonResponse(api.models.describe(ref), 201));
       },
       // Without uploads the body is refused unread (403 comes from the handler for small ones).

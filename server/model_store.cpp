@@ -1,10 +1,12 @@
 #include "model_store.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <set>
 
 #include <cerrno>
 #include <cstring>
@@ -50,15 +52,6 @@ std::string versionOf(const fs::path& file) {
   const auto size = fs::file_size(file, ec);
   const auto time = fs::last_write_time(file, ec).time_since_epoch().count();
   return std::to_string(size) + "-" + std::to_string(time);
-}
-
-std::string sanitise(const std::string& name) {
-  std::string base = fs::path(name).filename().string(), out;
-  for (char c : base)
-    out +=
-        (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_') ? c : '_';
-  if (out.empty() || out[0] == '.') out = "model" + out;
-  return out.substr(0, 100);
 }
 
 // Writes all of `bytes` to `fd`: 0, or the errno that stopped it.
@@ -112,7 +105,8 @@ std::vector<ModelRef> ModelStore::list() const {
       if (!inside(root, fs::canonical(it->path(), real)) || real)
         continue;  // symlinks out are not served
       const fs::path rel = it->path().lexically_relative(root);
-      out.push_back({prefix + rel.generic_string(), it->path(), versionOf(it->path())});
+      out.push_back({prefix + rel.generic_string(), it->path(), versionOf(it->path()),
+                     prefix.empty() ? fs::path() : root / *rel.begin()});
     }
   };
   scan(modelsDir_, "");
@@ -131,13 +125,14 @@ ModelRef ModelStore::resolve(const std::string& id) const {
     if (part.empty() || part.string()[0] == '.') notFound(id);  // "..", ".", hidden files
   fs::path root = modelsDir_;
   if (id.rfind("uploads/", 0) == 0 && !uploadsDir_.empty()) {
-    root = uploadsDir_;
     rel = fs::path(id.substr(8));
+    root = uploadsDir_ / *rel.begin();  // the bundle's own folder
+    rel = rel.lexically_relative(*rel.begin());
   }
   std::error_code ec;
   const fs::path real = fs::canonical(root / rel, ec);
   if (ec || !inside(root, real) || !fs::is_regular_file(real, ec)) notFound(id);
-  return {id, real, versionOf(real)};
+  return {id, real, versionOf(real), root == modelsDir_ ? fs::path() : root};
 }
 
 std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* importMs,
@@ -161,8 +156,9 @@ std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* impo
     try {
       ImportOptions options = options_;
       options.displayName = displayName(ref.id);  // never the server's path
-      // In a sandbox that may read only the model's own directory tree.
-      auto scene = importer_ ? importer_->import(ref.file, ref.file.parent_path(), options)
+      // An upload's own bundle folder, or a first-party model's folder: never one a client named.
+      options.readRoot = ref.root.empty() ? ref.file.parent_path() : ref.root;
+      auto scene = importer_ ? importer_->import(ref.file, options.readRoot, options)
                              : loadScene(ref.file, options);
       cache_.put(key, scene, scene->bytes());
       pending->scene = scene;
@@ -193,86 +189,82 @@ std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* impo
   return pending->scene;
 }
 
-ModelRef ModelStore::storeUpload(const std::string& filename, const std::string& bytes) {
-  if (uploadsDir_.empty()) throw Error(ErrorCode::kInternal, "uploads are not configured");
-  const std::string name = sanitise(filename);
-  if (!isModelFile(name))
-    throw Error(ErrorCode::kInvalidArgument,
-                "'" + name + "' is not a model format Assimp reads (by its extension)", "file");
-  const std::string hash = sha256Hex(bytes).substr(0, 32);
-  const std::string id = "uploads/" + hash + "/" + name;
-  const fs::path dir = uploadsDir_ / hash;
-  const fs::path file = dir / name;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) storeFailed(ec.value());
-  if (fs::exists(file, ec)) {  // published before: validated then, never replaced
-    ModelRef ref{id, file, versionOf(file)};
-    scene(ref);
-    return ref;
-  }
-  // A temporary name of our own (concurrent uploads of the same bytes each write theirs),
-  // ending in the model's name so that the importer picks the same format.
-  std::string tmpl = (dir / (".tmp-XXXXXX-" + name)).string();
-  const int suffix = static_cast<int>(name.size() + 1);
-  const int fd = mkstemps(tmpl.data(), suffix);
-  if (fd < 0) storeFailed(errno);
-  const fs::path tmp = tmpl;
-  const auto discard = [&] {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);  // only our own file
-  };
-  if (const int err = writeAll(fd, bytes)) {
-    ::close(fd);
-    discard();
-    storeFailed(err);
-  }
-  if (::close(fd) != 0) {
-    const int err = errno;
-    discard();
-    storeFailed(err);
-  }
-  try {
-    scene({id, tmp, versionOf(tmp)});  // validates: a file that does not import is refused
-  } catch (...) {
-    discard();
-    throw;
-  }
-  // Publish atomically and without replacing: link() fails with EEXIST when a concurrent
-  // upload of the same bytes published first, and that file is as good as ours.
-  if (::link(tmp.c_str(), file.c_str()) != 0 && errno != EEXIST) {
-    const int err = errno;
-    discard();
-    storeFailed(err);
-  }
-  discard();
-  return {id, file, versionOf(file)};
-}
+namespace {
 
-ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main) {
-  if (uploadsDir_.empty()) throw Error(ErrorCode::kInternal, "uploads are not configured");
-  const std::string mainPath = files.at(main).path;
-  std::sort(files.begin(), files.end(),
-            [](const UploadFile& a, const UploadFile& b) { return a.path < b.path; });
-  // The id is the hash of every path and content, so the same bundle is stored once.
-  std::string identity = "bundle";
+// Refuses two files of one path, and a file whose path is another's folder ("a" and "a/m.obj"),
+// naming them; `files` is sorted by path.
+void checkPathsDistinct(const std::vector<UploadFile>& files) {
+  std::set<std::string> folders;
+  for (const UploadFile& f : files)
+    for (std::size_t slash = f.path.find('/'); slash != std::string::npos;
+         slash = f.path.find('/', slash + 1))
+      folders.insert(f.path.substr(0, slash));
   for (std::size_t i = 0; i < files.size(); ++i) {
     if (i && files[i].path == files[i - 1].path)
       throw Error(ErrorCode::kInvalidArgument,
                   "two uploaded files are both named '" + files[i].path + "'", "file");
-    identity += '\0' + files[i].path + '\0' + sha256Hex(files[i].bytes);
+    if (folders.count(files[i].path))
+      throw Error(ErrorCode::kInvalidArgument,
+                  "the upload holds a file '" + files[i].path +
+                      "' and a folder of the same name: rename one",
+                  "file");
   }
+}
+
+// Writes `bytes` as `path` (already checked by uploadPath) below the open folder `root`,
+// creating its folders. Every step is relative to a descriptor of ours, without following
+// symlinks, so nothing is created outside `root` whatever the path says. 0 or an errno.
+int writeBelow(int root, const std::string& path, std::string_view bytes) {
+  int dir = ::dup(root);
+  if (dir < 0) return errno;
+  std::size_t start = 0;
+  for (std::size_t slash; (slash = path.find('/', start)) != std::string::npos; start = slash + 1) {
+    const std::string part = path.substr(start, slash - start);
+    if (::mkdirat(dir, part.c_str(), 0755) != 0 && errno != EEXIST) {
+      const int err = errno;
+      ::close(dir);
+      return err;
+    }
+    const int next = ::openat(dir, part.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    const int err = errno;
+    ::close(dir);
+    if (next < 0) return err;
+    dir = next;
+  }
+  const int fd = ::openat(dir, path.c_str() + start,
+                          O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  int err = fd < 0 ? errno : writeAll(fd, bytes);
+  if (fd >= 0 && ::close(fd) != 0 && !err) err = errno;
+  ::close(dir);
+  return err;
+}
+
+}  // namespace
+
+ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main) {
+  if (uploadsDir_.empty()) throw Error(ErrorCode::kInternal, "uploads are not configured");
+  for (const UploadFile& f : files)  // the route checked them; a second caller must too
+    if (f.path.empty() || uploadPath(f.path) != f.path)
+      throw Error(ErrorCode::kInternal, "an upload path was not checked by uploadPath");
+  const std::string mainPath = files.at(main).path;
+  std::sort(files.begin(), files.end(),
+            [](const UploadFile& a, const UploadFile& b) { return a.path < b.path; });
+  checkPathsDistinct(files);
+  // The id is the hash of every path and content, so the same bundle is stored once.
+  std::string identity = "bundle";
+  for (const UploadFile& f : files) identity += '\0' + f.path + '\0' + sha256Hex(f.bytes);
   const std::string hash = sha256Hex(identity).substr(0, 32);
   const std::string id = "uploads/" + hash + "/" + mainPath;
   const fs::path dir = uploadsDir_ / hash;
   std::error_code ec;
-  if (fs::exists(dir / mainPath, ec)) {  // published before: validated then, never replaced
-    ModelRef ref{id, dir / mainPath, versionOf(dir / mainPath)};
+  if (fs::is_regular_file(dir / mainPath, ec)) {  // published before: validated then, kept
+    ModelRef ref{id, dir / mainPath, versionOf(dir / mainPath), dir};
     scene(ref);
     return ref;
   }
-  // Written into a hidden folder of our own, validated there, then published whole by one
-  // rename: no reader ever sees half a bundle.
+  // Written into a hidden folder of our own, validated there (the importer may read that
+  // folder alone), then published whole by one rename: no reader ever sees half a bundle, and
+  // a refused upload leaves nothing.
   std::string tmpl = (uploadsDir_ / ".tmp-XXXXXX").string();
   if (!::mkdtemp(tmpl.data())) storeFailed(errno);
   const fs::path tmp = tmpl;
@@ -280,20 +272,22 @@ ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main
     std::error_code ignored;
     fs::remove_all(tmp, ignored);
   };
-  for (const UploadFile& f : files) {
-    const fs::path target = tmp / f.path;
-    fs::create_directories(target.parent_path(), ec);
-    const int fd = ec ? -1 : ::open(target.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    int err = fd < 0 ? (ec ? ec.value() : errno) : writeAll(fd, f.bytes);
-    if (fd >= 0 && ::close(fd) != 0 && !err) err = errno;
-    if (err) {
+  const int root = ::open(tmp.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  if (root < 0) {
+    const int err = errno;
+    discard();
+    storeFailed(err);
+  }
+  for (const UploadFile& f : files)
+    if (const int err = writeBelow(root, f.path, f.bytes)) {
+      ::close(root);
       discard();
       storeFailed(err);
     }
-  }
+  ::close(root);
   try {
-    scene({id, tmp / mainPath, versionOf(tmp / mainPath)});  // a bundle that does not import
-  } catch (...) {                                            // is refused
+    scene({id, tmp / mainPath, versionOf(tmp / mainPath), tmp});  // a bundle that does not
+  } catch (...) {                                                  // import is refused
     discard();
     throw;
   }
@@ -302,7 +296,7 @@ ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main
     discard();
     if (err != EEXIST && err != ENOTEMPTY) storeFailed(err);  // else a concurrent upload won
   }
-  return {id, dir / mainPath, versionOf(dir / mainPath)};
+  return {id, dir / mainPath, versionOf(dir / mainPath), dir};
 }
 
 nlohmann::json ModelStore::describe(const ModelRef& ref) {

@@ -24,6 +24,8 @@ struct ModelRef {
   std::string id;              // relative path with '/', e.g. "knot.obj", "uploads/ab12.../x.glb"
   std::filesystem::path file;  // canonical path inside a root
   std::string version;         // changes when the file changes (size + mtime)
+  std::filesystem::path root;  // the tree its import may read: an upload's bundle folder;
+                               // empty = the file's own folder
 };
 
 // The name people read for a model: its id, or for uploads the path after the hash
@@ -51,15 +53,14 @@ class ModelStore {
                                      std::chrono::steady_clock::time_point deadline =
                                          std::chrono::steady_clock::time_point::max());
 
-  // Stores uploaded bytes content-addressed: uploads/<sha256 prefix>/<sanitised name>; the
-  // model is imported to check it (a rejected upload is removed). Returns its ref.
-  ModelRef storeUpload(const std::string& filename, const std::string& bytes);
-
   // Stores a model with its companions under uploads/<hash of every path and content>/, keeping
   // their relative paths (so the model finds its .bin, .mtl and textures). `main` indexes the
   // model to import; it is validated before the bundle is published whole (a rejected one
-  // leaves nothing). Returns the main model's ref. Throws Error(kInvalidArgument) for two files
-  // of one path, the import's errors, and Error(kNoSpace / kIo) when it cannot be written.
+  // leaves nothing). Every path must be uploadPath's (Error(kInternal) otherwise) and is
+  // written below the bundle's own folder through descriptors, never following a link; the
+  // import may read that folder alone. Returns the main model's ref. Throws
+  // Error(kInvalidArgument) for two files of one path or a file that is another's folder, the
+  // import's errors, and Error(kNoSpace / kIo) when it cannot be written.
   ModelRef storeBundle(std::vector<UploadFile> files, std::size_t main);
 
   // {id, name, format, bytes, triangles, meshes, materials, bounds, textures found/missing}

@@ -33,7 +33,7 @@ gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60
 
 # The HTTP side without sockets or GL (a render service that answers at once).
 add_executable(atelier_server_tests server/server_test.cpp server/memory_budget_test.cpp
-  server/upload_bundle_test.cpp)
+  server/upload_bundle_test.cpp server/sandbox_escapes_test.cpp)
 target_link_libraries(atelier_server_tests PRIVATE atelier_api atelier_test_support PkgConfig::WEBPDEMUX GTest::gtest_main)
 gtest_discover_tests(atelier_server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60)
 
@@ -57,7 +57,8 @@ gtest_discover_tests(atelier_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 P
 # The HTTP API against a real `atelier serve` on a loopback port.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(atelier_http_tests http/http_test.cpp http/hostile_test.cpp http/deadline_test.cpp
-  http/import_isolation_test.cpp http/memory_test.cpp http/drain_test.cpp http/upload_test.cpp)
+  http/import_isolation_test.cpp http/memory_test.cpp http/drain_test.cpp http/upload_test.cpp
+  http/upload_paths_test.cpp)
 target_link_libraries(atelier_http_tests PRIVATE atelier_test_support PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(atelier_http_tests atelier)
 gtest_discover_tests(atelier_http_tests TEST_PREFIX "http." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

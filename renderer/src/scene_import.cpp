@@ -16,6 +16,7 @@
 #include "allocation_budget.hpp"
 #include "atelier/error.hpp"
 #include "atelier/scene.hpp"
+#include "confined_io.hpp"
 #include "import_reasons.hpp"
 #include "material_libraries.hpp"
 #include "scene_ids.hpp"
@@ -348,6 +349,8 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
                                       : std::clamp<std::size_t>(fileSize * 64, kGiB, 8 * kGiB);
 
   Assimp::Importer importer;
+  if (!options.readRoot.empty())  // owned by the importer
+    importer.SetIOHandler(new ConfinedIOSystem(options.readRoot));
   // Points and lines are kept apart by SortByPType and skipped, so they are counted.
   // Degenerate triangles are dropped by our own exact test: Assimp's FindDegenerates uses an
   // absolute area threshold that deletes every triangle of a model made in small units.

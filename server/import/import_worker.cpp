@@ -1,6 +1,8 @@
 #include "import_worker.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,11 +29,22 @@ constexpr std::size_t kMaxBlob = std::size_t{8} << 30;
   SandboxLimits limits;
   limits.addressSpaceBytes = request.value("max_memory", limits.addressSpaceBytes);
   limits.cpuSeconds = request.value("cpu_seconds", limits.cpuSeconds);
+  // The worker's pipes are not ours: a server that sees the worker die must see EOF at once,
+  // not when this child lets go of them. And this child dies with the worker.
+  const int null = open("/dev/null", O_RDWR | O_CLOEXEC);
+  if (null >= 0) {
+    dup2(null, 0);
+    dup2(null, 1);
+    close(null);
+  }
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() == 1) _exit(3);  // the worker died before the line above
   enterSandbox(request.at("root").get<std::string>(), limits);
   try {
     ImportOptions options;
     options.maxTriangles = request.value("max_triangles", std::size_t{0});
     options.displayName = request.value("display", std::string());
+    options.readRoot = request.at("root").get<std::string>();  // with or without Landlock
     const auto scene = loadScene(request.at("file").get<std::string>(), options);
     import::writeFrame(out, 'S', serializeScene(*scene));
   } catch (const Error& e) {

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
@@ -13,14 +14,33 @@
 #include "atelier/scene_blob.hpp"
 #include "import_protocol.hpp"
 
-extern char** environ;
-
 namespace atelier::server {
 
 namespace {
 
 using nlohmann::json;
 constexpr std::size_t kMaxBlob = std::size_t{8} << 30;
+
+// The worker's whole environment: what the C runtime and the sanitizers read, nothing of the
+// server's (its token, its secrets), so code that runs in a hostile import has none to leak.
+std::vector<std::string> workerEnvironment() {
+  static const char* const kKept[] = {"GLIBC_TUNABLES", "MALLOC_ARENA_MAX", "ASAN_OPTIONS",
+                                      "UBSAN_OPTIONS",  "LSAN_OPTIONS",     "TSAN_OPTIONS"};
+  std::vector<std::string> env = {"PATH=/usr/bin:/bin", "LC_ALL=C"};
+  for (const char* name : kKept)
+    if (const char* value = std::getenv(name)) env.push_back(std::string(name) + "=" + value);
+  return env;
+}
+
+// The importer's own words (Assimp's message) for developers: one short printable line, so a
+// hostile import cannot hand back a page of its memory.
+std::string detailOf(const json& e) {
+  std::string detail = e.is_object() ? e.value("detail", std::string()) : std::string();
+  if (detail.size() > 300) detail = detail.substr(0, 300) + "...";
+  for (char& c : detail)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  return detail;
+}
 
 }  // namespace
 
@@ -56,8 +76,12 @@ void ImporterPool::spawn(Worker& w) {
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
   char arg0[] = "atelier-bin", arg1[] = "import-worker";
   char* argv[] = {arg0, arg1, nullptr};
+  std::vector<std::string> env = workerEnvironment();
+  std::vector<char*> envp;
+  for (std::string& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, &attr, argv, environ);
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, &attr, argv, envp.data());
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
   close(in[0]);
@@ -158,7 +182,7 @@ std::shared_ptr<const Scene> ImporterPool::import(const std::filesystem::path& f
     throw Error(known ? static_cast<ErrorCode>(code) : ErrorCode::kInvalidModel,
                 e.is_object() ? e.value("message", name + ": the import failed")
                               : name + ": the import failed",
-                {}, e.is_object() ? e.value("detail", std::string()) : std::string());
+                {}, detailOf(e));
   }
   if (answer.kind != 'S')
     throw Error(ErrorCode::kInvalidModel, name + ": the importer's answer is corrupt");

@@ -326,9 +326,10 @@ TEST(HttpServer, UploadsWhenAllowed) {
   auto r = c.Get("/api/v1/render?width=64&height=64&model=" + id);
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200) << r->body;
-  auto again = c.Post("/api/v1/models?filename=gear.obj", gear, "text/plain");  // content-addressed
+  // Content-addressed by its names and bytes: the same file by the raw route is the same id.
+  auto again = c.Post("/api/v1/models?filename=my%20gear.obj", gear, "text/plain");
   ASSERT_TRUE(again);
-  EXPECT_EQ(json::parse(again->body)["id"].get<std::string>().substr(0, 40), id.substr(0, 40));
+  EXPECT_EQ(json::parse(again->body)["id"].get<std::string>(), id);
   auto bad = c.Post("/api/v1/models?filename=broken.glb", std::string("glTF\x02garbage", 12),
                     "application/octet-stream");
   ASSERT_TRUE(bad);

@@ -166,5 +166,55 @@ TEST(ImportIsolation, InProcessImportsStayAvailable) {
   expectHealthy(s.port());
 }
 
+// The importer runs a client's file: it gets an environment of its own, not the server's
+// (where the token and other secrets live), so code smuggled into an import has none to leak.
+TEST(ImportIsolation, TheImportWorkerInheritsNoneOfTheServersEnvironment) {
+  setenv("ATELIER_TOKEN", "token-that-must-stay-home", 1);
+  setenv("ATELIER_TEST_SECRET", "secret-that-must-stay-home", 1);
+  ServerProcess s({"--models", isolationModels().string(), "-q"});
+  unsetenv("ATELIER_TOKEN");
+  unsetenv("ATELIER_TEST_SECRET");
+  const std::vector<pid_t> workers = childrenOf(s.pid());
+  ASSERT_FALSE(workers.empty()) << "no import worker under the server";
+  for (pid_t worker : workers) {
+    std::ifstream in("/proc/" + std::to_string(worker) + "/environ", std::ios::binary);
+    const std::string env{std::istreambuf_iterator<char>(in), {}};
+    EXPECT_FALSE(env.empty()) << "cannot read the worker's environment";
+    EXPECT_EQ(env.find("must-stay-home"), std::string::npos) << env;
+    EXPECT_EQ(env.find("ATELIER_TOKEN"), std::string::npos) << env;
+  }
+}
+
+// A worker killed while its importer works is reported at once, not when the import timeout
+// ends (the importer used to hold the worker's pipe open), and the importer goes with it.
+TEST(ImportIsolation, AKilledWorkerIsReportedWhenItDies) {
+  ServerProcess s({"--models", isolationModels().string(), "-q", "--import-timeout", "20000"});
+  auto answer = std::async(std::launch::async, [&] {
+    return rawRequest(s.port(), get("/api/v1/models/quadratic.obj"), 30s);
+  });
+  const pid_t importer = importerOf(s.pid());
+  ASSERT_GT(importer, 0) << "no importer process under the server";
+  pid_t worker = -1;
+  for (pid_t w : childrenOf(s.pid()))
+    for (pid_t i : childrenOf(w))
+      if (i == importer) worker = w;
+  ASSERT_GT(worker, 0);
+  const auto start = std::chrono::steady_clock::now();
+  kill(worker, SIGKILL);
+  const RawResponse r = answer.get();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.status, 422) << r.body;
+  EXPECT_NE(messageOf(r).find("the importer crashed"), std::string::npos) << messageOf(r);
+  EXPECT_LT(seconds, 2.0) << "the crash was reported late";
+  bool importerGone = false;
+  for (int i = 0; i < 100 && !importerGone; ++i) {
+    importerGone = kill(importer, 0) != 0;
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_TRUE(importerGone) << "the importer outlived its worker";
+  expectHealthy(s.port());
+}
+
 }  // namespace
 }  // namespace atelier::test

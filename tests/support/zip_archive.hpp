@@ -7,7 +7,8 @@
 
 namespace atelier::test {
 
-// A .zip of `entries` (name, bytes), deflated.
-std::string makeZip(const std::vector<std::pair<std::string, std::string>>& entries);
+// A .zip of `entries` (name, bytes), deflated, then `links` (name, target) as symlink entries.
+std::string makeZip(const std::vector<std::pair<std::string, std::string>>& entries,
+                    const std::vector<std::pair<std::string, std::string>>& links = {});
 
 }  // namespace atelier::test

@@ -41,6 +41,26 @@ TEST(SceneImport, TriangulatesAndGeneratesNormals) {
   EXPECT_EQ(scene->stats.format, "obj");
 }
 
+// An OBJ whose material library climbs out of the folder the import may read: with readRoot
+// set the library is as if missing (plain grey); without it (the CLI's own files) it is read.
+TEST(SceneImport, ReadRootKeepsCompanionFilesInsideIt) {
+  const fs::path dir = test::processOutputDir("scene-import-root");
+  fs::create_directories(dir / "inner");
+  std::ofstream(dir / "outer.mtl") << "newmtl red\nKd 1 0 0\n";
+  std::ofstream(dir / "inner/m.obj")
+      << "mtllib ../outer.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const auto red = [](const Scene& s) {
+    const Material& m = s.materials.at(static_cast<std::size_t>(s.meshes.at(0).material));
+    return m.baseColor.r > 0.9f && m.baseColor.g < 0.1f;
+  };
+  EXPECT_TRUE(red(*loadScene(dir / "inner/m.obj")));
+  ImportOptions confined;
+  confined.readRoot = dir / "inner";
+  EXPECT_FALSE(red(*loadScene(dir / "inner/m.obj", confined)));
+  confined.readRoot = dir;
+  EXPECT_TRUE(red(*loadScene(dir / "inner/m.obj", confined)));
+}
+
 TEST(SceneImport, KeepsVertexColours) {
   const auto scene = loadScene(
       writeModel("colours.obj", "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\n"));

@@ -97,6 +97,11 @@ struct ImportOptions {
   // How messages name the model ("uploads/ab12/x.obj"); empty = the file's path. A server
   // sets it so that no error shows a client where its files live.
   std::string displayName;
+  // The directory tree the importer may open files in (the model's buffers, .mtl, inlines);
+  // a reference outside it, absolute or "../" or through a symlink, is as if missing. Empty =
+  // anywhere (the CLI's own files). A server always sets it: a client's model must not read
+  // the server's files.
+  std::filesystem::path readRoot;
 };
 
 // True when `file`'s extension is one Assimp imports (case-insensitive), leaving out files
