@@ -115,6 +115,10 @@ Run addServeCommand(CLI::App& app) {
                   "Memory for encoded PNGs of repeated jobs")
       ->envname("ATELIER_RESPONSE_CACHE_MB")
       ->capture_default_str();
+  cmd->add_option("--turntable-cache-mb", s.turntableCacheMb,
+                  "Memory for encoded turntables of repeated jobs (apart from --response-cache-mb)")
+      ->envname("ATELIER_TURNTABLE_CACHE_MB")
+      ->capture_default_str();
   cmd->add_option("--render-memory-mb", s.renderMemoryMb,
                   "Frame memory of all render workers together (targets, pass textures, images "
                   "being encoded): jobs wait for their share, MSAA is reduced to fit")
@@ -152,6 +156,28 @@ Run addServeCommand(CLI::App& app) {
   cmd->add_option("--max-body-memory-mb", s.maxBodyMemoryMb,
                   "Request bodies held in memory at once, all connections together (503 beyond)")
       ->envname("ATELIER_MAX_BODY_MEMORY_MB")
+      ->capture_default_str();
+  cmd->add_option("--max-response-memory-mb", s.maxResponseMemoryMb,
+                  "Response bodies being sent at once, all connections, each buffer once (503 "
+                  "beyond)")
+      ->envname("ATELIER_MAX_RESPONSE_MEMORY_MB")
+      ->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str();
+  cmd->add_option("--write-stall-ms", s.writeStallMs,
+                  "A client that takes no byte of its response this long is disconnected")
+      ->envname("ATELIER_WRITE_STALL_MS")
+      ->check(CLI::Range(100, 3600000))
+      ->capture_default_str();
+  cmd->add_option("--max-texture-side", s.maxTextureSide,
+                  "Textures larger than this on a side are halved until they fit")
+      ->envname("ATELIER_MAX_TEXTURE_SIDE")
+      ->check(CLI::Range(16, 16384))
+      ->capture_default_str();
+  cmd->add_option("--max-texture-pixels", s.maxTexturePixels,
+                  "Pixels of all of one model's textures together (4 bytes each in memory); "
+                  "textures are halved to fit")
+      ->envname("ATELIER_MAX_TEXTURE_PIXELS")
+      ->check(CLI::Range(std::size_t{4096}, std::size_t{1} << 32))
       ->capture_default_str();
   cmd->add_option("--max-triangles", s.maxTriangles, "Largest model")
       ->envname("ATELIER_MAX_TRIANGLES")

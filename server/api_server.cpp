@@ -53,6 +53,8 @@ http::ServerLimits limitsFrom(const ServerOptions& o, const std::string& instanc
   l.keepAlive = std::chrono::seconds(o.keepAliveSeconds);
   l.handlerThreads = o.threads;
   l.maxBodyMemory = o.maxBodyMemoryMb << 20;
+  l.maxResponseMemory = o.maxResponseMemoryMb << 20;
+  l.writeStall = std::chrono::milliseconds(o.writeStallMs);
   l.responseHeaders = {{"X-Atelier-Instance", instance}};
   return l;
 }
@@ -67,6 +69,8 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<RenderService> rende
   instance_ = instanceName(options_);
   ImportOptions import;
   import.maxTriangles = options_.maxTriangles;
+  import.maxTextureSide = options_.maxTextureSide;
+  import.maxTexturePixels = options_.maxTexturePixels;
   if (options_.isolateImports) {
     ImporterOptions io;
     io.workers = options_.importWorkers;

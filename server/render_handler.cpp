@@ -82,7 +82,7 @@ bool acceptsWebp(const std::optional<std::string>& accept) {
 http::Response image(const CachedResponse& c, const std::string& serverTiming) {
   http::Response r;
   r.contentType = c.contentType;
-  r.body = c.bytes;
+  r.sharedBody = c.bytes;  // slow readers of one image share one copy
   r.set("Vary", "Accept");  // without format=, the Accept header picks WebP or PNG
   r.set("ETag", c.etag);
   r.set("Cache-Control", "public, max-age=300");
@@ -207,12 +207,12 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
     if (out.error) return fail(errorResponseFor(*out.error));
     metrics_.observeRender(style, (out.renderMs + out.readbackMs) / 1000.0, out.encodeMs / 1000.0);
     auto entry = std::make_shared<CachedResponse>();
-    entry->bytes.assign(out.encoded.begin(), out.encoded.end());
+    entry->bytes = std::make_shared<const std::string>(out.encoded.begin(), out.encoded.end());
     entry->contentType = mimeType(encoding.format);
     entry->etag = etag;
     entry->serverTiming = timingHeader(out, importMs);
     entry->samples = out.samplesUsed;
-    responses_.put(key, entry, entry->bytes.size());
+    responses_.put(key, entry, entry->bytes->size());
     produced_.put(key, true, 64);
     http::Response r = image(*entry, entry->serverTiming);
     annotate(r, logStyle, "miss", start);

@@ -18,7 +18,7 @@ class Metrics;
 class DeadlineTimer;
 
 struct CachedResponse {
-  std::string bytes;  // the encoded image
+  std::shared_ptr<const std::string> bytes;  // the encoded image, sent without a copy
   std::string contentType = "image/png";
   std::string etag;
   std::string serverTiming;

@@ -17,6 +17,7 @@ struct ServerOptions {
   std::size_t queue = 64;     // jobs waiting for a worker before 429
   std::size_t cacheMb = 256;  // imported models kept in memory (and as much in GPU copies)
   std::size_t responseCacheMb = 128;  // encoded PNGs kept for repeated jobs
+  std::size_t turntableCacheMb = 64;  // encoded turntables kept (a budget of its own)
   std::size_t renderMemoryMb = 768;   // frames in flight, kept targets, images being encoded
   std::size_t recycleRssMb = 1024;    // a worker restarts its GL context above this RSS (0 = never)
   bool allowUpload = false;
@@ -28,7 +29,11 @@ struct ServerOptions {
   int maxSamples = 8;
   std::size_t maxBodyKb = 256;        // JSON request bodies
   std::size_t maxBodyMemoryMb = 256;  // request bodies held at once, all connections (503 beyond)
+  std::size_t maxResponseMemoryMb = 256;  // response bodies being written, each buffer once
+  int writeStallMs = 10000;  // a client that takes no byte of its response this long is cut
   std::size_t maxTriangles = 5'000'000;
+  int maxTextureSide = 4096;                 // textures are halved past this side
+  std::size_t maxTexturePixels = 64u << 20;  // all of one model's textures together
   int timeoutMs = 30000;              // per-request deadline (queue + render + encode)
   int threads = 16;                   // handler threads (imports, uploads); connections need none
   int keepAliveSeconds = 5;           // idle keep-alive connections are closed after this

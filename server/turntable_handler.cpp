@@ -36,10 +36,10 @@ struct Gather {
   }
 };
 
-http::Response animation(const std::string& bytes, const std::string& etag) {
+http::Response animation(std::shared_ptr<const std::string> bytes, const std::string& etag) {
   http::Response r;
   r.contentType = "image/webp";
-  r.body = bytes;
+  r.sharedBody = std::move(bytes);
   r.set("ETag", etag);
   r.set("Cache-Control", "public, max-age=300");
   r.set("Accept-Ranges", "none");
@@ -54,7 +54,7 @@ TurntableHandler::TurntableHandler(const ServerOptions& options, ModelStore& mod
       models_(models),
       renderer_(renderer),
       timer_(timer),
-      cache_(options.responseCacheMb << 20) {}
+      cache_(options.turntableCacheMb << 20) {}
 
 void TurntableHandler::handle(const http::Request& req, http::Responder respond) {
   const auto start = Clock::now();
@@ -131,8 +131,9 @@ void TurntableHandler::handle(const http::Request& req, http::Responder respond)
         a.fps = t.fps;
         a.quality = t.quality;
         const std::vector<std::uint8_t> webp = encodeAnimatedWebp(gather->frames, a);
-        auto cached = std::make_shared<Cached>(Cached{std::string(webp.begin(), webp.end()), etag});
-        cache_.put(key, cached, cached->bytes.size());
+        auto cached = std::make_shared<Cached>(
+            Cached{std::make_shared<const std::string>(webp.begin(), webp.end()), etag});
+        cache_.put(key, cached, cached->bytes->size());
         gather->frames.clear();
         gather->respond(animation(cached->bytes, etag));
       } catch (const Error& e) {

@@ -29,7 +29,8 @@ class TurntableHandler {
 
  private:
   struct Cached {
-    std::string bytes, etag;
+    std::shared_ptr<const std::string> bytes;  // sent without a copy to every reader
+    std::string etag;
   };
   const ServerOptions& options_;
   ModelStore& models_;

@@ -58,7 +58,7 @@ gtest_discover_tests(atelier_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 P
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(atelier_http_tests http/http_test.cpp http/hostile_test.cpp http/deadline_test.cpp
   http/import_isolation_test.cpp http/memory_test.cpp http/drain_test.cpp http/upload_test.cpp
-  http/upload_paths_test.cpp)
+  http/upload_paths_test.cpp http/memory_bounds_test.cpp)
 target_link_libraries(atelier_http_tests PRIVATE atelier_test_support PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(atelier_http_tests atelier)
 gtest_discover_tests(atelier_http_tests TEST_PREFIX "http." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

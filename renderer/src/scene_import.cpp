@@ -94,8 +94,13 @@ WrapMode wrapFrom(int mode) {
 
 class Importer {
  public:
-  Importer(const fs::path& file, const aiScene& ai, Scene& scene)
-      : file_(file), ai_(ai), scene_(scene), dir_(file.parent_path()) {}
+  Importer(const fs::path& file, const aiScene& ai, Scene& scene, const ImportOptions& options)
+      : file_(file),
+        ai_(ai),
+        scene_(scene),
+        dir_(file.parent_path()),
+        maxTextureSide_(options.maxTextureSide),
+        texturePixelsLeft_(options.maxTexturePixels) {}
 
   void run() {
     for (unsigned i = 0; i < ai_.mNumMaterials; ++i)
@@ -167,12 +172,14 @@ class Importer {
                           ? std::string("not found beside the model")
                           : "not found inside " + (dir_.empty() ? std::string(".") : dir_.string());
     std::optional<TextureImage> image;
+    std::string fileKey;
     if (const aiTexture* embedded = ai_.GetEmbeddedTexture(reference.c_str())) {
       report.resolved = "embedded";
       if (embedded->mHeight == 0) {
         image = decodeTexture(reinterpret_cast<const unsigned char*>(embedded->pcData),
                               embedded->mWidth, "embedded:" + reference, why);
-      } else if (embedded->mWidth <= kMaxTextureSide && embedded->mHeight <= kMaxTextureSide) {
+      } else if (embedded->mWidth <= kMaxTextureSide && embedded->mHeight <= kMaxTextureSide &&
+                 std::size_t{embedded->mWidth} * embedded->mHeight <= kMaxDecodedPixels) {
         TextureImage t;
         t.source = "embedded:" + reference;
         t.width = static_cast<int>(embedded->mWidth);
@@ -186,10 +193,20 @@ class Importer {
       }
     } else if (auto path = resolveTexturePath(dir_, reference)) {
       report.resolved = path->string();
+      // One file, one decode: "t.png", "./t.png" and "T.PNG" are the same texture.
+      std::error_code ec;
+      fileKey = fs::weakly_canonical(*path, ec).string();
+      if (auto it = textureByFile_.find(fileKey); it != textureByFile_.end()) {
+        report.found = it->second >= 0;
+        scene_.textureReports.push_back(report);
+        textureByReference_[reference] = it->second;
+        return it->second;
+      }
       std::ifstream in(*path, std::ios::binary);
       std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), {});
       image = decodeTexture(bytes.data(), bytes.size(), path->string(), why);
     }
+    if (image && !fitBudget(*image, reference, why)) image.reset();
     int index = -1;
     if (image) {
       report.found = true;
@@ -201,7 +218,27 @@ class Importer {
     }
     scene_.textureReports.push_back(report);
     textureByReference_[reference] = index;
+    if (!fileKey.empty()) textureByFile_[fileKey] = index;
     return index;
+  }
+
+  // Halves a texture past the largest useful side, and past what is left of the model's
+  // texture pixels (a warning says so); false, with `why`, when not even a small one fits.
+  bool fitBudget(TextureImage& image, const std::string& reference, std::string& why) {
+    const int fromW = image.width, fromH = image.height;
+    constexpr std::size_t kSmallest = 64 * 64;
+    if (texturePixelsLeft_ < kSmallest) {
+      why = "the model's textures already hold their limit of pixels (--max-texture-pixels)";
+      return false;
+    }
+    if (fitTexture(image, maxTextureSide_, texturePixelsLeft_) > 0)
+      scene_.warnings.push_back("texture '" + reference + "' (" + std::to_string(fromW) + "x" +
+                                std::to_string(fromH) + ") is used at " +
+                                std::to_string(image.width) + "x" + std::to_string(image.height) +
+                                " (--max-texture-side, --max-texture-pixels)");
+    texturePixelsLeft_ -= std::min(texturePixelsLeft_,
+                                   static_cast<std::size_t>(image.width) * image.height);
+    return true;
   }
 
   void convertMesh(unsigned index) {
@@ -332,6 +369,9 @@ class Importer {
   fs::path dir_;
   std::vector<int> meshIndex_;  // Assimp mesh -> Scene mesh, -1 when skipped
   std::map<std::string, int> textureByReference_;
+  std::map<std::string, int> textureByFile_;  // canonical path -> texture index (or -1)
+  int maxTextureSide_;
+  std::size_t texturePixelsLeft_;
 };
 
 }  // namespace
@@ -400,7 +440,7 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   scene->stats.format = ext;
   try {
-    Importer(file, *ai, *scene).run();
+    Importer(file, *ai, *scene, options).run();
   } catch (const std::bad_alloc&) {
     memoryExceeded();
   }

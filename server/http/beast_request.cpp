@@ -91,19 +91,22 @@ void addResponseHeaders(Response& response, const ServerLimits& limits) {
   for (const auto& [name, value] : limits.responseHeaders) response.set(name, value);
 }
 
-bhttp::response<bhttp::string_body> toBeast(Response response, bool keepAlive) {
-  bhttp::response<bhttp::string_body> res;
+OutgoingResponse toBeast(Response response, bool keepAlive) {
+  OutgoingResponse out;
+  out.body = response.sharedBody ? std::move(response.sharedBody)
+                                 : std::make_shared<const std::string>(std::move(response.body));
+  auto& res = out.message;
   res.version(11);
   res.result(static_cast<unsigned>(response.status));
   for (auto& [name, value] : response.headers) res.set(name, value);
   if (!response.contentType.empty()) res.set(bhttp::field::content_type, response.contentType);
-  res.body() = std::move(response.body);
+  res.body() = boost::beast::span<const char>(out.body->data(), out.body->size());
   res.keep_alive(keepAlive);
   if (response.status == 304 || response.status == 204)
     res.content_length(boost::none);
   else
     res.prepare_payload();
-  return res;
+  return out;
 }
 
 }  // namespace atelier::http

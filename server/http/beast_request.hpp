@@ -33,8 +33,15 @@ std::optional<Response> responseForReadError(const boost::system::error_code& ec
 // Sets limits.responseHeaders (X-Atelier-Instance) on a response about to be sent.
 void addResponseHeaders(Response& response, const ServerLimits& limits);
 
-// Response -> Beast's message (Content-Type, Content-Length, keep-alive as given).
-boost::beast::http::response<boost::beast::http::string_body> toBeast(Response response,
-                                                                      bool keepAlive);
+// A response on its way out: Beast's message refers to `body` (shared, never copied), which
+// lives as long as this does.
+struct OutgoingResponse {
+  std::shared_ptr<const std::string> body;
+  boost::beast::http::response<boost::beast::http::span_body<const char>> message;
+};
+
+// Response -> Beast's message (Content-Type, Content-Length, keep-alive as given); the body is
+// the response's sharedBody, or its own bytes moved into a shared string.
+OutgoingResponse toBeast(Response response, bool keepAlive);
 
 }  // namespace atelier::http

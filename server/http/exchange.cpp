@@ -15,7 +15,7 @@ namespace {
 std::string serialise(Response r, bool keep, const ServerLimits& limits) {
   addResponseHeaders(r, limits);
   std::ostringstream out;
-  out << toBeast(std::move(r), keep);
+  out << toBeast(std::move(r), keep).message;
   return out.str();
 }
 
@@ -57,7 +57,7 @@ std::string exchange(std::string_view bytes, Application& app, const ServerLimit
     if (early) {
       // As the transport does: the connection goes on only when no body is left unread.
       const bool goOn = parser.is_done() && parser.keep_alive() && !early->close;
-      app.completed(request, *early, early->body.size(), 0);
+      app.completed(request, *early, early->bodySize(), 0);
       out += serialise(std::move(*early), goOn, limits);
       if (!goOn) return out;
       continue;
@@ -88,7 +88,7 @@ std::string exchange(std::string_view bytes, Application& app, const ServerLimit
                      ? answer.get()
                      : errorResponse(504, "timeout", "the handler did not answer");
     const bool close = r.close || !keep;
-    app.completed(request, r, r.body.size(), 0);
+    app.completed(request, r, r.bodySize(), 0);
     out += serialise(std::move(r), !close, limits);
     if (close) return out;
   }

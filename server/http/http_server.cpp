@@ -5,6 +5,7 @@
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/asio/thread_pool.hpp>
 #include <boost/beast/core.hpp>
@@ -66,6 +67,36 @@ class HttpServer::Impl {
   std::atomic<bool> stopped_{false};
   std::atomic<std::size_t> bodyBytes_{0};  // of request bodies being read or handled
 
+  // Response bodies being written, each buffer counted once however many connections write it
+  // (a cached image shared by slow readers is one copy): ServerLimits::maxResponseMemory.
+  std::mutex sendingMutex_;
+  std::unordered_map<const std::string*, std::size_t> sending_;  // body -> writers
+  std::size_t sendingBytes_ = 0;
+
+  // Counts `body` among the responses being written; false (nothing counted) when a body not
+  // already being written would pass the bound. Bodies under 64 KiB always fit (error
+  // answers must get out).
+  bool takeResponse(const std::string* body) {
+    std::lock_guard lock(sendingMutex_);
+    auto it = sending_.find(body);
+    if (it != sending_.end()) {
+      ++it->second;
+      return true;
+    }
+    if (body->size() > (64u << 10) && sendingBytes_ + body->size() > limits_.maxResponseMemory)
+      return false;
+    sending_.emplace(body, 1);
+    sendingBytes_ += body->size();
+    return true;
+  }
+  void releaseResponse(const std::string* body) {
+    std::lock_guard lock(sendingMutex_);
+    auto it = sending_.find(body);
+    if (it == sending_.end() || --it->second > 0) return;
+    sendingBytes_ -= body->size();
+    sending_.erase(it);
+  }
+
   // Takes `bytes` of the body memory (ServerLimits::maxBodyMemory) if free.
   bool takeBodyBytes(std::size_t bytes) {
     std::size_t used = bodyBytes_.load();
@@ -108,7 +139,10 @@ class Connection : public std::enable_shared_from_this<Connection> {
 
   Connection(HttpServer::Impl& server, tcp::socket socket)
       : server_(server), peer_(peerOf(socket)), stream_(std::move(socket)) {}
-  ~Connection() { releaseBody(); }
+  ~Connection() {
+    releaseBody();
+    releaseResponse();
+  }
 
   void start(std::uint64_t id) {
     id_ = id;
@@ -149,31 +183,43 @@ class Connection : public std::enable_shared_from_this<Connection> {
     configureParser(*parser_, server_.limits_);
     request_ = Request{};
     request_.route = "rejected";
-    stream_.expires_after(server_.limits_.headTimeout);  // for the whole head, not per read
+    armReadTimer(server_.limits_.headTimeout);  // for the whole head, not per read
     bhttp::async_read_header(stream_, buffer_, *parser_,
                              [self = shared_from_this()](beast::error_code ec, std::size_t) {
                                self->guard([&] { self->onHead(ec); });
                              });
   }
 
+  // The head and body deadlines are a timer of ours, not the stream's: the stream's timeout
+  // closes the socket, and the 408 could never be sent. Ours cancels the read and answers.
+  void armReadTimer(std::chrono::milliseconds limit) {
+    stream_.expires_never();
+    const std::uint64_t generation = ++readGeneration_;
+    readTimedOut_ = false;
+    readTimer_.expires_after(limit);
+    readTimer_.async_wait([self = shared_from_this(), generation](beast::error_code ec) {
+      if (ec || generation != self->readGeneration_) return;  // the read finished first
+      self->readTimedOut_ = true;
+      beast::error_code ignored;
+      self->stream_.socket().cancel(ignored);
+    });
+  }
+  void stopReadTimer() {
+    ++readGeneration_;
+    readTimer_.cancel();
+  }
+
   void onHead(beast::error_code ec) {
+    stopReadTimer();
     if (ec) return failRead(ec);
     keepAlive_ = parser_->keep_alive();
     if (std::optional<Response> early =
             admitHead(*parser_, server_.app_, server_.limits_, request_))
       return finishEarly(std::move(*early));
     if (parser_->is_done()) return dispatch();
-    // The body is held in memory until answered: within the bound for all connections.
-    const std::size_t bodyBytes = parser_->content_length()
-                                      ? static_cast<std::size_t>(*parser_->content_length())
-                                      : request_.bodyLimit;
-    if (!server_.takeBodyBytes(bodyBytes)) {
-      Response busy =
-          errorResponse(503, "overloaded", "too many request bodies in flight; retry in a second");
-      busy.set("Retry-After", "1");
-      return finishEarly(std::move(busy));
-    }
-    bodyBytes_ = bodyBytes;
+    // A body larger than all the body memory can never be held.
+    if (parser_->content_length() && *parser_->content_length() > server_.limits_.maxBodyMemory)
+      return finishEarly(bodyMemoryFull());
     const auto expect = request_.header("expect");
     if (expect && lowerAscii(*expect) == "100-continue") {
       auto cont =
@@ -191,17 +237,45 @@ class Connection : public std::enable_shared_from_this<Connection> {
   }
 
   void readBody() {
-    stream_.expires_after(server_.limits_.bodyTimeout);  // for the whole body
-    bhttp::async_read(stream_, buffer_, *parser_,
-                      [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                        self->guard([&] {
-                          if (ec) return self->failRead(ec);
-                          self->dispatch();
-                        });
-                      });
+    armReadTimer(server_.limits_.bodyTimeout);  // for the whole body
+    readBodySome();
+  }
+
+  // The body is held in memory until answered, within the bound for all connections. It is
+  // counted as it arrives, not as declared: idle bodies hold nothing, so they cannot lock
+  // everyone else out.
+  void readBodySome() {
+    bhttp::async_read_some(stream_, buffer_, *parser_,
+                           [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                             self->guard([&] {
+                               if (ec) {
+                                 self->stopReadTimer();
+                                 return self->failRead(ec);
+                               }
+                               const std::size_t held = self->parser_->get().body().size();
+                               if (held > self->bodyBytes_) {
+                                 if (!self->server_.takeBodyBytes(held - self->bodyBytes_)) {
+                                   self->stopReadTimer();
+                                   return self->finishEarly(bodyMemoryFull());
+                                 }
+                                 self->bodyBytes_ = held;
+                               }
+                               if (!self->parser_->is_done()) return self->readBodySome();
+                               self->stopReadTimer();
+                               self->dispatch();
+                             });
+                           });
+  }
+
+  static Response bodyMemoryFull() {
+    Response busy =
+        errorResponse(503, "overloaded", "too many request bodies in flight; retry in a second");
+    busy.set("Retry-After", "1");
+    return busy;
   }
 
   void failRead(beast::error_code ec) {
+    if (readTimedOut_) ec = beast::error::timeout;  // our timer cancelled the read
     std::optional<Response> r = responseForReadError(ec, server_.limits_, request_.bodyLimit);
     if (!r) return close();
     finishEarly(std::move(*r));
@@ -264,21 +338,49 @@ class Connection : public std::enable_shared_from_this<Connection> {
     state_ = State::kBusy;
     const bool keep = keepAlive_ && !r.close && !server_.draining_;
     addResponseHeaders(r, server_.limits_);
-    response_ = std::make_shared<bhttp::response<bhttp::string_body>>(toBeast(r, keep));
-    bytes_ = response_->body().size();
-    r.body.clear();
-    sent_ = std::move(r);
-    stream_.expires_after(server_.limits_.writeTimeout);  // for the whole response
-    bhttp::async_write(stream_, *response_,
-                       [self = shared_from_this(), keep](beast::error_code ec, std::size_t) {
-                         self->guard([&] {
-                           self->completed();
-                           self->response_.reset();
-                           if (ec) return self->close();
-                           if (!keep) return self->lingerClose();
-                           self->waitForRequest();
-                         });
-                       });
+    sent_ = Response{};  // what the log needs, without the body
+    sent_.status = r.status;
+    sent_.headers = r.headers;
+    sent_.contentType = r.contentType;
+    auto out = std::make_shared<OutgoingResponse>(toBeast(std::move(r), keep));
+    if (!server_.takeResponse(out->body.get())) {
+      Response busy =
+          errorResponse(503, "overloaded", "too many responses are being sent; retry in a second");
+      busy.set("Retry-After", "1");
+      addResponseHeaders(busy, server_.limits_);
+      sent_.status = busy.status;
+      out = std::make_shared<OutgoingResponse>(toBeast(std::move(busy), keep));
+      server_.takeResponse(out->body.get());  // small: always fits
+    }
+    response_ = std::move(out);
+    bytes_ = response_->body->size();
+    serializer_.emplace(response_->message);
+    writeDeadline_ = Clock::now() + server_.limits_.writeTimeout;  // for the whole response
+    writeSome(keep);
+  }
+
+  // A reader that takes no byte for writeStall, or not all of the response by writeTimeout, is
+  // cut: a client that never reads holds a connection for seconds, not for ever.
+  void writeSome(bool keep) {
+    stream_.expires_at(std::min(writeDeadline_, Clock::now() + server_.limits_.writeStall));
+    bhttp::async_write_some(stream_, *serializer_,
+                            [self = shared_from_this(), keep](beast::error_code ec, std::size_t) {
+                              self->guard([&] {
+                                if (!ec && !self->serializer_->is_done())
+                                  return self->writeSome(keep);
+                                self->completed();
+                                self->releaseResponse();
+                                if (ec) return self->close();
+                                if (!keep) return self->lingerClose();
+                                self->waitForRequest();
+                              });
+                            });
+  }
+
+  void releaseResponse() {
+    serializer_.reset();
+    if (response_) server_.releaseResponse(response_->body.get());
+    response_.reset();
   }
 
   void completed() {
@@ -345,7 +447,12 @@ class Connection : public std::enable_shared_from_this<Connection> {
   Request request_;
   Response sent_;
   std::size_t bytes_ = 0;
-  std::shared_ptr<bhttp::response<bhttp::string_body>> response_;
+  std::shared_ptr<OutgoingResponse> response_;
+  std::optional<bhttp::response_serializer<bhttp::span_body<const char>>> serializer_;
+  Clock::time_point writeDeadline_;
+  asio::steady_timer readTimer_{stream_.get_executor()};
+  std::uint64_t readGeneration_ = 0;
+  bool readTimedOut_ = false;
   bool keepAlive_ = true;
   std::uint64_t id_ = 0;
   Clock::time_point started_ = Clock::now();

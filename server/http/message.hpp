@@ -40,7 +40,12 @@ struct Response {
   Fields headers;  // besides Content-Type and Content-Length, which the transport writes
   std::string contentType;
   std::string body;
+  // Bytes someone else keeps (the response cache), sent without a copy: when set, `body` is
+  // not sent. A thousand slow readers of one cached image hold one copy of it, not a thousand.
+  std::shared_ptr<const std::string> sharedBody;
   bool close = false;  // close the connection after this response
+
+  std::size_t bodySize() const { return sharedBody ? sharedBody->size() : body.size(); }
 
   void set(std::string name, std::string value);
   std::optional<std::string> header(std::string_view name) const;  // case-insensitive

@@ -16,9 +16,13 @@ struct ServerLimits {
   std::chrono::milliseconds bodyTimeout{60000};   // the whole body (408)
   std::chrono::milliseconds keepAlive{5000};      // idle between requests, then closed
   std::chrono::milliseconds writeTimeout{30000};  // the whole response
-  // Request bodies held at once, all connections together: a body that would pass it is a
-  // 503 before it is read (declared length, or the route's limit for chunked bodies).
+  std::chrono::milliseconds writeStall{10000};    // no byte of it taken for this long: cut
+  // Request bodies held at once, all connections together, counted as their bytes arrive: a
+  // body that would pass it is a 503 (at once when its declared length alone passes it).
   std::size_t maxBodyMemory = std::size_t{256} << 20;
+  // Response bodies being written, all connections together, each buffer once (many slow
+  // readers of one cached image count it once): a large response past it is a 503 instead.
+  std::size_t maxResponseMemory = std::size_t{256} << 20;
   int ioThreads = 2;        // socket work: reads, writes, cheap inline routes
   int handlerThreads = 16;  // handlers that may block (imports, uploads)
   // Set on every response (X-Atelier-Instance) but the fixed 503 written to a connection over

@@ -43,6 +43,8 @@ constexpr std::size_t kMaxBlob = std::size_t{8} << 30;
   try {
     ImportOptions options;
     options.maxTriangles = request.value("max_triangles", std::size_t{0});
+    options.maxTextureSide = request.value("max_texture_side", options.maxTextureSide);
+    options.maxTexturePixels = request.value("max_texture_pixels", options.maxTexturePixels);
     options.displayName = request.value("display", std::string());
     options.readRoot = request.at("root").get<std::string>();  // with or without Landlock
     const auto scene = loadScene(request.at("file").get<std::string>(), options);

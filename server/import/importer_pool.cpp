@@ -145,6 +145,8 @@ std::shared_ptr<const Scene> ImporterPool::import(const std::filesystem::path& f
                         {"root", root.string()},
                         {"display", name},
                         {"max_triangles", options.maxTriangles},
+                        {"max_texture_side", options.maxTextureSide},
+                        {"max_texture_pixels", options.maxTexturePixels},
                         {"max_memory", options_.limits.addressSpaceBytes},
                         {"cpu_seconds", options_.limits.cpuSeconds}};
   const auto deadline = std::chrono::steady_clock::now() + options_.timeout;

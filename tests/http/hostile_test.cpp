@@ -360,23 +360,42 @@ TEST(HostileServer, RequestBodiesInFlightStayWithinTheBodyMemory) {
       "POST /api/v1/models?filename=big.obj HTTP/1.1\r\nHost: x\r\n"
       "Content-Length: " +
       std::to_string(obj.size()) + "\r\n\r\n";
-  // A slow client holds its 700 kB share while it trickles its body...
-  auto slow = std::make_unique<RawConnection>(s.port());
-  slow->send(head + obj.substr(0, 1000));
+  const std::string job = R"({"model":"gear.obj","width":32,"height":24})";
+  const std::string render = "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+                             std::to_string(job.size()) + "\r\n\r\n" + job;
+  // Idle bodies hold nothing: uploads that declare 700 kB and chunked JSON posts (each could
+  // be 256 KiB) that send their heads and then nothing...
+  std::vector<RawConnection> idle;
+  for (int i = 0; i < 4; ++i) {
+    idle.emplace_back(s.port());
+    idle.back().send(head);
+    idle.emplace_back(s.port());
+    idle.back().send(
+        "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n");
+  }
   std::this_thread::sleep_for(200ms);
-  // ...so a second body that size does not fit: 503 at once, before any of it is read.
+  // ...so nobody is locked out: a small job and a whole upload still go through.
+  EXPECT_EQ(rawRequest(s.port(), render).status, 200);
+  const RawResponse first = rawRequest(s.port(), head + obj, 60s);
+  EXPECT_TRUE(first.status == 200 || first.status == 201) << first.status << " " << first.body;
+  // A slow client holds what it has sent...
+  auto slow = std::make_unique<RawConnection>(s.port());
+  slow->send(head + obj.substr(0, obj.size() - 1));
+  std::this_thread::sleep_for(300ms);
+  // ...so a second body that size does not fit: 503 once its bytes pass the bound.
   RawConnection second(s.port());
-  second.send(head);
+  second.send(head + obj);
   const auto answers = parseResponses(second.receive(5s, hasCompleteResponse));
   ASSERT_FALSE(answers.empty()) << "the second body was waited for";
   EXPECT_EQ(answers[0].status, 503);
   EXPECT_EQ(headerOf(answers[0], "retry-after"), "1");
   // Small bodies still fit beside it.
-  const std::string job = R"({"model":"gear.obj","width":32,"height":24})";
-  EXPECT_EQ(rawRequest(s.port(), "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nContent-Length: " +
-                                     std::to_string(job.size()) + "\r\n\r\n" + job)
-                .status,
-            200);
+  EXPECT_EQ(rawRequest(s.port(), render).status, 200);
+  // A body declared larger than all the body memory is refused before any of it is read.
+  const RawResponse huge = rawRequest(
+      s.port(), "POST /api/v1/models?filename=big.obj HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+                    std::to_string(2u << 20) + "\r\n\r\n");
+  EXPECT_EQ(huge.status, 503);
   // The slow client gives up: its share is free again and the same upload goes through.
   slow.reset();
   std::this_thread::sleep_for(200ms);

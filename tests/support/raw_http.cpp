@@ -12,8 +12,10 @@
 
 namespace atelier::test {
 
-RawConnection::RawConnection(int port, const char* from) {
+RawConnection::RawConnection(int port, const char* from, int receiveBuffer) {
   fd_ = socket(AF_INET, SOCK_STREAM, 0);
+  if (fd_ >= 0 && receiveBuffer > 0)  // before connect: the window it advertises stays small
+    setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receiveBuffer, sizeof receiveBuffer);
   if (fd_ >= 0 && from) {
     sockaddr_in local{};
     local.sin_family = AF_INET;

@@ -11,8 +11,9 @@ namespace atelier::test {
 class RawConnection {
  public:
   // Connects to 127.0.0.1:port, from the loopback address `from` when given ("127.0.0.2":
-  // another client, as the server sees it).
-  explicit RawConnection(int port, const char* from = nullptr);
+  // another client, as the server sees it), with a receive buffer of `receiveBuffer` bytes
+  // when given (a reader that takes little).
+  explicit RawConnection(int port, const char* from = nullptr, int receiveBuffer = 0);
   ~RawConnection();
   RawConnection(RawConnection&& other) noexcept;
   RawConnection(const RawConnection&) = delete;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <string>
 
 namespace atelier::test {
@@ -24,7 +25,10 @@ std::filesystem::path processOutputDir(const std::string& sub) {
   return outputDir(sub + "-" + std::to_string(getpid()));
 }
 std::filesystem::path atelierBinary() {
-  return ATELIER_BINARY;
+  // ATELIER_TEST_BINARY runs the tests against another build (an older commit's, to see a new
+  // test fail before its fix).
+  const char* other = std::getenv("ATELIER_TEST_BINARY");
+  return other && *other ? std::filesystem::path(other) : std::filesystem::path(ATELIER_BINARY);
 }
 
 }  // namespace atelier::test

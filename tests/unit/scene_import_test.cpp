@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "atelier/error.hpp"
+#include "atelier/png.hpp"
 #include "atelier/scene.hpp"
 #include "import_reasons.hpp"
 #include "material_libraries.hpp"
@@ -59,6 +60,46 @@ TEST(SceneImport, ReadRootKeepsCompanionFilesInsideIt) {
   EXPECT_FALSE(red(*loadScene(dir / "inner/m.obj", confined)));
   confined.readRoot = dir;
   EXPECT_TRUE(red(*loadScene(dir / "inner/m.obj", confined)));
+}
+
+// One texture named two ways is decoded once, and a texture is halved past maxTextureSide and
+// past what is left of maxTexturePixels, with a warning naming both sizes.
+TEST(SceneImport, TexturesAreDecodedOncePerFileAndFitTheirBudget) {
+  const fs::path dir = test::processOutputDir("scene-import-textures");
+  Image texture(64, 32);
+  for (std::size_t i = 0; i < texture.rgba.size(); ++i) texture.rgba[i] = (i % 4 == 3) ? 255 : 128;
+  const std::vector<std::uint8_t> png = encodePng(texture);
+  std::ofstream(dir / "t.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  std::ofstream(dir / "u.png", std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  std::ofstream(dir / "m.mtl") << "newmtl a\nmap_Kd t.png\nnewmtl b\nmap_Kd ./t.png\n"
+                                  "newmtl c\nmap_Kd u.png\n";
+  std::ofstream(dir / "m.obj") << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\n"
+                                  "vt 0 1\nusemtl a\nf 1/1 2/2 3/3\nusemtl b\nf 1/1 3/3 2/2\n"
+                                  "usemtl c\nf 2/2 1/1 3/3\n";
+  const auto all = loadScene(dir / "m.obj");
+  ASSERT_EQ(all->textures.size(), 2u) << "t.png and ./t.png are one file";
+  EXPECT_EQ(all->textures[0].width, 64);
+  EXPECT_EQ(all->textureReports.size(), 3u);
+  ImportOptions small;
+  small.maxTextureSide = 16;
+  small.maxTexturePixels = 16 * 8 + 64 * 64;  // the second texture gets what is left
+  const auto fitted = loadScene(dir / "m.obj", small);
+  ASSERT_EQ(fitted->textures.size(), 2u);
+  EXPECT_EQ(fitted->textures[0].width, 16);
+  EXPECT_EQ(fitted->textures[0].height, 8);
+  EXPECT_EQ(fitted->textures[0].rgba.size(), 16u * 8 * 4);
+  EXPECT_EQ(fitted->textures[0].rgba[0], 128) << "a box filter keeps a flat colour";
+  EXPECT_EQ(fitted->textures[1].width, 16);
+  EXPECT_NE(testing::PrintToString(fitted->warnings).find("(64x32) is used at 16x8"),
+            std::string::npos)
+      << testing::PrintToString(fitted->warnings);
+  small.maxTexturePixels = 64 * 64;  // under 64x64 left for the second: dropped, with a warning
+  const auto dropped = loadScene(dir / "m.obj", small);
+  EXPECT_EQ(dropped->textures.size(), 1u);
+  EXPECT_NE(testing::PrintToString(dropped->warnings).find("--max-texture-pixels"),
+            std::string::npos);
 }
 
 TEST(SceneImport, KeepsVertexColours) {

@@ -102,6 +102,13 @@ struct ImportOptions {
   // anywhere (the CLI's own files). A server always sets it: a client's model must not read
   // the server's files.
   std::filesystem::path readRoot;
+  // Textures are halved until no side exceeds this (no output is larger: 4096 is the server's
+  // largest side), and until all of a model's textures together hold at most maxTexturePixels
+  // (each file decoded once, however it is spelt); a texture that does not fit in what is left
+  // is dropped with a warning. Both say how much memory a model's textures may take: 4096x4096
+  // RGBA is 64 MiB.
+  int maxTextureSide = 4096;
+  std::size_t maxTexturePixels = std::size_t{64} << 20;
 };
 
 // True when `file`'s extension is one Assimp imports (case-insensitive), leaving out files
