@@ -38,11 +38,15 @@ int run(ServeOptions& o) {
     throw Error(ErrorCode::kInvalidArgument, "--port must be in [0, 65535]");
 
   // SIGTERM/SIGINT are taken by this thread (sigwait); every other thread inherits the mask.
+  // SIGHUP (a closed terminal, a `kill -HUP` meant to reopen logs) is taken and ignored: the
+  // log is stderr, there is nothing to reopen, and it must not kill the server undrained.
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGTERM);
   sigaddset(&signals, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  sigset_t blocked = signals;
+  sigaddset(&blocked, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &blocked, nullptr);
 
   server::ApiServer api(o.s, server::makeRenderPool(o.s));
   const int port = api.bind();
@@ -52,7 +56,11 @@ int run(ServeOptions& o) {
   std::fflush(stdout);
 
   int sig = 0;
-  sigwait(&signals, &sig);
+  for (;;) {
+    sigwait(&blocked, &sig);
+    if (sig != SIGHUP) break;
+    std::fprintf(stderr, "atelier: SIGHUP ignored (the log is stderr; SIGTERM stops)\n");
+  }
   // A second signal ends the process at once, whatever is still running.
   std::thread second([signals]() mutable {
     int again = 0;

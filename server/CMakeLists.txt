@@ -43,6 +43,7 @@ add_library(atelier_api STATIC
   model_routes.cpp
   render_routes.cpp
   render_handler.cpp
+  render_costs.cpp
   job_request.cpp
   json_response.cpp
   deadline_timer.cpp

@@ -2,6 +2,9 @@
 
 #include <unistd.h>
 
+#include <boost/asio/post.hpp>
+#include <boost/asio/thread_pool.hpp>
+
 #include <cstdio>
 #include <ctime>
 
@@ -17,6 +20,7 @@
 #include "json_response.hpp"
 #include "metrics.hpp"
 #include "model_store.hpp"
+#include "sha256.hpp"
 #include "render_handler.hpp"
 #include "turntable_handler.hpp"
 
@@ -43,6 +47,21 @@ std::string instanceName(const ServerOptions& o) {
   return "atelier";
 }
 
+// Whether an Authorization header carries the token: the scheme is case-insensitive (RFC 9110
+// section 11.1), and the credentials are compared through their SHA-256 digests, every byte,
+// so the time taken says nothing of how much of a guess was right.
+bool authorized(const std::optional<std::string>& header, const std::string& token) {
+  if (!header || header->size() < 7 || http::lowerAscii(header->substr(0, 7)) != "bearer ")
+    return false;
+  std::size_t at = 7;
+  while (at < header->size() && (*header)[at] == ' ') ++at;
+  const std::string a = sha256Hex(header->substr(at)), b = sha256Hex(token);
+  unsigned char differ = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+    differ |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return differ == 0 && a.size() == b.size();
+}
+
 http::ServerLimits limitsFrom(const ServerOptions& o, const std::string& instance) {
   http::ServerLimits l;
   l.maxConnections = o.maxConnections;
@@ -60,6 +79,11 @@ http::ServerLimits limitsFrom(const ServerOptions& o, const std::string& instanc
 }
 
 }  // namespace
+
+struct ApiServer::ImportWaits {
+  explicit ImportWaits(std::size_t threads) : pool(threads) {}
+  boost::asio::thread_pool pool;
+};
 
 ApiServer::ApiServer(ServerOptions options, std::unique_ptr<RenderService> renderer)
     : options_(std::move(options)),
@@ -84,7 +108,12 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<RenderService> rende
       options_.cacheMb << 20, import, importers_.get());
   if (!renderer_) throw Error(ErrorCode::kInternal, "ApiServer needs a render service");
   timer_ = std::make_unique<DeadlineTimer>();
-  renders_ = std::make_unique<RenderHandler>(options_, *models_, *renderer_, *metrics_, *timer_);
+  importWaits_ = std::make_unique<ImportWaits>(static_cast<std::size_t>(options_.threads));
+  renders_ = std::make_unique<RenderHandler>(
+      options_, *models_, *renderer_, *metrics_, *timer_,
+      [pool = &importWaits_->pool](std::function<void()> work) {
+        boost::asio::post(*pool, std::move(work));
+      });
   turntables_ = std::make_unique<TurntableHandler>(options_, *models_, *renderer_, *timer_);
   context_ = std::make_unique<ApiContext>(ApiContext{options_, *models_, *renderer_, *metrics_,
                                                      *renders_, *turntables_, importers_.get(),
@@ -141,6 +170,7 @@ void ApiServer::stop() {
                  forced, options_.graceSeconds);
   if (importers_) importers_->killAll();  // an import still running now fails at once
   renderer_->shutdown(deadline);          // queued renders not started by then are answered 503
+  importWaits_->pool.join();              // renders that waited for an import are answered
   http_->stop();
   timer_.reset();  // before the handler its callbacks use
 }
@@ -151,11 +181,15 @@ std::optional<http::Response> ApiServer::admit(http::Request& req) {
     r.close = true;
     return r;
   }
-  if (!options_.token.empty() && req.header("authorization") != "Bearer " + options_.token) {
+  if (!options_.token.empty() && !authorized(req.header("authorization"), options_.token)) {
     http::Response r = http::errorResponse(
         401, "unauthorized", "a valid 'Authorization: Bearer <token>' header is required");
     r.set("WWW-Authenticate", "Bearer");
     return r;
+  }
+  if (req.method == "HEAD") {  // every GET route answers HEAD (RFC 9110 section 9.3.2)
+    req.method = "GET";
+    req.headOnly = true;
   }
   const http::Router::Match m = router_.match(req.method, req.path);
   if (!m.route) {
@@ -163,7 +197,8 @@ std::optional<http::Response> ApiServer::admit(http::Request& req) {
       return http::errorResponse(404, "not_found", "no route " + req.method + " " + req.path,
                                  "path");
     std::string allow;
-    for (const std::string& method : m.allowed) allow += (allow.empty() ? "" : ", ") + method;
+    for (const std::string& method : m.allowed)
+      allow += (allow.empty() ? "" : ", ") + method + (method == "GET" ? ", HEAD" : "");
     http::Response r = http::errorResponse(
         405, "method_not_allowed", req.method + " is not allowed here (allowed: " + allow + ")");
     r.set("Allow", allow);
@@ -207,7 +242,7 @@ void ApiServer::completed(const http::Request& req, const http::Response& res, s
   if (options_.quiet) return;
   const auto header = [&](const char* name) { return res.header(name).value_or(""); };
   const json line = {{"ts", nowIso()},
-                     {"method", req.method},
+                     {"method", req.headOnly ? std::string("HEAD") : req.method},
                      {"path", req.path.empty() ? req.target : req.path},
                      {"route", req.route},
                      {"status", res.status},

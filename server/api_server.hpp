@@ -66,6 +66,10 @@ class ApiServer final : public http::Application {
   std::unique_ptr<RenderHandler> renders_;
   std::unique_ptr<TurntableHandler> turntables_;
   std::unique_ptr<ApiContext> context_;
+  // Threads for the part of a render that waits for an import (render routes run on the I/O
+  // threads otherwise: a cached image never waits behind imports).
+  struct ImportWaits;
+  std::unique_ptr<ImportWaits> importWaits_;
   http::Router router_;
   std::unique_ptr<http::HttpServer> http_;
   std::atomic<bool> stopping_{false};

@@ -8,6 +8,7 @@
 #include "atelier/camera.hpp"
 #include "atelier/error.hpp"
 #include "atelier/job_json.hpp"
+#include "atelier/sheet.hpp"
 #include "atelier/styles.hpp"
 #include "http/http_error.hpp"
 
@@ -308,6 +309,8 @@ void checkServerLimits(const RenderRequest& r, const ServerOptions& o) {
                     std::to_string(pixels) + ") is limited to " + std::to_string(o.maxPixels) +
                     " pixels on this server (--max-pixels)",
                 r.sheet ? "styles" : "width");
+  if (r.sheet)  // its size is known before any cell is drawn
+    sheetSize(job.width, job.height, static_cast<int>(r.sheetStyles.size()), r.sheetColumns);
   if (job.samples > o.maxSamples)
     throw Error(ErrorCode::kInvalidArgument,
                 "samples must be in [1, " + std::to_string(o.maxSamples) +

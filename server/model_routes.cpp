@@ -74,6 +74,15 @@ Upload uploadOf(const http::Request& req, const UploadLimits& limits) {
   return up;
 }
 
+// Waiting for an importer ends with the request's deadline, counted from its arrival.
+std::chrono::steady_clock::time_point deadlineOf(const http::Request& req,
+                                                 const ServerOptions& options) {
+  const auto from =
+      req.received == std::chrono::steady_clock::time_point() ? std::chrono::steady_clock::now()
+                                                              : req.received;
+  return from + std::chrono::milliseconds(options.timeoutMs);
+}
+
 }  // namespace
 
 void addModelRoutes(http::Router& router, ApiContext& api) {
@@ -94,7 +103,8 @@ void addModelRoutes(http::Router& router, ApiContext& api) {
              {});
   router.add("GET", "/api/v1/models/{id...}",
              [&api](http::Request& req, http::Responder respond) {
-               respond(jsonResponse(api.models.describe(api.models.resolve(req.pathParams[0]))));
+               respond(jsonResponse(api.models.describe(api.models.resolve(req.pathParams[0]),
+                                                        deadlineOf(req, api.options))));
              },
              {});
   const ServerOptions& o = api.options;
@@ -107,7 +117,8 @@ void addModelRoutes(http::Router& router, ApiContext& api) {
         const UploadLimits limits{.maxFiles = 256, .maxBytes = api.options.maxUploadMb << 20};
         Upload up = uploadOf(req, limits);
         const std::size_t main = mainModelIndex(up.files, up.main);
-        const ModelRef ref = api.models.storeBundle(std::move(up.files), main);
+        const ModelRef ref =
+            api.models.storeBundle(std::move(up.files), main, deadlineOf(req, api.options));
         respond(jsonResponse(api.models.describe(ref), 201));
       },
       // Without uploads the body is refused unread (403 comes from the handler for small ones).

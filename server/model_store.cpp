@@ -135,6 +135,11 @@ ModelRef ModelStore::resolve(const std::string& id) const {
   return {id, real, versionOf(real), root == modelsDir_ ? fs::path() : root};
 }
 
+std::shared_ptr<const Scene> ModelStore::loadedScene(const ModelRef& ref) {
+  auto hit = cache_.get(ref.id + "@" + ref.version);
+  return hit ? *hit : nullptr;
+}
+
 std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* importMs,
                                                std::chrono::steady_clock::time_point deadline) {
   const std::string key = ref.id + "@" + ref.version;
@@ -153,12 +158,29 @@ std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* impo
   }
   if (owner) {
     const auto start = std::chrono::steady_clock::now();
+    if (start >= deadline) {  // the request waited for a thread past its deadline: no import
+      {
+        std::lock_guard lock(pendingMutex_);
+        pending_.erase(key);
+      }
+      {
+        std::lock_guard lock(pending->mutex);
+        pending->finished = true;
+        pending->error = std::make_exception_ptr(
+            Error(ErrorCode::kTimeout, displayName(ref.id) + ": the request waited past its "
+                                                             "deadline; retry shortly"));
+      }
+      pending->done.notify_all();
+      std::rethrow_exception(pending->error);
+    }
     try {
       ImportOptions options = options_;
       options.displayName = displayName(ref.id);  // never the server's path
       // An upload's own bundle folder, or a first-party model's folder: never one a client named.
       options.readRoot = ref.root.empty() ? ref.file.parent_path() : ref.root;
-      auto scene = importer_ ? importer_->import(ref.file, options.readRoot, options)
+      // The owner waits for a free importer until its deadline; the import itself, once
+      // started, runs to its end (--import-timeout) and its scene is kept.
+      auto scene = importer_ ? importer_->import(ref.file, options.readRoot, options, deadline)
                              : loadScene(ref.file, options);
       cache_.put(key, scene, scene->bytes());
       pending->scene = scene;
@@ -241,7 +263,8 @@ int writeBelow(int root, const std::string& path, std::string_view bytes) {
 
 }  // namespace
 
-ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main) {
+ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main,
+                                 std::chrono::steady_clock::time_point deadline) {
   if (uploadsDir_.empty()) throw Error(ErrorCode::kInternal, "uploads are not configured");
   for (const UploadFile& f : files)  // the route checked them; a second caller must too
     if (f.path.empty() || uploadPath(f.path) != f.path)
@@ -259,7 +282,7 @@ ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main
   std::error_code ec;
   if (fs::is_regular_file(dir / mainPath, ec)) {  // published before: validated then, kept
     ModelRef ref{id, dir / mainPath, versionOf(dir / mainPath), dir};
-    scene(ref);
+    scene(ref, nullptr, deadline);
     return ref;
   }
   // Written into a hidden folder of our own, validated there (the importer may read that
@@ -286,7 +309,8 @@ ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main
     }
   ::close(root);
   try {
-    scene({id, tmp / mainPath, versionOf(tmp / mainPath), tmp});  // a bundle that does not
+    scene({id, tmp / mainPath, versionOf(tmp / mainPath), tmp}, nullptr,
+          deadline);  // a bundle that does not
   } catch (...) {                                                  // import is refused
     discard();
     throw;
@@ -299,8 +323,9 @@ ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main
   return {id, dir / mainPath, versionOf(dir / mainPath), dir};
 }
 
-nlohmann::json ModelStore::describe(const ModelRef& ref) {
-  nlohmann::json d = describeScene(*scene(ref));
+nlohmann::json ModelStore::describe(const ModelRef& ref,
+                                    std::chrono::steady_clock::time_point deadline) {
+  nlohmann::json d = describeScene(*scene(ref, nullptr, deadline));
   std::error_code ec;
   d["id"] = ref.id;
   d["name"] = displayName(ref.id);

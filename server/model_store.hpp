@@ -61,11 +61,18 @@ class ModelStore {
   // import may read that folder alone. Returns the main model's ref. Throws
   // Error(kInvalidArgument) for two files of one path or a file that is another's folder, the
   // import's errors, and Error(kNoSpace / kIo) when it cannot be written.
-  ModelRef storeBundle(std::vector<UploadFile> files, std::size_t main);
+  // `deadline` bounds the wait for a free importer (Error(kTimeout)).
+  ModelRef storeBundle(std::vector<UploadFile> files, std::size_t main,
+                       std::chrono::steady_clock::time_point deadline =
+                           std::chrono::steady_clock::time_point::max());
+
+  // The scene if it is imported already (never imports, never waits), else null.
+  std::shared_ptr<const Scene> loadedScene(const ModelRef& ref);
 
   // {id, name, format, bytes, triangles, meshes, materials, bounds, textures found/missing}
   // (imports).
-  nlohmann::json describe(const ModelRef& ref);
+  nlohmann::json describe(const ModelRef& ref, std::chrono::steady_clock::time_point deadline =
+                                                  std::chrono::steady_clock::time_point::max());
 
   std::size_t loaded() const { return cache_.size(); }
 

@@ -3,6 +3,7 @@
 #include "atelier/clock.hpp"
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
@@ -103,14 +104,16 @@ struct Race {
 }  // namespace
 
 RenderHandler::RenderHandler(const ServerOptions& options, ModelStore& models,
-                             RenderService& renderer, Metrics& metrics, DeadlineTimer& timer)
+                             RenderService& renderer, Metrics& metrics, DeadlineTimer& timer,
+                             Offload offload)
     : options_(options),
       models_(models),
       renderer_(renderer),
       metrics_(metrics),
       timer_(timer),
       responses_(options.responseCacheMb << 20),
-      produced_(8 << 20) {}
+      produced_(8 << 20),
+      offload_(std::move(offload)) {}
 
 RenderHandler::~RenderHandler() = default;
 
@@ -118,8 +121,21 @@ std::size_t RenderHandler::cacheBytes() const {
   return responses_.bytes();
 }
 
+// A render that missed the cache: all it needs once the request itself may be gone (an
+// early 504 lets the connection read its next request).
+struct RenderHandler::Pending {
+  std::shared_ptr<Race> race;
+  std::function<void(http::Response)> fail;
+  RenderTask task;  // without its scene
+  ModelRef model;
+  std::string key, etag, style, logStyle, stream;
+  EncodeOptions encoding;
+  Clock::time_point start;
+};
+
 void RenderHandler::handle(const http::Request& req, http::Responder respond, bool sheet) {
-  const auto start = Clock::now();
+  // The deadline counts from the request's arrival: time spent waiting for a thread counts.
+  const auto start = req.received == Clock::time_point() ? Clock::now() : req.received;
   const RenderRequest parsed = parseRenderRequest(req, sheet);
   checkServerLimits(parsed, options_);
   EncodeOptions encoding = parsed.encoding;
@@ -153,46 +169,79 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
   }
   metrics_.countCache(false);
 
-  // The deadline covers the import too: the 504 goes out on time while a slow import runs on
-  // (up to --import-timeout; its scene is kept for the next request).
-  auto race = std::make_shared<Race>();
-  race->respond = respond;  // a copy: an import error below is answered by the caller
-  const auto fail = [race, logStyle, start](http::Response r) {
+  auto p = std::make_shared<Pending>();
+  p->race = std::make_shared<Race>();
+  p->race->respond = respond;
+  p->fail = [race = p->race, logStyle, start](http::Response r) {
     annotate(r, logStyle, nullptr, start);
     race->respond(std::move(r));
   };
-  timer_.at(start + std::chrono::milliseconds(options_.timeoutMs), [race, fail, this] {
+  p->model = model;
+  p->key = key;
+  p->etag = etag;
+  p->style = style;
+  p->logStyle = logStyle;
+  p->encoding = encoding;
+  p->start = start;
+  p->task.job = parsed.job;
+  p->task.sheetStyles = parsed.sheetStyles;
+  p->task.sheetColumns = parsed.sheetColumns;
+  p->task.encoding = encoding;
+  p->task.deadline = start + std::chrono::milliseconds(options_.timeoutMs);
+  p->task.clientGone = req.clientGone;
+  p->task.client = req.peer;
+  p->stream = streamKey(req);
+  // The deadline covers the import too: the 504 goes out on time while a slow import runs on
+  // (up to --import-timeout; its scene is kept for the next request).
+  timer_.at(p->task.deadline, [race = p->race, fail = p->fail, this] {
     if (!race->claim()) return;
     fail(http::errorResponse(504, "timeout",
                              "the request did not finish within " +
                                  std::to_string(options_.timeoutMs) + " ms (--timeout-ms)"));
   });
-  double importMs = 0;
-  RenderTask task;
-  task.scene =
-      models_.scene(model, &importMs, start + std::chrono::milliseconds(options_.timeoutMs));
-  if (race->answered) return;  // the deadline passed during the import: nobody waits
-  task.job = parsed.job;
-  task.sheetStyles = parsed.sheetStyles;
-  task.sheetColumns = parsed.sheetColumns;
-  task.encoding = encoding;
-  task.deadline = start + std::chrono::milliseconds(options_.timeoutMs);
-  task.clientGone = req.clientGone;
-  task.client = req.peer;
-  // A named stream: this request supersedes the stream's previous one (dropped if queued).
-  const std::string stream = streamKey(req);
-  RenderStreams::Flag superseded;
-  if (!stream.empty()) task.superseded = superseded = streams_.next(stream);
+  if (auto scene = models_.loadedScene(model)) return submit(p, std::move(scene), 0);
+  // The model is to be imported: waited for on a thread that may block, never this one.
+  const auto waitForImport = [this, p] {
+    try {
+      double importMs = 0;
+      auto scene = models_.scene(p->model, &importMs, p->task.deadline);
+      if (p->race->answered) return;  // the deadline passed during the import: nobody waits
+      submit(p, std::move(scene), importMs);
+    } catch (const Error& e) {
+      if (p->race->claim()) p->fail(errorResponseFor(e));
+    } catch (const std::bad_alloc&) {
+      if (p->race->claim())
+        p->fail(http::errorResponse(503, "out_of_memory", "the server ran out of memory"));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "atelier: render: internal error: %s\n", e.what());
+      if (p->race->claim())
+        p->fail(http::errorResponse(500, "internal", "internal error (logged on the server)"));
+    }
+  };
+  if (offload_)
+    offload_(waitForImport);
+  else
+    waitForImport();
+}
 
-  const bool queued = renderer_.submit(std::move(task), [this, race, fail, key, etag, style,
-                                                         logStyle, start, importMs, encoding,
-                                                         stream, superseded](RenderOutcome out) {
-    if (!stream.empty()) streams_.done(stream, superseded);
+void RenderHandler::submit(const std::shared_ptr<Pending>& p, std::shared_ptr<const Scene> scene,
+                           double importMs) {
+  RenderTask task = p->task;
+  task.scene = std::move(scene);
+  // A named stream: this request supersedes the stream's previous one (dropped if queued).
+  RenderStreams::Flag superseded;
+  if (!p->stream.empty()) task.superseded = superseded = streams_.next(p->stream);
+  const auto race = p->race;
+  const auto fail = p->fail;
+  const bool queued = renderer_.submit(std::move(task), [this, p, race, fail, importMs,
+                                                         superseded](RenderOutcome out) {
+    if (!p->stream.empty()) streams_.done(p->stream, superseded);
     if (out.superseded)
       metrics_.countDropped("superseded");
     else if (out.abandoned)
       metrics_.countDropped("client_gone");
     if (out.error && out.error->code() == ErrorCode::kTimeout) metrics_.countDropped("deadline");
+    if (out.tooLate) metrics_.countDropped("too_late");
     if (!race->claim()) return;  // the deadline answered already
     if (out.superseded)          // the client asked for a newer view of the same stream
       return fail(http::errorResponse(409, "superseded",
@@ -204,18 +253,28 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
     if (out.timedOut)
       return fail(
           http::errorResponse(504, "timeout", "the render waited in the queue past the deadline"));
+    if (out.tooLate) {  // not started: the server is busy, and the client can come back
+      http::Response r = http::errorResponse(
+          503, "overloaded",
+          "the render would take about " + std::to_string(std::lround(out.expectedMs)) +
+              " ms here, more than is left of its deadline after waiting in the queue; retry "
+              "shortly");
+      r.set("Retry-After", "1");
+      return fail(std::move(r));
+    }
     if (out.error) return fail(errorResponseFor(*out.error));
-    metrics_.observeRender(style, (out.renderMs + out.readbackMs) / 1000.0, out.encodeMs / 1000.0);
+    metrics_.observeRender(p->style, (out.renderMs + out.readbackMs) / 1000.0,
+                           out.encodeMs / 1000.0);
     auto entry = std::make_shared<CachedResponse>();
     entry->bytes = std::make_shared<const std::string>(out.encoded.begin(), out.encoded.end());
-    entry->contentType = mimeType(encoding.format);
-    entry->etag = etag;
+    entry->contentType = mimeType(p->encoding.format);
+    entry->etag = p->etag;
     entry->serverTiming = timingHeader(out, importMs);
     entry->samples = out.samplesUsed;
-    responses_.put(key, entry, entry->bytes->size());
-    produced_.put(key, true, 64);
+    responses_.put(p->key, entry, entry->bytes->size());
+    produced_.put(p->key, true, 64);
     http::Response r = image(*entry, entry->serverTiming);
-    annotate(r, logStyle, "miss", start);
+    annotate(r, p->logStyle, "miss", p->start);
     race->respond(std::move(r));
   });
   if (!queued) {

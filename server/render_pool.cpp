@@ -76,6 +76,15 @@ std::string mib(std::size_t bytes) {
   return std::to_string((bytes + kMiB - 1) / kMiB) + " MiB";
 }
 
+// The cost model's view of a task: its style ("sheet" for sheets) and the pixels it draws.
+std::string costStyle(const RenderTask& task) {
+  return task.sheetStyles.empty() ? task.job.style : std::string("sheet");
+}
+double costPixels(const RenderTask& task) {
+  const double cells = task.sheetStyles.empty() ? 1.0 : static_cast<double>(task.sheetStyles.size());
+  return static_cast<double>(task.job.width) * task.job.height * cells;
+}
+
 }  // namespace
 
 // Every style and preset at the web client's sizes: its drag previews (224x168, one sample)
@@ -259,12 +268,26 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
     renderer->releaseRetained(0);
     held = 0;
   }
+  std::uint64_t releasesSeen = 0;
   for (;;) {
     Item item;
     bool abandon = false;
     {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || queued() > 0; });
+      wake_.wait(lock, [&] {
+        return stopping_ || queued() > 0 || releasesAsked_ != releasesSeen;
+      });
+      if (!stopping_ && queued() == 0) {
+        // Idle, and another worker waits for frame memory: give back the targets kept for
+        // reuse (GL calls on this thread, which owns them).
+        releasesSeen = releasesAsked_;
+        lock.unlock();
+        renderer->releaseRetained(0);
+        memory_.give(held);
+        held = 0;
+        continue;
+      }
+      releasesSeen = releasesAsked_;
       if (!takeNext(item)) break;  // stopping and drained
       abandon = std::chrono::steady_clock::now() >= abandonAfter_;
     }
@@ -277,6 +300,16 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
       outcome->abandoned = !abandon && gone;
       outcome->superseded = outcome->abandoned && item.task.wasSuperseded();
       outcome->timedOut = !abandon && !gone;
+      deliver(item.done, std::move(*outcome));
+      continue;
+    }
+    // A job that would be cut off at its deadline is not started: the worker takes one that
+    // can finish (under overload, the images per minute stay near what one client gets).
+    if (const auto ms = costs_.expectMs(costStyle(item.task), item.task.scene->stats.triangles,
+                                        costPixels(item.task));
+        ms && start + std::chrono::duration<double, std::milli>(*ms) > item.task.deadline) {
+      outcome->tooLate = true;
+      outcome->expectedMs = *ms;
       deliver(item.done, std::move(*outcome));
       continue;
     }
@@ -380,6 +413,11 @@ void RenderPool::renderItem(Renderer& renderer, Item& item,
     renderer.releaseRetained(0);
     memory_.give(held);
     held = 0;
+    {  // idle workers give back what they keep (a big render on an idle server waited for it)
+      std::lock_guard lock(mutex_);
+      ++releasesAsked_;
+    }
+    wake_.notify_all();
     // A heavy job waiting for memory steps aside when a cheap one arrives (requeued below):
     // a waiting worker must not starve the small jobs the other one cannot take.
     const bool heavy = !isCheap(task);
@@ -451,7 +489,9 @@ void RenderPool::renderItem(Renderer& renderer, Item& item,
   {
     std::lock_guard lock(encodeMutex_);
     encodeQueue_.push_back([this, outcome, done = std::move(item.done), shared, images,
-                            encoding = task.encoding, raw = task.rawImage]() mutable {
+                            encoding = task.encoding, raw = task.rawImage,
+                            style = costStyle(task), triangles = task.scene->stats.triangles,
+                            pixels = costPixels(task)]() mutable {
       const auto t = std::chrono::steady_clock::now();
       try {
         if (raw)
@@ -466,6 +506,9 @@ void RenderPool::renderItem(Renderer& renderer, Item& item,
         outcome->error = Error(ErrorCode::kInternal, "unknown failure in the image encoder");
       }
       outcome->encodeMs = msBetween(t, std::chrono::steady_clock::now());
+      if (!outcome->error)
+        costs_.record(style, triangles, pixels,
+                      outcome->renderMs + outcome->readbackMs + outcome->encodeMs);
       shared.reset();
       memory_.give(images);
       deliver(done, std::move(*outcome));

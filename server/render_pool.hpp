@@ -22,6 +22,7 @@
 #include "atelier/renderer.hpp"
 #include "atelier/scene.hpp"
 #include "memory_budget.hpp"
+#include "render_costs.hpp"
 #include "render_service.hpp"
 #include "server_options.hpp"
 
@@ -86,6 +87,7 @@ class RenderPool final : public RenderService {
   std::size_t capacity_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
+  std::uint64_t releasesAsked_ = 0;  // a worker waits for frame memory: idle ones give theirs
   // Two lanes: cheap jobs (isCheap) go first, so a small render never waits behind a queue of
   // heavy ones; while heavy ones wait, every fifth pick is heavy (takeNext).
   std::deque<Item> cheap_, heavy_;
@@ -107,6 +109,7 @@ class RenderPool final : public RenderService {
 
   RenderPoolOptions options_;
   MemoryBudget memory_;
+  RenderCosts costs_;  // what jobs take here: jobs that cannot finish in time are not started
   std::size_t keepPerWorker_;  // kept targets each worker may hold between jobs
   GlInfo glInfo_;
   std::atomic<int> warm_{0};

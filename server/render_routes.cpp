@@ -7,13 +7,16 @@ namespace atelier::server {
 
 void addRenderRoutes(http::Router& router, ApiContext& api) {
   const http::RouteOptions json{.bodyLimit = api.options.maxBodyKb << 10, .runInline = false};
+  // Renders never block (RenderHandler waits for imports on threads of its own): on the I/O
+  // threads, a cached image is answered however many handler threads imports hold.
+  const http::RouteOptions render{.bodyLimit = api.options.maxBodyKb << 10, .runInline = true};
   for (const bool sheet : {false, true}) {
     const auto handler = [&api, sheet](http::Request& req, http::Responder respond) {
       api.renders.handle(req, std::move(respond), sheet);
     };
     const std::string path = sheet ? "/api/v1/sheet" : "/api/v1/render";
-    router.add("GET", path, handler, json);
-    router.add("POST", path, handler, json);
+    router.add("GET", path, handler, render);
+    router.add("POST", path, handler, render);
   }
   const auto turntable = [&api](http::Request& req, http::Responder respond) {
     api.turntables.handle(req, std::move(respond));

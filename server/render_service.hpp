@@ -53,6 +53,10 @@ struct RenderOutcome {
   bool shuttingDown = false;  // still queued when the shutdown grace ran out
   bool abandoned = false;     // still queued when nobody wanted it any more: never rendered
   bool superseded = false;    // ... because a newer request of its stream arrived
+  // Not started: what is left of its deadline is shorter than such a job takes here (its
+  // style's measured cost per pixel), so rendering it would only be cut off.
+  bool tooLate = false;
+  double expectedMs = 0;  // with tooLate: what it would have taken
   double queueMs = 0, renderMs = 0, readbackMs = 0, encodeMs = 0;
   int samplesUsed = 1;
 };

@@ -15,18 +15,23 @@
 
 namespace atelier::server {
 
-namespace {
-
 using Clock = std::chrono::steady_clock;
 
-// The frames of one request as they come back, in any order; the first answer wins.
-struct Gather {
+// The frames of one request as they come back, in any order; the first answer wins. Frames
+// are fed to the render queue a window at a time (the next one as each comes back), so a
+// 360-frame turn is admitted as one job that holds a few queue places, not 360.
+struct TurntableGather {
   http::Responder respond;
   std::mutex mutex;
   std::vector<Image> frames;
-  int left = 0;
+  int left = 0;  // frames not back yet
+  int next = 0;  // the next frame to submit
   bool answered = false;
   std::shared_ptr<std::atomic<int>> inFlight;
+  // What each frame's task is made of.
+  RenderTask frame;
+  double azimuth = 0;
+  std::string key, etag;
   // The first answer (under mutex): the turntable no longer counts as gathering.
   bool claim() {
     if (answered) return false;
@@ -35,6 +40,13 @@ struct Gather {
     return true;
   }
 };
+
+namespace {
+
+// Queue places one turntable holds at once: enough to keep every worker busy.
+int windowOf(int frames, int workers) {
+  return std::min(frames, std::max(2, 2 * workers));
+}
 
 http::Response animation(std::shared_ptr<const std::string> bytes, const std::string& etag) {
   http::Response r;
@@ -75,20 +87,23 @@ void TurntableHandler::handle(const http::Request& req, http::Responder respond)
     return respond(animation((*hit)->bytes, etag));
   }
   // Frames wait in memory until the last is drawn: only a few turntables at once, and only
-  // when the queue has room for all their frames.
+  // when the queue has room for a window of their frames.
+  const int window = windowOf(t.frames, renderer_.workers());
   if (++*inFlight_ > kInFlight ||
-      renderer_.capacity() - renderer_.queueDepth() < static_cast<std::size_t>(t.frames)) {
+      renderer_.capacity() - renderer_.queueDepth() < static_cast<std::size_t>(window)) {
     --*inFlight_;
     http::Response r = http::errorResponse(429, "queue_full",
                                            "too many turntables or frames queued; retry shortly");
     r.set("Retry-After", "1");
     return respond(std::move(r));
   }
-  auto gather = std::make_shared<Gather>();
+  auto gather = std::make_shared<TurntableGather>();
   gather->inFlight = inFlight_;
   gather->respond = respond;
   gather->frames.resize(static_cast<std::size_t>(t.frames));
   gather->left = t.frames;
+  gather->key = key;
+  gather->etag = etag;
   const auto deadline = start + std::chrono::milliseconds(options_.timeoutMs);
   timer_.at(deadline, [gather, this] {
     std::lock_guard lock(gather->mutex);
@@ -98,57 +113,76 @@ void TurntableHandler::handle(const http::Request& req, http::Responder respond)
                                             std::to_string(options_.timeoutMs) +
                                             " ms (--timeout-ms)"));
   });
-  const std::shared_ptr<const Scene> scene = models_.scene(model, nullptr, deadline);
-  for (int i = 0; i < t.frames; ++i) {
-    RenderTask task;
-    task.job = t.still.job;
-    // Frame N would be frame 0 again: the loop is seamless.
-    task.job.camera.azimuth = t.still.job.camera.azimuth + 360.0 * i / t.frames;
-    task.scene = scene;
-    task.rawImage = true;
-    task.deadline = deadline;
-    task.clientGone = req.clientGone;
-    task.client = req.peer;
-    const bool queued = renderer_.submit(std::move(task), [this, gather, i, t, key,
-                                                           etag](RenderOutcome out) {
-      std::unique_lock lock(gather->mutex);
-      if (gather->answered) return;
-      if (out.error || out.timedOut || out.abandoned || out.shuttingDown) {
-        gather->claim();
-        lock.unlock();
-        if (out.error) return gather->respond(errorResponseFor(*out.error));
-        return gather->respond(
-            out.shuttingDown
-                ? http::errorResponse(503, "shutting_down", "the server is shutting down")
-                : http::errorResponse(504, "timeout", "a frame waited past the deadline"));
-      }
-      gather->frames[static_cast<std::size_t>(i)] = std::move(out.image);
-      if (--gather->left > 0) return;
+  gather->frame.job = t.still.job;
+  gather->frame.scene = models_.scene(model, nullptr, deadline);
+  gather->frame.rawImage = true;
+  gather->frame.deadline = deadline;
+  gather->frame.clientGone = req.clientGone;
+  gather->frame.client = req.peer;
+  gather->azimuth = t.still.job.camera.azimuth;
+  for (int i = 0; i < window; ++i) feed(gather, t);
+}
+
+void TurntableHandler::feed(const std::shared_ptr<TurntableGather>& gather,
+                            const TurntableRequest& t) {
+  int i = 0;
+  {
+    std::lock_guard lock(gather->mutex);
+    if (gather->answered || gather->next >= t.frames) return;
+    i = gather->next++;
+  }
+  submitFrame(gather, t, i);
+}
+
+void TurntableHandler::submitFrame(const std::shared_ptr<TurntableGather>& gather,
+                                   const TurntableRequest& t, int i) {
+  RenderTask task;
+  {
+    std::lock_guard lock(gather->mutex);
+    if (gather->answered) return;
+    task = gather->frame;
+  }
+  // Frame N would be frame 0 again: the loop is seamless.
+  task.job.camera.azimuth = gather->azimuth + 360.0 * i / t.frames;
+  const bool queued = renderer_.submit(std::move(task), [this, gather, i, t](RenderOutcome out) {
+    std::unique_lock lock(gather->mutex);
+    if (gather->answered) return;
+    if (out.error || out.timedOut || out.abandoned || out.shuttingDown || out.tooLate) {
       gather->claim();
       lock.unlock();
-      try {
-        AnimationOptions a;
-        a.fps = t.fps;
-        a.quality = t.quality;
-        const std::vector<std::uint8_t> webp = encodeAnimatedWebp(gather->frames, a);
-        auto cached = std::make_shared<Cached>(
-            Cached{std::make_shared<const std::string>(webp.begin(), webp.end()), etag});
-        cache_.put(key, cached, cached->bytes->size());
-        gather->frames.clear();
-        gather->respond(animation(cached->bytes, etag));
-      } catch (const Error& e) {
-        gather->respond(errorResponseFor(e));
-      }
-    });
-    if (!queued) {
-      std::lock_guard lock(gather->mutex);
-      if (!gather->claim()) return;
-      http::Response r =
-          http::errorResponse(429, "queue_full", "the render queue is full; retry shortly");
-      r.set("Retry-After", "1");
-      return gather->respond(std::move(r));
+      if (out.error) return gather->respond(errorResponseFor(*out.error));
+      return gather->respond(
+          out.shuttingDown
+              ? http::errorResponse(503, "shutting_down", "the server is shutting down")
+              : http::errorResponse(504, "timeout", "a frame waited past the deadline"));
     }
-  }
+    gather->frames[static_cast<std::size_t>(i)] = std::move(out.image);
+    if (--gather->left > 0) {
+      lock.unlock();
+      return feed(gather, t);  // this frame's place in the queue goes to the next frame
+    }
+    gather->claim();
+    lock.unlock();
+    try {
+      AnimationOptions a;
+      a.fps = t.fps;
+      a.quality = t.quality;
+      const std::vector<std::uint8_t> webp = encodeAnimatedWebp(gather->frames, a);
+      auto cached = std::make_shared<Cached>(
+          Cached{std::make_shared<const std::string>(webp.begin(), webp.end()), gather->etag});
+      cache_.put(gather->key, cached, cached->bytes->size());
+      gather->frames.clear();
+      gather->respond(animation(cached->bytes, gather->etag));
+    } catch (const Error& e) {
+      gather->respond(errorResponseFor(e));
+    }
+  });
+  if (queued) return;
+  // Another client took the place meanwhile: this frame again shortly (the deadline's 504
+  // ends the turntable if the queue never has room).
+  const auto retry = Clock::now() + std::chrono::milliseconds(20);
+  if (retry < gather->frame.deadline)
+    timer_.at(retry, [this, gather, t, i] { submitFrame(gather, t, i); });
 }
 
 }  // namespace atelier::server

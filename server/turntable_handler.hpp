@@ -1,7 +1,8 @@
 #pragma once
 // GET/POST /api/v1/turntable: the frames of one turn rendered as separate jobs on the render
-// queue (the workers share them), gathered and encoded as an animated WebP, cached and ETagged
-// like stills. At most kInFlight turntables are gathered at once: their frames wait in memory.
+// queue (the workers share them), fed a window at a time (a 360-frame turn holds a few queue
+// places), gathered and encoded as an animated WebP, cached and ETagged like stills. At most
+// kInFlight turntables are gathered at once: their frames wait in memory.
 #include <atomic>
 #include <memory>
 #include <string>
@@ -12,6 +13,8 @@
 
 namespace atelier::server {
 
+struct TurntableGather;
+struct TurntableRequest;
 class ModelStore;
 class RenderService;
 class DeadlineTimer;
@@ -28,6 +31,12 @@ class TurntableHandler {
   void handle(const http::Request& request, http::Responder respond);
 
  private:
+  // Submits the turntable's next frame, if any is left.
+  void feed(const std::shared_ptr<TurntableGather>& gather, const TurntableRequest& t);
+  // Submits frame `i`; again shortly when the queue is full.
+  void submitFrame(const std::shared_ptr<TurntableGather>& gather, const TurntableRequest& t,
+                   int i);
+
   struct Cached {
     std::shared_ptr<const std::string> bytes;  // sent without a copy to every reader
     std::string etag;

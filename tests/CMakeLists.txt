@@ -58,10 +58,14 @@ gtest_discover_tests(atelier_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 P
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(atelier_http_tests http/http_test.cpp http/hostile_test.cpp http/deadline_test.cpp
   http/import_isolation_test.cpp http/memory_test.cpp http/drain_test.cpp http/upload_test.cpp
-  http/upload_paths_test.cpp http/memory_bounds_test.cpp)
+  http/upload_paths_test.cpp http/memory_bounds_test.cpp http/protocol_test.cpp)
 target_link_libraries(atelier_http_tests PRIVATE atelier_test_support PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
+# Tests that measure what they get under load: one at a time, never beside another's load.
+add_executable(atelier_overload_tests http/overload_test.cpp)
+target_link_libraries(atelier_overload_tests PRIVATE atelier_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(atelier_http_tests atelier)
 gtest_discover_tests(atelier_http_tests TEST_PREFIX "http." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(atelier_overload_tests TEST_PREFIX "http." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
 # Fuzz targets (libFuzzer with ATELIER_FUZZ) and their corpus replays.
 add_subdirectory(fuzz)

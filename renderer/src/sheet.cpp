@@ -39,6 +39,22 @@ void drawText(Image& img, int x0, int y0, const std::string& text, const std::ui
 
 }  // namespace
 
+SheetSize sheetSize(int w, int h, int n, int columns) {
+  if (n <= 0) throw Error(ErrorCode::kInvalidArgument, "a sheet needs at least one image");
+  const int cols = columns > 0 ? std::min(columns, n) : static_cast<int>(std::ceil(std::sqrt(n)));
+  const int rows = (n + cols - 1) / cols;
+  const long long cellH = static_cast<long long>(h) + kLabelHeight;
+  const long long width = static_cast<long long>(cols) * w + (cols + 1LL) * kGap;
+  const long long height = rows * cellH + (rows + 1LL) * kGap;
+  if (width > kMaxImageSide * 2LL || height > kMaxImageSide * 2LL)
+    throw Error(ErrorCode::kLimitExceeded,
+                "the sheet would be " + std::to_string(width) + "x" + std::to_string(height) +
+                    " pixels, larger than " + std::to_string(kMaxImageSide * 2) +
+                    " a side (fewer cells, more columns or a smaller size)",
+                "styles");
+  return {static_cast<int>(width), static_cast<int>(height)};
+}
+
 Image composeSheet(const std::vector<SheetCell>& cells, int columns, const Background& bg) {
   if (cells.empty()) throw Error(ErrorCode::kInvalidArgument, "a sheet needs at least one image");
   const int w = cells[0].image.width, h = cells[0].image.height;
@@ -47,14 +63,9 @@ Image composeSheet(const std::vector<SheetCell>& cells, int columns, const Backg
       throw Error(ErrorCode::kInvalidArgument, "sheet cells must all have the same size");
   const int n = static_cast<int>(cells.size());
   const int cols = columns > 0 ? std::min(columns, n) : static_cast<int>(std::ceil(std::sqrt(n)));
-  const int rows = (n + cols - 1) / cols;
   const int cellH = h + kLabelHeight;
-  if (static_cast<long long>(cols) * (w + kGap) > kMaxImageSide * 2LL ||
-      static_cast<long long>(rows) * (cellH + kGap) > kMaxImageSide * 2LL)
-    throw Error(
-        ErrorCode::kLimitExceeded,
-        "the sheet would be larger than " + std::to_string(kMaxImageSide * 2) + " pixels a side");
-  Image sheet(cols * w + (cols + 1) * kGap, rows * cellH + (rows + 1) * kGap);
+  const SheetSize size = sheetSize(w, h, n, columns);
+  Image sheet(size.width, size.height);
   const std::uint8_t paper[4] = {static_cast<std::uint8_t>(std::lround(bg.color.r * 255)),
                                  static_cast<std::uint8_t>(std::lround(bg.color.g * 255)),
                                  static_cast<std::uint8_t>(std::lround(bg.color.b * 255)),

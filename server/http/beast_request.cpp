@@ -26,6 +26,32 @@ Request requestFromHead(const BeastParser& parser, const ServerLimits& limits) {
   if (count > limits.maxHeaders)
     throw HttpError(431, "too_large",
                     "more than " + std::to_string(limits.maxHeaders) + " header fields");
+  // Framing (RFC 9112): a Transfer-Encoding whose final coding is not chunked gives the body
+  // no length a server can trust, and on HTTP/1.0 none at all: 400 and the connection closes
+  // (the parser would otherwise read the body as the next request). HTTP/1.1 needs exactly
+  // one Host.
+  std::size_t hosts = 0;
+  for (const auto& field : head) {
+    if (lowerAscii(field.name_string()) == "host") ++hosts;
+    if (lowerAscii(field.name_string()) != "transfer-encoding") continue;
+    if (head.version() < 11)
+      throw HttpError(400, "bad_request", "Transfer-Encoding is not allowed in HTTP/1.0",
+                      "header.transfer-encoding");
+    std::string codings = lowerAscii(field.value());
+    while (!codings.empty() && (codings.back() == ' ' || codings.back() == '\t')) codings.pop_back();
+    const std::size_t comma = codings.rfind(',');
+    std::string last = comma == std::string::npos ? codings : codings.substr(comma + 1);
+    while (!last.empty() && (last.front() == ' ' || last.front() == '\t')) last.erase(0, 1);
+    if (last != "chunked")
+      throw HttpError(400, "bad_request",
+                      "Transfer-Encoding must end with chunked (the only coding this server reads)",
+                      "header.transfer-encoding");
+  }
+  if (head.version() >= 11 && hosts != 1)
+    throw HttpError(400, "bad_request",
+                    hosts == 0 ? "an HTTP/1.1 request needs a Host header"
+                               : "a request may have only one Host header",
+                    "header.host");
   Request r;
   r.method = std::string(head.method_string());
   r.target = std::string(head.target());
@@ -51,7 +77,9 @@ std::optional<Response> admitHead(BeastParser& parser, Application& app, const S
   } catch (const HttpError& e) {
     request.method = std::string(parser.get().method_string());  // for the log line
     request.target = std::string(parser.get().target());
-    return errorResponse(e);
+    Response r = errorResponse(e);
+    r.close = true;  // a head this wrong says nothing trustworthy about what follows it
+    return r;
   }
   if (std::optional<Response> early = app.admit(request)) return early;
   const auto declared = parser.content_length();

@@ -12,10 +12,12 @@ namespace bhttp = boost::beast::http;
 
 namespace {
 
-std::string serialise(Response r, bool keep, const ServerLimits& limits) {
+std::string serialise(Response r, bool keep, const ServerLimits& limits, bool headOnly = false) {
   addResponseHeaders(r, limits);
+  OutgoingResponse message = toBeast(std::move(r), keep);
+  if (headOnly) message.message.body() = boost::beast::span<const char>();  // as the transport
   std::ostringstream out;
-  out << toBeast(std::move(r), keep).message;
+  out << message.message;
   return out.str();
 }
 
@@ -89,7 +91,7 @@ std::string exchange(std::string_view bytes, Application& app, const ServerLimit
                      : errorResponse(504, "timeout", "the handler did not answer");
     const bool close = r.close || !keep;
     app.completed(request, r, r.bodySize(), 0);
-    out += serialise(std::move(r), !close, limits);
+    out += serialise(std::move(r), !close, limits, request.headOnly);
     if (close) return out;
   }
   return out;

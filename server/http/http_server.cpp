@@ -213,6 +213,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     stopReadTimer();
     if (ec) return failRead(ec);
     keepAlive_ = parser_->keep_alive();
+    http11_ = parser_->get().version() >= 11;
     if (std::optional<Response> early =
             admitHead(*parser_, server_.app_, server_.limits_, request_))
       return finishEarly(std::move(*early));
@@ -294,6 +295,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     parser_.reset();
     request_.clientGone = std::make_shared<std::atomic<bool>>(false);
     request_.peer = peer_;
+    request_.received = Clock::now();
     watchForDisconnect(request_.clientGone);
     auto once = std::make_shared<std::atomic<bool>>(false);
     Responder respond = [self = shared_from_this(), once](Response r) {
@@ -318,18 +320,45 @@ class Connection : public std::enable_shared_from_this<Connection> {
   }
 
   // While the request is handled, a readable socket is either the client's next (pipelined)
-  // request or its goodbye: a peek that reads 0 bytes (or fails) marks the request's client gone.
+  // request or its goodbye: a peek that fails marks the request's client gone. A peek that
+  // reads 0 bytes is an end of input, which may be a half-close (the client still reads): an
+  // HTTP/1.1 client is sent an interim 100 (Continue), which every HTTP/1.1 client reads past
+  // (RFC 9110 section 15.2), and is gone only when its host answers that with a reset.
   void watchForDisconnect(std::shared_ptr<std::atomic<bool>> gone) {
     if (buffer_.size() > 0) return;  // a pipelined request is already read: the client is there
     stream_.socket().async_wait(
         tcp::socket::wait_read, [self = shared_from_this(), gone](beast::error_code ec) {
           if (ec || self->state_ != State::kBusy) return;
           char byte = 0;
-          const ssize_t n =
-              ::recv(self->stream_.socket().native_handle(), &byte, 1, MSG_PEEK | MSG_DONTWAIT);
-          if (n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR))
-            gone->store(true);
+          const int fd = self->stream_.socket().native_handle();
+          const ssize_t n = ::recv(fd, &byte, 1, MSG_PEEK | MSG_DONTWAIT);
+          if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)
+            return gone->store(true);
+          if (n != 0) return;
+          if (!self->http11_) return gone->store(true);  // HTTP/1.0: no interim answers
+          static constexpr char kContinue[] = "HTTP/1.1 100 Continue\r\n\r\n";
+          const ssize_t sent = ::send(fd, kContinue, sizeof kContinue - 1, MSG_DONTWAIT | MSG_NOSIGNAL);
+          if (sent != static_cast<ssize_t>(sizeof kContinue - 1)) return gone->store(true);
+          self->checkDeparture(gone, std::chrono::milliseconds(20));
         });
+  }
+
+  // After the probe: a reset means the client closed its socket; none, that it only stopped
+  // sending. Checked until the request is answered.
+  void checkDeparture(std::shared_ptr<std::atomic<bool>> gone, std::chrono::milliseconds delay) {
+    departureTimer_.expires_after(delay);
+    departureTimer_.async_wait([self = shared_from_this(), gone](beast::error_code ec) {
+      if (ec || self->state_ != State::kBusy) return;
+      const int fd = self->stream_.socket().native_handle();
+      int err = 0;
+      socklen_t len = sizeof err;
+      getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &len);
+      char byte = 0;
+      const ssize_t n = ::recv(fd, &byte, 1, MSG_PEEK | MSG_DONTWAIT);
+      if (err != 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR))
+        return gone->store(true);
+      self->checkDeparture(gone, std::chrono::milliseconds(250));
+    });
   }
 
   void send(Response r) {
@@ -343,6 +372,10 @@ class Connection : public std::enable_shared_from_this<Connection> {
     sent_.headers = r.headers;
     sent_.contentType = r.contentType;
     auto out = std::make_shared<OutgoingResponse>(toBeast(std::move(r), keep));
+    if (request_.headOnly) {  // the GET's headers, its Content-Length included; no body
+      out->message.body() = beast::span<const char>();
+      out->body = std::make_shared<const std::string>();
+    }
     if (!server_.takeResponse(out->body.get())) {
       Response busy =
           errorResponse(503, "overloaded", "too many responses are being sent; retry in a second");
@@ -451,6 +484,8 @@ class Connection : public std::enable_shared_from_this<Connection> {
   std::optional<bhttp::response_serializer<bhttp::span_body<const char>>> serializer_;
   Clock::time_point writeDeadline_;
   asio::steady_timer readTimer_{stream_.get_executor()};
+  asio::steady_timer departureTimer_{stream_.get_executor()};
+  bool http11_ = true;
   std::uint64_t readGeneration_ = 0;
   bool readTimedOut_ = false;
   bool keepAlive_ = true;

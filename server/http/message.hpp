@@ -2,6 +2,7 @@
 // A parsed HTTP request and the response to it: plain values, no socket. The transport
 // (http_server) fills Request; handlers fill Response.
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,7 +25,13 @@ struct Request {
   int routeIndex = -1;                  // the matched route in its Router (set by the application)
   std::size_t bodyLimit = 0;            // the largest body the route accepts
   bool runInline = false;               // cheap route: run on the I/O thread, never queued
+  // A HEAD request, handled as the GET it names (method says "GET"): the transport sends the
+  // GET's headers, Content-Length included, and no body.
+  bool headOnly = false;
   std::string peer;                     // the client's address (set by the transport)
+  // When the request was complete (set by the transport): deadlines count from here, so the
+  // time it waited for a thread counts too. Unset (epoch) outside the transport.
+  std::chrono::steady_clock::time_point received;
   // Set by the transport when the client closes its connection while the request is being
   // handled: work queued for it can be dropped (null outside the transport).
   std::shared_ptr<std::atomic<bool>> clientGone;

@@ -109,7 +109,8 @@ void ImporterPool::reap(Worker& w, bool kill) {
   w.toWorker = w.fromWorker = -1;
 }
 
-ImporterPool::Worker& ImporterPool::acquire() {
+ImporterPool::Worker& ImporterPool::acquire(std::chrono::steady_clock::time_point deadline,
+                                            const std::string& name) {
   std::unique_lock lock(mutex_);
   for (;;) {
     if (stopped_) throw Error(ErrorCode::kInvalidModel, "the server is shutting down");
@@ -118,7 +119,11 @@ ImporterPool::Worker& ImporterPool::acquire() {
         w.busy = true;
         return w;
       }
-    freed_.wait(lock);
+    if (deadline == std::chrono::steady_clock::time_point::max())
+      freed_.wait(lock);
+    else if (freed_.wait_until(lock, deadline) == std::cv_status::timeout)
+      throw Error(ErrorCode::kTimeout,
+                  name + ": every importer is busy with other models; retry shortly");
   }
 }
 
@@ -132,9 +137,10 @@ void ImporterPool::release(Worker& w) {
 
 std::shared_ptr<const Scene> ImporterPool::import(const std::filesystem::path& file,
                                                   const std::filesystem::path& root,
-                                                  const ImportOptions& options) {
+                                                  const ImportOptions& options,
+                                                  std::chrono::steady_clock::time_point deadline) {
   const std::string name = options.displayName.empty() ? file.string() : options.displayName;
-  Worker& w = acquire();
+  Worker& w = acquire(deadline, name);
   struct Release {
     ImporterPool& pool;
     Worker& worker;
@@ -149,12 +155,12 @@ std::shared_ptr<const Scene> ImporterPool::import(const std::filesystem::path& f
                         {"max_texture_pixels", options.maxTexturePixels},
                         {"max_memory", options_.limits.addressSpaceBytes},
                         {"cpu_seconds", options_.limits.cpuSeconds}};
-  const auto deadline = std::chrono::steady_clock::now() + options_.timeout;
+  const auto importEnds = std::chrono::steady_clock::now() + options_.timeout;
   import::Frame answer;
   import::ReadStatus status = import::ReadStatus::kClosed;
   if (import::writeFrame(w.toWorker, 'Q',
                          request.dump(-1, ' ', false, json::error_handler_t::replace)))
-    status = import::readFrame(w.fromWorker, answer, deadline, kMaxBlob);
+    status = import::readFrame(w.fromWorker, answer, importEnds, kMaxBlob);
   if (status == import::ReadStatus::kTimeout) {
     reap(w, true);
     std::lock_guard lock(mutex_);

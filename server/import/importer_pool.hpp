@@ -35,9 +35,13 @@ class ImporterPool {
   // import throws (Error kInvalidModel / kLimitExceeded, messages naming options.displayName)
   // and Error(kInvalidModel) "import took longer than N s" or "the importer crashed on this
   // file (...)"; the scene blob is checked completely (deserializeScene) before use.
+  // Waiting for a free worker ends at `deadline`: Error(kTimeout) "every importer is busy"
+  // (the request's deadline; imports that hang must not hold every other request).
   std::shared_ptr<const Scene> import(const std::filesystem::path& file,
                                       const std::filesystem::path& root,
-                                      const ImportOptions& options);
+                                      const ImportOptions& options,
+                                      std::chrono::steady_clock::time_point deadline =
+                                          std::chrono::steady_clock::time_point::max());
 
   // Kills every worker now (shutdown: an import in progress fails at once).
   void killAll();
@@ -56,7 +60,7 @@ class ImporterPool {
   };
   void spawn(Worker& w);
   void reap(Worker& w, bool kill);
-  Worker& acquire();
+  Worker& acquire(std::chrono::steady_clock::time_point deadline, const std::string& name);
   void release(Worker& w);
 
   ImporterOptions options_;

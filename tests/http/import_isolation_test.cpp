@@ -216,5 +216,49 @@ TEST(ImportIsolation, AKilledWorkerIsReportedWhenItDies) {
   expectHealthy(s.port());
 }
 
+// Imports that hang (an .smd that never ends, from the fuzzer's findings) hold importers and
+// handler threads, not the server: a cached image is answered at once, every upload gets its
+// answer by its deadline (counted from its arrival) instead of waiting for a worker forever.
+TEST(ImportIsolation, HangingImportsDelayNeitherCachedRendersNorOtherAnswers) {
+  const fs::path data = processOutputDir("hanging-imports");
+  ServerProcess s({"--models", isolationModels().string(), "-q", "--allow-upload", "--data-dir",
+                   data.string(), "--threads", "4", "--import-timeout", "2000", "--timeout-ms",
+                   "3000"});
+  const std::string cached = get("/api/v1/render?model=knot.obj&width=64&height=48");
+  ASSERT_EQ(rawRequest(s.port(), cached).status, 200);
+  std::ifstream in(sourceDir() / "tests/fuzz/crashes/scene_import/timeout-77c8d8d5cfb47a34ddaa426206c00e8f1202878f",
+                   std::ios::binary);
+  const std::string hang{std::istreambuf_iterator<char>(in), {}};
+  ASSERT_FALSE(hang.empty());
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::future<std::pair<int, double>>> uploads;
+  for (int i = 0; i < 20; ++i)
+    uploads.push_back(std::async(std::launch::async, [&, i] {
+      const RawResponse r = rawRequest(
+          s.port(),
+          "POST /api/v1/models?filename=hang" + std::to_string(i) +
+              ".smd HTTP/1.1\r\nHost: x\r\nContent-Length: " + std::to_string(hang.size()) +
+              "\r\n\r\n" + hang,
+          60s);
+      return std::make_pair(
+          r.status, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }));
+  std::this_thread::sleep_for(500ms);
+  for (int i = 0; i < 3; ++i) {
+    const auto asked = std::chrono::steady_clock::now();
+    EXPECT_EQ(rawRequest(s.port(), cached, 30s).status, 200);
+    EXPECT_EQ(rawRequest(s.port(), get("/api/v1/health/live"), 30s).status, 200);
+    EXPECT_LT(std::chrono::steady_clock::now() - asked, 1s) << "a cached image waited";
+    std::this_thread::sleep_for(300ms);
+  }
+  for (auto& u : uploads) {
+    const auto [status, seconds] = u.get();
+    EXPECT_TRUE(status == 422 || status == 504) << status;
+    // The deadline (3 s) plus the import timeout (2 s) of an import that started just before it.
+    EXPECT_LT(seconds, 7.0) << "an upload was answered late";
+  }
+  expectHealthy(s.port());
+}
+
 }  // namespace
 }  // namespace atelier::test

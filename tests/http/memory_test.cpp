@@ -1,6 +1,6 @@
 // Frame memory stays within --render-memory-mb (MSAA reduced to fit, refused when even one
-// sample does not), large passes stop at the deadline within a stripe, and one client's burst
-// of jobs does not push back another client's.
+// sample does not), and one client's burst of jobs does not push back another client's (the
+// timing tests under load are in overload_test.cpp).
 #include <gtest/gtest.h>
 
 #include <future>
@@ -67,21 +67,6 @@ TEST(FrameMemory, WorkersTogetherNeverHoldMoreThanTheBudget) {
   EXPECT_LE(memory["peak_mb"].get<double>(), 96);
   // What stays taken between jobs is what the workers keep for reuse: at most half.
   EXPECT_LE(memory["used_mb"].get<double>(), 48);
-}
-
-TEST(Deadlines, AHugePassStopsWithinAStripe) {
-  ServerProcess s({"--models", sourceDir().string() + "/samples", "-q", "--workers", "1",
-                   "--timeout-ms", "1500", "--render-memory-mb", "2048"});
-  // One 4096x4096 watercolor pass takes seconds here; drawn in 1 Mpx stripes with a deadline
-  // check between them, the worker is free a stripe after the 504.
-  const RawResponse heavy = rawRequest(
-      s.port(),
-      get("/api/v1/render?model=knot.obj&style=watercolor&width=4096&height=4096&samples=1"), 60s);
-  EXPECT_EQ(heavy.status, 504);
-  // Asked right after the 504, with its own 1.5 s: served (a whole pass would still be running).
-  const RawResponse small =
-      rawRequest(s.port(), get("/api/v1/render?model=knot.obj&width=64&height=48"), 30s);
-  EXPECT_EQ(small.status, 200) << small.body;
 }
 
 TEST(FairQueue, OneClientsBurstDoesNotPushBackAnothersJob) {

@@ -142,6 +142,14 @@ TEST_P(UploadPaths, HostileNamesInEveryFormCreateNothingOutsideTheDataDir) {
   EXPECT_EQ(check(c.Post("/api/v1/models", {{"file", linked, "c.zip", "application/zip"}}),
                   "zip symlink"),
             201);
+  // A file and a folder of one name: a 400 naming it, not the file system's "Not a directory".
+  const auto clash = c.Post("/api/v1/models", {{"file", makeZip({{"a", "x"}, {"a/m.obj", obj}}),
+                                                "d.zip", "application/zip"}});
+  EXPECT_EQ(check(clash, "file and folder"), 400);
+  if (clash) {
+    EXPECT_NE(clash->body.find("'a' and a folder of the same name"), std::string::npos)
+        << clash->body;
+  }
   // A name that only looks encoded is a name: stored as such, inside the bundle.
   const auto encoded =
       c.Post("/api/v1/models", {{"file", obj, "%2e%2e%2fe.obj", "model/obj"}});

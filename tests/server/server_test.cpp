@@ -147,6 +147,21 @@ TEST(JobRequest, SheetCellsCountTowardMaxPixels) {
   EXPECT_EQ(e.field(), "styles");
 }
 
+// A sheet too large to compose is refused before any cell is drawn (it was a 413 after all
+// 24 cells of a column had been rendered).
+TEST(JobRequest, ASheetTooLargeToComposeIsRefusedBeforeRendering) {
+  std::string styles;
+  for (int i = 0; i < 24; ++i) styles += std::string(i ? "," : "") + (i % 2 ? "cel" : "phong");
+  const Error e =
+      jobError("model=k.obj&width=700&height=700&columns=1&styles=" + styles, true);
+  EXPECT_EQ(e.code(), ErrorCode::kLimitExceeded) << e.what();
+  EXPECT_NE(std::string(e.what()).find("larger than 16384"), std::string::npos) << e.what();
+  EXPECT_EQ(std::string(jobError("model=k.obj&width=700&height=700&columns=6&styles=" + styles,
+                                 true)
+                            .what()),
+            "accepted");
+}
+
 // X-Atelier-Stream's bookkeeping: a request supersedes only the previous one of its own key,
 // an answered request's stream is forgotten unless a newer one took it, and the number of
 // streams remembered is bounded.
@@ -235,12 +250,12 @@ TEST(Readiness, NamesWhyAnInstanceShouldGetNoTraffic) {
   const http::ServerLimits limits;
   const auto ready = [&] {
     const std::string out =
-        http::exchange("GET /api/v1/health/ready HTTP/1.1\r\n\r\n", server, limits);
+        http::exchange("GET /api/v1/health/ready HTTP/1.1\r\nHost: x\r\n\r\n", server, limits);
     const auto body = out.find("\r\n\r\n");
     return std::pair{statusesOf(out).at(0), json::parse(out.substr(body + 4))};
   };
   const auto live = [&] {
-    return statusesOf(http::exchange("GET /api/v1/health/live HTTP/1.1\r\n\r\n", server, limits));
+    return statusesOf(http::exchange("GET /api/v1/health/live HTTP/1.1\r\nHost: x\r\n\r\n", server, limits));
   };
   auto [status, doc] = ready();
   EXPECT_EQ(status, 200);
@@ -262,22 +277,22 @@ TEST(Readiness, NamesWhyAnInstanceShouldGetNoTraffic) {
   server.beginDrain();
   EXPECT_EQ(ready().second["reason"], "draining");
   const std::string render = http::exchange(
-      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=1 HTTP/1.1\r\n\r\n", server, limits);
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=1 HTTP/1.1\r\nHost: x\r\n\r\n", server, limits);
   EXPECT_EQ(statusesOf(render), std::vector<int>{200});  // draining still serves
-  const std::string health = http::exchange("GET /api/v1/health HTTP/1.1\r\n\r\n", server, limits);
+  const std::string health = http::exchange("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n", server, limits);
   EXPECT_NE(health.find("\"status\": \"draining\""), std::string::npos) << health;
 }
 
 TEST(Exchange, AnswersPipelinedRequestsInOrderAndClosesOnlyWhenItMust) {
   const http::ServerLimits limits;
   const std::string out = http::exchange(
-      "GET /api/v1/health HTTP/1.1\r\n\r\n"
-      "GET /nowhere HTTP/1.1\r\n\r\n"
-      "DELETE /api/v1/health HTTP/1.1\r\n\r\n"
-      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=1 HTTP/1.1\r\n\r\n"
-      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=3 HTTP/1.1\r\n\r\n"
-      "POST /api/v1/render HTTP/1.1\r\nContent-Length: 999999999\r\n\r\n"
-      "GET /api/v1/health HTTP/1.1\r\n\r\n",
+      "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n"
+      "GET /nowhere HTTP/1.1\r\nHost: x\r\n\r\n"
+      "DELETE /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n"
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=1 HTTP/1.1\r\nHost: x\r\n\r\n"
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=3 HTTP/1.1\r\nHost: x\r\n\r\n"
+      "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nContent-Length: 999999999\r\n\r\n"
+      "GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n",
       api(), limits);
   // 413 is answered from the head and closes (its body would follow): the last is not read.
   EXPECT_EQ(statusesOf(out), (std::vector<int>{200, 404, 405, 200, 413, 413}));
@@ -286,11 +301,11 @@ TEST(Exchange, AnswersPipelinedRequestsInOrderAndClosesOnlyWhenItMust) {
 TEST(Exchange, OnlyImagesCarryValidators) {
   const http::ServerLimits limits;
   const std::string ok = http::exchange(
-      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=4 HTTP/1.1\r\n\r\n", api(), limits);
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=4 HTTP/1.1\r\nHost: x\r\n\r\n", api(), limits);
   EXPECT_NE(ok.find("ETag: "), std::string::npos);
   EXPECT_NE(ok.find("Cache-Control: public"), std::string::npos);
   const std::string failed = http::exchange(
-      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=6 HTTP/1.1\r\n\r\n", api(), limits);
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=6 HTTP/1.1\r\nHost: x\r\n\r\n", api(), limits);
   EXPECT_EQ(statusesOf(failed), std::vector<int>{413});
   EXPECT_EQ(failed.find("ETag"), std::string::npos);
   EXPECT_NE(failed.find("Cache-Control: no-store"), std::string::npos);
@@ -302,7 +317,7 @@ TEST(Exchange, FormatsAreNamedOrNegotiatedByAccept) {
   const http::ServerLimits limits;
   const auto get = [&](const std::string& query, const std::string& accept = "") {
     return http::exchange("GET /api/v1/render?model=knot.obj&width=8&height=8&seed=5" + query +
-                              " HTTP/1.1\r\n" +
+                              " HTTP/1.1\r\nHost: x\r\n" +
                               (accept.empty() ? "" : "Accept: " + accept + "\r\n") + "\r\n",
                           api(), limits);
   };
@@ -334,7 +349,7 @@ TEST(Exchange, TurntablesAreAnimatedWebpsOfTheAskedFrames) {
   const http::ServerLimits limits;
   const auto get = [&](const std::string& query, const std::string& extra = "") {
     return http::exchange("GET /api/v1/turntable?model=knot.obj&width=8&height=8&seed=4" + query +
-                              " HTTP/1.1\r\n" + extra + "\r\n",
+                              " HTTP/1.1\r\nHost: x\r\n" + extra + "\r\n",
                           api(), limits);
   };
   const std::string ok = get("&frames=5&fps=10");
@@ -361,7 +376,7 @@ TEST(Exchange, TurntablesAreAnimatedWebpsOfTheAskedFrames) {
   EXPECT_EQ(statusesOf(get("&frames=5&fps=0")), std::vector<int>{400});
   // frames x width x height past --max-turntable-pixels: 413 before anything is queued.
   const std::string big = http::exchange(
-      "GET /api/v1/turntable?model=knot.obj&width=4096&height=4096&frames=2 HTTP/1.1\r\n\r\n",
+      "GET /api/v1/turntable?model=knot.obj&width=4096&height=4096&frames=2 HTTP/1.1\r\nHost: x\r\n\r\n",
       api(), limits);
   EXPECT_EQ(statusesOf(big), std::vector<int>{413});
 }
