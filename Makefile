@@ -77,10 +77,11 @@ fuzz:
 	  fi; \
 	done
 
-# The long hostile-client run: 500 slow + 1000 idle connections for 30 s (make test runs 100 +
-# 300 for 4 s); prints the latency figures of docs/RELIABILITY.md.
+# The long hostile-client run: 500 slow + 1000 idle connections, 200 readers that never read and
+# 1000 bodies that never arrive, for 30 s (make test runs 100 + 300 + 50 + 100 for 4 s);
+# prints the latency and memory figures of docs/RELIABILITY.md.
 soak: build
-	ATELIER_SOAK_SLOW=500 ATELIER_SOAK_IDLE=1000 ATELIER_SOAK_SECONDS=30 $(BUILD)/tests/atelier_http_tests --gtest_filter='HostileServer.SlowAndIdleClientsCannotStarveIt'
+	ATELIER_SOAK_SLOW=500 ATELIER_SOAK_IDLE=1000 ATELIER_SOAK_READERS=200 ATELIER_SOAK_BODIES=1000 ATELIER_SOAK_SECONDS=30 $(BUILD)/tests/atelier_http_tests --gtest_filter='HostileServer.SlowAndIdleClientsCannotStarveIt'
 
 # Benchmarks (not part of make test): the in-process renderer per style x model x size, the
 # server under load, its memory, and the peers when installed. Tables in build/bench/*.txt;

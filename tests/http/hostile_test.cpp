@@ -429,14 +429,44 @@ TEST(HostileServer, AFullDiskIs507AndLeavesNoFile) {
   umount(data.c_str());
 }
 
-// Slow clients (a byte at a time) and idle keep-alive connections, many more than threads:
-// health and a small render still answer. `make soak` runs 500 + 1000 and prints the figures.
+// Resident memory of `pid` in MiB (VmRSS).
+double residentMb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return -1;
+}
+
+// Slow clients (a byte at a time), idle keep-alive connections, readers that never read a
+// large cached image and bodies that never arrive, many more than threads: health, a small
+// render and a small POST still answer, and memory stays put. `make soak` runs 500 + 1000 +
+// 200 + 1000 and prints the figures.
 TEST(HostileServer, SlowAndIdleClientsCannotStarveIt) {
   const int slowCount = envInt("ATELIER_SOAK_SLOW", 100);
   const int idleCount = envInt("ATELIER_SOAK_IDLE", 300);
+  const int readerCount = envInt("ATELIER_SOAK_READERS", 50);
+  const int bodyCount = envInt("ATELIER_SOAK_BODIES", 100);
   const int seconds = envInt("ATELIER_SOAK_SECONDS", 4);
   ServerProcess s({"--models", hostileModels().string(), "-q", "--threads", "4", "--keep-alive",
-                   "60", "--head-timeout-ms", std::to_string(1000 * seconds / 2)});
+                   "60", "--head-timeout-ms", std::to_string(1000 * seconds / 2),
+                   "--body-timeout-ms", std::to_string(1000 * seconds * 2), "--write-stall-ms",
+                   std::to_string(1000 * seconds * 2)});
+  // A large image in the cache (paper grain: about 1.5 MB of PNG) for readers that never read.
+  const std::string large =
+      get("/api/v1/render?model=knot.obj&style=watercolor&width=1024&height=1024&format=png");
+  ASSERT_EQ(rawRequest(s.port(), large, 60s).status, 200);
+  const double rssBefore = residentMb(s.pid());
+  std::vector<RawConnection> readers, bodies;
+  for (int i = 0; i < readerCount; ++i) {
+    readers.emplace_back(s.port(), nullptr, 4096);
+    readers.back().send(large);
+  }
+  // Bodies declared and never sent: they hold no body memory, so they lock nobody out.
+  for (int i = 0; i < bodyCount; ++i) {
+    bodies.emplace_back(s.port());
+    bodies.back().send(
+        "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nContent-Length: 200000\r\n\r\n");
+  }
   std::vector<RawConnection> idle;
   for (int i = 0; i < idleCount; ++i) {
     idle.emplace_back(s.port());
@@ -467,27 +497,36 @@ TEST(HostileServer, SlowAndIdleClientsCannotStarveIt) {
   std::vector<double> latencies;
   const auto end = Clock::now() + std::chrono::seconds(seconds);
   int seed = 0;
+  const std::string job = R"({"model":"knot.obj","width":32,"height":24})";
+  const std::string post = "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+                           std::to_string(job.size()) + "\r\n\r\n" + job;
   while (Clock::now() < end) {
-    for (const std::string& target :
-         {std::string("/api/v1/health"),
-          "/api/v1/render?model=knot.obj&width=64&height=48&seed=" + std::to_string(++seed)}) {
+    for (const std::string& request :
+         {get("/api/v1/health"),
+          get("/api/v1/render?model=knot.obj&width=64&height=48&seed=" + std::to_string(++seed)),
+          post}) {
       const auto t = Clock::now();
-      const RawResponse r = rawRequest(s.port(), get(target), 10s);
+      const RawResponse r = rawRequest(s.port(), request, 10s);
       latencies.push_back(msSince(t));
-      EXPECT_EQ(r.status, 200) << target;
+      EXPECT_EQ(r.status, 200) << request.substr(0, request.find('\r'));
     }
   }
   done = true;
   dribble.join();
+  const double rssAfter = residentMb(s.pid());
+  // The readers share the one cached image; the bodies hold nothing: a copy per reader would
+  // be readers x 1.5 MB.
+  EXPECT_LT(rssAfter - rssBefore, 100.0) << "RSS " << rssBefore << " -> " << rssAfter << " MiB";
   // Every slow client was cut at the head deadline (408, then closed), not served forever.
   EXPECT_GE(cut.load(), slowCount);
   std::sort(latencies.begin(), latencies.end());
   const double p50 = latencies[latencies.size() / 2];
   const double p99 = latencies[std::min(latencies.size() - 1, latencies.size() * 99 / 100)];
   std::printf(
-      "slow=%d idle=%d seconds=%d requests=%zu slow_cut=%d p50_ms=%.1f p99_ms=%.1f "
-      "max_ms=%.1f\n",
-      slowCount, idleCount, seconds, latencies.size(), cut.load(), p50, p99, latencies.back());
+      "slow=%d idle=%d readers=%d bodies=%d seconds=%d requests=%zu slow_cut=%d p50_ms=%.1f "
+      "p99_ms=%.1f max_ms=%.1f rss_mb=%.0f->%.0f\n",
+      slowCount, idleCount, readerCount, bodyCount, seconds, latencies.size(), cut.load(), p50,
+      p99, latencies.back(), rssBefore, rssAfter);
   // Starvation means seconds to forever (12.8 s for 48 idle connections before); 1 s is the
   // figure the issue asks for, with room for a loaded 2-core CI machine.
   EXPECT_LT(p99, 1000.0);

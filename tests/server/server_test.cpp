@@ -23,6 +23,7 @@
 #include "instant_renders.hpp"
 #include "job_request.hpp"
 #include "metrics.hpp"
+#include "render_costs.hpp"
 #include "render_streams.hpp"
 #include "test_paths.hpp"
 
@@ -371,6 +372,16 @@ TEST(Exchange, TurntablesAreAnimatedWebpsOfTheAskedFrames) {
   const std::string etag = ok.substr(at, ok.find("\r\n", at) - at);
   EXPECT_EQ(statusesOf(get("&frames=5&fps=10", "If-None-Match: " + etag + "\r\n")),
             std::vector<int>{304});
+  // More frames than the queue holds (8 here): fed a window at a time, not refused.
+  const std::string many = get("&frames=100");
+  ASSERT_EQ(statusesOf(many), std::vector<int>{200}) << many.substr(0, 300);
+  const std::string manyWebp = many.substr(many.find("\r\n\r\n") + 4);
+  WebPData manyData{reinterpret_cast<const std::uint8_t*>(manyWebp.data()), manyWebp.size()};
+  WebPAnimDecoder* manyDec = WebPAnimDecoderNew(&manyData, &opts);
+  ASSERT_NE(manyDec, nullptr);
+  ASSERT_TRUE(WebPAnimDecoderGetInfo(manyDec, &info));
+  EXPECT_EQ(info.frame_count, 100u);
+  WebPAnimDecoderDelete(manyDec);
   EXPECT_EQ(statusesOf(get("&frames=1")), std::vector<int>{400});
   EXPECT_EQ(statusesOf(get("&frames=5&format=gif")), std::vector<int>{400});
   EXPECT_EQ(statusesOf(get("&frames=5&fps=0")), std::vector<int>{400});
@@ -432,6 +443,28 @@ TEST(Sandbox, ConfinesReadsToTheRootAndRefusesNetworkAndExec) {
   } else {
     std::printf("landlock unavailable here: %s\n", probe.notes.c_str());
   }
+}
+
+// The cost model behind "do not start a job that cannot finish": per style and size of model,
+// learnt from jobs of at least kMinPixels, scaled by pixels, following changes.
+TEST(RenderCosts, ExpectsWhatJobsLikeItTookScaledByPixels) {
+  server::RenderCosts costs;
+  const double mpx = 1e6;
+  EXPECT_FALSE(costs.expectMs("cel", 1000, mpx)) << "nothing learnt yet";
+  costs.record("cel", 1000, 64 * 48, 50);  // small: fixed costs, not learnt from
+  EXPECT_FALSE(costs.expectMs("cel", 1000, mpx));
+  costs.record("cel", 1000, mpx, 200);
+  ASSERT_TRUE(costs.expectMs("cel", 1000, 4 * mpx));
+  EXPECT_NEAR(*costs.expectMs("cel", 1000, 4 * mpx), 800, 1e-6);
+  ASSERT_TRUE(costs.expectMs("cel", 600, mpx)) << "models within a power of two are alike";
+  EXPECT_NEAR(*costs.expectMs("cel", 600, mpx), 200, 1e-6);
+  EXPECT_FALSE(costs.expectMs("cel", 100000, mpx)) << "a much larger model is not alike";
+  EXPECT_FALSE(costs.expectMs("pencil", 1000, mpx)) << "styles are apart";
+  EXPECT_FALSE(costs.expectMs("cel", 1000, 100 * 100)) << "small jobs always start";
+  costs.record("cel", 1000, mpx, 400);  // the machine got slower: the estimate follows
+  ASSERT_TRUE(costs.expectMs("cel", 1000, mpx));
+  EXPECT_GT(*costs.expectMs("cel", 1000, mpx), 200);
+  EXPECT_LT(*costs.expectMs("cel", 1000, mpx), 400);
 }
 
 }  // namespace
