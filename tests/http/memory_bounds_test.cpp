@@ -8,6 +8,7 @@
 #include <httplib.h>
 
 #include <atomic>
+#include <cstdio>
 #include <fstream>
 #include <future>
 #include <nlohmann/json.hpp>
@@ -129,6 +130,8 @@ TEST(TextureBombs, ADecodedTextureIsHeldOnceAndHalvedToTheLargestUsefulSide) {
   }
   done = true;
   const double most = peak.get(), after = rssMb(s.pid());
+  std::printf("two texture bombs at once: RSS %.0f MiB before, %.0f peak, %.0f after\n", before,
+              most, after);
   // Each model keeps one 4096x4096 texture (64 MiB); the blob it came in goes once decoded.
   // Before: both spellings decoded at 8192x8192, 1.4 GB for one upload and 3.4 GB for two.
   EXPECT_LT(after - before, 2 * 64 + 100) << "RSS " << before << " -> " << after << " MiB";
