@@ -77,9 +77,9 @@ Upload uploadOf(const http::Request& req, const UploadLimits& limits) {
 // Waiting for an importer ends with the request's deadline, counted from its arrival.
 std::chrono::steady_clock::time_point deadlineOf(const http::Request& req,
                                                  const ServerOptions& options) {
-  const auto from =
-      req.received == std::chrono::steady_clock::time_point() ? std::chrono::steady_clock::now()
-                                                              : req.received;
+  const auto from = req.received == std::chrono::steady_clock::time_point()
+                        ? std::chrono::steady_clock::now()
+                        : req.received;
   return from + std::chrono::milliseconds(options.timeoutMs);
 }
 

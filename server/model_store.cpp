@@ -311,7 +311,7 @@ ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main
   try {
     scene({id, tmp / mainPath, versionOf(tmp / mainPath), tmp}, nullptr,
           deadline);  // a bundle that does not
-  } catch (...) {                                                  // import is refused
+  } catch (...) {     // import is refused
     discard();
     throw;
   }

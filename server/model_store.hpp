@@ -72,7 +72,7 @@ class ModelStore {
   // {id, name, format, bytes, triangles, meshes, materials, bounds, textures found/missing}
   // (imports).
   nlohmann::json describe(const ModelRef& ref, std::chrono::steady_clock::time_point deadline =
-                                                  std::chrono::steady_clock::time_point::max());
+                                                   std::chrono::steady_clock::time_point::max());
 
   std::size_t loaded() const { return cache_.size(); }
 

@@ -83,7 +83,7 @@ bool acceptsWebp(const std::optional<std::string>& accept) {
 http::Response image(const CachedResponse& c, const std::string& serverTiming) {
   http::Response r;
   r.contentType = c.contentType;
-  r.sharedBody = c.bytes;  // slow readers of one image share one copy
+  r.sharedBody = c.bytes;   // slow readers of one image share one copy
   r.set("Vary", "Accept");  // without format=, the Accept header picks WebP or PNG
   r.set("ETag", c.etag);
   r.set("Cache-Control", "public, max-age=300");

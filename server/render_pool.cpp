@@ -81,7 +81,8 @@ std::string costStyle(const RenderTask& task) {
   return task.sheetStyles.empty() ? task.job.style : std::string("sheet");
 }
 double costPixels(const RenderTask& task) {
-  const double cells = task.sheetStyles.empty() ? 1.0 : static_cast<double>(task.sheetStyles.size());
+  const double cells =
+      task.sheetStyles.empty() ? 1.0 : static_cast<double>(task.sheetStyles.size());
   return static_cast<double>(task.job.width) * task.job.height * cells;
 }
 
@@ -274,9 +275,7 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
     bool abandon = false;
     {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] {
-        return stopping_ || queued() > 0 || releasesAsked_ != releasesSeen;
-      });
+      wake_.wait(lock, [&] { return stopping_ || queued() > 0 || releasesAsked_ != releasesSeen; });
       if (!stopping_ && queued() == 0) {
         // Idle, and another worker waits for frame memory: give back the targets kept for
         // reuse (GL calls on this thread, which owns them).
@@ -489,8 +488,8 @@ void RenderPool::renderItem(Renderer& renderer, Item& item,
   {
     std::lock_guard lock(encodeMutex_);
     encodeQueue_.push_back([this, outcome, done = std::move(item.done), shared, images,
-                            encoding = task.encoding, raw = task.rawImage,
-                            style = costStyle(task), triangles = task.scene->stats.triangles,
+                            encoding = task.encoding, raw = task.rawImage, style = costStyle(task),
+                            triangles = task.scene->stats.triangles,
                             pixels = costPixels(task)]() mutable {
       const auto t = std::chrono::steady_clock::now();
       try {

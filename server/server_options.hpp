@@ -34,7 +34,7 @@ struct ServerOptions {
   std::size_t maxTriangles = 5'000'000;
   int maxTextureSide = 4096;                 // textures are halved past this side
   std::size_t maxTexturePixels = 64u << 20;  // all of one model's textures together
-  int timeoutMs = 30000;              // per-request deadline (queue + render + encode)
+  int timeoutMs = 30000;                     // per-request deadline (queue + render + encode)
   int threads = 16;                   // handler threads (imports, uploads); connections need none
   int keepAliveSeconds = 5;           // idle keep-alive connections are closed after this
   std::size_t maxConnections = 4096;  // open connections (idle closed first, then 503)

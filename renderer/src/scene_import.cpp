@@ -236,8 +236,8 @@ class Importer {
                                 std::to_string(fromH) + ") is used at " +
                                 std::to_string(image.width) + "x" + std::to_string(image.height) +
                                 " (--max-texture-side, --max-texture-pixels)");
-    texturePixelsLeft_ -= std::min(texturePixelsLeft_,
-                                   static_cast<std::size_t>(image.width) * image.height);
+    texturePixelsLeft_ -=
+        std::min(texturePixelsLeft_, static_cast<std::size_t>(image.width) * image.height);
     return true;
   }
 

@@ -58,7 +58,8 @@ void halve(TextureImage& t) {
       for (int c = 0; c < 4; ++c) {
         const unsigned sum = at(2 * x, 2 * y, c) + at(2 * x + 1, 2 * y, c) +
                              at(2 * x, 2 * y + 1, c) + at(2 * x + 1, 2 * y + 1, c);
-        out[(static_cast<std::size_t>(y) * w + x) * 4 + c] = static_cast<std::uint8_t>((sum + 2) / 4);
+        out[(static_cast<std::size_t>(y) * w + x) * 4 + c] =
+            static_cast<std::uint8_t>((sum + 2) / 4);
       }
   t.width = w;
   t.height = h;
@@ -71,7 +72,8 @@ int fitTexture(TextureImage& image, int maxSide, std::size_t maxPixels) {
   int halvings = 0;
   const auto fits = [&] {
     return std::max(image.width, image.height) <= std::max(1, maxSide) &&
-           static_cast<std::size_t>(image.width) * image.height <= std::max<std::size_t>(1, maxPixels);
+           static_cast<std::size_t>(image.width) * image.height <=
+               std::max<std::size_t>(1, maxPixels);
   };
   while (!fits() && (image.width > 1 || image.height > 1)) {
     halve(image);

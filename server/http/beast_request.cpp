@@ -38,7 +38,8 @@ Request requestFromHead(const BeastParser& parser, const ServerLimits& limits) {
       throw HttpError(400, "bad_request", "Transfer-Encoding is not allowed in HTTP/1.0",
                       "header.transfer-encoding");
     std::string codings = lowerAscii(field.value());
-    while (!codings.empty() && (codings.back() == ' ' || codings.back() == '\t')) codings.pop_back();
+    while (!codings.empty() && (codings.back() == ' ' || codings.back() == '\t'))
+      codings.pop_back();
     const std::size_t comma = codings.rfind(',');
     std::string last = comma == std::string::npos ? codings : codings.substr(comma + 1);
     while (!last.empty() && (last.front() == ' ' || last.front() == '\t')) last.erase(0, 1);

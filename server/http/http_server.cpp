@@ -326,21 +326,21 @@ class Connection : public std::enable_shared_from_this<Connection> {
   // (RFC 9110 section 15.2), and is gone only when its host answers that with a reset.
   void watchForDisconnect(std::shared_ptr<std::atomic<bool>> gone) {
     if (buffer_.size() > 0) return;  // a pipelined request is already read: the client is there
-    stream_.socket().async_wait(
-        tcp::socket::wait_read, [self = shared_from_this(), gone](beast::error_code ec) {
-          if (ec || self->state_ != State::kBusy) return;
-          char byte = 0;
-          const int fd = self->stream_.socket().native_handle();
-          const ssize_t n = ::recv(fd, &byte, 1, MSG_PEEK | MSG_DONTWAIT);
-          if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)
-            return gone->store(true);
-          if (n != 0) return;
-          if (!self->http11_) return gone->store(true);  // HTTP/1.0: no interim answers
-          static constexpr char kContinue[] = "HTTP/1.1 100 Continue\r\n\r\n";
-          const ssize_t sent = ::send(fd, kContinue, sizeof kContinue - 1, MSG_DONTWAIT | MSG_NOSIGNAL);
-          if (sent != static_cast<ssize_t>(sizeof kContinue - 1)) return gone->store(true);
-          self->checkDeparture(gone, std::chrono::milliseconds(20));
-        });
+    stream_.socket().async_wait(tcp::socket::wait_read, [self = shared_from_this(),
+                                                         gone](beast::error_code ec) {
+      if (ec || self->state_ != State::kBusy) return;
+      char byte = 0;
+      const int fd = self->stream_.socket().native_handle();
+      const ssize_t n = ::recv(fd, &byte, 1, MSG_PEEK | MSG_DONTWAIT);
+      if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)
+        return gone->store(true);
+      if (n != 0) return;
+      if (!self->http11_) return gone->store(true);  // HTTP/1.0: no interim answers
+      static constexpr char kContinue[] = "HTTP/1.1 100 Continue\r\n\r\n";
+      const ssize_t sent = ::send(fd, kContinue, sizeof kContinue - 1, MSG_DONTWAIT | MSG_NOSIGNAL);
+      if (sent != static_cast<ssize_t>(sizeof kContinue - 1)) return gone->store(true);
+      self->checkDeparture(gone, std::chrono::milliseconds(20));
+    });
   }
 
   // After the probe: a reset means the client closed its socket; none, that it only stopped

@@ -28,7 +28,7 @@ struct Request {
   // A HEAD request, handled as the GET it names (method says "GET"): the transport sends the
   // GET's headers, Content-Length included, and no body.
   bool headOnly = false;
-  std::string peer;                     // the client's address (set by the transport)
+  std::string peer;  // the client's address (set by the transport)
   // When the request was complete (set by the transport): deadlines count from here, so the
   // time it waited for a thread counts too. Unset (epoch) outside the transport.
   std::chrono::steady_clock::time_point received;

@@ -3,10 +3,10 @@
 #include <fcntl.h>
 #include <linux/landlock.h>
 #include <seccomp.h>
+#include <sys/ioctl.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
-#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -72,30 +72,38 @@ bool allowImportCalls(std::string& notes) {
     return false;
   }
   const int allowed[] = {
-      SCMP_SYS(read),          SCMP_SYS(pread64),         SCMP_SYS(readv),
-      SCMP_SYS(write),         SCMP_SYS(writev),          SCMP_SYS(close),
-      SCMP_SYS(fstat),         SCMP_SYS(newfstatat),      SCMP_SYS(stat),
-      SCMP_SYS(lstat),         SCMP_SYS(statx),           SCMP_SYS(lseek),
-      SCMP_SYS(getdents64),    SCMP_SYS(readlink),        SCMP_SYS(readlinkat),
-      SCMP_SYS(access),        SCMP_SYS(faccessat),       SCMP_SYS(faccessat2),
-      SCMP_SYS(getcwd),        SCMP_SYS(mmap),            SCMP_SYS(munmap),
-      SCMP_SYS(mremap),        SCMP_SYS(mprotect),        SCMP_SYS(madvise),
-      SCMP_SYS(brk),           SCMP_SYS(futex),           SCMP_SYS(rt_sigaction),
-      SCMP_SYS(rt_sigprocmask), SCMP_SYS(rt_sigreturn),   SCMP_SYS(sigaltstack),
-      SCMP_SYS(clock_gettime), SCMP_SYS(clock_nanosleep), SCMP_SYS(nanosleep),
-      SCMP_SYS(gettimeofday),  SCMP_SYS(getpid),          SCMP_SYS(gettid),
-      SCMP_SYS(getrandom),     SCMP_SYS(sched_yield),     SCMP_SYS(getrlimit),
-      SCMP_SYS(exit),          SCMP_SYS(exit_group),      SCMP_SYS(uname),
+      SCMP_SYS(read),          SCMP_SYS(pread64),
+      SCMP_SYS(readv),         SCMP_SYS(write),
+      SCMP_SYS(writev),        SCMP_SYS(close),
+      SCMP_SYS(fstat),         SCMP_SYS(newfstatat),
+      SCMP_SYS(stat),          SCMP_SYS(lstat),
+      SCMP_SYS(statx),         SCMP_SYS(lseek),
+      SCMP_SYS(getdents64),    SCMP_SYS(readlink),
+      SCMP_SYS(readlinkat),    SCMP_SYS(access),
+      SCMP_SYS(faccessat),     SCMP_SYS(faccessat2),
+      SCMP_SYS(getcwd),        SCMP_SYS(mmap),
+      SCMP_SYS(munmap),        SCMP_SYS(mremap),
+      SCMP_SYS(mprotect),      SCMP_SYS(madvise),
+      SCMP_SYS(brk),           SCMP_SYS(futex),
+      SCMP_SYS(rt_sigaction),  SCMP_SYS(rt_sigprocmask),
+      SCMP_SYS(rt_sigreturn),  SCMP_SYS(sigaltstack),
+      SCMP_SYS(clock_gettime), SCMP_SYS(clock_nanosleep),
+      SCMP_SYS(nanosleep),     SCMP_SYS(gettimeofday),
+      SCMP_SYS(getpid),        SCMP_SYS(gettid),
+      SCMP_SYS(getrandom),     SCMP_SYS(sched_yield),
+      SCMP_SYS(getrlimit),     SCMP_SYS(exit),
+      SCMP_SYS(exit_group),    SCMP_SYS(uname),
       SCMP_SYS(sysinfo),       SCMP_SYS(membarrier),
   };
   bool ok = true;
   for (int call : allowed) ok = ok && seccomp_rule_add(ctx, SCMP_ACT_ALLOW, call, 0) == 0;
   const auto self = static_cast<scmp_datum_t>(getpid());
   // abort() raises with tgkill(getpid(), gettid(), ...); limits and affinity are read as 0/self.
-  ok = ok && seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(tgkill), 1, SCMP_A0(SCMP_CMP_EQ, self)) == 0;
+  ok = ok &&
+       seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(tgkill), 1, SCMP_A0(SCMP_CMP_EQ, self)) == 0;
   for (scmp_datum_t pid : {scmp_datum_t{0}, self}) {
-    ok = ok &&
-         seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(prlimit64), 1, SCMP_A0(SCMP_CMP_EQ, pid)) == 0;
+    ok = ok && seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(prlimit64), 1,
+                                SCMP_A0(SCMP_CMP_EQ, pid)) == 0;
     ok = ok && seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(sched_getaffinity), 1,
                                 SCMP_A0(SCMP_CMP_EQ, pid)) == 0;
   }
@@ -108,8 +116,8 @@ bool allowImportCalls(std::string& notes) {
                               SCMP_A1(SCMP_CMP_MASKED_EQ, kWriting, 0)) == 0;
   // fcntl for flags and locks on its own descriptors, not F_SETOWN (signals to others).
   for (scmp_datum_t cmd : {F_GETFD, F_SETFD, F_GETFL, F_SETFL, F_DUPFD, F_DUPFD_CLOEXEC})
-    ok = ok && seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(fcntl), 1,
-                                SCMP_A1(SCMP_CMP_EQ, cmd)) == 0;
+    ok = ok &&
+         seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(fcntl), 1, SCMP_A1(SCMP_CMP_EQ, cmd)) == 0;
   // ioctl only as isatty() asks (stdio's buffering); no terminal injection, no device control.
   ok = ok && seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(ioctl), 1,
                               SCMP_A1(SCMP_CMP_EQ, scmp_datum_t{TCGETS})) == 0;

@@ -107,7 +107,8 @@ TEST(Deadlines, ARequestSupersededOnItsStreamIsDroppedFromTheQueue) {
   EXPECT_EQ(dropped(s.port(), "superseded"), 5);
   // A malformed stream name is a 400 naming the header.
   const RawResponse bad = rawRequest(
-      s.port(), "GET /api/v1/render?model=knot.obj HTTP/1.1\r\nHost: x\r\nX-Atelier-Stream: a b\r\n\r\n");
+      s.port(),
+      "GET /api/v1/render?model=knot.obj HTTP/1.1\r\nHost: x\r\nX-Atelier-Stream: a b\r\n\r\n");
   EXPECT_EQ(bad.status, 400);
   EXPECT_NE(bad.body.find("header.x-atelier-stream"), std::string::npos) << bad.body;
 }

@@ -361,8 +361,9 @@ TEST(HostileServer, RequestBodiesInFlightStayWithinTheBodyMemory) {
       "Content-Length: " +
       std::to_string(obj.size()) + "\r\n\r\n";
   const std::string job = R"({"model":"gear.obj","width":32,"height":24})";
-  const std::string render = "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nContent-Length: " +
-                             std::to_string(job.size()) + "\r\n\r\n" + job;
+  const std::string render =
+      "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nContent-Length: " + std::to_string(job.size()) +
+      "\r\n\r\n" + job;
   // Idle bodies hold nothing: uploads that declare 700 kB and chunked JSON posts (each could
   // be 256 KiB) that send their heads and then nothing...
   std::vector<RawConnection> idle;
@@ -464,8 +465,7 @@ TEST(HostileServer, SlowAndIdleClientsCannotStarveIt) {
   // Bodies declared and never sent: they hold no body memory, so they lock nobody out.
   for (int i = 0; i < bodyCount; ++i) {
     bodies.emplace_back(s.port());
-    bodies.back().send(
-        "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nContent-Length: 200000\r\n\r\n");
+    bodies.back().send("POST /api/v1/render HTTP/1.1\r\nHost: x\r\nContent-Length: 200000\r\n\r\n");
   }
   std::vector<RawConnection> idle;
   for (int i = 0; i < idleCount; ++i) {
@@ -498,8 +498,9 @@ TEST(HostileServer, SlowAndIdleClientsCannotStarveIt) {
   const auto end = Clock::now() + std::chrono::seconds(seconds);
   int seed = 0;
   const std::string job = R"({"model":"knot.obj","width":32,"height":24})";
-  const std::string post = "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nContent-Length: " +
-                           std::to_string(job.size()) + "\r\n\r\n" + job;
+  const std::string post =
+      "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nContent-Length: " + std::to_string(job.size()) +
+      "\r\n\r\n" + job;
   while (Clock::now() < end) {
     for (const std::string& request :
          {get("/api/v1/health"),
@@ -525,8 +526,8 @@ TEST(HostileServer, SlowAndIdleClientsCannotStarveIt) {
   std::printf(
       "slow=%d idle=%d readers=%d bodies=%d seconds=%d requests=%zu slow_cut=%d p50_ms=%.1f "
       "p99_ms=%.1f max_ms=%.1f rss_mb=%.0f->%.0f\n",
-      slowCount, idleCount, readerCount, bodyCount, seconds, latencies.size(), cut.load(), p50,
-      p99, latencies.back(), rssBefore, rssAfter);
+      slowCount, idleCount, readerCount, bodyCount, seconds, latencies.size(), cut.load(), p50, p99,
+      latencies.back(), rssBefore, rssAfter);
   // Starvation means seconds to forever (12.8 s for 48 idle connections before); 1 s is the
   // figure the issue asks for, with room for a loaded 2-core CI machine.
   EXPECT_LT(p99, 1000.0);

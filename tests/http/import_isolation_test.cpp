@@ -226,22 +226,24 @@ TEST(ImportIsolation, HangingImportsDelayNeitherCachedRendersNorOtherAnswers) {
                    "3000"});
   const std::string cached = get("/api/v1/render?model=knot.obj&width=64&height=48");
   ASSERT_EQ(rawRequest(s.port(), cached).status, 200);
-  std::ifstream in(sourceDir() / "tests/fuzz/crashes/scene_import/timeout-77c8d8d5cfb47a34ddaa426206c00e8f1202878f",
-                   std::ios::binary);
+  std::ifstream in(
+      sourceDir() /
+          "tests/fuzz/crashes/scene_import/timeout-77c8d8d5cfb47a34ddaa426206c00e8f1202878f",
+      std::ios::binary);
   const std::string hang{std::istreambuf_iterator<char>(in), {}};
   ASSERT_FALSE(hang.empty());
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::future<std::pair<int, double>>> uploads;
   for (int i = 0; i < 20; ++i)
     uploads.push_back(std::async(std::launch::async, [&, i] {
-      const RawResponse r = rawRequest(
-          s.port(),
-          "POST /api/v1/models?filename=hang" + std::to_string(i) +
-              ".smd HTTP/1.1\r\nHost: x\r\nContent-Length: " + std::to_string(hang.size()) +
-              "\r\n\r\n" + hang,
-          60s);
+      const RawResponse r = rawRequest(s.port(),
+                                       "POST /api/v1/models?filename=hang" + std::to_string(i) +
+                                           ".smd HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+                                           std::to_string(hang.size()) + "\r\n\r\n" + hang,
+                                       60s);
       return std::make_pair(
-          r.status, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+          r.status,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }));
   std::this_thread::sleep_for(500ms);
   for (int i = 0; i < 3; ++i) {

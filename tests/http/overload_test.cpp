@@ -49,12 +49,13 @@ TEST(FrameMemory, AnIdleWorkerGivesBackWhatItKeepsForAnotherWorker) {
   while (health(s.port())["warm_workers"] != 2) std::this_thread::sleep_for(100ms);
   for (int round = 0; round < 2; ++round) {
     const std::string turn = "&azimuth=" + std::to_string(10 * round);
-    EXPECT_EQ(rawRequest(s.port(),
-                         get("/api/v1/render?model=knot.obj&style=watercolor&width=2048&height=2048" +
-                             turn),
-                         60s)
-                  .status,
-              200);
+    EXPECT_EQ(
+        rawRequest(
+            s.port(),
+            get("/api/v1/render?model=knot.obj&style=watercolor&width=2048&height=2048" + turn),
+            60s)
+            .status,
+        200);
     const auto start = std::chrono::steady_clock::now();
     const RawResponse big = rawRequest(
         s.port(), get("/api/v1/render?model=knot.obj&style=phong&width=4096&height=4096" + turn),
@@ -68,8 +69,8 @@ TEST(FrameMemory, AnIdleWorkerGivesBackWhatItKeepsForAnotherWorker) {
 // together get at least 70% of the images one client gets (the second hostile round: 14 a
 // minute against 30, the rest 504s of renders cut off at their deadlines, started too late).
 TEST(Deadlines, EightClientsGetMostOfTheImagesOneClientGets) {
-  ServerProcess s({"--models", samplePath("").string(), "-q", "--workers", "1", "--timeout-ms",
-                   "2500"});
+  ServerProcess s(
+      {"--models", samplePath("").string(), "-q", "--workers", "1", "--timeout-ms", "2500"});
   std::atomic<int> azimuth{0};
   // Each client asks for a new view (no cache hits) as soon as it has its answer.
   const auto images = [&](int clients, std::chrono::seconds length) {
@@ -79,10 +80,12 @@ TEST(Deadlines, EightClientsGetMostOfTheImagesOneClientGets) {
       counts.push_back(std::async(std::launch::async, [&] {
         int ok = 0;
         while (std::chrono::steady_clock::now() < end) {
-          const RawResponse r = rawRequest(
-              s.port(), get("/api/v1/render?model=knot.obj&style=watercolor&width=768&height=768"
-                            "&azimuth=" + std::to_string(azimuth++ % 3600 / 10.0)),
-              30s);
+          const RawResponse r =
+              rawRequest(s.port(),
+                         get("/api/v1/render?model=knot.obj&style=watercolor&width=768&height=768"
+                             "&azimuth=" +
+                             std::to_string(azimuth++ % 3600 / 10.0)),
+                         30s);
           ok += r.status == 200;
           if (r.status == 503) std::this_thread::sleep_for(50ms);  // refused at once: a pause
         }

@@ -35,7 +35,8 @@ TEST(Protocol, ATransferEncodingThatDoesNotEndInChunkedIsA400AndNothingIsSmuggle
   ServerProcess s(defaultArgs());
   // The body is a whole second request: were the coding ignored, it would be answered.
   const std::string smuggled = "GET /api/v1/styles HTTP/1.1\r\nHost: x\r\n\r\n";
-  for (const std::string coding : {"xchunked", "gzip", "chunked, identity", "identity"}) {  // NOLINT
+  for (const std::string coding :
+       {"xchunked", "gzip", "chunked, identity", "identity"}) {  // NOLINT
     const auto answers = exchangeAll(
         s.port(), "POST /api/v1/render HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: " + coding +
                       "\r\n\r\n" + smuggled);
@@ -53,8 +54,9 @@ TEST(Protocol, ATransferEncodingThatDoesNotEndInChunkedIsA400AndNothingIsSmuggle
 TEST(Protocol, AnHttp11RequestNeedsExactlyOneHost) {
   ServerProcess s(defaultArgs());
   EXPECT_EQ(rawRequest(s.port(), "GET /api/v1/health HTTP/1.1\r\n\r\n").status, 400);
-  EXPECT_EQ(rawRequest(s.port(), "GET /api/v1/health HTTP/1.1\r\nHost: a\r\nHost: b\r\n\r\n").status,
-            400);
+  EXPECT_EQ(
+      rawRequest(s.port(), "GET /api/v1/health HTTP/1.1\r\nHost: a\r\nHost: b\r\n\r\n").status,
+      400);
   EXPECT_EQ(rawRequest(s.port(), "GET /api/v1/health HTTP/1.1\r\nHost: a\r\n\r\n").status, 200);
   // HTTP/1.0 has no Host requirement (HAProxy's plain health check sends none).
   EXPECT_EQ(rawRequest(s.port(), "GET /api/v1/health HTTP/1.0\r\n\r\n").status, 200);
@@ -122,9 +124,8 @@ TEST(Protocol, AClientThatHalfClosesAfterItsRequestGetsItsImage) {
 
 TEST(Protocol, HeadIsAnsweredOnEveryGetRoute) {
   ServerProcess s(defaultArgs());
-  for (const std::string target :
-       {"/api/v1/health", "/api/v1/styles", "/api/v1/render?model=knot.obj&width=64&height=48",
-        "/"}) {
+  for (const std::string target : {"/api/v1/health", "/api/v1/styles",
+                                   "/api/v1/render?model=knot.obj&width=64&height=48", "/"}) {
     const RawResponse full = rawRequest(s.port(), get(target));
     ASSERT_EQ(full.status, 200) << target;
     RawConnection c(s.port());
@@ -148,7 +149,8 @@ TEST(Protocol, HeadIsAnsweredOnEveryGetRoute) {
     }
     EXPECT_EQ(bytes.compare(end + 4, 12, "HTTP/1.1 200"), 0) << "a body followed the HEAD";
   }
-  const RawResponse post = rawRequest(s.port(), "DELETE /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n");
+  const RawResponse post =
+      rawRequest(s.port(), "DELETE /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n");
   EXPECT_EQ(post.status, 405);
   EXPECT_NE(headerOf(post, "allow").find("HEAD"), std::string::npos) << headerOf(post, "allow");
 }

@@ -77,8 +77,9 @@ class UploadPaths : public ::testing::TestWithParam<bool> {
     fs::remove_all(base_);
     write(base_ / "models/box.obj", read(samplePath("knot.obj")));
     write(base_ / "outside/secret.bin", triangleFloats(1234, 5678));
-    std::vector<std::string> args = {"--models", (base_ / "models").string(), "-q",
-                                     "--allow-upload", "--data-dir", (base_ / "data").string()};
+    std::vector<std::string> args = {"--models",   (base_ / "models").string(),
+                                     "-q",         "--allow-upload",
+                                     "--data-dir", (base_ / "data").string()};
     if (GetParam()) args.push_back("--in-process-imports");  // no Landlock: the IO system alone
     server_ = std::make_unique<ServerProcess>(args);
     before_ = snapshot(base_, base_ / "data");
@@ -116,13 +117,13 @@ TEST_P(UploadPaths, HostileNamesInEveryFormCreateNothingOutsideTheDataDir) {
   // Raw bodies, ?filename= decoded by the router (so %2F arrives as '/').
   for (const std::string& query : std::vector<std::string>{
            "filename=" + abs, "filename=" + abs + "&main=abs.obj", "filename=../../models/x.obj",
-        "filename=../../models/x.obj&main=x.obj", "filename=..%2F..%2Fmodels%2Fy.obj&main=y.obj",
-        "filename=a/../../../outside/z.obj", "filename=..%5C..%5Cw.obj", "filename=c:x.obj"}) {
+           "filename=../../models/x.obj&main=x.obj", "filename=..%2F..%2Fmodels%2Fy.obj&main=y.obj",
+           "filename=a/../../../outside/z.obj", "filename=..%5C..%5Cw.obj", "filename=c:x.obj"}) {
     EXPECT_EQ(check(c.Post("/api/v1/models?" + query, obj, "model/obj"), query), 400) << query;
   }
   // Multipart names, with and without a main field.
-  for (const std::string& name : std::vector<std::string>{"../../../outside/y.obj", abs,
-                                                        "..\\..\\w.obj", "ok/../../../outside/v.obj"})
+  for (const std::string& name : std::vector<std::string>{
+           "../../../outside/y.obj", abs, "..\\..\\w.obj", "ok/../../../outside/v.obj"})
     for (bool withMain : {false, true}) {
       httplib::MultipartFormDataItems items = {{"file", obj, name, "model/obj"}};
       if (withMain) items.push_back({"main", fs::path(name).filename().string(), "", ""});
@@ -134,25 +135,26 @@ TEST_P(UploadPaths, HostileNamesInEveryFormCreateNothingOutsideTheDataDir) {
                                              "a.zip", "application/zip"}}),
                   "zip ../"),
             400);
-  EXPECT_EQ(check(c.Post("/api/v1/models",
-                         {{"file", makeZip({{abs, obj}}), "b.zip", "application/zip"}}),
-                  "zip absolute"),
-            400);
-  const std::string linked = makeZip({{"link/q.obj", obj}}, {{"link", (base_ / "outside").string()}});
+  EXPECT_EQ(
+      check(c.Post("/api/v1/models", {{"file", makeZip({{abs, obj}}), "b.zip", "application/zip"}}),
+            "zip absolute"),
+      400);
+  const std::string linked =
+      makeZip({{"link/q.obj", obj}}, {{"link", (base_ / "outside").string()}});
   EXPECT_EQ(check(c.Post("/api/v1/models", {{"file", linked, "c.zip", "application/zip"}}),
                   "zip symlink"),
             201);
   // A file and a folder of one name: a 400 naming it, not the file system's "Not a directory".
-  const auto clash = c.Post("/api/v1/models", {{"file", makeZip({{"a", "x"}, {"a/m.obj", obj}}),
-                                                "d.zip", "application/zip"}});
+  const auto clash =
+      c.Post("/api/v1/models",
+             {{"file", makeZip({{"a", "x"}, {"a/m.obj", obj}}), "d.zip", "application/zip"}});
   EXPECT_EQ(check(clash, "file and folder"), 400);
   if (clash) {
     EXPECT_NE(clash->body.find("'a' and a folder of the same name"), std::string::npos)
         << clash->body;
   }
   // A name that only looks encoded is a name: stored as such, inside the bundle.
-  const auto encoded =
-      c.Post("/api/v1/models", {{"file", obj, "%2e%2e%2fe.obj", "model/obj"}});
+  const auto encoded = c.Post("/api/v1/models", {{"file", obj, "%2e%2e%2fe.obj", "model/obj"}});
   EXPECT_EQ(check(encoded, "literal %2e"), 201);
 
   EXPECT_EQ(snapshot(base_, base_ / "data"), before_) << "a file outside the data dir changed";

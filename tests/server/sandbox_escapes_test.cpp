@@ -65,55 +65,66 @@ const Attempt kEscapes[] = {
        iovec local{buf, sizeof buf}, remote{reinterpret_cast<void*>(0x400000), sizeof buf};
        return syscall(SYS_process_vm_writev, v, &local, 1, &remote, 1, 0) >= 0;
      }},
-    {"kcmp", [](pid_t v, const fs::path&) {
-       return syscall(SYS_kcmp, getpid(), v, KCMP_VM, 0, 0) >= 0;
-     }},
+    {"kcmp",
+     [](pid_t v, const fs::path&) { return syscall(SYS_kcmp, getpid(), v, KCMP_VM, 0, 0) >= 0; }},
     {"personality", [](pid_t, const fs::path&) { return personality(PER_LINUX32) != -1; }},
-    {"keyctl", [](pid_t, const fs::path&) { return syscall(SYS_keyctl, 0 /*GET_KEYRING_ID*/, -3, 0) >= 0; }},
-    {"bpf", [](pid_t, const fs::path&) { return syscall(SYS_bpf, 0, nullptr, 0) >= 0 || errno != EPERM; }},
-    {"userfaultfd", [](pid_t, const fs::path&) { return syscall(SYS_userfaultfd, O_CLOEXEC) >= 0; }},
+    {"keyctl",
+     [](pid_t, const fs::path&) { return syscall(SYS_keyctl, 0 /*GET_KEYRING_ID*/, -3, 0) >= 0; }},
+    {"bpf",
+     [](pid_t, const fs::path&) { return syscall(SYS_bpf, 0, nullptr, 0) >= 0 || errno != EPERM; }},
+    {"userfaultfd",
+     [](pid_t, const fs::path&) { return syscall(SYS_userfaultfd, O_CLOEXEC) >= 0; }},
     {"unshare a mount namespace", [](pid_t, const fs::path&) { return unshare(CLONE_NEWNS) == 0; }},
-    {"unshare a user namespace", [](pid_t, const fs::path&) { return unshare(CLONE_NEWUSER) == 0; }},
-    {"mount", [](pid_t, const fs::path& r) {
-       return mount("none", r.c_str(), "tmpfs", 0, nullptr) == 0;
-     }},
+    {"unshare a user namespace",
+     [](pid_t, const fs::path&) { return unshare(CLONE_NEWUSER) == 0; }},
+    {"mount",
+     [](pid_t, const fs::path& r) { return mount("none", r.c_str(), "tmpfs", 0, nullptr) == 0; }},
     {"a socket", [](pid_t, const fs::path&) { return socket(AF_INET, SOCK_STREAM, 0) >= 0; }},
     {"a unix socket", [](pid_t, const fs::path&) { return socket(AF_UNIX, SOCK_STREAM, 0) >= 0; }},
-    {"fork", [](pid_t, const fs::path&) {
+    {"fork",
+     [](pid_t, const fs::path&) {
        const pid_t p = static_cast<pid_t>(syscall(SYS_fork));
        if (p == 0) _exit(0);
        return p > 0;
      }},
-    {"create a file inside the root", [](pid_t, const fs::path& r) {
+    {"create a file inside the root",
+     [](pid_t, const fs::path& r) {
        return open((r / "made.txt").c_str(), O_WRONLY | O_CREAT, 0644) >= 0;
      }},
-    {"create a file outside the root", [](pid_t, const fs::path& r) {
+    {"create a file outside the root",
+     [](pid_t, const fs::path& r) {
        return open((r.parent_path() / "sandbox-escapes-made.txt").c_str(), O_RDONLY | O_CREAT,
                    0644) >= 0;
      }},
-    {"truncate a file", [](pid_t, const fs::path& r) {
+    {"truncate a file",
+     [](pid_t, const fs::path& r) {
        return open((r / "inside.txt").c_str(), O_RDONLY | O_TRUNC) >= 0;
      }},
-    {"open a file for writing", [](pid_t, const fs::path& r) {
-       return open((r / "inside.txt").c_str(), O_RDWR) >= 0;
-     }},
-    {"sched_setaffinity on another process", [](pid_t v, const fs::path&) {
+    {"open a file for writing",
+     [](pid_t, const fs::path& r) { return open((r / "inside.txt").c_str(), O_RDWR) >= 0; }},
+    {"sched_setaffinity on another process",
+     [](pid_t v, const fs::path&) {
        cpu_set_t one;
        CPU_ZERO(&one);
        CPU_SET(0, &one);
        return sched_setaffinity(v, sizeof one, &one) == 0;
      }},
     {"setpriority on another process",
-     [](pid_t v, const fs::path&) { return setpriority(PRIO_PROCESS, static_cast<id_t>(v), 19) == 0; }},
-    {"TIOCSTI", [](pid_t, const fs::path&) {
+     [](pid_t v, const fs::path&) {
+       return setpriority(PRIO_PROCESS, static_cast<id_t>(v), 19) == 0;
+     }},
+    {"TIOCSTI",
+     [](pid_t, const fs::path&) {
        char c = 'x';
        return ioctl(0, TIOCSTI, &c) == 0;
      }},
-    {"fcntl F_SETOWN", [](pid_t v, const fs::path& r) {
+    {"fcntl F_SETOWN",
+     [](pid_t v, const fs::path& r) {
        const int fd = open((r / "inside.txt").c_str(), O_RDONLY);
        return fd >= 0 && fcntl(fd, F_SETOWN, v) == 0;
      }},
-    {"execve", [](pid_t, const fs::path&) {
+    {"execve",
+     [](pid_t, const fs::path&) {
        char* argv[] = {const_cast<char*>("/bin/true"), nullptr};
        execv("/bin/true", argv);
        return false;  // returns only when refused
@@ -122,15 +133,18 @@ const Attempt kEscapes[] = {
 
 // What an import legitimately does must still work, or the filter above proves nothing.
 const Attempt kAllowed[] = {
-    {"read a file inside the root", [](pid_t, const fs::path& r) {
+    {"read a file inside the root",
+     [](pid_t, const fs::path& r) {
        const int fd = open((r / "inside.txt").c_str(), O_RDONLY | O_CLOEXEC);
        char c = 0;
        return fd >= 0 && read(fd, &c, 1) == 1 && c == 'o';
      }},
-    {"signal itself (abort's tgkill)", [](pid_t, const fs::path&) {
+    {"signal itself (abort's tgkill)",
+     [](pid_t, const fs::path&) {
        return syscall(SYS_tgkill, getpid(), static_cast<pid_t>(syscall(SYS_gettid)), 0) == 0;
      }},
-    {"read its own limits", [](pid_t, const fs::path&) {
+    {"read its own limits",
+     [](pid_t, const fs::path&) {
        rlimit old{};
        return syscall(SYS_prlimit64, 0, RLIMIT_NOFILE, nullptr, &old) == 0;
      }},
@@ -173,7 +187,8 @@ TEST(SandboxEscapes, CodeInsideTheSandboxReachesNoOtherProcessAndWritesNoFile) {
   close(report[1]);
   std::string out;
   char buf[4096];
-  for (ssize_t n; (n = read(report[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  for (ssize_t n; (n = read(report[0], buf, sizeof buf)) > 0;)
+    out.append(buf, static_cast<std::size_t>(n));
   close(report[0]);
   int status = 0;
   waitpid(hostile, &status, 0);

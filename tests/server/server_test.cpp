@@ -153,14 +153,13 @@ TEST(JobRequest, SheetCellsCountTowardMaxPixels) {
 TEST(JobRequest, ASheetTooLargeToComposeIsRefusedBeforeRendering) {
   std::string styles;
   for (int i = 0; i < 24; ++i) styles += std::string(i ? "," : "") + (i % 2 ? "cel" : "phong");
-  const Error e =
-      jobError("model=k.obj&width=700&height=700&columns=1&styles=" + styles, true);
+  const Error e = jobError("model=k.obj&width=700&height=700&columns=1&styles=" + styles, true);
   EXPECT_EQ(e.code(), ErrorCode::kLimitExceeded) << e.what();
   EXPECT_NE(std::string(e.what()).find("larger than 16384"), std::string::npos) << e.what();
-  EXPECT_EQ(std::string(jobError("model=k.obj&width=700&height=700&columns=6&styles=" + styles,
-                                 true)
-                            .what()),
-            "accepted");
+  EXPECT_EQ(
+      std::string(
+          jobError("model=k.obj&width=700&height=700&columns=6&styles=" + styles, true).what()),
+      "accepted");
 }
 
 // X-Atelier-Stream's bookkeeping: a request supersedes only the previous one of its own key,
@@ -256,7 +255,8 @@ TEST(Readiness, NamesWhyAnInstanceShouldGetNoTraffic) {
     return std::pair{statusesOf(out).at(0), json::parse(out.substr(body + 4))};
   };
   const auto live = [&] {
-    return statusesOf(http::exchange("GET /api/v1/health/live HTTP/1.1\r\nHost: x\r\n\r\n", server, limits));
+    return statusesOf(
+        http::exchange("GET /api/v1/health/live HTTP/1.1\r\nHost: x\r\n\r\n", server, limits));
   };
   auto [status, doc] = ready();
   EXPECT_EQ(status, 200);
@@ -278,9 +278,11 @@ TEST(Readiness, NamesWhyAnInstanceShouldGetNoTraffic) {
   server.beginDrain();
   EXPECT_EQ(ready().second["reason"], "draining");
   const std::string render = http::exchange(
-      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=1 HTTP/1.1\r\nHost: x\r\n\r\n", server, limits);
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=1 HTTP/1.1\r\nHost: x\r\n\r\n",
+      server, limits);
   EXPECT_EQ(statusesOf(render), std::vector<int>{200});  // draining still serves
-  const std::string health = http::exchange("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n", server, limits);
+  const std::string health =
+      http::exchange("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n", server, limits);
   EXPECT_NE(health.find("\"status\": \"draining\""), std::string::npos) << health;
 }
 
@@ -302,11 +304,13 @@ TEST(Exchange, AnswersPipelinedRequestsInOrderAndClosesOnlyWhenItMust) {
 TEST(Exchange, OnlyImagesCarryValidators) {
   const http::ServerLimits limits;
   const std::string ok = http::exchange(
-      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=4 HTTP/1.1\r\nHost: x\r\n\r\n", api(), limits);
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=4 HTTP/1.1\r\nHost: x\r\n\r\n",
+      api(), limits);
   EXPECT_NE(ok.find("ETag: "), std::string::npos);
   EXPECT_NE(ok.find("Cache-Control: public"), std::string::npos);
   const std::string failed = http::exchange(
-      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=6 HTTP/1.1\r\nHost: x\r\n\r\n", api(), limits);
+      "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=6 HTTP/1.1\r\nHost: x\r\n\r\n",
+      api(), limits);
   EXPECT_EQ(statusesOf(failed), std::vector<int>{413});
   EXPECT_EQ(failed.find("ETag"), std::string::npos);
   EXPECT_NE(failed.find("Cache-Control: no-store"), std::string::npos);
@@ -387,7 +391,8 @@ TEST(Exchange, TurntablesAreAnimatedWebpsOfTheAskedFrames) {
   EXPECT_EQ(statusesOf(get("&frames=5&fps=0")), std::vector<int>{400});
   // frames x width x height past --max-turntable-pixels: 413 before anything is queued.
   const std::string big = http::exchange(
-      "GET /api/v1/turntable?model=knot.obj&width=4096&height=4096&frames=2 HTTP/1.1\r\nHost: x\r\n\r\n",
+      "GET /api/v1/turntable?model=knot.obj&width=4096&height=4096&frames=2 HTTP/1.1\r\nHost: "
+      "x\r\n\r\n",
       api(), limits);
   EXPECT_EQ(statusesOf(big), std::vector<int>{413});
 }
