@@ -353,7 +353,8 @@ TEST(HostileServer, ConcurrentUploadsOfOneFileAllSucceed) {
 
 TEST(HostileServer, RequestBodiesInFlightStayWithinTheBodyMemory) {
   ServerProcess s(
-      {"--models", hostileModels().string(), "-q", "--allow-upload", "--max-body-memory-mb", "1"});
+      {"--models", hostileModels().string(), "-q", "--allow-upload", "--max-body-memory-mb", "1",
+       "--data-dir", processOutputDir("body-memory-data").string()});
   std::string obj = readFile(samplePath("gear.obj"));
   while (obj.size() < 700'000) obj += "# padding: 700 kB of body, most of the 1 MiB\n";
   const std::string head =
