@@ -109,12 +109,13 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<RenderService> rende
   if (!renderer_) throw Error(ErrorCode::kInternal, "ApiServer needs a render service");
   timer_ = std::make_unique<DeadlineTimer>();
   importWaits_ = std::make_unique<ImportWaits>(static_cast<std::size_t>(options_.threads));
+  const Offload offload = [pool = &importWaits_->pool](std::function<void()> work) {
+    boost::asio::post(*pool, std::move(work));
+  };
   renders_ =
-      std::make_unique<RenderHandler>(options_, *models_, *renderer_, *metrics_, *timer_,
-                                      [pool = &importWaits_->pool](std::function<void()> work) {
-                                        boost::asio::post(*pool, std::move(work));
-                                      });
-  turntables_ = std::make_unique<TurntableHandler>(options_, *models_, *renderer_, *timer_);
+      std::make_unique<RenderHandler>(options_, *models_, *renderer_, *metrics_, *timer_, offload);
+  turntables_ =
+      std::make_unique<TurntableHandler>(options_, *models_, *renderer_, *timer_, offload);
   context_ = std::make_unique<ApiContext>(ApiContext{options_, *models_, *renderer_, *metrics_,
                                                      *renders_, *turntables_, importers_.get(),
                                                      stopping_, draining_, started_, instance_});

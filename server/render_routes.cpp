@@ -1,4 +1,5 @@
-// GET and POST /api/v1/render and /api/v1/sheet (RenderHandler does the work).
+// GET and POST /api/v1/render, /api/v1/sheet (RenderHandler) and /api/v1/turntable
+// (TurntableHandler).
 #include "api_context.hpp"
 #include "render_handler.hpp"
 #include "turntable_handler.hpp"
@@ -6,9 +7,9 @@
 namespace atelier::server {
 
 void addRenderRoutes(http::Router& router, ApiContext& api) {
-  const http::RouteOptions json{.bodyLimit = api.options.maxBodyKb << 10, .runInline = false};
-  // Renders never block (RenderHandler waits for imports on threads of its own): on the I/O
-  // threads, a cached image is answered however many handler threads imports hold.
+  // Renders, sheets and turntables never block (their handlers wait for imports on threads of
+  // their own): on the I/O threads, a cached image is answered however many handler threads
+  // imports hold.
   const http::RouteOptions render{.bodyLimit = api.options.maxBodyKb << 10, .runInline = true};
   for (const bool sheet : {false, true}) {
     const auto handler = [&api, sheet](http::Request& req, http::Responder respond) {
@@ -21,8 +22,8 @@ void addRenderRoutes(http::Router& router, ApiContext& api) {
   const auto turntable = [&api](http::Request& req, http::Responder respond) {
     api.turntables.handle(req, std::move(respond));
   };
-  router.add("GET", "/api/v1/turntable", turntable, json);
-  router.add("POST", "/api/v1/turntable", turntable, json);
+  router.add("GET", "/api/v1/turntable", turntable, render);
+  router.add("POST", "/api/v1/turntable", turntable, render);
 }
 
 }  // namespace atelier::server

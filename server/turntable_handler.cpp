@@ -1,5 +1,6 @@
 #include "turntable_handler.hpp"
 
+#include <cstdio>
 #include <mutex>
 #include <vector>
 
@@ -61,15 +62,17 @@ http::Response animation(std::shared_ptr<const std::string> bytes, const std::st
 }  // namespace
 
 TurntableHandler::TurntableHandler(const ServerOptions& options, ModelStore& models,
-                                   RenderService& renderer, DeadlineTimer& timer)
+                                   RenderService& renderer, DeadlineTimer& timer, Offload offload)
     : options_(options),
       models_(models),
       renderer_(renderer),
       timer_(timer),
-      cache_(options.turntableCacheMb << 20) {}
+      cache_(options.turntableCacheMb << 20),
+      offload_(std::move(offload)) {}
 
 void TurntableHandler::handle(const http::Request& req, http::Responder respond) {
-  const auto start = Clock::now();
+  // The deadline counts from the request's arrival.
+  const auto start = req.received == Clock::time_point() ? Clock::now() : req.received;
   const TurntableRequest t = parseTurntableRequest(req);
   checkServerLimits(t, options_);
   const ModelRef model = models_.resolve(t.still.job.model);
@@ -114,13 +117,39 @@ void TurntableHandler::handle(const http::Request& req, http::Responder respond)
                                             " ms (--timeout-ms)"));
   });
   gather->frame.job = t.still.job;
-  gather->frame.scene = models_.scene(model, nullptr, deadline);
   gather->frame.rawImage = true;
   gather->frame.deadline = deadline;
   gather->frame.clientGone = req.clientGone;
   gather->frame.client = req.peer;
   gather->azimuth = t.still.job.camera.azimuth;
-  for (int i = 0; i < window; ++i) feed(gather, t);
+  const auto begin = [this, gather, t, model, window, deadline] {
+    try {
+      auto scene = models_.scene(model, nullptr, deadline);
+      {
+        std::lock_guard lock(gather->mutex);
+        if (gather->answered) return;  // the deadline passed during the import
+        gather->frame.scene = std::move(scene);
+      }
+      for (int i = 0; i < window; ++i) feed(gather, t);
+    } catch (const Error& e) {  // answered here, and the turntable's place is given back
+      std::unique_lock lock(gather->mutex);
+      if (!gather->claim()) return;
+      lock.unlock();
+      gather->respond(errorResponseFor(e));
+    } catch (const std::exception& e) {
+      std::unique_lock lock(gather->mutex);
+      if (!gather->claim()) return;
+      lock.unlock();
+      std::fprintf(stderr, "atelier: turntable: internal error: %s\n", e.what());
+      gather->respond(
+          http::errorResponse(500, "internal", "internal error (logged on the server)"));
+    }
+  };
+  // A loaded model is fed at once; one still to be imported is waited for off this thread.
+  if (models_.loadedScene(model) || !offload_)
+    begin();
+  else
+    offload_(begin);
 }
 
 void TurntableHandler::feed(const std::shared_ptr<TurntableGather>& gather,

@@ -9,6 +9,7 @@
 
 #include "http/router.hpp"
 #include "lru_cache.hpp"
+#include "render_handler.hpp"
 #include "server_options.hpp"
 
 namespace atelier::server {
@@ -23,11 +24,13 @@ class TurntableHandler {
  public:
   static constexpr int kInFlight = 2;
 
+  // `offload` takes the wait for a model's import (RenderHandler's); empty: in place.
   TurntableHandler(const ServerOptions& options, ModelStore& models, RenderService& renderer,
-                   DeadlineTimer& timer);
+                   DeadlineTimer& timer, Offload offload = {});
 
   // Answers one request; throws Error / HttpError for a bad one (the caller maps them) and
-  // answers 429 (queue or turntables full), 503 and 504 itself.
+  // answers 429 (queue or turntables full), 503 and 504 itself. Never blocks (a cached
+  // turntable or a loaded model's frames at once; an import through `offload`).
   void handle(const http::Request& request, http::Responder respond);
 
  private:
@@ -47,6 +50,7 @@ class TurntableHandler {
   DeadlineTimer& timer_;
   LruCache<std::string, std::shared_ptr<const Cached>> cache_;
   std::shared_ptr<std::atomic<int>> inFlight_ = std::make_shared<std::atomic<int>>(0);
+  Offload offload_;
 };
 
 }  // namespace atelier::server

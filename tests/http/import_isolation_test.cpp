@@ -226,6 +226,8 @@ TEST(ImportIsolation, HangingImportsDelayNeitherCachedRendersNorOtherAnswers) {
                    "3000"});
   const std::string cached = get("/api/v1/render?model=knot.obj&width=64&height=48");
   ASSERT_EQ(rawRequest(s.port(), cached).status, 200);
+  const std::string turntable = get("/api/v1/turntable?model=knot.obj&width=32&height=32&frames=4");
+  ASSERT_EQ(rawRequest(s.port(), turntable).status, 200);
   std::ifstream in(
       sourceDir() /
           "tests/fuzz/crashes/scene_import/timeout-77c8d8d5cfb47a34ddaa426206c00e8f1202878f",
@@ -249,6 +251,7 @@ TEST(ImportIsolation, HangingImportsDelayNeitherCachedRendersNorOtherAnswers) {
   for (int i = 0; i < 3; ++i) {
     const auto asked = std::chrono::steady_clock::now();
     EXPECT_EQ(rawRequest(s.port(), cached, 30s).status, 200);
+    EXPECT_EQ(rawRequest(s.port(), turntable, 30s).status, 200);
     EXPECT_EQ(rawRequest(s.port(), get("/api/v1/health/live"), 30s).status, 200);
     EXPECT_LT(std::chrono::steady_clock::now() - asked, 1s) << "a cached image waited";
     std::this_thread::sleep_for(300ms);
@@ -260,6 +263,26 @@ TEST(ImportIsolation, HangingImportsDelayNeitherCachedRendersNorOtherAnswers) {
     EXPECT_LT(seconds, 7.0) << "an upload was answered late";
   }
   expectHealthy(s.port());
+}
+
+// A turntable of a model that cannot be imported is a 422 that gives its place back: the
+// next turntables are served, not refused as "too many turntables" until a deadline passes.
+TEST(ImportIsolation, ATurntableOfABrokenModelGivesItsPlaceBack) {
+  const fs::path dir = processOutputDir("turntable-broken");
+  fs::create_directories(dir);
+  fs::copy_file(samplePath("knot.obj"), dir / "knot.obj", fs::copy_options::overwrite_existing);
+  std::ofstream(dir / "broken.glb") << "glTF\x02garbage";
+  ServerProcess s({"--models", dir.string(), "-q"});
+  for (int i = 0; i < 3; ++i)
+    EXPECT_EQ(rawRequest(s.port(), get("/api/v1/turntable?model=broken.glb&width=32&height=32"
+                                       "&frames=4&seed=" +
+                                       std::to_string(i + 1)))
+                  .status,
+              422);
+  EXPECT_EQ(
+      rawRequest(s.port(), get("/api/v1/turntable?model=knot.obj&width=32&height=32&frames=4"))
+          .status,
+      200);
 }
 
 }  // namespace
