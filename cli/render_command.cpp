@@ -108,11 +108,7 @@ RenderJob buildJob(const RenderOptions& o) {
 // The model imported by a sandboxed worker process (server/import): what `atelier serve` does
 // with strangers' files, for pipelines that render them with the CLI.
 std::shared_ptr<const Scene> importIsolated(const RenderOptions& o) {
-  server::ImporterOptions io;
-  io.workers = 1;
-  io.timeout = std::chrono::milliseconds(o.importTimeoutMs);
-  io.limits.cpuSeconds = o.importTimeoutMs / 1000 + 5;
-  server::ImporterPool pool(io);
+  server::ImporterPool pool(server::ImporterOptions::forTimeout(1, o.importTimeoutMs));
   ImportOptions options;
   options.displayName = o.model;
   const std::filesystem::path file = std::filesystem::absolute(o.model);

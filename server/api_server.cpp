@@ -96,11 +96,8 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<RenderService> rende
   import.maxTextureSide = options_.maxTextureSide;
   import.maxTexturePixels = options_.maxTexturePixels;
   if (options_.isolateImports) {
-    ImporterOptions io;
-    io.workers = options_.importWorkers;
-    io.timeout = std::chrono::milliseconds(options_.importTimeoutMs);
-    io.limits.cpuSeconds = options_.importTimeoutMs / 1000 + 5;
-    importers_ = std::make_unique<ImporterPool>(io);
+    importers_ = std::make_unique<ImporterPool>(
+        ImporterOptions::forTimeout(options_.importWorkers, options_.importTimeoutMs));
   }
   models_ = std::make_unique<ModelStore>(
       options_.models,

@@ -180,10 +180,22 @@ void TurntableHandler::submitFrame(const std::shared_ptr<TurntableGather>& gathe
       gather->claim();
       lock.unlock();
       if (out.error) return gather->respond(errorResponseFor(*out.error));
+      // The same answers as a still's (RenderHandler::submit).
+      if (out.shuttingDown)
+        return gather->respond(
+            http::errorResponse(503, "shutting_down", "the server is shutting down"));
+      if (out.abandoned)
+        return gather->respond(
+            http::errorResponse(499, "client_closed", "the client closed the connection"));
+      if (out.tooLate) {
+        http::Response r = http::errorResponse(
+            503, "overloaded",
+            "a frame would take longer than is left of the deadline; retry shortly");
+        r.set("Retry-After", "1");
+        return gather->respond(std::move(r));
+      }
       return gather->respond(
-          out.shuttingDown
-              ? http::errorResponse(503, "shutting_down", "the server is shutting down")
-              : http::errorResponse(504, "timeout", "a frame waited past the deadline"));
+          http::errorResponse(504, "timeout", "a frame waited past the deadline"));
     }
     gather->frames[static_cast<std::size_t>(i)] = std::move(out.image);
     if (--gather->left > 0) {

@@ -170,11 +170,9 @@ Summary runBatch(const std::vector<BatchJob>& jobs, const RunOptions& o) {
 
   std::unique_ptr<server::ImporterPool> importer;
   if (o.isolate) {
-    server::ImporterOptions io;
-    io.workers = 2;  // as many as imports run ahead
-    io.timeout = std::chrono::milliseconds(o.importTimeoutMs);
-    io.limits.cpuSeconds = o.importTimeoutMs / 1000 + 5;
-    importer = std::make_unique<server::ImporterPool>(io);
+    // Two workers: as many as imports run ahead.
+    importer = std::make_unique<server::ImporterPool>(
+        server::ImporterOptions::forTimeout(2, o.importTimeoutMs));
   }
   const auto import = [&](const fs::path& file) -> std::shared_ptr<const Scene> {
     ImportOptions options;

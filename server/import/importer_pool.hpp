@@ -21,6 +21,16 @@ struct ImporterOptions {
   int workers = 2;
   std::chrono::milliseconds timeout{10000};
   SandboxLimits limits;
+
+  // `workers` processes whose imports end at `timeoutMs`, and whose CPU limit is that plus 5 s
+  // (the timeout kills first; the CPU limit catches a child the timeout would miss).
+  static ImporterOptions forTimeout(int workers, int timeoutMs) {
+    ImporterOptions io;
+    io.workers = workers;
+    io.timeout = std::chrono::milliseconds(timeoutMs);
+    io.limits.cpuSeconds = timeoutMs / 1000 + 5;
+    return io;
+  }
 };
 
 class ImporterPool {

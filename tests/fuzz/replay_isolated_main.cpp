@@ -67,9 +67,7 @@ const atelier::server::ServerOptions kServer;
 const std::chrono::milliseconds kTimeout(kServer.importTimeoutMs);
 
 SandboxLimits childLimits() {
-  atelier::server::ImporterOptions io;
-  io.limits.cpuSeconds = kServer.importTimeoutMs / 1000 + 5;
-  return io.limits;
+  return atelier::server::ImporterOptions::forTimeout(1, kServer.importTimeoutMs).limits;
 }
 
 void setLimit(int resource, rlim_t value) {

@@ -143,5 +143,26 @@ TEST(Deadlines, ASmallRenderDoesNotWaitBehindHeavyOnes) {
   EXPECT_LT(smallDone, heavyDone[1]) << "the small render waited behind the queued heavy ones";
 }
 
+// A turntable whose client left is answered as a still is: 499 once a frame finds nobody
+// waiting (it was a 504 at the deadline, 30 s later, and the frames went on being drawn).
+TEST(Deadlines, ATurntableWhoseClientLeftIsA499NotA504) {
+  ServerProcess s({"--models", sourceDir().string() + "/samples", "-q", "--workers", "1"});
+  {
+    RawConnection c(s.port());
+    c.send(
+        get("/api/v1/turntable?model=knot.obj&style=watercolor&width=512&height=512"
+            "&frames=24"));
+    std::this_thread::sleep_for(300ms);
+  }  // the client leaves
+  std::string metrics;
+  for (int i = 0; i < 50; ++i) {
+    metrics = rawRequest(s.port(), get("/metrics")).body;
+    if (metrics.find("route=\"/api/v1/turntable\",status=\"499\"") != std::string::npos) break;
+    std::this_thread::sleep_for(200ms);
+  }
+  EXPECT_NE(metrics.find("route=\"/api/v1/turntable\",status=\"499\""), std::string::npos)
+      << metrics.substr(0, 2000);
+}
+
 }  // namespace
 }  // namespace atelier::test
