@@ -6,8 +6,12 @@ FUZZ_SECONDS ?= 60
 FUZZ_TARGETS := query_job json_job style_params multipart request scene_blob texture_decode texture_paths scene_import upload_zip
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# CI (CI=true) builds warning-free or not at all (-Wall -Wextra as errors, both builds).
+ifeq ($(CI),true)
+WERROR := -DCMAKE_COMPILE_WARNING_AS_ERROR=ON
+endif
 
-.PHONY: all deps configure build browser-deps test test-fleet test-image test-sanitize demo serve bench clean format fuzz soak
+.PHONY: all deps configure build browser-deps test check-clean test-fleet test-image test-sanitize demo serve bench clean format fuzz soak
 
 all: build
 
@@ -15,7 +19,7 @@ deps:
 	@scripts/install-deps.sh
 
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS) > $(BUILD).configure.log || (cat $(BUILD).configure.log; exit 1)
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo $(WERROR) $(CMAKE_FLAGS) > $(BUILD).configure.log || (cat $(BUILD).configure.log; exit 1)
 
 build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
@@ -25,10 +29,19 @@ browser-deps:
 	@cd tests/browser && { [ -d node_modules/playwright-core ] && [ node_modules/.package-lock.json -nt package-lock.json ] || npm ci --no-audit --no-fund; }
 
 # The whole suite: unit, server, GL, CLI, HTTP, browser, corpus and fuzz-replay tests, then the
-# non-GL tests and the fuzz corpora under ASan+UBSan.
+# non-GL tests and the fuzz corpora under ASan+UBSan, then a check that the tree is untouched.
 test: build browser-deps
+	@git status --porcelain > $(BUILD)/git-status.before 2> /dev/null || true
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 	@$(MAKE) --no-print-directory test-sanitize
+	@$(MAKE) --no-print-directory check-clean
+
+# Tests never write into the source tree: `git status` is what it was before `make test`.
+check-clean:
+	@if git rev-parse --git-dir > /dev/null 2>&1 && [ -f $(BUILD)/git-status.before ] && \
+	    ! git status --porcelain | cmp -s - $(BUILD)/git-status.before; then \
+	  echo "make test changed the source tree:"; git status --porcelain | diff $(BUILD)/git-status.before -; exit 1; \
+	fi
 
 # The fleet alone (also part of make test): three servers behind HAProxy on loopback.
 test-fleet: build
@@ -42,7 +55,7 @@ test-image: build
 	scripts/test-image.sh $(BUILD)
 
 test-sanitize: deps
-	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DATELIER_SANITIZE=ON > $(ASAN_BUILD).configure.log || (cat $(ASAN_BUILD).configure.log; exit 1)
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DATELIER_SANITIZE=ON $(WERROR) > $(ASAN_BUILD).configure.log || (cat $(ASAN_BUILD).configure.log; exit 1)
 	@cmake --build $(ASAN_BUILD) -j$(JOBS) --target atelier_unit_tests atelier_server_tests $(addprefix fuzz_,$(FUZZ_TARGETS))
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 $(ASAN_BUILD)/tests/atelier_unit_tests --gtest_brief=1
 	ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 $(ASAN_BUILD)/tests/atelier_server_tests --gtest_brief=1
