@@ -352,9 +352,9 @@ TEST(HostileServer, ConcurrentUploadsOfOneFileAllSucceed) {
 }
 
 TEST(HostileServer, RequestBodiesInFlightStayWithinTheBodyMemory) {
-  ServerProcess s(
-      {"--models", hostileModels().string(), "-q", "--allow-upload", "--max-body-memory-mb", "1",
-       "--data-dir", processOutputDir("body-memory-data").string()});
+  ServerProcess s({"--models", hostileModels().string(), "-q", "--allow-upload",
+                   "--max-body-memory-mb", "1", "--data-dir",
+                   processOutputDir("body-memory-data").string()});
   std::string obj = readFile(samplePath("gear.obj"));
   while (obj.size() < 700'000) obj += "# padding: 700 kB of body, most of the 1 MiB\n";
   const std::string head =
@@ -429,14 +429,6 @@ TEST(HostileServer, AFullDiskIs507AndLeavesNoFile) {
     EXPECT_EQ(c.Get("/api/v1/health")->status, 200);
   }
   umount(data.c_str());
-}
-
-// Resident memory of `pid` in MiB (VmRSS).
-double residentMb(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  return -1;
 }
 
 // Slow clients (a byte at a time), idle keep-alive connections, readers that never read a

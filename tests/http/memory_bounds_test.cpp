@@ -31,14 +31,6 @@ std::string get(const std::string& target) {
   return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
 }
 
-// Resident memory of `pid` in MiB (VmRSS).
-double rssMb(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  return -1;
-}
-
 TEST(SlowReaders, ShareOneCachedImageStayLiveAndAreCutWhenTheyTakeNothing) {
   ServerProcess s({"--models", samplePath("").string(), "-q", "--write-stall-ms", "1500"});
   // 2048x2048 watercolor: paper grain everywhere, a PNG of about 5 MB, more than the kernel's
@@ -49,7 +41,7 @@ TEST(SlowReaders, ShareOneCachedImageStayLiveAndAreCutWhenTheyTakeNothing) {
   ASSERT_EQ(first.status, 200) << first.body;
   const double imageMb = static_cast<double>(first.body.size()) / (1 << 20);
   ASSERT_GT(imageMb, 4.2) << "the image fits in a socket's buffers";
-  const double before = rssMb(s.pid());
+  const double before = residentMb(s.pid());
   constexpr int kReaders = 100;
   std::vector<RawConnection> readers;
   for (int i = 0; i < kReaders; ++i) {
@@ -61,7 +53,7 @@ TEST(SlowReaders, ShareOneCachedImageStayLiveAndAreCutWhenTheyTakeNothing) {
   const auto asked = Clock::now();
   EXPECT_EQ(rawRequest(s.port(), get("/api/v1/health/live"), 5s).status, 200);
   EXPECT_LT(Clock::now() - asked, 1s) << "liveness stalled behind the slow readers";
-  const double during = rssMb(s.pid());
+  const double during = residentMb(s.pid());
   // One shared copy and the allocator's noise: a copy per reader would be 100 x the image.
   EXPECT_LT(during - before, 10 * imageMb)
       << "RSS " << before << " -> " << during << " MiB with " << kReaders << " readers of a "
@@ -102,12 +94,12 @@ TEST(TextureBombs, ADecodedTextureIsHeldOnceAndHalvedToTheLargestUsefulSide) {
   ASSERT_LT(bombs[0].size(), 1u << 20);
   ServerProcess s({"--models", samplePath("").string(), "-q", "--allow-upload", "--data-dir",
                    processOutputDir("texture-bomb").string()});
-  const double before = rssMb(s.pid());
+  const double before = residentMb(s.pid());
   std::atomic<bool> done{false};
   auto peak = std::async(std::launch::async, [&] {
     double most = 0;
     while (!done) {
-      most = std::max(most, rssMb(s.pid()));
+      most = std::max(most, residentMb(s.pid()));
       std::this_thread::sleep_for(10ms);
     }
     return most;
@@ -129,7 +121,7 @@ TEST(TextureBombs, ADecodedTextureIsHeldOnceAndHalvedToTheLargestUsefulSide) {
     EXPECT_NE(model["warnings"].dump().find("used at 4096x4096"), std::string::npos) << r->body;
   }
   done = true;
-  const double most = peak.get(), after = rssMb(s.pid());
+  const double most = peak.get(), after = residentMb(s.pid());
   std::printf("two texture bombs at once: RSS %.0f MiB before, %.0f peak, %.0f after\n", before,
               most, after);
   // Each model keeps one 4096x4096 texture (64 MiB); the blob it came in goes once decoded.

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <stdexcept>
 #include <thread>
 
@@ -97,6 +98,13 @@ int ServerProcess::wait(double seconds) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  return -1;
+}
+
+double residentMb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
   return -1;
 }
 

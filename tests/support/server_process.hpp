@@ -7,6 +7,9 @@
 
 namespace atelier::test {
 
+// Resident memory of process `pid` in MiB (VmRSS from /proc), -1 when it cannot be read.
+double residentMb(pid_t pid);
+
 class ServerProcess {
  public:
   // Starts `atelier serve --port 0 --no-warmup --drain-delay 0 <args>` (without those when args
