@@ -27,9 +27,7 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-std::string get(const std::string& target) {
-  return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
-}
+const auto& get = getRequest;
 
 TEST(SlowReaders, ShareOneCachedImageStayLiveAndAreCutWhenTheyTakeNothing) {
   ServerProcess s({"--models", samplePath("").string(), "-q", "--write-stall-ms", "1500"});

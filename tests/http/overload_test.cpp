@@ -17,13 +17,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::string get(const std::string& target) {
-  return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
-}
-
-nlohmann::json health(int port) {
-  return nlohmann::json::parse(rawRequest(port, get("/api/v1/health")).body);
-}
+const auto& get = getRequest;
 
 TEST(Deadlines, AHugePassStopsWithinAStripe) {
   ServerProcess s({"--models", sourceDir().string() + "/samples", "-q", "--workers", "1",
@@ -46,7 +40,9 @@ TEST(Deadlines, AHugePassStopsWithinAStripe) {
 TEST(FrameMemory, AnIdleWorkerGivesBackWhatItKeepsForAnotherWorker) {
   // With the warm-up, as served: each worker keeps the targets of its warm-up renders too.
   ServerProcess s({"--models", sourceDir().string() + "/samples", "-q", "--warmup"});
-  while (health(s.port())["warm_workers"] != 2) std::this_thread::sleep_for(100ms);
+  while (nlohmann::json::parse(rawRequest(s.port(), get("/api/v1/health")).body)["warm_workers"] !=
+         2)
+    std::this_thread::sleep_for(100ms);
   for (int round = 0; round < 2; ++round) {
     const std::string turn = "&azimuth=" + std::to_string(10 * round);
     EXPECT_EQ(

@@ -16,9 +16,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::string get(const std::string& target) {
-  return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
-}
+const auto& get = getRequest;
 
 std::vector<std::string> defaultArgs() {
   return {"--models", samplePath("").string(), "-q"};

@@ -109,6 +109,10 @@ bool hasCompleteResponse(const std::string& bytes) {
   return !parseResponses(bytes).empty();
 }
 
+std::string getRequest(const std::string& target) {
+  return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+}
+
 RawResponse rawRequest(int port, const std::string& bytes, std::chrono::milliseconds timeout) {
   RawConnection c(port);
   c.send(bytes);

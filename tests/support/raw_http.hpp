@@ -45,6 +45,9 @@ std::vector<RawResponse> parseResponses(const std::string& bytes);
 // True when `bytes` holds at least one complete response.
 bool hasCompleteResponse(const std::string& bytes);
 
+// "GET target HTTP/1.1" with a Host header: the request most tests send.
+std::string getRequest(const std::string& target);
+
 // One request on a fresh connection; the parsed response (status 0 when none came).
 RawResponse rawRequest(int port, const std::string& bytes,
                        std::chrono::milliseconds timeout = std::chrono::seconds(30));
