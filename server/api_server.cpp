@@ -217,20 +217,8 @@ void ApiServer::handle(http::Request& req, http::Responder respond) {
     if (req.routeIndex < 0 || req.routeIndex >= static_cast<int>(routes.size()))
       return respond(http::errorResponse(404, "not_found", "no route", "path"));
     routes[static_cast<std::size_t>(req.routeIndex)].handler(req, respond);
-  } catch (const http::HttpError& e) {
-    respond(http::errorResponse(e));
-  } catch (const Error& e) {
-    respond(errorResponseFor(e));
-  } catch (const std::bad_alloc&) {
-    respond(
-        http::errorResponse(503, "out_of_memory", "the server ran out of memory for this request"));
-  } catch (const std::exception& e) {
-    // Library messages (std::filesystem's among them) may carry server paths: log, don't send.
-    std::fprintf(stderr, "atelier: %s %s: internal error: %s\n", req.method.c_str(),
-                 req.route.c_str(), e.what());
-    respond(http::errorResponse(500, "internal", "internal error (logged on the server)"));
   } catch (...) {
-    respond(http::errorResponse(500, "internal", "internal error"));
+    respond(responseForCurrentException(req.method + " " + req.route));
   }
 }
 

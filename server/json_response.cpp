@@ -1,6 +1,10 @@
 #include "json_response.hpp"
 
+#include <cstdio>
+#include <new>
+
 #include "http/error_response.hpp"
+#include "http/http_error.hpp"
 
 namespace atelier::server {
 
@@ -31,6 +35,24 @@ http::Response errorResponseFor(const Error& e) {
   // The detail (the importer's own words) is for developers: the message alone says what is wrong.
   return http::errorResponse(statusFor(e.code()), errorCodeName(e.code()), e.what(), e.field(),
                              e.detail());
+}
+
+http::Response responseForCurrentException(const std::string& where) {
+  try {
+    throw;
+  } catch (const http::HttpError& e) {
+    return http::errorResponse(e);
+  } catch (const Error& e) {
+    return errorResponseFor(e);
+  } catch (const std::bad_alloc&) {
+    return http::errorResponse(503, "out_of_memory",
+                               "the server ran out of memory for this request");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "atelier: %s: internal error: %s\n", where.c_str(), e.what());
+    return http::errorResponse(500, "internal", "internal error (logged on the server)");
+  } catch (...) {
+    return http::errorResponse(500, "internal", "internal error");
+  }
 }
 
 }  // namespace atelier::server

@@ -158,22 +158,10 @@ std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* impo
   }
   if (owner) {
     const auto start = std::chrono::steady_clock::now();
-    if (start >= deadline) {  // the request waited for a thread past its deadline: no import
-      {
-        std::lock_guard lock(pendingMutex_);
-        pending_.erase(key);
-      }
-      {
-        std::lock_guard lock(pending->mutex);
-        pending->finished = true;
-        pending->error = std::make_exception_ptr(
-            Error(ErrorCode::kTimeout, displayName(ref.id) + ": the request waited past its "
-                                                             "deadline; retry shortly"));
-      }
-      pending->done.notify_all();
-      std::rethrow_exception(pending->error);
-    }
     try {
+      if (start >= deadline)  // the request waited for a thread past its deadline: no import
+        throw Error(ErrorCode::kTimeout,
+                    displayName(ref.id) + ": the request waited past its deadline; retry shortly");
       ImportOptions options = options_;
       options.displayName = displayName(ref.id);  // never the server's path
       // An upload's own bundle folder, or a first-party model's folder: never one a client named.

@@ -129,7 +129,6 @@ struct RenderHandler::Pending {
   RenderTask task;  // without its scene
   ModelRef model;
   std::string key, etag, style, logStyle, stream;
-  EncodeOptions encoding;
   Clock::time_point start;
 };
 
@@ -181,7 +180,6 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
   p->etag = etag;
   p->style = style;
   p->logStyle = logStyle;
-  p->encoding = encoding;
   p->start = start;
   p->task.job = parsed.job;
   p->task.sheetStyles = parsed.sheetStyles;
@@ -207,15 +205,8 @@ void RenderHandler::handle(const http::Request& req, http::Responder respond, bo
       auto scene = models_.scene(p->model, &importMs, p->task.deadline);
       if (p->race->answered) return;  // the deadline passed during the import: nobody waits
       submit(p, std::move(scene), importMs);
-    } catch (const Error& e) {
-      if (p->race->claim()) p->fail(errorResponseFor(e));
-    } catch (const std::bad_alloc&) {
-      if (p->race->claim())
-        p->fail(http::errorResponse(503, "out_of_memory", "the server ran out of memory"));
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "atelier: render: internal error: %s\n", e.what());
-      if (p->race->claim())
-        p->fail(http::errorResponse(500, "internal", "internal error (logged on the server)"));
+    } catch (...) {
+      if (p->race->claim()) p->fail(responseForCurrentException("render"));
     }
   };
   if (offload_)
@@ -267,7 +258,7 @@ void RenderHandler::submit(const std::shared_ptr<Pending>& p, std::shared_ptr<co
                            out.encodeMs / 1000.0);
     auto entry = std::make_shared<CachedResponse>();
     entry->bytes = std::make_shared<const std::string>(out.encoded.begin(), out.encoded.end());
-    entry->contentType = mimeType(p->encoding.format);
+    entry->contentType = mimeType(p->task.encoding.format);
     entry->etag = p->etag;
     entry->serverTiming = timingHeader(out, importMs);
     entry->samples = out.samplesUsed;

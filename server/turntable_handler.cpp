@@ -1,6 +1,5 @@
 #include "turntable_handler.hpp"
 
-#include <cstdio>
 #include <mutex>
 #include <vector>
 
@@ -131,18 +130,12 @@ void TurntableHandler::handle(const http::Request& req, http::Responder respond)
         gather->frame.scene = std::move(scene);
       }
       for (int i = 0; i < window; ++i) feed(gather, t);
-    } catch (const Error& e) {  // answered here, and the turntable's place is given back
+    } catch (...) {  // answered here, and the turntable's place is given back
+      http::Response r = responseForCurrentException("turntable");
       std::unique_lock lock(gather->mutex);
       if (!gather->claim()) return;
       lock.unlock();
-      gather->respond(errorResponseFor(e));
-    } catch (const std::exception& e) {
-      std::unique_lock lock(gather->mutex);
-      if (!gather->claim()) return;
-      lock.unlock();
-      std::fprintf(stderr, "atelier: turntable: internal error: %s\n", e.what());
-      gather->respond(
-          http::errorResponse(500, "internal", "internal error (logged on the server)"));
+      gather->respond(std::move(r));
     }
   };
   // A loaded model is fed at once; one still to be imported is waited for off this thread.

@@ -220,7 +220,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     if (parser_->is_done()) return dispatch();
     // A body larger than all the body memory can never be held.
     if (parser_->content_length() && *parser_->content_length() > server_.limits_.maxBodyMemory)
-      return finishEarly(bodyMemoryFull());
+      return finishEarly(overloaded("request bodies in flight"));
     const auto expect = request_.header("expect");
     if (expect && lowerAscii(*expect) == "100-continue") {
       auto cont =
@@ -257,7 +257,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
                                if (held > self->bodyBytes_) {
                                  if (!self->server_.takeBodyBytes(held - self->bodyBytes_)) {
                                    self->stopReadTimer();
-                                   return self->finishEarly(bodyMemoryFull());
+                                   return self->finishEarly(overloaded("request bodies in flight"));
                                  }
                                  self->bodyBytes_ = held;
                                }
@@ -268,9 +268,9 @@ class Connection : public std::enable_shared_from_this<Connection> {
                            });
   }
 
-  static Response bodyMemoryFull() {
-    Response busy =
-        errorResponse(503, "overloaded", "too many request bodies in flight; retry in a second");
+  // A 503 for a bound of memory that is full now and frees itself soon.
+  static Response overloaded(const std::string& what) {
+    Response busy = errorResponse(503, "overloaded", "too many " + what + "; retry in a second");
     busy.set("Retry-After", "1");
     return busy;
   }
@@ -377,9 +377,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
       out->body = std::make_shared<const std::string>();
     }
     if (!server_.takeResponse(out->body.get())) {
-      Response busy =
-          errorResponse(503, "overloaded", "too many responses are being sent; retry in a second");
-      busy.set("Retry-After", "1");
+      Response busy = overloaded("responses are being sent");
       addResponseHeaders(busy, server_.limits_);
       sent_.status = busy.status;
       out = std::make_shared<OutgoingResponse>(toBeast(std::move(busy), keep));
