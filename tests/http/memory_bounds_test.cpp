@@ -65,6 +65,42 @@ TEST(SlowReaders, ShareOneCachedImageStayLiveAndAreCutWhenTheyTakeNothing) {
   EXPECT_EQ(rawRequest(s.port(), get(target), 30s).status, 200);
 }
 
+// Readers that never read, each of a different cached image: the bound counts each buffer
+// being written once, so past --max-response-memory-mb the next large response is a 503 with
+// Retry-After, and once the readers go the same image is served.
+TEST(SlowReaders, DistinctImagesBeingWrittenStayWithinTheResponseMemory) {
+  ServerProcess s({"--models", samplePath("").string(), "-q", "--max-response-memory-mb", "6"});
+  // 2048x2048 watercolors: about 5 MB of PNG each, more than a socket's buffers take (so the
+  // write stays pending), and two of them more than 6 MiB.
+  const auto view = [](int i) {
+    return get(
+        "/api/v1/render?model=knot.obj&style=watercolor&width=2048&height=2048"
+        "&format=png&azimuth=" +
+        std::to_string(10 * i));
+  };
+  for (int i = 0; i < 2; ++i) {
+    const RawResponse r = rawRequest(s.port(), view(i), 60s);
+    ASSERT_EQ(r.status, 200);
+    ASSERT_GT(r.body.size(), 4'500'000u) << "the image fits in a socket's buffers";
+  }
+  RawConnection first(s.port(), nullptr, 4096);  // a small window: the write stays pending
+  first.send(view(0));
+  std::this_thread::sleep_for(300ms);
+  RawConnection second(s.port(), nullptr, 4096);
+  second.send(view(1));
+  const std::string head = second.receive(
+      5s, [](const std::string& b) { return b.find("\r\n\r\n") != std::string::npos; });
+  EXPECT_EQ(head.rfind("HTTP/1.1 503", 0), 0u) << head.substr(0, 200);
+  EXPECT_NE(head.find("Retry-After: 1"), std::string::npos);
+  // The same image as the first reader's is the same buffer: it is counted once, and sent.
+  RawConnection twin(s.port(), nullptr, 4096);
+  twin.send(view(0));
+  EXPECT_EQ(
+      twin.receive(5s, [](const std::string& b) { return b.find("\r\n\r\n") != std::string::npos; })
+          .rfind("HTTP/1.1 200", 0),
+      0u);
+}
+
 // An 8192x8192 PNG of one colour: about 250 KiB on the wire, 256 MiB decoded.
 std::string textureBomb(std::uint8_t shade) {
   Image image(8192, 8192);
