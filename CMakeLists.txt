@@ -14,6 +14,14 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
+# ccache where installed (scripts/install-deps.sh installs it): make test builds twice (RelWithDebInfo,
+# ASan), and every rebuild after a branch switch or a clean is mostly cache hits.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
 add_compile_options(-Wall -Wextra)
 if(ATELIER_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
@@ -40,10 +48,12 @@ pkg_check_modules(WEBPDEMUX REQUIRED IMPORTED_TARGET libwebpdemux)
 pkg_check_modules(LIBARCHIVE REQUIRED IMPORTED_TARGET libarchive)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavfilter libswscale libavutil)
 find_package(JPEG REQUIRED)
+find_package(nlohmann_json 3.11 CONFIG REQUIRED)
 
 include(cmake/EmbedShaders.cmake)
 
 add_subdirectory(renderer)
+add_subdirectory(engine)
 add_subdirectory(server)
 add_subdirectory(cli)
 

@@ -10,8 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "atelier/error.hpp"
-#include "atelier/render_job.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/core/render_job.hpp"
 #include "batch/batch_plan.hpp"
 #include "batch/batch_runner.hpp"
 #include "commands.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // The CLI's documented exit statuses (README "Exit codes").
-#include "atelier/error.hpp"
+#include "atelier/core/error.hpp"
 
 namespace atelier::cli {
 

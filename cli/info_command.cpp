@@ -5,11 +5,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "atelier/scene_json.hpp"
+#include "atelier/core/scene_json.hpp"
 
-#include "atelier/error.hpp"
-#include "atelier/gl_context.hpp"
-#include "atelier/scene.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/gl/gl_context.hpp"
+#include "atelier/core/scene.hpp"
+#include "atelier/import/scene_import.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "quiet_stderr.hpp"

@@ -4,9 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "atelier/camera.hpp"
-#include "atelier/error.hpp"
-#include "atelier/param_json.hpp"
+#include "atelier/core/camera.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/core/param_json.hpp"
 
 namespace atelier::cli {
 

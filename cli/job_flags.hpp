@@ -6,7 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "atelier/render_job.hpp"
+#include "atelier/core/render_job.hpp"
 
 namespace atelier::cli {
 

@@ -8,7 +8,7 @@
 
 #include "commands.hpp"
 #include "exit_codes.hpp"
-#include "import/import_worker.hpp"
+#include "atelier/importers/import_worker.hpp"
 
 namespace {
 
@@ -25,9 +25,9 @@ void limitMallocArenas() {
 int main(int argc, char** argv) {
   using namespace atelier::cli;
   limitMallocArenas();
-  // The server's sandboxed importer (server/import/import_worker.hpp): not a user command.
+  // The server's sandboxed importer (engine/importers/): not a user command.
   if (argc == 2 && std::string(argv[1]) == "import-worker")
-    return atelier::server::runImportWorker();
+    return atelier::engine::runImportWorker();
   CLI::App app{"Atelier: renders 3D models into PNG images in artistic styles."};
   app.name("atelier");
   app.require_subcommand(1, 1);

@@ -15,19 +15,20 @@
 #include <string>
 #include <thread>
 
-#include "atelier/camera.hpp"
-#include "atelier/clock.hpp"
-#include "atelier/error.hpp"
-#include "atelier/gl_context.hpp"
-#include "atelier/image_format.hpp"
-#include "atelier/param_json.hpp"
-#include "atelier/png.hpp"
-#include "atelier/renderer.hpp"
-#include "atelier/scene.hpp"
-#include "atelier/styles.hpp"
+#include "atelier/core/camera.hpp"
+#include "atelier/core/clock.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/gl/gl_context.hpp"
+#include "atelier/import/scene_import.hpp"
+#include "atelier/media/image_format.hpp"
+#include "atelier/core/param_json.hpp"
+#include "atelier/media/png.hpp"
+#include "atelier/gl/renderer.hpp"
+#include "atelier/core/scene.hpp"
+#include "atelier/core/styles.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
-#include "import/importer_pool.hpp"
+#include "atelier/importers/importer_pool.hpp"
 #include "job_flags.hpp"
 #include "quiet_stderr.hpp"
 #include "split_list.hpp"
@@ -105,10 +106,10 @@ RenderJob buildJob(const RenderOptions& o) {
   return job;
 }
 
-// The model imported by a sandboxed worker process (server/import): what `atelier serve` does
+// The model imported by a sandboxed worker process (engine/importers): what `atelier serve` does
 // with strangers' files, for pipelines that render them with the CLI.
 std::shared_ptr<const Scene> importIsolated(const RenderOptions& o) {
-  server::ImporterPool pool(server::ImporterOptions::forTimeout(1, o.importTimeoutMs));
+  engine::ImporterPool pool(engine::ImporterOptions::forTimeout(1, o.importTimeoutMs));
   ImportOptions options;
   options.displayName = o.model;
   const std::filesystem::path file = std::filesystem::absolute(o.model);

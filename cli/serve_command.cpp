@@ -2,17 +2,18 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <thread>
 
-#include "api_server.hpp"
-#include "atelier/error.hpp"
+#include "atelier/api/api_server.hpp"
+#include "atelier/core/error.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
-#include "render_pool.hpp"
+#include "atelier/pool/render_pool.hpp"
 
 namespace atelier::cli {
 
@@ -22,6 +23,26 @@ struct ServeOptions {
   server::ServerOptions s;
   int gpu = -1;
 };
+
+constexpr std::size_t kMiB = std::size_t{1} << 20;
+
+// The pool `atelier serve` runs: --workers GL workers on --gpu, --encoders, --queue, warm-up
+// unless --no-warmup, --render-memory-mb, scene copies within --cache-mb. Throws
+// Error(kGlUnavailable) when no context can be created.
+std::unique_ptr<engine::RenderPool> makeRenderPool(const server::ServerOptions& o) {
+  engine::RenderPoolOptions p;
+  p.workers = std::max(1, o.workers);
+  p.encoders = o.encoders;
+  p.queueCapacity = o.queue;
+  p.gl.device = o.gpu;
+  if (o.warmup) p.warmup = engine::warmupJobs();
+  p.frameMemoryBytes = o.renderMemoryMb * kMiB;
+  // The model cache holds the scenes; each worker's GPU copies take at most its share of as
+  // much again (llvmpipe keeps them in RAM).
+  p.sceneBytesPerWorker = o.cacheMb * kMiB / static_cast<std::size_t>(p.workers);
+  p.recycleAboveBytes = o.recycleRssMb * kMiB;
+  return std::make_unique<engine::RenderPool>(std::move(p));
+}
 
 bool isLoopback(const std::string& host) {
   return host == "127.0.0.1" || host == "localhost" || host == "::1";
@@ -48,7 +69,7 @@ int run(ServeOptions& o) {
   sigaddset(&blocked, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &blocked, nullptr);
 
-  server::ApiServer api(o.s, server::makeRenderPool(o.s));
+  server::ApiServer api(o.s, makeRenderPool(o.s));
   const int port = api.bind();
   api.start();
   std::printf("atelier: serving %s on http://%s:%d/ (%d worker%s, GL ready)\n", o.s.models.c_str(),

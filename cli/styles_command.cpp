@@ -5,8 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "atelier/param_json.hpp"
-#include "atelier/styles.hpp"
+#include "atelier/core/param_json.hpp"
+#include "atelier/core/styles.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
 

@@ -20,8 +20,10 @@ VIDEO_RUNTIME_PACKAGES=(libavcodec59 libavformat59 libavfilter8 libswscale6 liba
 
 PACKAGES=(
   "${RUNTIME_PACKAGES[@]}" "${VIDEO_RUNTIME_PACKAGES[@]}"
-  # toolchain
-  build-essential cmake pkg-config
+  # toolchain; ccache makes the second build of make test (and every rebuild) mostly cache hits
+  build-essential cmake pkg-config ccache
+  # make lint and make test's changed-files check: clang-tidy and clang-format (LLVM 14)
+  clang-tidy clang-format
   # headless OpenGL: EGL + libOpenGL (GLVND), Mesa's llvmpipe, GLEW for entry points
   libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri libglew-dev
   # maths, scene import, image encode/decode, CLI parsing, JSON

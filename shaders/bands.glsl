@@ -1,4 +1,4 @@
-// Band table lookup, the GLSL twin of renderer/src/bands.cpp (unit-tested there).
+// Band table lookup, the GLSL twin of renderer/core/src/bands.cpp (unit-tested there).
 // BAND_MODE 0 "floor": the value of the last edge with i >= edge; 1 "threshold": i > edge;
 // 2 "nearest": the nearest value. BAND_FEATHERED: blend across each edge over uBandFeather.
 // BAND_COUNT: number of values (edges = count - 1). All three are #defines set by

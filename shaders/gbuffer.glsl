@@ -1,4 +1,4 @@
-// G-buffer outputs shared by every scene shader (see GBufferOutput in renderer/src/style.hpp).
+// G-buffer outputs shared by every scene shader (see GBufferOutput in renderer/gl/src/style.hpp).
 // The normal travels octahedron-encoded in two 8-bit channels beside the two ids, so edges need
 // one multisampled attachment (resolve.frag decodes it and adds the depth buffer's depth).
 layout(location = 0) out vec4 outColor;    // the style's shaded colour, sRGB

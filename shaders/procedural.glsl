@@ -1,4 +1,4 @@
-// The seeded procedural textures (renderer/src/procedural.cpp), sampled in screen or surface
+// The seeded procedural textures (renderer/core/src/procedural.cpp), sampled in screen or surface
 // space. Their scale follows the output height so a 2048-pixel image shows the same grain as
 // a 512-pixel one, only finer.
 uniform sampler2D uPaper;       // paper height

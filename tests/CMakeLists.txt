@@ -13,7 +13,14 @@ add_library(atelier_test_support STATIC support/image_compare.cpp support/test_p
   support/server_process.cpp support/raw_http.cpp support/zip_archive.cpp)
 target_include_directories(atelier_test_support PUBLIC support)
 target_compile_definitions(atelier_test_support PUBLIC ${ATELIER_TEST_DEFINES})
-target_link_libraries(atelier_test_support PUBLIC atelier_core GTest::gtest PRIVATE PkgConfig::LIBARCHIVE)
+target_link_libraries(atelier_test_support PUBLIC atelier_core atelier_media GTest::gtest PRIVATE PkgConfig::LIBARCHIVE)
+
+# White-box tests see a library's private headers (its src/) only where named here.
+set(ATELIER_IMPORT_SRC ${PROJECT_SOURCE_DIR}/renderer/import/src)
+set(ATELIER_GL_SRC ${PROJECT_SOURCE_DIR}/renderer/gl/src)
+set(ATELIER_HTTP_SRC ${PROJECT_SOURCE_DIR}/server/http/src)
+set(ATELIER_API_SRC ${PROJECT_SOURCE_DIR}/server/api/src)
+set(ATELIER_IMPORTERS_SRC ${PROJECT_SOURCE_DIR}/engine/importers/src)
 
 # Pure logic: no GL context, safe under the sanitizers.
 add_executable(atelier_unit_tests
@@ -22,19 +29,27 @@ add_executable(atelier_unit_tests
   unit/png_test.cpp
   unit/texture_paths_test.cpp
   unit/scene_import_test.cpp
-  unit/allocation_budget_test.cpp
   unit/readback_test.cpp
   unit/styles_test.cpp
   unit/scene_blob_test.cpp
   unit/image_format_test.cpp)
-target_include_directories(atelier_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)
-target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_test_support GTest::gtest_main PkgConfig::WEBP)
+target_include_directories(atelier_unit_tests PRIVATE ${ATELIER_IMPORT_SRC})
+target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_import atelier_media atelier_test_support GTest::gtest_main PkgConfig::WEBP)
 gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+
+# The import heap budget with the replaced operator new it needs: its own executable, since
+# linking atelier::allocation_hooks is a whole-process choice (it hides new/delete mismatches
+# from ASan), which the other unit tests do not make.
+add_executable(atelier_budget_tests unit/allocation_budget_test.cpp)
+target_include_directories(atelier_budget_tests PRIVATE ${ATELIER_IMPORT_SRC})
+target_link_libraries(atelier_budget_tests PRIVATE atelier_import atelier::allocation_hooks GTest::gtest_main)
+gtest_discover_tests(atelier_budget_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 # The HTTP side without sockets or GL (a render service that answers at once).
 add_executable(atelier_server_tests server/server_test.cpp server/memory_budget_test.cpp
   server/upload_bundle_test.cpp server/sandbox_escapes_test.cpp)
-target_link_libraries(atelier_server_tests PRIVATE atelier_api atelier_test_support PkgConfig::WEBPDEMUX GTest::gtest_main)
+target_include_directories(atelier_server_tests PRIVATE ${ATELIER_API_SRC} ${ATELIER_HTTP_SRC})
+target_link_libraries(atelier_server_tests PRIVATE atelier_api atelier_import atelier_test_support PkgConfig::WEBPDEMUX GTest::gtest_main)
 gtest_discover_tests(atelier_server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60)
 
 # Offscreen renders on llvmpipe (or a GPU): golden images and image properties.
@@ -44,8 +59,8 @@ add_executable(atelier_gl_tests
   gl/render_properties_test.cpp
   gl/style_properties_test.cpp gl/pencil_tone_test.cpp gl/watercolor_test.cpp
   gl/line_ends_test.cpp)
-target_include_directories(atelier_gl_tests PRIVATE ${PROJECT_SOURCE_DIR}/renderer/src)
-target_link_libraries(atelier_gl_tests PRIVATE atelier_renderer atelier_test_support GTest::gtest)
+target_include_directories(atelier_gl_tests PRIVATE ${ATELIER_GL_SRC})
+target_link_libraries(atelier_gl_tests PRIVATE atelier_gl atelier_import atelier_test_support GTest::gtest)
 gtest_discover_tests(atelier_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The atelier executable as users run it: exit codes, messages, output files.

@@ -7,10 +7,10 @@
 #include <set>
 #include <sstream>
 
-#include "atelier/camera.hpp"
-#include "atelier/error.hpp"
-#include "atelier/job_json.hpp"
-#include "atelier/styles.hpp"
+#include "atelier/core/camera.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/core/job_json.hpp"
+#include "atelier/core/styles.hpp"
 #include "split_list.hpp"
 
 namespace atelier::batch {

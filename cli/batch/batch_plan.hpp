@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "atelier/image_format.hpp"
-#include "atelier/render_job.hpp"
+#include "atelier/media/image_format.hpp"
+#include "atelier/core/render_job.hpp"
 
 namespace atelier::batch {
 

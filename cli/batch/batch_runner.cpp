@@ -13,12 +13,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "atelier/clock.hpp"
-#include "atelier/error.hpp"
-#include "atelier/png.hpp"
-#include "atelier/scene.hpp"
-#include "import/importer_pool.hpp"
-#include "render_pool.hpp"
+#include "atelier/core/clock.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/import/scene_import.hpp"
+#include "atelier/media/png.hpp"
+#include "atelier/core/scene.hpp"
+#include "atelier/importers/importer_pool.hpp"
+#include "atelier/pool/render_pool.hpp"
 
 namespace atelier::batch {
 
@@ -160,19 +161,19 @@ Summary runBatch(const std::vector<BatchJob>& jobs, const RunOptions& o) {
   }
   if (models.empty()) return report.finish();
 
-  server::RenderPoolOptions po;
+  engine::RenderPoolOptions po;
   po.workers = std::max(1, o.workers);
   po.encoders = 2;
   po.queueCapacity = 16;
   po.frameMemoryBytes = std::size_t{768} << 20;
   po.recycleAboveBytes = std::size_t{1024} << 20;
-  server::RenderPool pool(po);
+  engine::RenderPool pool(po);
 
-  std::unique_ptr<server::ImporterPool> importer;
+  std::unique_ptr<engine::ImporterPool> importer;
   if (o.isolate) {
     // Two workers: as many as imports run ahead.
-    importer = std::make_unique<server::ImporterPool>(
-        server::ImporterOptions::forTimeout(2, o.importTimeoutMs));
+    importer = std::make_unique<engine::ImporterPool>(
+        engine::ImporterOptions::forTimeout(2, o.importTimeoutMs));
   }
   const auto import = [&](const fs::path& file) -> std::shared_ptr<const Scene> {
     ImportOptions options;
@@ -225,7 +226,7 @@ Summary runBatch(const std::vector<BatchJob>& jobs, const RunOptions& o) {
         changed.wait(lock, [&] { return inFlight < po.queueCapacity; });
         ++inFlight;
       }
-      server::RenderTask task;
+      engine::RenderTask task;
       task.job = b->job;
       task.scene = scene;
       task.encoding = b->encoding;
@@ -233,7 +234,7 @@ Summary runBatch(const std::vector<BatchJob>& jobs, const RunOptions& o) {
       const auto started = Clock::now();
       const std::string hash = hashes[static_cast<std::size_t>(b - jobs.data())];
       const bool queued = pool.submit(std::move(task), [&, b, started,
-                                                        hash](server::RenderOutcome out) {
+                                                        hash](engine::RenderOutcome out) {
         std::string error;
         if (out.error) {
           error = out.error->what();

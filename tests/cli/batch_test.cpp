@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "atelier/png.hpp"
+#include "atelier/media/png.hpp"
 #include "cli_fixture.hpp"
 
 namespace atelier::test {

@@ -9,7 +9,7 @@ extern "C" {
 
 #include <fstream>
 
-#include "atelier/png.hpp"
+#include "atelier/media/png.hpp"
 #include "cli_fixture.hpp"
 
 namespace atelier::test {

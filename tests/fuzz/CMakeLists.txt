@@ -20,8 +20,13 @@ foreach(target ${ATELIER_FUZZ_TARGETS})
       COMMAND fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target} ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${target})
     set_tests_properties(fuzz.replay.${target} PROPERTIES TIMEOUT 300)
   endif()
-  target_link_libraries(fuzz_${target} PRIVATE atelier_api)
+  target_link_libraries(fuzz_${target} PRIVATE atelier_api atelier_import atelier_media)
   target_compile_definitions(fuzz_${target} PRIVATE ATELIER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
-                                                    ${PROJECT_SOURCE_DIR}/renderer/src)
+    ${PROJECT_SOURCE_DIR}/renderer/import/src ${PROJECT_SOURCE_DIR}/server/http/src
+    ${PROJECT_SOURCE_DIR}/server/api/src)
 endforeach()
+
+# The Assimp fuzz target bounds the import heap as atelier-bin does (a corrupt element count
+# fails with bad_alloc instead of exhausting the fuzzer's memory).
+target_link_libraries(fuzz_scene_import PRIVATE atelier::allocation_hooks)

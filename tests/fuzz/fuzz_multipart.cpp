@@ -2,8 +2,8 @@
 #include <cstdint>
 #include <string>
 
-#include "http/http_error.hpp"
-#include "http/multipart.hpp"
+#include "atelier/http/http_error.hpp"
+#include "atelier/http/multipart.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

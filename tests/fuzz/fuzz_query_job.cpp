@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <string>
 
-#include "http/target.hpp"
+#include "target.hpp"
 #include "render_request_check.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "api_server.hpp"
-#include "http/exchange.hpp"
+#include "atelier/api/api_server.hpp"
+#include "exchange.hpp"
 #include "instant_renders.hpp"
 
 namespace {

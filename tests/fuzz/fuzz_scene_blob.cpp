@@ -2,8 +2,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "atelier/error.hpp"
-#include "atelier/scene_blob.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/core/scene_blob.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

@@ -3,9 +3,9 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "atelier/error.hpp"
-#include "atelier/param_json.hpp"
-#include "atelier/styles.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/core/param_json.hpp"
+#include "atelier/core/styles.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "atelier/error.hpp"
+#include "atelier/core/error.hpp"
 #include "upload_bundle.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

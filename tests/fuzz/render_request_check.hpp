@@ -2,8 +2,8 @@
 // What the query and JSON fuzz targets do with a request: parse it as the render handler does
 // and check the server's limits. The errors a request may raise are expected; anything else
 // (a crash, another exception) is a finding.
-#include "atelier/error.hpp"
-#include "http/http_error.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/http/http_error.hpp"
 #include "job_request.hpp"
 
 namespace atelier::fuzz {

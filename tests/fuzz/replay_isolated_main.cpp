@@ -32,17 +32,17 @@
 #include <string>
 #include <vector>
 
-#include "import/importer_pool.hpp"
-#include "import/sandbox.hpp"
+#include "atelier/importers/importer_pool.hpp"
+#include "atelier/importers/sandbox.hpp"
 #include "isolate.hpp"
-#include "server_options.hpp"
+#include "atelier/api/server_options.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 namespace {
 
 namespace fs = std::filesystem;
-using atelier::server::SandboxLimits;
+using atelier::engine::SandboxLimits;
 
 constexpr const char* kKnownList = "KNOWN_ASSIMP_CRASHES";
 
@@ -66,8 +66,8 @@ constexpr bool kSanitizers = false;
 const atelier::server::ServerOptions kServer;
 const std::chrono::milliseconds kTimeout(kServer.importTimeoutMs);
 
-SandboxLimits childLimits() {
-  return atelier::server::ImporterOptions::forTimeout(1, kServer.importTimeoutMs).limits;
+atelier::engine::SandboxLimits childLimits() {
+  return atelier::engine::ImporterOptions::forTimeout(1, kServer.importTimeoutMs).limits;
 }
 
 void setLimit(int resource, rlim_t value) {
@@ -78,9 +78,9 @@ void setLimit(int resource, rlim_t value) {
 // The child's confinement: enterSandbox, or in sanitizer builds its rlimits (not RLIMIT_AS:
 // ASan's shadow memory is reserved address space far beyond it).
 void confine(const fs::path& root) {
-  const SandboxLimits limits = childLimits();
+  const atelier::engine::SandboxLimits limits = childLimits();
   if (!kSanitizers) {
-    atelier::server::enterSandbox(root, limits);
+    atelier::engine::enterSandbox(root, limits);
     return;
   }
   setLimit(RLIMIT_CPU, static_cast<rlim_t>(limits.cpuSeconds));
@@ -424,7 +424,7 @@ int main(int argc, char** argv) {
   }
   if (kSanitizers)
     std::printf("replay: sanitizer build: children get the sandbox's rlimits only\n");
-  else if (const auto sandbox = atelier::server::probeSandbox(); !sandbox.notes.empty())
+  else if (const auto sandbox = atelier::engine::probeSandbox(); !sandbox.notes.empty())
     std::printf("replay: sandbox: %s\n", sandbox.notes.c_str());
 
   int failures = 0, expected = 0;

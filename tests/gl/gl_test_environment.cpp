@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "test_paths.hpp"
+#include "atelier/import/scene_import.hpp"
 
 namespace atelier::test {
 

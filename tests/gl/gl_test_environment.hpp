@@ -3,7 +3,7 @@
 // ~25 ms and ~50 MB on llvmpipe), made on first use on the test thread.
 #include <string>
 
-#include "atelier/renderer.hpp"
+#include "atelier/gl/renderer.hpp"
 
 namespace atelier::test {
 

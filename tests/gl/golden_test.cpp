@@ -1,7 +1,7 @@
 // Golden images: each render is compared with tests/golden/<name>.png (reviewed by eye).
 #include <gtest/gtest.h>
 
-#include "atelier/styles.hpp"
+#include "atelier/core/styles.hpp"
 #include "gl_test_environment.hpp"
 #include "image_compare.hpp"
 

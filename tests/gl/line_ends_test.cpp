@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "atelier/scene.hpp"
+#include "atelier/core/scene.hpp"
 #include "gl_test_environment.hpp"
 #include "image_compare.hpp"
 #include "test_paths.hpp"

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "atelier/scene.hpp"
+#include "atelier/core/scene.hpp"
 #include "gl_test_environment.hpp"
 #include "image_compare.hpp"
 #include "test_paths.hpp"

@@ -5,10 +5,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "atelier/camera.hpp"
-#include "atelier/error.hpp"
-#include "atelier/png.hpp"
-#include "atelier/scene.hpp"
+#include "atelier/core/camera.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/import/scene_import.hpp"
+#include "atelier/media/png.hpp"
+#include "atelier/core/scene.hpp"
 #include "gl_test_environment.hpp"
 #include "image_compare.hpp"
 #include "test_paths.hpp"

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <map>
 
-#include "atelier/png.hpp"
-#include "atelier/styles.hpp"
+#include "atelier/media/png.hpp"
+#include "atelier/core/styles.hpp"
 #include "gl_test_environment.hpp"
 #include "image_compare.hpp"
 #include "style.hpp"

@@ -8,7 +8,7 @@
 #include <map>
 #include <numeric>
 
-#include "atelier/scene.hpp"
+#include "atelier/core/scene.hpp"
 #include "gl_test_environment.hpp"
 #include "image_compare.hpp"
 #include "test_paths.hpp"

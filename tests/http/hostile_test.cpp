@@ -16,7 +16,7 @@
 #include <sstream>
 #include <thread>
 
-#include "atelier/clock.hpp"
+#include "atelier/core/clock.hpp"
 #include "raw_http.hpp"
 #include "server_process.hpp"
 #include "test_paths.hpp"

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "atelier/png.hpp"
+#include "atelier/media/png.hpp"
 #include "image_compare.hpp"
 #include "run_process.hpp"
 #include "server_process.hpp"

@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "atelier/png.hpp"
+#include "atelier/media/png.hpp"
 #include "raw_http.hpp"
 #include "server_process.hpp"
 #include "test_paths.hpp"

@@ -21,7 +21,7 @@
 #include <fstream>
 #include <string>
 
-#include "import/sandbox.hpp"
+#include "atelier/importers/sandbox.hpp"
 #include "test_paths.hpp"
 
 namespace atelier::test {
@@ -166,7 +166,7 @@ TEST(SandboxEscapes, CodeInsideTheSandboxReachesNoOtherProcessAndWritesNoFile) {
   ASSERT_EQ(prlimit(victim, RLIMIT_NOFILE, nullptr, &victimBefore), 0);
   int report[2];
   ASSERT_EQ(pipe(report), 0);
-  server::SandboxLimits limits;
+  engine::SandboxLimits limits;
 #if defined(__SANITIZE_ADDRESS__)
   limits.addressSpaceBytes = 0;  // ASan's shadow memory needs terabytes of address space
 #endif
@@ -174,7 +174,7 @@ TEST(SandboxEscapes, CodeInsideTheSandboxReachesNoOtherProcessAndWritesNoFile) {
   ASSERT_GE(hostile, 0);
   if (hostile == 0) {
     close(report[0]);
-    server::enterSandbox(root, limits);
+    engine::enterSandbox(root, limits);
     std::string out;
     for (const Attempt& a : kEscapes)
       if (a.tryIt(victim, root)) out += std::string("escaped: ") + a.name + "\n";

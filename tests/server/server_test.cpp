@@ -12,18 +12,18 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "api_server.hpp"
-#include "http/exchange.hpp"
-#include "http/http_error.hpp"
-#include "http/multipart.hpp"
-#include "http/router.hpp"
-#include "http/target.hpp"
-#include "http/utf8.hpp"
-#include "import/sandbox.hpp"
+#include "atelier/api/api_server.hpp"
+#include "exchange.hpp"
+#include "atelier/http/http_error.hpp"
+#include "atelier/http/multipart.hpp"
+#include "atelier/http/router.hpp"
+#include "target.hpp"
+#include "atelier/http/utf8.hpp"
+#include "atelier/importers/sandbox.hpp"
 #include "instant_renders.hpp"
 #include "job_request.hpp"
-#include "metrics.hpp"
-#include "render_costs.hpp"
+#include "atelier/api/metrics.hpp"
+#include "atelier/service/render_costs.hpp"
 #include "render_streams.hpp"
 #include "test_paths.hpp"
 
@@ -409,15 +409,15 @@ TEST(Sandbox, ConfinesReadsToTheRootAndRefusesNetworkAndExec) {
   const fs::path root = processOutputDir("sandbox-root");
   fs::create_directories(root);
   std::ofstream(root / "inside.txt") << "ok";
-  const server::SandboxReport probe = server::probeSandbox();
-  server::SandboxLimits limits;
+  const engine::SandboxReport probe = engine::probeSandbox();
+  engine::SandboxLimits limits;
 #if defined(__SANITIZE_ADDRESS__)
   limits.addressSpaceBytes = 0;  // ASan's shadow memory needs terabytes of address space
 #endif
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    const server::SandboxReport r = server::enterSandbox(root, limits);
+    const engine::SandboxReport r = engine::enterSandbox(root, limits);
     int bits = 0;
     rlimit as{};
     getrlimit(RLIMIT_AS, &as);
@@ -453,7 +453,7 @@ TEST(Sandbox, ConfinesReadsToTheRootAndRefusesNetworkAndExec) {
 // The cost model behind "do not start a job that cannot finish": per style and size of model,
 // learnt from jobs of at least kMinPixels, scaled by pixels, following changes.
 TEST(RenderCosts, ExpectsWhatJobsLikeItTookScaledByPixels) {
-  server::RenderCosts costs;
+  engine::RenderCosts costs;
   const double mpx = 1e6;
   EXPECT_FALSE(costs.expectMs("cel", 1000, mpx)) << "nothing learnt yet";
   costs.record("cel", 1000, 64 * 48, 50);  // small: fixed costs, not learnt from

@@ -1,7 +1,7 @@
 // What one upload holds: safe paths, zips unpacked within limits, the model to render.
 #include <gtest/gtest.h>
 
-#include "atelier/error.hpp"
+#include "atelier/core/error.hpp"
 #include "upload_bundle.hpp"
 #include "zip_archive.hpp"
 

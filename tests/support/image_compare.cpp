@@ -7,7 +7,7 @@
 #include <sstream>
 #include <vector>
 
-#include "atelier/png.hpp"
+#include "atelier/media/png.hpp"
 #include "test_paths.hpp"
 
 namespace atelier::test {

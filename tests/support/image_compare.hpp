@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <string>
 
-#include "atelier/image.hpp"
+#include "atelier/core/image.hpp"
 
 namespace atelier::test {
 

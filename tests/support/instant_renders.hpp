@@ -3,16 +3,16 @@
 // are multiples of 3, a render error), so the HTTP side runs in unit tests and fuzzers.
 #include <atomic>
 
-#include "atelier/image_format.hpp"
-#include "render_service.hpp"
+#include "atelier/media/image_format.hpp"
+#include "atelier/service/render_service.hpp"
 
 namespace atelier::test {
 
-class InstantRenders final : public server::RenderService {
+class InstantRenders final : public engine::RenderService {
  public:
-  bool submit(server::RenderTask task, server::RenderCallback done) override {
+  bool submit(engine::RenderTask task, engine::RenderCallback done) override {
     ++submitted;
-    server::RenderOutcome out;
+    engine::RenderOutcome out;
     if (task.job.seed % 3 == 0) {
       out.error = Error(ErrorCode::kLimitExceeded, "pretend the render ran out of memory");
     } else {

@@ -9,6 +9,10 @@
 namespace atelier {
 namespace {
 
+TEST(AllocationBudget, EnforcedInAnExecutableThatLinksTheHooks) {
+  EXPECT_TRUE(allocationBudgetsEnforced());
+}
+
 TEST(AllocationBudget, RefusesAllocationsBeyondTheLimit) {
   AllocationBudget budget(1 << 20);
   std::vector<char> small(100 << 10);  // within budget

@@ -4,8 +4,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "atelier/camera.hpp"
-#include "atelier/error.hpp"
+#include "atelier/core/camera.hpp"
+#include "atelier/core/error.hpp"
 
 namespace atelier {
 namespace {

@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "atelier/error.hpp"
-#include "atelier/image_format.hpp"
-#include "atelier/png.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/media/image_format.hpp"
+#include "atelier/media/png.hpp"
 
 namespace atelier {
 namespace {

@@ -2,8 +2,8 @@
 
 #include <random>
 
-#include "atelier/error.hpp"
-#include "atelier/png.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/media/png.hpp"
 #include "test_paths.hpp"
 
 namespace atelier {

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "premultiplied.hpp"
+#include "atelier/core/premultiplied.hpp"
 
 namespace atelier {
 namespace {

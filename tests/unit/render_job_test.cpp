@@ -2,9 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "atelier/error.hpp"
-#include "atelier/job_json.hpp"
-#include "atelier/render_job.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/core/job_json.hpp"
+#include "atelier/core/render_job.hpp"
 
 namespace atelier {
 namespace {

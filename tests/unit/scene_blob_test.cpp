@@ -6,9 +6,10 @@
 #include <cstring>
 #include <fstream>
 
-#include "atelier/error.hpp"
-#include "atelier/scene.hpp"
-#include "atelier/scene_blob.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/core/scene.hpp"
+#include "atelier/core/scene_blob.hpp"
+#include "atelier/import/scene_import.hpp"
 #include "test_paths.hpp"
 
 namespace atelier {

@@ -2,9 +2,10 @@
 
 #include <fstream>
 
-#include "atelier/error.hpp"
-#include "atelier/png.hpp"
-#include "atelier/scene.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/import/scene_import.hpp"
+#include "atelier/media/png.hpp"
+#include "atelier/core/scene.hpp"
 #include "import_reasons.hpp"
 #include "material_libraries.hpp"
 #include "test_paths.hpp"

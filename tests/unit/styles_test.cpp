@@ -4,10 +4,10 @@
 
 #include <set>
 
-#include "atelier/error.hpp"
-#include "atelier/styles.hpp"
-#include "band_uniforms.hpp"
-#include "procedural.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/core/styles.hpp"
+#include "atelier/core/bands.hpp"
+#include "atelier/core/procedural.hpp"
 
 namespace atelier {
 namespace {

@@ -1,0 +1,129 @@
+#pragma once
+// Render workers: each a thread owning its EGL context and Renderer (HTTP threads never touch
+// GL), fed by one bounded queue in two lanes (cheap jobs first, see isCheap); PNG encoding runs on
+// separate encoder threads so a worker renders the next job while the last one is encoded.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <future>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "atelier/core/error.hpp"
+#include "atelier/gl/gl_context.hpp"
+#include "atelier/core/render_job.hpp"
+#include "atelier/gl/renderer.hpp"
+#include "atelier/core/scene.hpp"
+#include "atelier/service/memory_budget.hpp"
+#include "atelier/service/render_costs.hpp"
+#include "atelier/service/render_service.hpp"
+
+namespace atelier::engine {
+
+struct RenderPoolOptions {
+  int workers = 2;
+  int encoders = 2;
+  std::size_t queueCapacity = 64;
+  GlContextOptions gl;
+  // Rendered by each worker on a small generated sphere before it takes requests (programs
+  // compiled, llvmpipe's shader variants built, each style's frame footprint measured).
+  std::vector<RenderJob> warmup;
+  // Frame memory of all workers together: frames being drawn (scene targets, pass textures),
+  // the targets they keep for reuse and images waiting for their PNG encoder. A job waits for
+  // its share (until its deadline); one that cannot fit even without MSAA is refused.
+  std::size_t frameMemoryBytes = std::size_t{1} << 30;
+  // GPU copies of scenes each worker keeps (with llvmpipe: in this process's RAM); the scene a
+  // worker draws is kept whatever its size.
+  std::size_t sceneBytesPerWorker = std::size_t{128} << 20;
+  // After a heavy job, a worker restarts its GL context when this process's resident memory
+  // is above this (0 = never): what llvmpipe keeps after huge frames goes with it.
+  std::size_t recycleAboveBytes = 0;
+};
+
+class RenderPool final : public RenderService {
+ public:
+  // Starts the workers, each creating its context, then rendering the warm-up jobs before it
+  // takes requests. Throws Error(kGlUnavailable) when the first context cannot be created.
+  explicit RenderPool(RenderPoolOptions options);
+  ~RenderPool();
+
+  bool submit(RenderTask task, RenderCallback done) override;
+  // Also joins the threads and destroys the contexts on their own threads.
+  void shutdown(std::chrono::steady_clock::time_point abandonAfter) override;
+  void shutdown() { shutdown(std::chrono::steady_clock::time_point::max()); }
+
+  std::size_t queueDepth() const override;
+  std::size_t capacity() const override { return capacity_; }
+  int workers() const override { return static_cast<int>(workers_.size()); }
+  int warmWorkers() const override { return warm_.load(); }
+  int warmupFailures() const override { return warmupFailures_.load(); }
+  int contextRestarts() const override { return recycles_.load(); }
+  const GlInfo& glInfo() const override { return glInfo_; }
+  FrameMemory frameMemory() const override {
+    return {memory_.capacity(), memory_.used(), memory_.peak()};
+  }
+
+ private:
+  struct Item {
+    RenderTask task;
+    RenderCallback done;
+    std::chrono::steady_clock::time_point queued;
+  };
+  void workerLoop(std::promise<GlInfo> ready, GlContextOptions gl);
+  void encoderLoop();
+  // Renders one task within the frame memory budget; `held` is what this worker has taken
+  // from it (kept targets between jobs). Delivers the outcome or queues the encoding.
+  void renderItem(Renderer& renderer, Item& item, std::chrono::steady_clock::time_point start,
+                  std::size_t& held);
+
+  std::size_t capacity_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::uint64_t releasesAsked_ = 0;  // a worker waits for frame memory: idle ones give theirs
+  // Two lanes: cheap jobs (isCheap) go first, so a small render never waits behind a queue of
+  // heavy ones; while heavy ones wait, every fifth pick is heavy (takeNext).
+  std::deque<Item> cheap_, heavy_;
+  int cheapStreak_ = 0;  // cheap jobs taken since the last heavy one
+  // Within a lane, the oldest job of the client served longest ago goes first: one client's
+  // burst cannot push everyone else's jobs back. Clients by the pick they were last served at.
+  std::map<std::string, std::uint64_t> lastServed_;
+  std::uint64_t picks_ = 0;
+  std::size_t queued() const { return cheap_.size() + heavy_.size(); }
+  bool takeNext(Item& item);  // under mutex_
+  bool stopping_ = false;
+  std::chrono::steady_clock::time_point abandonAfter_ =
+      std::chrono::steady_clock::time_point::max();
+
+  std::mutex encodeMutex_;
+  std::condition_variable encodeWake_;
+  std::deque<std::function<void()>> encodeQueue_;
+  bool encodeStopping_ = false;
+
+  RenderPoolOptions options_;
+  MemoryBudget memory_;
+  RenderCosts costs_;  // what jobs take here: jobs that cannot finish in time are not started
+  std::size_t keepPerWorker_;  // kept targets each worker may hold between jobs
+  GlInfo glInfo_;
+  std::atomic<int> warm_{0};
+  std::atomic<int> warmupFailures_{0};
+  std::atomic<int> recycles_{0};
+  std::vector<std::thread> workers_;
+  std::vector<std::thread> encoders_;
+};
+
+// A job that takes at most a few tens of milliseconds here: at most 1024x1024 pixels (all
+// cells of a sheet, times the samples / 4) of a scene of at most 200,000 triangles.
+bool isCheap(const RenderTask& task);
+
+// The render jobs each worker draws before taking requests: every style and preset at the
+// web client's sizes.
+std::vector<RenderJob> warmupJobs();
+
+}  // namespace atelier::engine

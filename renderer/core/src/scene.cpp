@@ -1,0 +1,23 @@
+// What every Scene has, whoever made it (an import, a blob, a generated shape).
+#include "atelier/core/scene.hpp"
+
+#include <atomic>
+
+#include "atelier/core/scene_ids.hpp"
+
+namespace atelier {
+
+std::size_t Scene::bytes() const {
+  std::size_t total = 1024;
+  for (const Mesh& m : meshes)
+    total += m.vertices.size() * sizeof(Vertex) + m.indices.size() * sizeof(m.indices[0]);
+  for (const TextureImage& t : textures) total += t.rgba.size();
+  return total;
+}
+
+std::uint64_t newSceneId() {
+  static std::atomic<std::uint64_t> next{1};
+  return next++;
+}
+
+}  // namespace atelier

@@ -1,0 +1,248 @@
+#include "atelier/core/scene_blob.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <type_traits>
+
+#include "atelier/core/error.hpp"
+#include "atelier/core/scene_ids.hpp"
+
+namespace atelier {
+
+namespace {
+
+constexpr char kMagic[8] = {'A', 'T', 'S', 'C', 'E', 'N', 'E', '\n'};
+constexpr std::uint32_t kVersion = 1;
+constexpr std::size_t kMaxString = 1 << 16;
+
+static_assert(std::is_trivially_copyable_v<Vertex> && sizeof(Vertex) == 12 * sizeof(float),
+              "the blob stores vertices as 12 packed floats");
+
+class Writer {
+ public:
+  template <typename T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void putString(const std::string& s) {
+    put<std::uint32_t>(static_cast<std::uint32_t>(std::min(s.size(), kMaxString)));
+    out_.append(s.data(), std::min(s.size(), kMaxString));
+  }
+  template <typename T>
+  void putArray(const std::vector<T>& v) {
+    put<std::uint64_t>(v.size());
+    out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  std::string take() { return std::move(out_); }
+
+ private:
+  std::string out_;
+};
+
+[[noreturn]] void corrupt(const std::string& why) {
+  throw Error(ErrorCode::kInvalidModel, "the importer's result is corrupt: " + why);
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string_view in) : in_(in) {}
+  template <typename T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (in_.size() < sizeof(T)) corrupt("it ends early");
+    T v;
+    std::memcpy(&v, in_.data(), sizeof v);
+    in_.remove_prefix(sizeof v);
+    return v;
+  }
+  std::string getString() {
+    const auto n = get<std::uint32_t>();
+    if (n > kMaxString || n > in_.size()) corrupt("a string is longer than what is left");
+    std::string s(in_.substr(0, n));
+    in_.remove_prefix(n);
+    return s;
+  }
+  // A count of items of `itemBytes` each that must all still fit in what is left.
+  std::size_t getCount(std::size_t itemBytes, const char* what) {
+    const auto n = get<std::uint64_t>();
+    if (itemBytes > 0 && n > in_.size() / itemBytes)
+      corrupt(std::string("more ") + what + " than bytes left");
+    return static_cast<std::size_t>(n);
+  }
+  template <typename T>
+  std::vector<T> getArray(const char* what) {
+    const std::size_t n = getCount(sizeof(T), what);
+    std::vector<T> v(n);
+    std::memcpy(v.data(), in_.data(), n * sizeof(T));
+    in_.remove_prefix(n * sizeof(T));
+    return v;
+  }
+  std::size_t left() const { return in_.size(); }
+
+ private:
+  std::string_view in_;
+};
+
+bool finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+bool finite(const glm::dvec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+WrapMode wrapFrom(std::uint8_t v) {
+  if (v > static_cast<std::uint8_t>(WrapMode::kClampToEdge)) corrupt("an unknown wrap mode");
+  return static_cast<WrapMode>(v);
+}
+
+}  // namespace
+
+std::string serializeScene(const Scene& s) {
+  Writer w;
+  for (char c : kMagic) w.put(c);
+  w.put(kVersion);
+  w.putString(s.source.string());
+  w.putString(s.stats.format);
+  for (std::size_t n :
+       {s.stats.meshes, s.stats.instances, s.stats.triangles, s.stats.skippedPrimitives})
+    w.put<std::uint64_t>(n);
+  w.put(s.bounds.min);
+  w.put(s.bounds.max);
+  w.put(s.bounds.center);
+  w.put(s.bounds.radius);
+  w.put<std::uint64_t>(s.materials.size());
+  for (const Material& m : s.materials) {
+    w.putString(m.name);
+    w.put(m.baseColor);
+    w.put(m.specularColor);
+    w.put(m.shininess);
+    w.put<std::int32_t>(m.texture);
+    w.put(static_cast<std::uint8_t>(m.wrapU));
+    w.put(static_cast<std::uint8_t>(m.wrapV));
+  }
+  w.put<std::uint64_t>(s.textures.size());
+  for (const TextureImage& t : s.textures) {
+    w.putString(t.source);
+    w.put<std::int32_t>(t.width);
+    w.put<std::int32_t>(t.height);
+    w.putArray(t.rgba);
+  }
+  w.put<std::uint64_t>(s.meshes.size());
+  for (const Mesh& m : s.meshes) {
+    w.putArray(m.vertices);
+    w.putArray(m.indices);
+    w.put<std::int32_t>(m.material);
+  }
+  w.put<std::uint64_t>(s.instances.size());
+  for (const Instance& i : s.instances) {
+    w.put<std::int32_t>(i.mesh);
+    w.put(i.transform);
+  }
+  w.put<std::uint64_t>(s.textureReports.size());
+  for (const TextureReport& r : s.textureReports) {
+    w.putString(r.reference);
+    w.putString(r.resolved);
+    w.put<std::uint8_t>(r.found ? 1 : 0);
+  }
+  w.put<std::uint64_t>(s.warnings.size());
+  for (const std::string& warning : s.warnings) w.putString(warning);
+  return w.take();
+}
+
+std::shared_ptr<const Scene> deserializeScene(std::string_view blob,
+                                              const SceneBlobLimits& limits) {
+  if (blob.size() > limits.maxBytes) corrupt("it is larger than the limit");
+  Reader r(blob);
+  for (char c : kMagic)
+    if (r.get<char>() != c) corrupt("it does not start with the scene magic");
+  if (r.get<std::uint32_t>() != kVersion) corrupt("it is of another version");
+  auto s = std::make_shared<Scene>();
+  s->source = r.getString();
+  s->stats.format = r.getString();
+  s->stats.meshes = r.get<std::uint64_t>();
+  s->stats.instances = r.get<std::uint64_t>();
+  s->stats.triangles = r.get<std::uint64_t>();
+  s->stats.skippedPrimitives = r.get<std::uint64_t>();
+  s->bounds.min = r.get<glm::dvec3>();
+  s->bounds.max = r.get<glm::dvec3>();
+  s->bounds.center = r.get<glm::dvec3>();
+  s->bounds.radius = r.get<double>();
+  if (!finite(s->bounds.min) || !finite(s->bounds.max) || !finite(s->bounds.center) ||
+      !std::isfinite(s->bounds.radius) || s->bounds.radius < 0)
+    corrupt("its bounds are not finite");
+  // Each record's smallest size bounds its count by the bytes left.
+  s->materials.resize(r.getCount(4 + 16 + 12 + 4 + 4 + 2, "materials"));
+  if (s->materials.empty()) corrupt("it has no material");
+  for (Material& m : s->materials) {
+    m.name = r.getString();
+    m.baseColor = r.get<glm::vec4>();
+    m.specularColor = r.get<glm::vec3>();
+    m.shininess = r.get<float>();
+    m.texture = r.get<std::int32_t>();
+    m.wrapU = wrapFrom(r.get<std::uint8_t>());
+    m.wrapV = wrapFrom(r.get<std::uint8_t>());
+  }
+  s->textures.resize(r.getCount(4 + 8 + 8, "textures"));
+  for (TextureImage& t : s->textures) {
+    t.source = r.getString();
+    t.width = r.get<std::int32_t>();
+    t.height = r.get<std::int32_t>();
+    if (t.width < 1 || t.height < 1 || t.width > limits.maxTextureSide ||
+        t.height > limits.maxTextureSide)
+      corrupt("a texture's size is out of range");
+    t.rgba = r.getArray<std::uint8_t>("texture bytes");
+    if (t.rgba.size() != static_cast<std::size_t>(t.width) * t.height * 4)
+      corrupt("a texture's bytes do not match its size");
+  }
+  for (const Material& m : s->materials)
+    if (m.texture < -1 || m.texture >= static_cast<int>(s->textures.size()))
+      corrupt("a material names a texture that is not there");
+  s->meshes.resize(r.getCount(8 + 8 + 4, "meshes"));
+  std::size_t triangles = 0;
+  for (Mesh& m : s->meshes) {
+    m.vertices = r.getArray<Vertex>("vertices");
+    m.indices = r.getArray<std::uint32_t>("indices");
+    m.material = r.get<std::int32_t>();
+    if (m.material < 0 || m.material >= static_cast<int>(s->materials.size()))
+      corrupt("a mesh names a material that is not there");
+    if (m.indices.size() % 3 != 0) corrupt("a mesh has a partial triangle");
+    for (std::uint32_t i : m.indices)
+      if (i >= m.vertices.size()) corrupt("a mesh indexes a vertex that is not there");
+    for (const Vertex& v : m.vertices)
+      if (!finite(v.position)) corrupt("a vertex position is not finite");
+    triangles += m.indices.size() / 3;
+  }
+  s->instances.resize(r.getCount(4 + 128, "instances"));
+  std::size_t drawn = 0;
+  for (Instance& i : s->instances) {
+    i.mesh = r.get<std::int32_t>();
+    i.transform = r.get<glm::dmat4>();
+    if (i.mesh < 0 || i.mesh >= static_cast<int>(s->meshes.size()))
+      corrupt("an instance names a mesh that is not there");
+    for (int c = 0; c < 4; ++c)
+      if (!std::isfinite(i.transform[c].x) || !std::isfinite(i.transform[c].y) ||
+          !std::isfinite(i.transform[c].z) || !std::isfinite(i.transform[c].w))
+        corrupt("an instance's transform is not finite");
+    drawn += s->meshes[static_cast<std::size_t>(i.mesh)].indices.size() / 3;
+  }
+  if (limits.maxTriangles && (drawn > limits.maxTriangles || triangles > limits.maxTriangles))
+    throw Error(ErrorCode::kLimitExceeded, std::to_string(drawn) +
+                                               " triangles exceed the limit of " +
+                                               std::to_string(limits.maxTriangles));
+  s->textureReports.resize(r.getCount(4 + 4 + 1, "texture reports"));
+  for (TextureReport& t : s->textureReports) {
+    t.reference = r.getString();
+    t.resolved = r.getString();
+    const auto found = r.get<std::uint8_t>();
+    if (found > 1) corrupt("a texture report is neither found nor missing");
+    t.found = found == 1;
+  }
+  s->warnings.resize(r.getCount(4, "warnings"));
+  for (std::string& w : s->warnings) w = r.getString();
+  if (r.left() != 0) corrupt("bytes follow the scene");
+  s->id = newSceneId();
+  return s;
+}
+
+}  // namespace atelier

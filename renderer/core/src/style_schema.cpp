@@ -1,0 +1,138 @@
+#include "atelier/core/style_schema.hpp"
+
+#include "atelier/core/error.hpp"
+
+namespace atelier {
+
+ParamSpec numberParam(std::string name, double def, double min, double max, std::string unit,
+                      std::string description) {
+  ParamSpec s{std::move(name),
+              ParamType::kNumber,
+              def,
+              min,
+              max,
+              std::move(unit),
+              std::move(description),
+              {},
+              0,
+              0,
+              "",
+              false};
+  return s;
+}
+
+ParamSpec integerParam(std::string name, int def, int min, int max, std::string unit,
+                       std::string description) {
+  ParamSpec s =
+      numberParam(std::move(name), def, min, max, std::move(unit), std::move(description));
+  s.type = ParamType::kInteger;
+  return s;
+}
+
+ParamSpec boolParam(std::string name, bool def, std::string description) {
+  return {std::move(name),
+          ParamType::kBoolean,
+          def,
+          0,
+          1,
+          "",
+          std::move(description),
+          {},
+          0,
+          0,
+          "",
+          false};
+}
+
+ParamSpec colorParam(std::string name, glm::vec3 def, std::string description) {
+  return {std::move(name),
+          ParamType::kColor,
+          def,
+          0,
+          1,
+          "",
+          std::move(description),
+          {},
+          0,
+          0,
+          "",
+          false};
+}
+
+ParamSpec enumParam(std::string name, std::string def, std::vector<std::string> choices,
+                    std::string description) {
+  return {std::move(name),
+          ParamType::kEnum,
+          std::move(def),
+          0,
+          0,
+          "",
+          std::move(description),
+          std::move(choices),
+          0,
+          0,
+          "",
+          false};
+}
+
+ParamSpec listParam(std::string name, std::vector<double> def, double min, double max,
+                    std::size_t minItems, std::size_t maxItems, std::string description) {
+  return {std::move(name),
+          ParamType::kNumberList,
+          std::move(def),
+          min,
+          max,
+          "",
+          std::move(description),
+          {},
+          minItems,
+          maxItems,
+          "",
+          false};
+}
+
+void groupParams(std::vector<ParamSpec>& params, const std::string& group,
+                 std::initializer_list<std::string_view> basic,
+                 std::initializer_list<std::string_view> advanced) {
+  const auto set = [&](std::string_view name, bool isAdvanced) {
+    for (ParamSpec& p : params)
+      if (p.name == name) {
+        p.group = group;
+        p.advanced = isAdvanced;
+        return;
+      }
+    throw Error(ErrorCode::kInternal, "groupParams: no parameter '" + std::string(name) + "'");
+  };
+  for (std::string_view name : basic) set(name, false);
+  for (std::string_view name : advanced) set(name, true);
+}
+
+void addLineParams(std::vector<ParamSpec>& params, double width, const std::string& mode,
+                   glm::vec3 color) {
+  params.push_back(numberParam(
+      "line_width", width, 0, 24, "px",
+      "Line width in pixels at a 1080-pixel-high image; scales with the output height"));
+  params.push_back(numberParam("line_min_width", 1.0, 0.5, 8, "px",
+                               "Lines are never thinner than this, however small the image"));
+  params.push_back(
+      enumParam("line_mode", mode, {"color", "darker"},
+                "color: lines in line_color; darker: a darker shade of the region they border"));
+  params.push_back(colorParam("line_color", color, "Line colour (line_mode color)"));
+  params.push_back(
+      numberParam("line_darken", 0.35, 0, 1, "",
+                  "Brightness of the darker shade relative to the region (line_mode darker)"));
+  params.push_back(numberParam("line_crease_weight", 0.6, 0.1, 1, "",
+                               "Width of creases and material boundaries, relative to the "
+                               "silhouette's"));
+  params.push_back(numberParam("line_depth_weight", 0.7, 0.1, 1, "",
+                               "Width of contours over nearby surfaces (small depth steps), "
+                               "relative to the outer silhouette's"));
+  params.push_back(numberParam("line_taper", 0, 0, 1, "",
+                               "How much lines thin toward their ends, over four line widths "
+                               "(0 = full width to the end; 1 = down to line_min_width)"));
+  groupParams(
+      params, "Lines", {"line_width", "line_mode", "line_color"},
+      {"line_min_width", "line_darken", "line_crease_weight", "line_depth_weight", "line_taper"});
+}
+
+}  // namespace atelier

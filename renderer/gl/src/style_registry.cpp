@@ -1,0 +1,22 @@
+// The registered styles, one line each in display order: a schema and a render function.
+#include "style.hpp"
+#include "atelier/core/style_schema.hpp"
+
+namespace atelier {
+
+const std::vector<Style>& registeredStyles() {
+  static const std::vector<Style> styles = {
+      {phongStyleInfo(), renderPhong},   {celStyleInfo(), renderCel},
+      {pencilStyleInfo(), renderPencil}, {watercolorStyleInfo(), renderWatercolor},
+      {goochStyleInfo(), renderGooch},
+  };
+  return styles;
+}
+
+const Style* findStyle(const std::string& name) {
+  for (const Style& s : registeredStyles())
+    if (s.info().name == name) return &s;
+  return nullptr;
+}
+
+}  // namespace atelier

@@ -1,0 +1,480 @@
+// Model import with Assimp into the immutable CPU-side Scene.
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <assimp/Importer.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <string>
+
+#include "allocation_budget.hpp"
+#include "atelier/core/error.hpp"
+#include "atelier/core/scene.hpp"
+#include "confined_io.hpp"
+#include "import_reasons.hpp"
+#include "material_libraries.hpp"
+#include "atelier/core/scene_ids.hpp"
+#include "atelier/import/scene_import.hpp"
+#include "texture_decode.hpp"
+#include "texture_paths.hpp"
+
+namespace atelier {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr unsigned kMaxNodeDepth = 256;  // guards recursive (cyclic) node graphs
+
+// The name messages use for the file being imported (ImportOptions::displayName).
+thread_local std::string tDisplayName;
+
+std::string nameOf(const fs::path& file) {
+  return tDisplayName.empty() ? file.string() : tDisplayName;
+}
+
+[[noreturn]] void invalidModel(const fs::path& file, const std::string& why) {
+  throw Error(ErrorCode::kInvalidModel, nameOf(file) + ": " + why);
+}
+
+// Sets the display name for one import on this thread.
+struct DisplayNameScope {
+  explicit DisplayNameScope(const std::string& name) { tDisplayName = name; }
+  ~DisplayNameScope() { tDisplayName.clear(); }
+};
+
+glm::dmat4 toGlm(const aiMatrix4x4& m) {
+  // Assimp matrices are row-major with the translation in the last column; glm is column-major.
+  glm::dmat4 r;
+  for (int row = 0; row < 4; ++row)
+    for (int col = 0; col < 4; ++col) r[col][row] = m[row][col];
+  return r;
+}
+
+bool finite(const aiVector3D& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// FBX declares its axes in GlobalSettings, which Assimp exposes as metadata but does not apply.
+// Returns the rotation taking the file's (right, up, front) axes to (+X, +Y, +Z).
+glm::dmat4 fbxAxisConversion(const aiScene& scene) {
+  const aiMetadata* meta = scene.mMetaData;
+  if (!meta) return glm::dmat4(1.0);
+  int up = 1, upSign = 1, front = 2, frontSign = 1, coord = 0, coordSign = 1;
+  meta->Get("UpAxis", up);
+  meta->Get("UpAxisSign", upSign);
+  meta->Get("FrontAxis", front);
+  meta->Get("FrontAxisSign", frontSign);
+  meta->Get("CoordAxis", coord);
+  meta->Get("CoordAxisSign", coordSign);
+  if (up < 0 || up > 2 || front < 0 || front > 2 || coord < 0 || coord > 2 || up == front ||
+      up == coord || front == coord)
+    return glm::dmat4(1.0);
+  glm::dmat4 m(0.0);
+  m[3][3] = 1.0;
+  m[coord][0] = coordSign < 0 ? -1.0 : 1.0;  // column = file axis, row = world axis
+  m[up][1] = upSign < 0 ? -1.0 : 1.0;
+  m[front][2] = frontSign < 0 ? -1.0 : 1.0;
+  return m;
+}
+
+WrapMode wrapFrom(int mode) {
+  switch (mode) {
+    case aiTextureMapMode_Mirror: return WrapMode::kMirroredRepeat;
+    case aiTextureMapMode_Clamp:
+    case aiTextureMapMode_Decal: return WrapMode::kClampToEdge;
+    default: return WrapMode::kRepeat;
+  }
+}
+
+class Importer {
+ public:
+  Importer(const fs::path& file, const aiScene& ai, Scene& scene, const ImportOptions& options)
+      : file_(file),
+        ai_(ai),
+        scene_(scene),
+        dir_(file.parent_path()),
+        maxTextureSide_(options.maxTextureSide),
+        texturePixelsLeft_(options.maxTexturePixels) {}
+
+  void run() {
+    for (unsigned i = 0; i < ai_.mNumMaterials; ++i)
+      scene_.materials.push_back(material(*ai_.mMaterials[i]));
+    if (scene_.materials.empty()) scene_.materials.push_back(Material{});
+    meshIndex_.assign(ai_.mNumMeshes, -1);
+    for (unsigned i = 0; i < ai_.mNumMeshes; ++i) convertMesh(i);
+    glm::dmat4 root(1.0);
+    if (scene_.stats.format == "fbx") root = fbxAxisConversion(ai_);
+    if (ai_.mRootNode) walk(*ai_.mRootNode, root, 0);
+    computeBounds();
+  }
+
+ private:
+  Material material(const aiMaterial& m) {
+    Material out;
+    aiString name;
+    if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) out.name = name.C_Str();
+    aiColor4D c;
+    if (m.Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS ||
+        m.Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS)
+      out.baseColor = glm::vec4(c.r, c.g, c.b, 1.0f);
+    float opacity = 1.0f;
+    if (m.Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS && opacity > 0.0f && opacity <= 1.0f)
+      out.baseColor.a = opacity;
+    aiColor3D spec;
+    if (m.Get(AI_MATKEY_COLOR_SPECULAR, spec) == AI_SUCCESS)
+      out.specularColor = {spec.r, spec.g, spec.b};
+    float shininess = 0.0f;
+    if (m.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && shininess >= 1.0f)
+      out.shininess = std::min(shininess, 512.0f);
+    // glTF's metallic-roughness: a dielectric reflects ~4% white, a metal its base colour;
+    // roughness maps to a Phong exponent (the usual Blinn-Phong equivalence).
+    float roughness = 0.0f, metallic = 0.0f;
+    if (m.Get(AI_MATKEY_ROUGHNESS_FACTOR, roughness) == AI_SUCCESS && roughness >= 0.0f &&
+        roughness <= 1.0f) {
+      if (m.Get(AI_MATKEY_METALLIC_FACTOR, metallic) != AI_SUCCESS || !(metallic >= 0.0f))
+        metallic = 0.0f;
+      metallic = std::min(metallic, 1.0f);
+      const float r4 = std::max(std::pow(roughness, 4.0f), 1e-4f);
+      out.shininess = std::clamp(2.0f / r4 - 2.0f, 2.0f, 512.0f);
+      out.specularColor = glm::mix(glm::vec3(0.04f), glm::vec3(out.baseColor), metallic);
+    }
+    for (const glm::vec3& f : {glm::vec3(out.baseColor)})
+      if (!std::isfinite(f.x) || !std::isfinite(f.y) || !std::isfinite(f.z))
+        out.baseColor = {0.8f, 0.8f, 0.8f, 1.0f};
+
+    for (aiTextureType type : {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE}) {
+      if (m.GetTextureCount(type) == 0) continue;
+      aiString path;
+      if (m.GetTexture(type, 0, &path) != AI_SUCCESS || path.length == 0) continue;
+      int mode = aiTextureMapMode_Wrap;
+      if (m.Get(AI_MATKEY_MAPPINGMODE_U(type, 0), mode) == AI_SUCCESS) out.wrapU = wrapFrom(mode);
+      mode = aiTextureMapMode_Wrap;
+      if (m.Get(AI_MATKEY_MAPPINGMODE_V(type, 0), mode) == AI_SUCCESS) out.wrapV = wrapFrom(mode);
+      out.texture = texture(path.C_Str());
+      break;
+    }
+    return out;
+  }
+
+  // Loads (once) the texture a material references; -1 with a warning when it is missing.
+  int texture(const std::string& reference) {
+    if (auto it = textureByReference_.find(reference); it != textureByReference_.end())
+      return it->second;
+    TextureReport report{reference, "", false};
+    // A server names no folder of its own (the display name is set): "beside the model".
+    std::string why = !tDisplayName.empty()
+                          ? std::string("not found beside the model")
+                          : "not found inside " + (dir_.empty() ? std::string(".") : dir_.string());
+    std::optional<TextureImage> image;
+    std::string fileKey;
+    if (const aiTexture* embedded = ai_.GetEmbeddedTexture(reference.c_str())) {
+      report.resolved = "embedded";
+      if (embedded->mHeight == 0) {
+        image = decodeTexture(reinterpret_cast<const unsigned char*>(embedded->pcData),
+                              embedded->mWidth, "embedded:" + reference, why);
+      } else if (embedded->mWidth <= kMaxTextureSide && embedded->mHeight <= kMaxTextureSide &&
+                 std::size_t{embedded->mWidth} * embedded->mHeight <= kMaxDecodedPixels) {
+        TextureImage t;
+        t.source = "embedded:" + reference;
+        t.width = static_cast<int>(embedded->mWidth);
+        t.height = static_cast<int>(embedded->mHeight);
+        t.rgba.reserve(static_cast<size_t>(t.width) * t.height * 4);
+        for (size_t i = 0; i < static_cast<size_t>(t.width) * t.height; ++i) {
+          const aiTexel& px = embedded->pcData[i];
+          t.rgba.insert(t.rgba.end(), {px.r, px.g, px.b, px.a});
+        }
+        image = std::move(t);
+      }
+    } else if (auto path = resolveTexturePath(dir_, reference)) {
+      report.resolved = path->string();
+      // One file, one decode: "t.png", "./t.png" and "T.PNG" are the same texture.
+      std::error_code ec;
+      fileKey = fs::weakly_canonical(*path, ec).string();
+      if (auto it = textureByFile_.find(fileKey); it != textureByFile_.end()) {
+        report.found = it->second >= 0;
+        scene_.textureReports.push_back(report);
+        textureByReference_[reference] = it->second;
+        return it->second;
+      }
+      std::ifstream in(*path, std::ios::binary);
+      std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), {});
+      image = decodeTexture(bytes.data(), bytes.size(), path->string(), why);
+    }
+    if (image && !fitBudget(*image, reference, why)) image.reset();
+    int index = -1;
+    if (image) {
+      report.found = true;
+      index = static_cast<int>(scene_.textures.size());
+      scene_.textures.push_back(std::move(*image));
+    } else {
+      scene_.warnings.push_back("texture '" + reference + "': " + why +
+                                "; using the material colour");
+    }
+    scene_.textureReports.push_back(report);
+    textureByReference_[reference] = index;
+    if (!fileKey.empty()) textureByFile_[fileKey] = index;
+    return index;
+  }
+
+  // Halves a texture past the largest useful side, and past what is left of the model's
+  // texture pixels (a warning says so); false, with `why`, when not even a small one fits.
+  bool fitBudget(TextureImage& image, const std::string& reference, std::string& why) {
+    const int fromW = image.width, fromH = image.height;
+    constexpr std::size_t kSmallest = 64 * 64;
+    if (texturePixelsLeft_ < kSmallest) {
+      why = "the model's textures already hold their limit of pixels (--max-texture-pixels)";
+      return false;
+    }
+    if (fitTexture(image, maxTextureSide_, texturePixelsLeft_) > 0)
+      scene_.warnings.push_back("texture '" + reference + "' (" + std::to_string(fromW) + "x" +
+                                std::to_string(fromH) + ") is used at " +
+                                std::to_string(image.width) + "x" + std::to_string(image.height) +
+                                " (--max-texture-side, --max-texture-pixels)");
+    texturePixelsLeft_ -=
+        std::min(texturePixelsLeft_, static_cast<std::size_t>(image.width) * image.height);
+    return true;
+  }
+
+  void convertMesh(unsigned index) {
+    const aiMesh& m = *ai_.mMeshes[index];
+    if (!(m.mPrimitiveTypes & aiPrimitiveType_TRIANGLE) || !m.mVertices) {
+      scene_.stats.skippedPrimitives += m.mNumFaces;
+      return;
+    }
+    Mesh mesh;
+    mesh.material =
+        m.mMaterialIndex < scene_.materials.size() ? static_cast<int>(m.mMaterialIndex) : 0;
+    mesh.vertices.resize(m.mNumVertices);
+    std::vector<bool> usable(m.mNumVertices);
+    for (unsigned v = 0; v < m.mNumVertices; ++v) {
+      Vertex& out = mesh.vertices[v];
+      usable[v] = finite(m.mVertices[v]);
+      out.position = usable[v] ? glm::vec3(m.mVertices[v].x, m.mVertices[v].y, m.mVertices[v].z)
+                               : glm::vec3(0.0f);
+      glm::vec3 n(0.0f, 1.0f, 0.0f);
+      if (m.mNormals && finite(m.mNormals[v])) {
+        const glm::vec3 raw(m.mNormals[v].x, m.mNormals[v].y, m.mNormals[v].z);
+        if (glm::length(raw) > 1e-12f) n = glm::normalize(raw);
+      }
+      out.normal = n;
+      out.uv = glm::vec2(0.0f);
+      if (m.mTextureCoords[0] && std::isfinite(m.mTextureCoords[0][v].x) &&
+          std::isfinite(m.mTextureCoords[0][v].y))
+        out.uv = glm::vec2(m.mTextureCoords[0][v].x, m.mTextureCoords[0][v].y);
+      out.color = glm::vec4(1.0f);
+      if (m.mColors[0]) {
+        const aiColor4D& c = m.mColors[0][v];
+        if (std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b) && std::isfinite(c.a))
+          out.color = glm::clamp(glm::vec4(c.r, c.g, c.b, c.a), 0.0f, 1.0f);
+      }
+    }
+    mesh.indices.reserve(static_cast<size_t>(m.mNumFaces) * 3);
+    for (unsigned f = 0; f < m.mNumFaces; ++f) {
+      const aiFace& face = m.mFaces[f];
+      if (face.mNumIndices != 3) {
+        ++scene_.stats.skippedPrimitives;
+        continue;
+      }
+      const unsigned a = face.mIndices[0], b = face.mIndices[1], c = face.mIndices[2];
+      if (a >= m.mNumVertices || b >= m.mNumVertices || c >= m.mNumVertices || !usable[a] ||
+          !usable[b] || !usable[c]) {
+        ++scene_.stats.skippedPrimitives;
+        continue;
+      }
+      const glm::vec3 e1 = mesh.vertices[b].position - mesh.vertices[a].position;
+      const glm::vec3 e2 = mesh.vertices[c].position - mesh.vertices[a].position;
+      if (glm::length(glm::cross(e1, e2)) == 0.0f) {  // zero area: nothing to draw
+        ++scene_.stats.skippedPrimitives;
+        continue;
+      }
+      mesh.indices.insert(mesh.indices.end(), {a, b, c});
+    }
+    if (mesh.indices.empty()) return;
+    compact(mesh);
+    meshIndex_[index] = static_cast<int>(scene_.meshes.size());
+    scene_.meshes.push_back(std::move(mesh));
+  }
+
+  // Keeps only vertices that kept triangles use, so skipped data never reaches the bounds.
+  static void compact(Mesh& mesh) {
+    std::vector<std::uint32_t> remap(mesh.vertices.size(), UINT32_MAX);
+    std::vector<Vertex> used;
+    used.reserve(mesh.vertices.size());
+    for (std::uint32_t& i : mesh.indices) {
+      if (remap[i] == UINT32_MAX) {
+        remap[i] = static_cast<std::uint32_t>(used.size());
+        used.push_back(mesh.vertices[i]);
+      }
+      i = remap[i];
+    }
+    mesh.vertices = std::move(used);
+  }
+
+  void walk(const aiNode& node, const glm::dmat4& parent, unsigned depth) {
+    if (depth > kMaxNodeDepth)
+      invalidModel(file_, "node hierarchy deeper than " + std::to_string(kMaxNodeDepth) +
+                              " levels (cyclic?)");
+    const glm::dmat4 world = parent * toGlm(node.mTransformation);
+    for (unsigned i = 0; i < node.mNumMeshes; ++i) {
+      const unsigned m = node.mMeshes[i];
+      if (m >= meshIndex_.size() || meshIndex_[m] < 0) continue;
+      scene_.instances.push_back({meshIndex_[m], world});
+    }
+    for (unsigned i = 0; i < node.mNumChildren; ++i)
+      if (node.mChildren[i]) walk(*node.mChildren[i], world, depth + 1);
+  }
+
+  void computeBounds() {
+    Bounds& b = scene_.bounds;
+    b.min = glm::dvec3(std::numeric_limits<double>::infinity());
+    b.max = -b.min;
+    for (const Instance& inst : scene_.instances) {
+      const Mesh& mesh = scene_.meshes[inst.mesh];
+      scene_.stats.triangles += mesh.indices.size() / 3;
+      for (const Vertex& v : mesh.vertices) {
+        const glm::dvec3 p = glm::dvec3(inst.transform * glm::dvec4(glm::dvec3(v.position), 1.0));
+        b.min = glm::min(b.min, p);
+        b.max = glm::max(b.max, p);
+      }
+    }
+    if (scene_.instances.empty() || !std::isfinite(b.min.x) || !std::isfinite(b.max.x))
+      invalidModel(file_, scene_.stats.skippedPrimitives
+                              ? "no triangles to draw (" +
+                                    std::to_string(scene_.stats.skippedPrimitives) +
+                                    " points, lines or degenerate faces skipped)"
+                              : "no triangles to draw");
+    b.center = (b.min + b.max) * 0.5;
+    double r2 = 0.0;
+    for (const Instance& inst : scene_.instances)
+      for (const Vertex& v : scene_.meshes[inst.mesh].vertices) {
+        const glm::dvec3 p = glm::dvec3(inst.transform * glm::dvec4(glm::dvec3(v.position), 1.0));
+        const glm::dvec3 d = p - b.center;
+        r2 = std::max(r2, glm::dot(d, d));
+      }
+    b.radius = std::sqrt(r2);
+    if (!std::isfinite(b.radius)) invalidModel(file_, "vertex positions overflow");
+    scene_.stats.meshes = scene_.meshes.size();
+    scene_.stats.instances = scene_.instances.size();
+  }
+
+  const fs::path& file_;
+  const aiScene& ai_;
+  Scene& scene_;
+  fs::path dir_;
+  std::vector<int> meshIndex_;  // Assimp mesh -> Scene mesh, -1 when skipped
+  std::map<std::string, int> textureByReference_;
+  std::map<std::string, int> textureByFile_;  // canonical path -> texture index (or -1)
+  int maxTextureSide_;
+  std::size_t texturePixelsLeft_;
+};
+
+}  // namespace
+
+std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions& options) {
+  const DisplayNameScope naming(options.displayName);
+  std::error_code ec;
+  if (!fs::exists(file, ec)) invalidModel(file, "no such file");
+  if (!fs::is_regular_file(file, ec)) invalidModel(file, "not a regular file");
+
+  const std::uintmax_t fileSize = fs::file_size(file, ec);
+  constexpr std::size_t kGiB = std::size_t{1} << 30;
+  const std::size_t memoryLimit = options.maxMemoryBytes
+                                      ? options.maxMemoryBytes
+                                      : std::clamp<std::size_t>(fileSize * 64, kGiB, 8 * kGiB);
+
+  Assimp::Importer importer;
+  if (!options.readRoot.empty())  // owned by the importer
+    importer.SetIOHandler(new ConfinedIOSystem(options.readRoot));
+  // Points and lines are kept apart by SortByPType and skipped, so they are counted.
+  // Degenerate triangles are dropped by our own exact test: Assimp's FindDegenerates uses an
+  // absolute area threshold that deletes every triangle of a model made in small units.
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, 0);
+  // Generated normals keep creases sharper than 80 degrees (hard-surface models stay crisp).
+  importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, 80.0f);
+  const unsigned flags = aiProcess_Triangulate | aiProcess_GenSmoothNormals |
+                         aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                         aiProcess_ValidateDataStructure | aiProcess_GenUVCoords |
+                         aiProcess_TransformUVCoords | aiProcess_FlipUVs;
+  const auto memoryExceeded = [&] {
+    invalidModel(file, "importing needs more than " + std::to_string(memoryLimit >> 20) +
+                           " MiB of memory (corrupt element counts?)");
+  };
+  AllocationBudget budget(memoryLimit);
+  const aiScene* ai = nullptr;
+  try {
+    ai = importer.ReadFile(file.string(), flags);
+  } catch (const std::bad_alloc&) {
+    memoryExceeded();
+  }
+  if (!ai && budget.exceeded()) memoryExceeded();
+  if (!ai) {
+    // Assimp's words are for its developers ("aiScene::mNumMeshes is 0"): the message is a
+    // sentence for people, theirs the error's detail.
+    std::string detail = importer.GetErrorString();
+    for (char& c : detail)
+      if (c == '\n' || c == '\r') c = ' ';
+    if (!options.displayName.empty())  // Assimp's messages may quote the path
+      for (std::size_t at; (at = detail.find(file.string())) != std::string::npos;)
+        detail.replace(at, file.string().size(), options.displayName);
+    std::string ext = file.extension().string();
+    for (char& c : ext) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    const std::string why = "the file could not be read as " +
+                            (ext.size() > 1 ? ext.substr(1) : std::string("a model")) + ": " +
+                            importFailureReason(detail);
+    throw Error(ErrorCode::kInvalidModel, nameOf(file) + ": " + why, {}, detail);
+  }
+  if (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
+    invalidModel(file, "the file is incomplete (no geometry)");
+
+  auto scene = std::make_shared<Scene>();
+  scene->id = newSceneId();
+  scene->source = file;
+  std::string ext = file.extension().string();
+  if (!ext.empty()) ext.erase(0, 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  scene->stats.format = ext;
+  try {
+    Importer(file, *ai, *scene, options).run();
+  } catch (const std::bad_alloc&) {
+    memoryExceeded();
+  }
+  if (ext == "obj")
+    for (const std::string& library : missingMaterialLibraries(file))
+      scene->warnings.insert(scene->warnings.begin(),
+                             "material library '" + library +
+                                 "' (named by mtllib) is not beside the file: its materials "
+                                 "are plain grey");
+  if (options.maxTriangles && scene->stats.triangles > options.maxTriangles)
+    throw Error(ErrorCode::kLimitExceeded,
+                nameOf(file) + ": " + std::to_string(scene->stats.triangles) +
+                    " triangles exceed the limit of " + std::to_string(options.maxTriangles));
+  return scene;
+}
+
+bool isModelFile(const fs::path& file) {
+  // Assimp's list, read once (an Importer is not safe to share between threads).
+  static const std::string extensions = [] {
+    std::string list;
+    Assimp::Importer().GetExtensionList(list);  // "*.3ds;*.obj;..."
+    std::transform(list.begin(), list.end(), list.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    return ";" + list + ";";
+  }();
+  std::string ext = file.extension().string();
+  if (ext.size() < 2) return false;
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".bin" || ext == ".png" || ext == ".jpg" || ext == ".mtl" || ext == ".txt" ||
+      ext == ".json")
+    return false;
+  return extensions.find(";*" + ext + ";") != std::string::npos;
+}
+
+}  // namespace atelier

@@ -1,0 +1,100 @@
+#include <png.h>
+#include <stb/stb_image.h>
+
+#include <unistd.h>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "atelier/core/error.hpp"
+#include "atelier/media/png.hpp"
+
+namespace atelier {
+
+namespace {
+
+void appendBytes(png_structp png, png_bytep data, png_size_t length) {
+  auto* out = static_cast<std::vector<std::uint8_t>*>(png_get_io_ptr(png));
+  out->insert(out->end(), data, data + length);
+}
+
+void flushNothing(png_structp) {}
+
+}  // namespace
+
+std::vector<std::uint8_t> encodePng(const Image& image, const PngOptions& options) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.rgba.size() != static_cast<size_t>(image.width) * image.height * 4)
+    throw Error(ErrorCode::kInvalidArgument, "cannot encode an empty or inconsistent image");
+  std::vector<std::uint8_t> out;
+  out.reserve(image.rgba.size() / 4 + 1024);
+
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (!png) throw Error(ErrorCode::kInternal, "png_create_write_struct failed");
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    throw Error(ErrorCode::kInternal, "png_create_info_struct failed");
+  }
+  // libpng reports errors by longjmp; nothing with a destructor is created below this point
+  // before png_write_end, so jumping back here is safe.
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw Error(ErrorCode::kInternal, "libpng failed while encoding");
+  }
+  png_set_write_fn(png, &out, appendBytes, flushNothing);
+  png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, options.compressionLevel);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, options.subFilter ? PNG_FILTER_SUB : PNG_FILTER_NONE);
+  png_write_info(png, info);
+  const size_t stride = static_cast<size_t>(image.width) * 4;
+  for (int y = 0; y < image.height; ++y)
+    png_write_row(png, const_cast<png_bytep>(image.rgba.data() + stride * y));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
+
+Image decodeImage(std::span<const std::uint8_t> bytes) {
+  int w = 0, h = 0, channels = 0;
+  stbi_uc* data =
+      stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h, &channels, 4);
+  if (!data)
+    throw Error(ErrorCode::kInvalidArgument,
+                std::string("cannot decode image: ") + stbi_failure_reason());
+  Image image(w, h);
+  std::memcpy(image.rgba.data(), data, image.rgba.size());
+  stbi_image_free(data);
+  return image;
+}
+
+void writeFileAtomic(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
+  std::filesystem::path dir = path.parent_path();
+  if (dir.empty()) dir = ".";
+  std::random_device rd;
+  const std::filesystem::path tmp = dir / ("." + path.filename().string() + ".tmp" +
+                                           std::to_string(getpid()) + "-" + std::to_string(rd()));
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f)
+    throw Error(ErrorCode::kIo, "cannot write " + path.string() + ": " + std::strerror(errno));
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+  const int writeErrno = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (!written || !closed) {
+    std::filesystem::remove(tmp);
+    throw Error(ErrorCode::kIo, "cannot write " + path.string() + ": " +
+                                    std::strerror(written ? errno : writeErrno));
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw Error(ErrorCode::kIo, "cannot write " + path.string() + ": " + ec.message());
+  }
+}
+
+}  // namespace atelier

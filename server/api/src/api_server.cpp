@@ -1,0 +1,246 @@
+#include "atelier/api/api_server.hpp"
+
+#include <unistd.h>
+
+#include <boost/asio/post.hpp>
+#include <boost/asio/thread_pool.hpp>
+
+#include <cstdio>
+#include <ctime>
+
+#include <nlohmann/json.hpp>
+
+#include "api_context.hpp"
+#include "atelier/core/error.hpp"
+#include "deadline_timer.hpp"
+#include "atelier/http/error_response.hpp"
+#include "atelier/http/http_error.hpp"
+#include "atelier/http/http_server.hpp"
+#include "atelier/import/scene_import.hpp"
+#include "atelier/importers/importer_pool.hpp"
+#include "json_response.hpp"
+#include "atelier/api/metrics.hpp"
+#include "atelier/core/resident_memory.hpp"
+#include "model_store.hpp"
+#include "render_handler.hpp"
+#include "sha256.hpp"
+#include "turntable_handler.hpp"
+
+namespace atelier::server {
+
+using nlohmann::json;
+
+namespace {
+
+std::string nowIso() {
+  const std::time_t t = std::time(nullptr);
+  std::tm parts{};
+  gmtime_r(&t, &parts);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &parts);
+  return buf;
+}
+
+// --instance, else the host name (a pod's name in Kubernetes), else "atelier".
+std::string instanceName(const ServerOptions& o) {
+  if (!o.instance.empty()) return o.instance;
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) == 0 && host[0] != '\0') return host;
+  return "atelier";
+}
+
+// Whether an Authorization header carries the token: the scheme is case-insensitive (RFC 9110
+// section 11.1), and the credentials are compared through their SHA-256 digests, every byte,
+// so the time taken says nothing of how much of a guess was right.
+bool authorized(const std::optional<std::string>& header, const std::string& token) {
+  if (!header || header->size() < 7 || http::lowerAscii(header->substr(0, 7)) != "bearer ")
+    return false;
+  std::size_t at = 7;
+  while (at < header->size() && (*header)[at] == ' ') ++at;
+  const std::string a = sha256Hex(header->substr(at)), b = sha256Hex(token);
+  unsigned char differ = 0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+    differ |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return differ == 0 && a.size() == b.size();
+}
+
+http::ServerLimits limitsFrom(const ServerOptions& o, const std::string& instance) {
+  http::ServerLimits l;
+  l.maxConnections = o.maxConnections;
+  l.maxHeaders = o.maxHeaders;
+  l.maxHeadBytes = o.maxHeadKb << 10;
+  l.headTimeout = std::chrono::milliseconds(o.headTimeoutMs);
+  l.bodyTimeout = std::chrono::milliseconds(o.bodyTimeoutMs);
+  l.keepAlive = std::chrono::seconds(o.keepAliveSeconds);
+  l.handlerThreads = o.threads;
+  l.maxBodyMemory = o.maxBodyMemoryMb << 20;
+  l.maxResponseMemory = o.maxResponseMemoryMb << 20;
+  l.writeStall = std::chrono::milliseconds(o.writeStallMs);
+  l.responseHeaders = {{"X-Atelier-Instance", instance}};
+  return l;
+}
+
+}  // namespace
+
+struct ApiServer::ImportWaits {
+  explicit ImportWaits(std::size_t threads) : pool(threads) {}
+  boost::asio::thread_pool pool;
+};
+
+ApiServer::ApiServer(ServerOptions options, std::unique_ptr<engine::RenderService> renderer)
+    : options_(std::move(options)),
+      metrics_(std::make_unique<Metrics>()),
+      renderer_(std::move(renderer)),
+      started_(std::chrono::steady_clock::now()) {
+  instance_ = instanceName(options_);
+  ImportOptions import;
+  import.maxTriangles = options_.maxTriangles;
+  import.maxTextureSide = options_.maxTextureSide;
+  import.maxTexturePixels = options_.maxTexturePixels;
+  if (options_.isolateImports) {
+    importers_ = std::make_unique<engine::ImporterPool>(
+        engine::ImporterOptions::forTimeout(options_.importWorkers, options_.importTimeoutMs));
+  }
+  models_ = std::make_unique<ModelStore>(
+      options_.models,
+      options_.allowUpload ? options_.dataDir / "uploads" : std::filesystem::path(),
+      options_.cacheMb << 20, import, importers_.get());
+  if (!renderer_) throw Error(ErrorCode::kInternal, "ApiServer needs a render service");
+  timer_ = std::make_unique<DeadlineTimer>();
+  importWaits_ = std::make_unique<ImportWaits>(static_cast<std::size_t>(options_.threads));
+  const Offload offload = [pool = &importWaits_->pool](std::function<void()> work) {
+    boost::asio::post(*pool, std::move(work));
+  };
+  renders_ =
+      std::make_unique<RenderHandler>(options_, *models_, *renderer_, *metrics_, *timer_, offload);
+  turntables_ =
+      std::make_unique<TurntableHandler>(options_, *models_, *renderer_, *timer_, offload);
+  context_ = std::make_unique<ApiContext>(ApiContext{options_, *models_, *renderer_, *metrics_,
+                                                     *renders_, *turntables_, importers_.get(),
+                                                     stopping_, draining_, started_, instance_});
+  metrics_->addGauge("atelier_queue_depth", "Jobs waiting for a render worker.",
+                     [this] { return static_cast<double>(renderer_->queueDepth()); });
+  metrics_->addGauge("atelier_models_loaded", "Imported models in the model cache.",
+                     [this] { return static_cast<double>(models_->loaded()); });
+  metrics_->addGauge("atelier_response_cache_bytes", "Bytes of PNG in the response cache.",
+                     [this] { return static_cast<double>(renders_->cacheBytes()); });
+  metrics_->addGauge("atelier_render_memory_bytes",
+                     "Frame memory the render workers hold (of --render-memory-mb).",
+                     [this] { return static_cast<double>(renderer_->frameMemory().used); });
+  metrics_->addGauge("atelier_process_resident_bytes", "Resident memory of this process.",
+                     [] { return static_cast<double>(residentBytes()); });
+  if (importers_) {
+    metrics_->addGauge("atelier_import_crashes", "Imports whose sandboxed importer died.",
+                       [this] { return static_cast<double>(importers_->crashes()); });
+    metrics_->addGauge("atelier_import_timeouts", "Imports killed at --import-timeout.",
+                       [this] { return static_cast<double>(importers_->timeouts()); });
+  }
+  metrics_->addGauge("atelier_http_open_connections", "Open client connections.",
+                     [this] { return http_ ? static_cast<double>(http_->openConnections()) : 0; });
+  addInfoRoutes(router_, *context_);
+  addModelRoutes(router_, *context_);
+  addRenderRoutes(router_, *context_);
+  http_ = std::make_unique<http::HttpServer>(*this, limitsFrom(options_, instance_));
+}
+
+ApiServer::~ApiServer() {
+  stop();
+}
+
+int ApiServer::bind() {
+  return http_->bind(options_.host, options_.port);
+}
+
+void ApiServer::start() {
+  http_->start();
+}
+
+void ApiServer::beginDrain() {
+  draining_ = true;
+}
+
+void ApiServer::stop() {
+  if (stopped_.exchange(true)) return;
+  stopping_ = true;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::seconds(options_.graceSeconds);
+  const std::size_t forced = http_->drain(deadline);
+  if (forced > 0)
+    std::fprintf(stderr, "atelier: %zu connection(s) still open after the %d s grace, closed\n",
+                 forced, options_.graceSeconds);
+  if (importers_) importers_->killAll();  // an import still running now fails at once
+  renderer_->shutdown(deadline);          // queued renders not started by then are answered 503
+  importWaits_->pool.join();              // renders that waited for an import are answered
+  http_->stop();
+  timer_.reset();  // before the handler its callbacks use
+}
+
+std::optional<http::Response> ApiServer::admit(http::Request& req) {
+  if (stopping_) {
+    http::Response r = http::errorResponse(503, "shutting_down", "the server is shutting down");
+    r.close = true;
+    return r;
+  }
+  if (!options_.token.empty() && !authorized(req.header("authorization"), options_.token)) {
+    http::Response r = http::errorResponse(
+        401, "unauthorized", "a valid 'Authorization: Bearer <token>' header is required");
+    r.set("WWW-Authenticate", "Bearer");
+    return r;
+  }
+  if (req.method == "HEAD") {  // every GET route answers HEAD (RFC 9110 section 9.3.2)
+    req.method = "GET";
+    req.headOnly = true;
+  }
+  const http::Router::Match m = router_.match(req.method, req.path);
+  if (!m.route) {
+    if (m.allowed.empty())
+      return http::errorResponse(404, "not_found", "no route " + req.method + " " + req.path,
+                                 "path");
+    std::string allow;
+    for (const std::string& method : m.allowed)
+      allow += (allow.empty() ? "" : ", ") + method + (method == "GET" ? ", HEAD" : "");
+    http::Response r = http::errorResponse(
+        405, "method_not_allowed", req.method + " is not allowed here (allowed: " + allow + ")");
+    r.set("Allow", allow);
+    return r;
+  }
+  req.route = m.route->pattern;
+  req.routeIndex = m.index;
+  req.pathParams = m.params;
+  req.bodyLimit = m.route->options.bodyLimit;
+  req.runInline = m.route->options.runInline;
+  return std::nullopt;
+}
+
+void ApiServer::handle(http::Request& req, http::Responder respond) {
+  try {
+    // The route admit() matched.
+    const auto& routes = router_.routes();
+    if (req.routeIndex < 0 || req.routeIndex >= static_cast<int>(routes.size()))
+      return respond(http::errorResponse(404, "not_found", "no route", "path"));
+    routes[static_cast<std::size_t>(req.routeIndex)].handler(req, respond);
+  } catch (...) {
+    respond(responseForCurrentException(req.method + " " + req.route));
+  }
+}
+
+void ApiServer::completed(const http::Request& req, const http::Response& res, std::size_t bytes,
+                          double ms) {
+  metrics_->countRequest(req.route, res.status);
+  if (options_.quiet) return;
+  const auto header = [&](const char* name) { return res.header(name).value_or(""); };
+  const json line = {{"ts", nowIso()},
+                     {"method", req.headOnly ? std::string("HEAD") : req.method},
+                     {"path", req.path.empty() ? req.target : req.path},
+                     {"route", req.route},
+                     {"status", res.status},
+                     {"bytes", bytes},
+                     {"ms", ms},
+                     {"style", header("X-Atelier-Style")},
+                     {"cache", header("X-Atelier-Cache")}};
+  // Every string came from a client: ill-formed bytes become U+FFFD, never an exception.
+  const std::string text = line.dump(-1, ' ', false, json::error_handler_t::replace);
+  std::fprintf(stderr, "%s\n", text.c_str());
+}
+
+}  // namespace atelier::server

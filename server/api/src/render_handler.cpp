@@ -1,0 +1,282 @@
+#include "render_handler.hpp"
+
+#include "atelier/core/clock.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string_view>
+
+#include "deadline_timer.hpp"
+#include "atelier/http/error_response.hpp"
+#include "job_request.hpp"
+#include "json_response.hpp"
+#include "atelier/api/metrics.hpp"
+#include "model_store.hpp"
+#include "atelier/service/render_service.hpp"
+#include "sha256.hpp"
+
+namespace atelier::server {
+
+namespace {
+
+// The client's stream (X-Atelier-Stream: up to 64 of [A-Za-z0-9_-]) keyed by its address, or
+// "" when none is named. Anything else in the header is a 400 naming it.
+std::string streamKey(const http::Request& req) {
+  const auto name = req.header("x-atelier-stream");
+  if (!name || name->empty()) return "";
+  if (name->size() > 64 ||
+      name->find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") !=
+          std::string::npos)
+    throw Error(ErrorCode::kInvalidArgument,
+                "X-Atelier-Stream must be 1-64 letters, digits, '_' or '-'",
+                "header.x-atelier-stream");
+  return req.peer + "|" + *name;
+}
+
+using Clock = std::chrono::steady_clock;
+
+std::string timingHeader(const engine::RenderOutcome& o, double importMs) {
+  char buf[256];
+  std::snprintf(
+      buf, sizeof buf,
+      "queue;dur=%.2f, import;dur=%.2f, render;dur=%.2f, readback;dur=%.2f, encode;dur=%.2f",
+      o.queueMs, importMs, o.renderMs, o.readbackMs, o.encodeMs);
+  return buf;
+}
+
+// The headers every answer of this route carries, image or error (the log reads them).
+void annotate(http::Response& r, const std::string& style, const char* cache,
+              Clock::time_point start) {
+  r.set("X-Atelier-Style", style);
+  if (cache) r.set("X-Atelier-Cache", cache);
+  r.set("X-Atelier-Ms", std::to_string(msSince(start)));
+}
+
+// Whether an Accept header names image/webp with a quality above 0 ("*/*" does not: PNG stays
+// the default for clients that did not say).
+bool acceptsWebp(const std::optional<std::string>& accept) {
+  if (!accept) return false;
+  std::string_view rest = *accept;
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    std::string_view item = rest.substr(0, comma);
+    rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
+    const std::size_t semicolon = item.find(';');
+    std::string_view type = item.substr(0, semicolon);
+    while (!type.empty() && (type.front() == ' ' || type.front() == '\t')) type.remove_prefix(1);
+    while (!type.empty() && (type.back() == ' ' || type.back() == '\t')) type.remove_suffix(1);
+    if (type != "image/webp") continue;
+    double q = 1;
+    if (semicolon != std::string_view::npos) {
+      const std::string params(item.substr(semicolon));
+      const std::size_t at = params.find("q=");
+      if (at != std::string::npos) q = std::atof(params.c_str() + at + 2);
+    }
+    return q > 0;
+  }
+  return false;
+}
+
+http::Response image(const CachedResponse& c, const std::string& serverTiming) {
+  http::Response r;
+  r.contentType = c.contentType;
+  r.sharedBody = c.bytes;   // slow readers of one image share one copy
+  r.set("Vary", "Accept");  // without format=, the Accept header picks WebP or PNG
+  r.set("ETag", c.etag);
+  r.set("Cache-Control", "public, max-age=300");
+  r.set("Server-Timing", serverTiming);
+  r.set("Accept-Ranges", "none");  // generated images are sent whole: no multipart bombs
+  // Fewer than asked when the driver or the frame memory budget allowed no more.
+  r.set("X-Atelier-Samples", std::to_string(c.samples));
+  return r;
+}
+
+// Who answers first, the render or the deadline, answers alone.
+struct Race {
+  http::Responder respond;
+  std::atomic<bool> answered{false};
+  bool claim() { return !answered.exchange(true); }
+};
+
+}  // namespace
+
+RenderHandler::RenderHandler(const ServerOptions& options, ModelStore& models,
+                             engine::RenderService& renderer, Metrics& metrics, DeadlineTimer& timer,
+                             Offload offload)
+    : options_(options),
+      models_(models),
+      renderer_(renderer),
+      metrics_(metrics),
+      timer_(timer),
+      responses_(options.responseCacheMb << 20),
+      produced_(8 << 20),
+      offload_(std::move(offload)) {}
+
+RenderHandler::~RenderHandler() = default;
+
+std::size_t RenderHandler::cacheBytes() const {
+  return responses_.bytes();
+}
+
+// A render that missed the cache: all it needs once the request itself may be gone (an
+// early 504 lets the connection read its next request).
+struct RenderHandler::Pending {
+  std::shared_ptr<Race> race;
+  std::function<void(http::Response)> fail;
+  engine::RenderTask task;  // without its scene
+  ModelRef model;
+  std::string key, etag, style, logStyle, stream;
+  Clock::time_point start;
+};
+
+void RenderHandler::handle(const http::Request& req, http::Responder respond, bool sheet) {
+  // The deadline counts from the request's arrival: time spent waiting for a thread counts.
+  const auto start = req.received == Clock::time_point() ? Clock::now() : req.received;
+  const RenderRequest parsed = parseRenderRequest(req, sheet);
+  checkServerLimits(parsed, options_);
+  EncodeOptions encoding = parsed.encoding;
+  if (!parsed.formatNamed && acceptsWebp(req.header("accept")))
+    encoding.format = ImageFormat::kWebp;  // lossless: the same pixels, smaller
+  nlohmann::json canonical = parsed.canonical;
+  canonical["output"] = {{"format", formatName(encoding.format)}, {"quality", encoding.quality}};
+  const ModelRef model = models_.resolve(parsed.job.model);
+  if (sheet)
+    canonical["sheet"] = {{"styles", parsed.sheetStyles}, {"columns", parsed.sheetColumns}};
+  const std::string key = sha256Hex(canonical.dump() + "\n" + model.version);
+  const std::string etag = "\"" + key.substr(0, 32) + "\"";
+  // A technique name, never a client's string: metric labels stay a fixed set.
+  const std::string style = sheet ? std::string("sheet") : canonical["style"].get<std::string>();
+  const std::string logStyle = sheet ? std::string("sheet") : parsed.job.style;
+
+  if (req.header("if-none-match") == etag && produced_.get(key)) {
+    http::Response r;
+    r.status = 304;
+    r.set("ETag", etag);
+    r.set("Cache-Control", "public, max-age=300");
+    r.set("Vary", "Accept");
+    annotate(r, logStyle, "revalidated", start);
+    return respond(std::move(r));
+  }
+  if (auto cached = responses_.get(key)) {
+    metrics_.countCache(true);
+    http::Response r = image(**cached, (*cached)->serverTiming + ", cache;desc=hit");
+    annotate(r, logStyle, "hit", start);
+    return respond(std::move(r));
+  }
+  metrics_.countCache(false);
+
+  auto p = std::make_shared<Pending>();
+  p->race = std::make_shared<Race>();
+  p->race->respond = respond;
+  p->fail = [race = p->race, logStyle, start](http::Response r) {
+    annotate(r, logStyle, nullptr, start);
+    race->respond(std::move(r));
+  };
+  p->model = model;
+  p->key = key;
+  p->etag = etag;
+  p->style = style;
+  p->logStyle = logStyle;
+  p->start = start;
+  p->task.job = parsed.job;
+  p->task.sheetStyles = parsed.sheetStyles;
+  p->task.sheetColumns = parsed.sheetColumns;
+  p->task.encoding = encoding;
+  p->task.deadline = start + std::chrono::milliseconds(options_.timeoutMs);
+  p->task.clientGone = req.clientGone;
+  p->task.client = req.peer;
+  p->stream = streamKey(req);
+  // The deadline covers the import too: the 504 goes out on time while a slow import runs on
+  // (up to --import-timeout; its scene is kept for the next request).
+  timer_.at(p->task.deadline, [race = p->race, fail = p->fail, this] {
+    if (!race->claim()) return;
+    fail(http::errorResponse(504, "timeout",
+                             "the request did not finish within " +
+                                 std::to_string(options_.timeoutMs) + " ms (--timeout-ms)"));
+  });
+  if (auto scene = models_.loadedScene(model)) return submit(p, std::move(scene), 0);
+  // The model is to be imported: waited for on a thread that may block, never this one.
+  const auto waitForImport = [this, p] {
+    try {
+      double importMs = 0;
+      auto scene = models_.scene(p->model, &importMs, p->task.deadline);
+      if (p->race->answered) return;  // the deadline passed during the import: nobody waits
+      submit(p, std::move(scene), importMs);
+    } catch (...) {
+      if (p->race->claim()) p->fail(responseForCurrentException("render"));
+    }
+  };
+  if (offload_)
+    offload_(waitForImport);
+  else
+    waitForImport();
+}
+
+void RenderHandler::submit(const std::shared_ptr<Pending>& p, std::shared_ptr<const Scene> scene,
+                           double importMs) {
+  engine::RenderTask task = p->task;
+  task.scene = std::move(scene);
+  // A named stream: this request supersedes the stream's previous one (dropped if queued).
+  RenderStreams::Flag superseded;
+  if (!p->stream.empty()) task.superseded = superseded = streams_.next(p->stream);
+  const auto race = p->race;
+  const auto fail = p->fail;
+  const bool queued = renderer_.submit(std::move(task), [this, p, race, fail, importMs,
+                                                         superseded](engine::RenderOutcome out) {
+    if (!p->stream.empty()) streams_.done(p->stream, superseded);
+    if (out.superseded)
+      metrics_.countDropped("superseded");
+    else if (out.abandoned)
+      metrics_.countDropped("client_gone");
+    if (out.error && out.error->code() == ErrorCode::kTimeout) metrics_.countDropped("deadline");
+    if (out.tooLate) metrics_.countDropped("too_late");
+    if (!race->claim()) return;  // the deadline answered already
+    if (out.superseded)          // the client asked for a newer view of the same stream
+      return fail(http::errorResponse(409, "superseded",
+                                      "a newer request of this X-Atelier-Stream replaced it"));
+    if (out.abandoned)  // nobody is listening; the log shows what became of it
+      return fail(http::errorResponse(499, "client_closed", "the client closed the connection"));
+    if (out.shuttingDown)
+      return fail(http::errorResponse(503, "shutting_down", "the server is shutting down"));
+    if (out.timedOut)
+      return fail(
+          http::errorResponse(504, "timeout", "the render waited in the queue past the deadline"));
+    if (out.tooLate) {  // not started: the server is busy, and the client can come back
+      http::Response r = http::errorResponse(
+          503, "overloaded",
+          "the render would take about " + std::to_string(std::lround(out.expectedMs)) +
+              " ms here, more than is left of its deadline after waiting in the queue; retry "
+              "shortly");
+      r.set("Retry-After", "1");
+      return fail(std::move(r));
+    }
+    if (out.error) return fail(errorResponseFor(*out.error));
+    metrics_.observeRender(p->style, (out.renderMs + out.readbackMs) / 1000.0,
+                           out.encodeMs / 1000.0);
+    auto entry = std::make_shared<CachedResponse>();
+    entry->bytes = std::make_shared<const std::string>(out.encoded.begin(), out.encoded.end());
+    entry->contentType = mimeType(p->task.encoding.format);
+    entry->etag = p->etag;
+    entry->serverTiming = timingHeader(out, importMs);
+    entry->samples = out.samplesUsed;
+    responses_.put(p->key, entry, entry->bytes->size());
+    produced_.put(p->key, true, 64);
+    http::Response r = image(*entry, entry->serverTiming);
+    annotate(r, p->logStyle, "miss", p->start);
+    race->respond(std::move(r));
+  });
+  if (!queued) {
+    if (!race->claim()) return;
+    http::Response r =
+        http::errorResponse(429, "queue_full",
+                            "the render queue is full (" + std::to_string(renderer_.capacity()) +
+                                " jobs); retry shortly");
+    r.set("Retry-After", "1");
+    return fail(std::move(r));
+  }
+}
+
+}  // namespace atelier::server
