@@ -32,9 +32,14 @@ add_executable(atelier_unit_tests
   unit/readback_test.cpp
   unit/styles_test.cpp
   unit/scene_blob_test.cpp
-  unit/image_format_test.cpp)
+  unit/image_format_test.cpp
+  unit/turntable_test.cpp
+  engine/memory_budget_test.cpp
+  engine/render_queue_test.cpp
+  engine/frame_reservation_test.cpp
+  engine/scene_residency_test.cpp)
 target_include_directories(atelier_unit_tests PRIVATE ${ATELIER_IMPORT_SRC})
-target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_import atelier_media atelier_test_support GTest::gtest_main PkgConfig::WEBP)
+target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_service atelier_import atelier_media atelier_test_support GTest::gtest_main PkgConfig::WEBP)
 gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 # The import heap budget with the replaced operator new it needs: its own executable, since
@@ -46,7 +51,7 @@ target_link_libraries(atelier_budget_tests PRIVATE atelier_import atelier::alloc
 gtest_discover_tests(atelier_budget_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 # The HTTP side without sockets or GL (a render service that answers at once).
-add_executable(atelier_server_tests server/server_test.cpp server/memory_budget_test.cpp
+add_executable(atelier_server_tests server/server_test.cpp
   server/upload_bundle_test.cpp server/sandbox_escapes_test.cpp)
 target_include_directories(atelier_server_tests PRIVATE ${ATELIER_API_SRC} ${ATELIER_HTTP_SRC})
 target_link_libraries(atelier_server_tests PRIVATE atelier_api atelier_import atelier_test_support PkgConfig::WEBPDEMUX GTest::gtest_main)
@@ -58,7 +63,7 @@ add_executable(atelier_gl_tests
   gl/golden_test.cpp
   gl/render_properties_test.cpp
   gl/style_properties_test.cpp gl/pencil_tone_test.cpp gl/watercolor_test.cpp
-  gl/line_ends_test.cpp)
+  gl/line_ends_test.cpp gl/gl_resources_test.cpp)
 target_include_directories(atelier_gl_tests PRIVATE ${ATELIER_GL_SRC})
 target_link_libraries(atelier_gl_tests PRIVATE atelier_gl atelier_import atelier_test_support GTest::gtest)
 gtest_discover_tests(atelier_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

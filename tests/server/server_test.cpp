@@ -13,18 +13,18 @@
 #include <set>
 
 #include "atelier/api/api_server.hpp"
-#include "exchange.hpp"
+#include "atelier/api/metrics.hpp"
 #include "atelier/http/http_error.hpp"
 #include "atelier/http/multipart.hpp"
 #include "atelier/http/router.hpp"
-#include "target.hpp"
 #include "atelier/http/utf8.hpp"
 #include "atelier/importers/sandbox.hpp"
+#include "atelier/service/render_costs.hpp"
+#include "exchange.hpp"
 #include "instant_renders.hpp"
 #include "job_request.hpp"
-#include "atelier/api/metrics.hpp"
-#include "atelier/service/render_costs.hpp"
 #include "render_streams.hpp"
+#include "target.hpp"
 #include "test_paths.hpp"
 
 namespace atelier::test {

@@ -1,5 +1,5 @@
-#include "atelier/import/scene_import.hpp"
 #include "atelier/importers/import_worker.hpp"
+#include "atelier/import/scene_import.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -14,8 +14,8 @@
 #include "atelier/core/error.hpp"
 #include "atelier/core/scene.hpp"
 #include "atelier/core/scene_blob.hpp"
-#include "import_protocol.hpp"
 #include "atelier/importers/sandbox.hpp"
+#include "import_protocol.hpp"
 
 namespace atelier::engine {
 

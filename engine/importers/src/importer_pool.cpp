@@ -1,5 +1,5 @@
-#include "atelier/import/scene_import.hpp"
 #include "atelier/importers/importer_pool.hpp"
+#include "atelier/import/scene_import.hpp"
 
 #include <fcntl.h>
 #include <signal.h>

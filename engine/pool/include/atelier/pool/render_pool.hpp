@@ -17,12 +17,13 @@
 #include <vector>
 
 #include "atelier/core/error.hpp"
-#include "atelier/gl/gl_context.hpp"
 #include "atelier/core/render_job.hpp"
-#include "atelier/gl/renderer.hpp"
 #include "atelier/core/scene.hpp"
+#include "atelier/gl/gl_context.hpp"
+#include "atelier/gl/renderer.hpp"
 #include "atelier/service/memory_budget.hpp"
 #include "atelier/service/render_costs.hpp"
+#include "atelier/service/render_queue.hpp"
 #include "atelier/service/render_service.hpp"
 
 namespace atelier::engine {
@@ -47,6 +48,8 @@ struct RenderPoolOptions {
   std::size_t recycleAboveBytes = 0;
 };
 
+struct MemoryNeed;  // render_pool.cpp
+
 class RenderPool final : public RenderService {
  public:
   // Starts the workers, each creating its context, then rendering the warm-up jobs before it
@@ -60,7 +63,7 @@ class RenderPool final : public RenderService {
   void shutdown() { shutdown(std::chrono::steady_clock::time_point::max()); }
 
   std::size_t queueDepth() const override;
-  std::size_t capacity() const override { return capacity_; }
+  std::size_t capacity() const override { return options_.queueCapacity; }
   int workers() const override { return static_cast<int>(workers_.size()); }
   int warmWorkers() const override { return warm_.load(); }
   int warmupFailures() const override { return warmupFailures_.load(); }
@@ -71,32 +74,33 @@ class RenderPool final : public RenderService {
   }
 
  private:
-  struct Item {
-    RenderTask task;
-    RenderCallback done;
-    std::chrono::steady_clock::time_point queued;
-  };
+  // One GL worker: its context, renderer, frame memory and the scenes it keeps on the GPU.
+  struct Worker;
   void workerLoop(std::promise<GlInfo> ready, GlContextOptions gl);
+  void warmUp(Renderer& renderer);
+  // Blocks until there is a render to take (true) or the pool stops with nothing queued
+  // (false). An idle worker asked to give back its frame memory does so on the way.
+  bool nextRender(Worker& worker, QueuedRender& render, bool& abandon);
+  // Renders one task within the frame memory budget: sizes it, reserves its memory (or steps
+  // aside for a cheap job), draws, and delivers the outcome or queues the encoding.
+  void renderItem(Worker& worker, QueuedRender& item, std::chrono::steady_clock::time_point start);
+  // The frame memory for `task` (FrameReservation::reserve): waits until its deadline, or
+  // until a cheap job arrives for a heavy one. False: not reserved.
+  bool reserve(Worker& worker, const RenderTask& task, std::size_t bytes);
+  // Draws the task in its reserved memory (once more with room for the worst case when a
+  // style needed more than its measured footprint); sets the outcome's error on failure.
+  Image draw(Worker& worker, RenderTask& task, MemoryNeed& need, RenderOutcome& outcome);
+  // Queues the encoding; the encoder gives `imagesBytes` of frame memory back and delivers.
+  void encode(QueuedRender& item, std::shared_ptr<RenderOutcome> outcome, Image image,
+              std::size_t imagesBytes);
+  // After a heavy job: a fresh GL context when llvmpipe's own memory grew too much.
+  void maybeRestartContext(Worker& worker, std::size_t rss, bool idle);
   void encoderLoop();
-  // Renders one task within the frame memory budget; `held` is what this worker has taken
-  // from it (kept targets between jobs). Delivers the outcome or queues the encoding.
-  void renderItem(Renderer& renderer, Item& item, std::chrono::steady_clock::time_point start,
-                  std::size_t& held);
 
-  std::size_t capacity_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::uint64_t releasesAsked_ = 0;  // a worker waits for frame memory: idle ones give theirs
-  // Two lanes: cheap jobs (isCheap) go first, so a small render never waits behind a queue of
-  // heavy ones; while heavy ones wait, every fifth pick is heavy (takeNext).
-  std::deque<Item> cheap_, heavy_;
-  int cheapStreak_ = 0;  // cheap jobs taken since the last heavy one
-  // Within a lane, the oldest job of the client served longest ago goes first: one client's
-  // burst cannot push everyone else's jobs back. Clients by the pick they were last served at.
-  std::map<std::string, std::uint64_t> lastServed_;
-  std::uint64_t picks_ = 0;
-  std::size_t queued() const { return cheap_.size() + heavy_.size(); }
-  bool takeNext(Item& item);  // under mutex_
+  RenderQueue queue_;                // lanes and fairness (render_queue.hpp), under mutex_
   bool stopping_ = false;
   std::chrono::steady_clock::time_point abandonAfter_ =
       std::chrono::steady_clock::time_point::max();
@@ -122,8 +126,8 @@ class RenderPool final : public RenderService {
 // cells of a sheet, times the samples / 4) of a scene of at most 200,000 triangles.
 bool isCheap(const RenderTask& task);
 
-// The render jobs each worker draws before taking requests: every style and preset at the
-// web client's sizes.
+// The render jobs each worker draws before taking requests: every style and preset, with one
+// sample and with the default samples (see render_pool.cpp for why not by size).
 std::vector<RenderJob> warmupJobs();
 
 }  // namespace atelier::engine

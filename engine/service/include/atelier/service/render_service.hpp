@@ -13,9 +13,9 @@
 #include "atelier/core/error.hpp"
 #include "atelier/core/gl_info.hpp"
 #include "atelier/core/image.hpp"
-#include "atelier/media/image_format.hpp"
 #include "atelier/core/render_job.hpp"
 #include "atelier/core/scene.hpp"
+#include "atelier/media/image_format.hpp"
 
 namespace atelier::engine {
 

@@ -7,14 +7,14 @@
 
 #include "atelier/service/memory_budget.hpp"
 
-namespace atelier::server {
+namespace atelier::engine {
 namespace {
 
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 TEST(MemoryBudget, NeverTakesMoreThanItHolds) {
-  engine::MemoryBudget b(100);
+  MemoryBudget b(100);
   EXPECT_TRUE(b.tryTake(60));
   EXPECT_FALSE(b.tryTake(41));
   EXPECT_TRUE(b.tryTake(40));
@@ -28,7 +28,7 @@ TEST(MemoryBudget, NeverTakesMoreThanItHolds) {
 }
 
 TEST(MemoryBudget, AWaiterIsWokenWhenEnoughIsGivenBack) {
-  engine::MemoryBudget b(100);
+  MemoryBudget b(100);
   ASSERT_TRUE(b.tryTake(80));
   auto waiter = std::async(std::launch::async, [&] { return b.take(50, Clock::now() + 10s); });
   EXPECT_EQ(waiter.wait_for(100ms), std::future_status::timeout) << "took what was not free";
@@ -38,7 +38,7 @@ TEST(MemoryBudget, AWaiterIsWokenWhenEnoughIsGivenBack) {
 }
 
 TEST(MemoryBudget, WaitingEndsAtTheDeadlineOrWhenCancelled) {
-  engine::MemoryBudget b(100);
+  MemoryBudget b(100);
   ASSERT_TRUE(b.tryTake(100));
   const auto start = Clock::now();
   EXPECT_FALSE(b.take(1, start + 150ms));
@@ -55,4 +55,4 @@ TEST(MemoryBudget, WaitingEndsAtTheDeadlineOrWhenCancelled) {
 }
 
 }  // namespace
-}  // namespace atelier::server
+}  // namespace atelier::engine
