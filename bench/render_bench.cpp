@@ -15,11 +15,11 @@
 #include <memory>
 #include <tuple>
 
+#include "atelier/core/styles.hpp"
 #include "atelier/gl/gl_context.hpp"
+#include "atelier/gl/renderer.hpp"
 #include "atelier/import/scene_import.hpp"
 #include "atelier/media/png.hpp"
-#include "atelier/gl/renderer.hpp"
-#include "atelier/core/styles.hpp"
 
 namespace {
 

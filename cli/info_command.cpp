@@ -8,8 +8,8 @@
 #include "atelier/core/scene_json.hpp"
 
 #include "atelier/core/error.hpp"
-#include "atelier/gl/gl_context.hpp"
 #include "atelier/core/scene.hpp"
+#include "atelier/gl/gl_context.hpp"
 #include "atelier/import/scene_import.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"

@@ -6,9 +6,9 @@
 #include <exception>
 #include <string>
 
+#include "atelier/importers/import_worker.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
-#include "atelier/importers/import_worker.hpp"
 
 namespace {
 

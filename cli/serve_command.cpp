@@ -11,9 +11,9 @@
 
 #include "atelier/api/api_server.hpp"
 #include "atelier/core/error.hpp"
+#include "atelier/pool/render_pool.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
-#include "atelier/pool/render_pool.hpp"
 
 namespace atelier::cli {
 

@@ -7,16 +7,17 @@
 #include <memory>
 #include <string>
 
-#include "atelier/import/scene_import.hpp"
-#include "atelier/media/animated_webp.hpp"
 #include "atelier/core/clock.hpp"
 #include "atelier/core/error.hpp"
-#include "atelier/gl/gl_context.hpp"
-#include "atelier/media/image_format.hpp"
-#include "atelier/media/png.hpp"
-#include "atelier/gl/renderer.hpp"
 #include "atelier/core/scene.hpp"
 #include "atelier/core/styles.hpp"
+#include "atelier/core/turntable.hpp"
+#include "atelier/gl/gl_context.hpp"
+#include "atelier/gl/renderer.hpp"
+#include "atelier/import/scene_import.hpp"
+#include "atelier/media/animated_webp.hpp"
+#include "atelier/media/image_format.hpp"
+#include "atelier/media/png.hpp"
 #include "atelier/media/video.hpp"
 #include "batch/batch_plan.hpp"
 #include "commands.hpp"
@@ -44,8 +45,7 @@ struct TurntableOptions {
 int run(const TurntableOptions& o) {
   RenderJob job = jobFromFlags(o.flags);
   resolveStyle(job.style, job.params);  // a bad style or parameter fails before any work
-  if (o.frames < 1 || o.frames > 3600)
-    throw Error(ErrorCode::kInvalidArgument, "--frames must be in [1, 3600]", "frames");
+  checkTurntableFrames(o.frames);
   if (!(o.seconds > 0) && o.fps <= 0)
     throw Error(ErrorCode::kInvalidArgument, "--seconds must be > 0", "seconds");
   const double fps = o.fps > 0 ? o.fps : o.frames / o.seconds;
@@ -97,7 +97,7 @@ int run(const TurntableOptions& o) {
     Renderer renderer(*context);
     for (int i = 0; i < o.frames; ++i) {
       RenderJob frame = job;
-      frame.camera.azimuth = job.camera.azimuth + 360.0 * i / o.frames;
+      frame.camera.azimuth = turntableAzimuth(job.camera.azimuth, i, o.frames);
       if (o.boil) frame.seed = job.seed + static_cast<std::uint64_t>(i);
       const auto r0 = std::chrono::steady_clock::now();
       Image image = renderer.render(*scene, frame).image;

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "atelier/media/image_format.hpp"
 #include "atelier/core/render_job.hpp"
+#include "atelier/media/image_format.hpp"
 
 namespace atelier::batch {
 

@@ -15,10 +15,10 @@
 
 #include "atelier/core/clock.hpp"
 #include "atelier/core/error.hpp"
-#include "atelier/import/scene_import.hpp"
-#include "atelier/media/png.hpp"
 #include "atelier/core/scene.hpp"
+#include "atelier/import/scene_import.hpp"
 #include "atelier/importers/importer_pool.hpp"
+#include "atelier/media/png.hpp"
 #include "atelier/pool/render_pool.hpp"
 
 namespace atelier::batch {

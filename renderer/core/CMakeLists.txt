@@ -29,6 +29,7 @@ add_library(atelier_core STATIC
   src/scene_blob.cpp
   src/sheet.cpp
   src/resident_memory.cpp
+  src/turntable.cpp
   ${ATELIER_PRESETS_CPP})
 target_include_directories(atelier_core PUBLIC include PRIVATE src)
 target_link_libraries(atelier_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE PkgConfig::STB)

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string>
 
-#include "target.hpp"
 #include "render_request_check.hpp"
+#include "target.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

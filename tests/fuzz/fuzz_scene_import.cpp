@@ -15,12 +15,12 @@
 #include <string>
 #include <string_view>
 
+#include "atelier/api/server_options.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/scene.hpp"
 #include "atelier/core/scene_blob.hpp"
-#include "isolate.hpp"
-#include "atelier/api/server_options.hpp"
 #include "atelier/import/scene_import.hpp"
+#include "isolate.hpp"
 
 namespace {
 

@@ -32,10 +32,10 @@
 #include <string>
 #include <vector>
 
+#include "atelier/api/server_options.hpp"
 #include "atelier/importers/importer_pool.hpp"
 #include "atelier/importers/sandbox.hpp"
 #include "isolate.hpp"
-#include "atelier/api/server_options.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 

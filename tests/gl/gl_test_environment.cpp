@@ -2,11 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <map>
 #include <memory>
 
-#include "test_paths.hpp"
 #include "atelier/import/scene_import.hpp"
+#include "test_paths.hpp"
 
 namespace atelier::test {
 
@@ -46,6 +47,9 @@ RenderResult renderSample(const std::string& model, const RenderJob& job) {
 }  // namespace atelier::test
 
 int main(int argc, char** argv) {
+  // Every uniform a style sets must be one its shaders declare (gl::strictUniforms): the golden
+  // tests render every style and preset, so a misspelt name fails here.
+  setenv("ATELIER_STRICT_UNIFORMS", "1", 1);
   ::testing::InitGoogleTest(&argc, argv);
   const int result = RUN_ALL_TESTS();
   // Renderer and context are static: destroyed at exit on this thread, the one that owns them.

@@ -7,9 +7,9 @@
 
 #include "atelier/core/camera.hpp"
 #include "atelier/core/error.hpp"
+#include "atelier/core/scene.hpp"
 #include "atelier/import/scene_import.hpp"
 #include "atelier/media/png.hpp"
-#include "atelier/core/scene.hpp"
 #include "gl_test_environment.hpp"
 #include "image_compare.hpp"
 #include "test_paths.hpp"

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <map>
 
-#include "atelier/media/png.hpp"
 #include "atelier/core/styles.hpp"
+#include "atelier/media/png.hpp"
 #include "gl_test_environment.hpp"
 #include "image_compare.hpp"
 #include "style.hpp"

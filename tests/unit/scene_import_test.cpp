@@ -3,9 +3,9 @@
 #include <fstream>
 
 #include "atelier/core/error.hpp"
+#include "atelier/core/scene.hpp"
 #include "atelier/import/scene_import.hpp"
 #include "atelier/media/png.hpp"
-#include "atelier/core/scene.hpp"
 #include "import_reasons.hpp"
 #include "material_libraries.hpp"
 #include "test_paths.hpp"

@@ -4,10 +4,10 @@
 
 #include <set>
 
-#include "atelier/core/error.hpp"
-#include "atelier/core/styles.hpp"
 #include "atelier/core/bands.hpp"
+#include "atelier/core/error.hpp"
 #include "atelier/core/procedural.hpp"
+#include "atelier/core/styles.hpp"
 
 namespace atelier {
 namespace {

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "atelier/core/embedded_files.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/param_json.hpp"
-#include "atelier/core/styles.hpp"
-#include "atelier/core/embedded_files.hpp"
 #include "atelier/core/style_schema.hpp"
+#include "atelier/core/styles.hpp"
 
 namespace atelier {
 

@@ -3,10 +3,10 @@
 // shaders/bands.glsl (the table itself: bands.hpp; sRGB colour parameters: srgb.hpp).
 #include <string>
 
-#include "atelier/core/style_params.hpp"
 #include "atelier/core/bands.hpp"
-#include "gl_resources.hpp"
 #include "atelier/core/srgb.hpp"
+#include "atelier/core/style_params.hpp"
+#include "gl_resources.hpp"
 
 namespace atelier {
 

@@ -1,9 +1,12 @@
 #include "gl_resources.hpp"
 
+#include <cctype>
+#include <cstdlib>
+#include <string_view>
 #include <vector>
 
-#include "atelier/core/error.hpp"
 #include "atelier/core/embedded_files.hpp"
+#include "atelier/core/error.hpp"
 
 namespace atelier::gl {
 
@@ -133,7 +136,41 @@ std::string ShaderSource::key() const {
   return k + "]";
 }
 
+namespace {
+
+// True when `identifier` occurs in `source` as a whole word.
+bool mentions(std::string_view source, std::string_view identifier) {
+  const auto wordChar = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  };
+  for (std::size_t at = source.find(identifier); at != std::string_view::npos;
+       at = source.find(identifier, at + 1)) {
+    const std::size_t end = at + identifier.size();
+    if ((at == 0 || !wordChar(source[at - 1])) && (end == source.size() || !wordChar(source[end])))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool strictUniforms() {
+#ifndef NDEBUG
+  return true;
+#else
+  static const bool strict = [] {
+    const char* v = std::getenv("ATELIER_STRICT_UNIFORMS");
+    return v && std::string_view(v) == "1";
+  }();
+  return strict;
+#endif
+}
+
 Program::Program(std::string_view vertexFile, const ShaderSource& fragment) {
+  name_ = std::string(vertexFile) + "+" + fragment.key();
+  if (strictUniforms())
+    source_ = expandIncludes(vertexFile) + "\n" +
+              withDefines(expandIncludes(fragment.file), fragment.defines);
   const GLuint vs = compile(GL_VERTEX_SHADER, ShaderSource(std::string(vertexFile)));
   GLuint fs = 0;
   try {
@@ -156,17 +193,26 @@ Program::Program(std::string_view vertexFile, const ShaderSource& fragment) {
     std::string log(static_cast<size_t>(std::max(size, 1)), '\0');
     glGetProgramInfoLog(program_.id(), size, nullptr, log.data());
     throw Error(ErrorCode::kInternal,
-                "program " + std::string(vertexFile) + "+" + fragment.key() + ": " + oneLine(log));
+                "program " + name_ + ": " + oneLine(log));
   }
 }
 
-GLint Program::uniform(std::string_view name) const {
+GLint Program::location(std::string_view name) const {
   const auto known = locations_.find(name);
   if (known != locations_.end()) return known->second;
   const std::string key(name);
   const GLint location = glGetUniformLocation(program_.id(), key.c_str());
   locations_.emplace(key, location);
   return location;
+}
+
+GLint Program::uniform(std::string_view name) const {
+  const GLint at = location(name);
+  // "uBands[0]" and "uLight.colour" are declared as "uBands" and "uLight".
+  if (at < 0 && strictUniforms() && !mentions(source_, name.substr(0, name.find_first_of("[."))))
+    throw Error(ErrorCode::kInternal, "uniform '" + std::string(name) + "' is not in program " +
+                                          name_ + " (a misspelt name?)");
+  return at;
 }
 
 void Program::setArray(std::string_view name, const std::vector<double>& v, int size,

@@ -91,10 +91,12 @@ class Program {
   Program(std::string_view vertexFile, const ShaderSource& fragment);
   GLuint id() const { return program_.id(); }
   // Location of a uniform, -1 when unused (setting -1 is a no-op in GL). Looked up once per
-  // name and kept: llvmpipe's glGetUniformLocation parses the name on every call.
+  // name and kept: llvmpipe's glGetUniformLocation parses the name on every call. With strict
+  // uniforms (strictUniforms()), a name that neither shader's source mentions throws
+  // Error(kInternal) naming it and the program: a misspelt name would otherwise be ignored.
   GLint uniform(std::string_view name) const;
 
-  // Uniform setters for the currently bound program (unknown names are ignored by GL).
+  // Uniform setters for the currently bound program (see uniform() for unknown names).
   void set(std::string_view name, float v) const { glUniform1f(uniform(name), v); }
   void set(std::string_view name, double v) const {
     glUniform1f(uniform(name), static_cast<float>(v));
@@ -113,6 +115,12 @@ class Program {
   void set(std::string_view name, const glm::mat4& m) const {
     glUniformMatrix4fv(uniform(name), 1, GL_FALSE, &m[0][0]);
   }
+  // For uniforms offered to every program of a kind (a pass's size, texel and background):
+  // sets `name` when the program uses it, never an error when it does not.
+  template <typename T>
+  void setIfUsed(std::string_view name, const T& v) const {
+    if (location(name) >= 0) set(name, v);
+  }
   // A float array uniform `name[...]`, padded with `pad` up to `size` elements.
   void setArray(std::string_view name, const std::vector<double>& v, int size, float pad = 0) const;
 
@@ -121,9 +129,17 @@ class Program {
     using is_transparent = void;  // find() by string_view, without a std::string per call
     std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
   };
+  GLint location(std::string_view name) const;  // uniform() without the strict check
   Handle<deleteProgram> program_;
+  std::string name_;    // "vertex+fragment[defines]", for messages
+  std::string source_;  // both shaders' expanded text, kept with strict uniforms only
   mutable std::unordered_map<std::string, GLint, NameHash, std::equal_to<>> locations_;
 };
+
+// True in debug builds (no NDEBUG) and where ATELIER_STRICT_UNIFORMS=1 (the GL tests set it):
+// a program asked for a uniform its shaders do not mention throws instead of ignoring it. A
+// uniform that the shaders declare but the compiler dropped (unused in this variant) is fine.
+bool strictUniforms();
 
 // Throws Error(kInternal) naming `where` and the GL error when one is pending;
 // GL_OUT_OF_MEMORY becomes Error(kLimitExceeded).

@@ -380,9 +380,9 @@ class Frame final : public StyleContext {
     program.set("uLightIntensity", job_.light.intensity);
     program.set("uAmbient", job_.light.ambient);
     program.set("uOrthographic", job_.camera.orthographic);
-    program.set("uSize", glm::vec2(width(), height()));
-    program.set("uGrainScale", height() / 1080.0);
-    program.set("uModelScale", inverseRadius());
+    // Offered to every scene program; those with surface textures (procedural.glsl) use them.
+    program.setIfUsed("uGrainScale", height() / 1080.0);
+    program.setIfUsed("uModelScale", inverseRadius());
     units_.reset();
     units_.take();  // the material texture's (GpuScene::draw binds it there)
     if (uniforms) uniforms(program);
@@ -430,9 +430,10 @@ class Frame final : public StyleContext {
       glBindTexture(GL_TEXTURE_2D, texture);
       program.set(name, unit);
     }
-    program.set("uTexel", glm::vec2(1.0f / w, 1.0f / h));
-    program.set("uSize", glm::vec2(w, h));
-    program.set("uGrainScale", height() / 1080.0);
+    // What every full-screen pass is offered; each shader declares the ones it uses.
+    program.setIfUsed("uTexel", glm::vec2(1.0f / w, 1.0f / h));
+    program.setIfUsed("uSize", glm::vec2(w, h));
+    program.setIfUsed("uGrainScale", height() / 1080.0);
     setBackground(program);
     if (uniforms) uniforms(program);
     glBindVertexArray(r_.emptyVao.id());
@@ -527,7 +528,7 @@ double StyleContext::scaledPixels(double atReference, double minimum) const {
 
 void StyleContext::setBackground(const gl::Program& program) const {
   const Background& bg = job_.background;
-  program.set("uBackground", glm::vec4(bg.color, bg.transparent ? 0.0f : 1.0f));
+  program.setIfUsed("uBackground", glm::vec4(bg.color, bg.transparent ? 0.0f : 1.0f));
 }
 
 Renderer::Renderer(GlContext& context) : impl_(std::make_unique<Impl>(context)) {}

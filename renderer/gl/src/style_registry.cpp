@@ -1,6 +1,6 @@
 // The registered styles, one line each in display order: a schema and a render function.
-#include "style.hpp"
 #include "atelier/core/style_schema.hpp"
+#include "style.hpp"
 
 namespace atelier {
 

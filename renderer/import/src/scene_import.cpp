@@ -16,11 +16,11 @@
 #include "allocation_budget.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/scene.hpp"
+#include "atelier/core/scene_ids.hpp"
+#include "atelier/import/scene_import.hpp"
 #include "confined_io.hpp"
 #include "import_reasons.hpp"
 #include "material_libraries.hpp"
-#include "atelier/core/scene_ids.hpp"
-#include "atelier/import/scene_import.hpp"
 #include "texture_decode.hpp"
 #include "texture_paths.hpp"
 

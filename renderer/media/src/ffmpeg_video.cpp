@@ -1,6 +1,7 @@
 // MP4 and GIF through FFmpeg's libraries: built as a module (libatelier_video_ffmpeg.so) that
 // video_loader.cpp loads on the first video, so that a runtime without FFmpeg still runs.
 #include "atelier/media/video.hpp"
+#include "video_module.hpp"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -15,7 +16,9 @@ extern "C" {
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <system_error>
@@ -90,10 +93,11 @@ void encode(AVCodecContext* codec, AVFrame* frame, AVFormatContext* out, AVStrea
 
 // The module's one entry point, found by video_loader.cpp with dlsym (C linkage: an
 // unmangled name); it throws atelier::Error as writeVideo documents.
-extern "C" __attribute__((visibility("default"))) void atelierWriteVideo(
-    const std::vector<atelier::Image>& frames, const std::filesystem::path& path,
-    const atelier::VideoOptions& o) {
-  using namespace atelier;
+namespace atelier {
+namespace {
+
+void writeVideoFile(const std::vector<Image>& frames, const std::filesystem::path& path,
+                    const VideoOptions& o) {
   if (frames.empty()) throw Error(ErrorCode::kInvalidArgument, "a video needs frames");
   const int w = frames[0].width, h = frames[0].height;
   for (const Image& f : frames)
@@ -228,5 +232,39 @@ extern "C" __attribute__((visibility("default"))) void atelierWriteVideo(
     std::error_code ec;
     std::filesystem::remove(temp, ec);
     throw;
+  }
+}
+
+void copyText(const std::string& text, char* out, std::size_t size) {
+  const std::size_t n = std::min(text.size(), size - 1);
+  std::memcpy(out, text.data(), n);
+  out[n] = '\0';
+}
+
+}  // namespace
+}  // namespace atelier
+
+// The module's one entry point (video_module.hpp): every failure, FFmpeg's or std::bad_alloc,
+// becomes a status; nothing is thrown across the C boundary.
+extern "C" __attribute__((visibility("default"))) void atelierWriteVideo(
+    const std::vector<atelier::Image>& frames, const std::filesystem::path& path,
+    const atelier::VideoOptions& options, atelier::VideoWriteStatus& status) noexcept {
+  using namespace atelier;
+  status = VideoWriteStatus{};
+  try {
+    writeVideoFile(frames, path, options);
+  } catch (const Error& e) {
+    status.code = static_cast<int>(e.code());
+    copyText(e.what(), status.message, sizeof status.message);
+    copyText(e.field(), status.field, sizeof status.field);
+  } catch (const std::bad_alloc&) {
+    status.code = static_cast<int>(ErrorCode::kInternal);
+    copyText("out of memory while writing the video", status.message, sizeof status.message);
+  } catch (const std::exception& e) {
+    status.code = static_cast<int>(ErrorCode::kInternal);
+    copyText(std::string("writing the video: ") + e.what(), status.message, sizeof status.message);
+  } catch (...) {
+    status.code = static_cast<int>(ErrorCode::kInternal);
+    copyText("writing the video failed", status.message, sizeof status.message);
   }
 }

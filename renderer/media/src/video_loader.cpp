@@ -10,13 +10,13 @@
 
 #include "atelier/core/error.hpp"
 #include "atelier/media/video.hpp"
+#include "video_module.hpp"
 
 namespace atelier {
 
 namespace {
 
-using WriteVideo = void (*)(const std::vector<Image>&, const std::filesystem::path&,
-                            const VideoOptions&);
+using WriteVideo = WriteVideoEntry;
 
 // ATELIER_VIDEO_PLUGIN, else beside the executable (the build tree), else ../lib/atelier/
 // (an installation: /usr/local/bin/atelier-bin, /usr/local/lib/atelier/).
@@ -38,7 +38,7 @@ WriteVideo loadWriter(std::string& why) {
       if (why.empty() || std::filesystem::exists(p)) why = error;
       continue;
     }
-    if (auto* f = reinterpret_cast<WriteVideo>(dlsym(module, "atelierWriteVideo"))) return f;
+    if (auto* f = reinterpret_cast<WriteVideo>(dlsym(module, kWriteVideoSymbol))) return f;
     why = dlerror();
   }
   return nullptr;
@@ -69,7 +69,10 @@ void writeVideo(const std::vector<Image>& frames, const std::filesystem::path& p
                 "MP4 and GIF need FFmpeg's libraries, which this installation lacks (" + why +
                     "); animated WebP (.webp) and numbered PNG frames work without them",
                 "output");
-  writer(frames, path, options);
+  VideoWriteStatus status;
+  writer(frames, path, options, status);
+  if (status.code != 0)
+    throw Error(static_cast<ErrorCode>(status.code), status.message, status.field);
 }
 
 }  // namespace atelier

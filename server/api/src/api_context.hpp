@@ -4,8 +4,8 @@
 #include <chrono>
 #include <string>
 
-#include "atelier/http/router.hpp"
 #include "atelier/api/server_options.hpp"
+#include "atelier/http/router.hpp"
 
 namespace atelier::engine {
 class RenderService;

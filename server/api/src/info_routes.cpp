@@ -1,13 +1,13 @@
 // Health, the style schema, the OpenAPI document, metrics and the web client: cheap, never
 // blocking, so they run on the I/O threads and answer while every handler thread is busy.
 #include "api_context.hpp"
-#include "atelier/core/styles.hpp"
-#include "atelier/importers/importer_pool.hpp"
-#include "json_response.hpp"
 #include "atelier/api/metrics.hpp"
 #include "atelier/core/resident_memory.hpp"
-#include "model_store.hpp"
+#include "atelier/core/styles.hpp"
+#include "atelier/importers/importer_pool.hpp"
 #include "atelier/service/render_service.hpp"
+#include "json_response.hpp"
+#include "model_store.hpp"
 #include "web_files.hpp"
 
 namespace atelier::server {

@@ -10,6 +10,7 @@
 #include "atelier/core/job_json.hpp"
 #include "atelier/core/sheet.hpp"
 #include "atelier/core/styles.hpp"
+#include "atelier/core/turntable.hpp"
 #include "atelier/http/http_error.hpp"
 
 namespace atelier::server {
@@ -256,7 +257,7 @@ TurntableRequest parseTurntableRequest(const http::Request& req) {
   if (turn.contains("frames")) {
     if (!turn["frames"].is_number_integer()) invalid("frames", "must be an integer");
     const long long f = turn["frames"].get<long long>();
-    if (f < 2 || f > 360) invalid("frames", "must be in [2, 360]");
+    checkTurntableFrames(f);
     out.frames = static_cast<int>(f);
   }
   if (turn.contains("fps")) {

@@ -6,10 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "atelier/media/image_format.hpp"
+#include "atelier/api/server_options.hpp"
 #include "atelier/core/render_job.hpp"
 #include "atelier/http/message.hpp"
-#include "atelier/api/server_options.hpp"
+#include "atelier/media/image_format.hpp"
 
 namespace atelier::server {
 

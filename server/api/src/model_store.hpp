@@ -40,7 +40,8 @@ class ModelStore {
   // Throws Error(kInvalidArgument) when `modelsDir` is not a directory. Imports run in
   // `importer`'s sandboxed processes when given, else in this process.
   ModelStore(std::filesystem::path modelsDir, std::filesystem::path uploadsDir,
-             std::size_t cacheBytes, ImportOptions options, engine::ImporterPool* importer = nullptr);
+             std::size_t cacheBytes, ImportOptions options,
+             engine::ImporterPool* importer = nullptr);
 
   // Every model file under the roots (formats Assimp reads), sorted by id.
   std::vector<ModelRef> list() const;

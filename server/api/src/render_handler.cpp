@@ -9,13 +9,13 @@
 #include <optional>
 #include <string_view>
 
-#include "deadline_timer.hpp"
+#include "atelier/api/metrics.hpp"
 #include "atelier/http/error_response.hpp"
+#include "atelier/service/render_service.hpp"
+#include "deadline_timer.hpp"
 #include "job_request.hpp"
 #include "json_response.hpp"
-#include "atelier/api/metrics.hpp"
 #include "model_store.hpp"
-#include "atelier/service/render_service.hpp"
 #include "sha256.hpp"
 
 namespace atelier::server {
@@ -104,8 +104,8 @@ struct Race {
 }  // namespace
 
 RenderHandler::RenderHandler(const ServerOptions& options, ModelStore& models,
-                             engine::RenderService& renderer, Metrics& metrics, DeadlineTimer& timer,
-                             Offload offload)
+                             engine::RenderService& renderer, Metrics& metrics,
+                             DeadlineTimer& timer, Offload offload)
     : options_(options),
       models_(models),
       renderer_(renderer),

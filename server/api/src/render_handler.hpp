@@ -6,10 +6,10 @@
 #include <memory>
 #include <string>
 
+#include "atelier/api/server_options.hpp"
 #include "atelier/http/router.hpp"
 #include "lru_cache.hpp"
 #include "render_streams.hpp"
-#include "atelier/api/server_options.hpp"
 
 namespace atelier::engine {
 class RenderService;

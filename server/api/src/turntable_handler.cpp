@@ -3,14 +3,15 @@
 #include <mutex>
 #include <vector>
 
-#include "atelier/media/animated_webp.hpp"
 #include "atelier/core/clock.hpp"
-#include "deadline_timer.hpp"
+#include "atelier/core/turntable.hpp"
 #include "atelier/http/error_response.hpp"
+#include "atelier/media/animated_webp.hpp"
+#include "atelier/service/render_service.hpp"
+#include "deadline_timer.hpp"
 #include "job_request.hpp"
 #include "json_response.hpp"
 #include "model_store.hpp"
-#include "atelier/service/render_service.hpp"
 #include "sha256.hpp"
 
 namespace atelier::server {
@@ -61,7 +62,8 @@ http::Response animation(std::shared_ptr<const std::string> bytes, const std::st
 }  // namespace
 
 TurntableHandler::TurntableHandler(const ServerOptions& options, ModelStore& models,
-                                   engine::RenderService& renderer, DeadlineTimer& timer, Offload offload)
+                                   engine::RenderService& renderer, DeadlineTimer& timer,
+                                   Offload offload)
     : options_(options),
       models_(models),
       renderer_(renderer),
@@ -165,52 +167,53 @@ void TurntableHandler::submitFrame(const std::shared_ptr<TurntableGather>& gathe
     task = gather->frame;
   }
   // Frame N would be frame 0 again: the loop is seamless.
-  task.job.camera.azimuth = gather->azimuth + 360.0 * i / t.frames;
-  const bool queued = renderer_.submit(std::move(task), [this, gather, i, t](engine::RenderOutcome out) {
-    std::unique_lock lock(gather->mutex);
-    if (gather->answered) return;
-    if (out.error || out.timedOut || out.abandoned || out.shuttingDown || out.tooLate) {
-      gather->claim();
-      lock.unlock();
-      if (out.error) return gather->respond(errorResponseFor(*out.error));
-      // The same answers as a still's (RenderHandler::submit).
-      if (out.shuttingDown)
-        return gather->respond(
-            http::errorResponse(503, "shutting_down", "the server is shutting down"));
-      if (out.abandoned)
-        return gather->respond(
-            http::errorResponse(499, "client_closed", "the client closed the connection"));
-      if (out.tooLate) {
-        http::Response r = http::errorResponse(
-            503, "overloaded",
-            "a frame would take longer than is left of the deadline; retry shortly");
-        r.set("Retry-After", "1");
-        return gather->respond(std::move(r));
-      }
-      return gather->respond(
-          http::errorResponse(504, "timeout", "a frame waited past the deadline"));
-    }
-    gather->frames[static_cast<std::size_t>(i)] = std::move(out.image);
-    if (--gather->left > 0) {
-      lock.unlock();
-      return feed(gather, t);  // this frame's place in the queue goes to the next frame
-    }
-    gather->claim();
-    lock.unlock();
-    try {
-      AnimationOptions a;
-      a.fps = t.fps;
-      a.quality = t.quality;
-      const std::vector<std::uint8_t> webp = encodeAnimatedWebp(gather->frames, a);
-      auto cached = std::make_shared<Cached>(
-          Cached{std::make_shared<const std::string>(webp.begin(), webp.end()), gather->etag});
-      cache_.put(gather->key, cached, cached->bytes->size());
-      gather->frames.clear();
-      gather->respond(animation(cached->bytes, gather->etag));
-    } catch (const Error& e) {
-      gather->respond(errorResponseFor(e));
-    }
-  });
+  task.job.camera.azimuth = turntableAzimuth(gather->azimuth, i, t.frames);
+  const bool queued =
+      renderer_.submit(std::move(task), [this, gather, i, t](engine::RenderOutcome out) {
+        std::unique_lock lock(gather->mutex);
+        if (gather->answered) return;
+        if (out.error || out.timedOut || out.abandoned || out.shuttingDown || out.tooLate) {
+          gather->claim();
+          lock.unlock();
+          if (out.error) return gather->respond(errorResponseFor(*out.error));
+          // The same answers as a still's (RenderHandler::submit).
+          if (out.shuttingDown)
+            return gather->respond(
+                http::errorResponse(503, "shutting_down", "the server is shutting down"));
+          if (out.abandoned)
+            return gather->respond(
+                http::errorResponse(499, "client_closed", "the client closed the connection"));
+          if (out.tooLate) {
+            http::Response r = http::errorResponse(
+                503, "overloaded",
+                "a frame would take longer than is left of the deadline; retry shortly");
+            r.set("Retry-After", "1");
+            return gather->respond(std::move(r));
+          }
+          return gather->respond(
+              http::errorResponse(504, "timeout", "a frame waited past the deadline"));
+        }
+        gather->frames[static_cast<std::size_t>(i)] = std::move(out.image);
+        if (--gather->left > 0) {
+          lock.unlock();
+          return feed(gather, t);  // this frame's place in the queue goes to the next frame
+        }
+        gather->claim();
+        lock.unlock();
+        try {
+          AnimationOptions a;
+          a.fps = t.fps;
+          a.quality = t.quality;
+          const std::vector<std::uint8_t> webp = encodeAnimatedWebp(gather->frames, a);
+          auto cached = std::make_shared<Cached>(
+              Cached{std::make_shared<const std::string>(webp.begin(), webp.end()), gather->etag});
+          cache_.put(gather->key, cached, cached->bytes->size());
+          gather->frames.clear();
+          gather->respond(animation(cached->bytes, gather->etag));
+        } catch (const Error& e) {
+          gather->respond(errorResponseFor(e));
+        }
+      });
   if (queued) return;
   // Another client took the place meanwhile: this frame again shortly (the deadline's 504
   // ends the turntable if the queue never has room).

@@ -7,10 +7,10 @@
 #include <memory>
 #include <string>
 
+#include "atelier/api/server_options.hpp"
 #include "atelier/http/router.hpp"
 #include "lru_cache.hpp"
 #include "render_handler.hpp"
-#include "atelier/api/server_options.hpp"
 
 namespace atelier::engine {
 class RenderService;
@@ -28,8 +28,8 @@ class TurntableHandler {
   static constexpr int kInFlight = 2;
 
   // `offload` takes the wait for a model's import (RenderHandler's); empty: in place.
-  TurntableHandler(const ServerOptions& options, ModelStore& models, engine::RenderService& renderer,
-                   DeadlineTimer& timer, Offload offload = {});
+  TurntableHandler(const ServerOptions& options, ModelStore& models,
+                   engine::RenderService& renderer, DeadlineTimer& timer, Offload offload = {});
 
   // Answers one request; throws Error / HttpError for a bad one (the caller maps them) and
   // answers 429 (queue or turntables full), 503 and 504 itself. Never blocks (a cached

@@ -5,8 +5,8 @@
 
 #include "atelier/http/error_response.hpp"
 #include "atelier/http/http_error.hpp"
-#include "target.hpp"
 #include "atelier/http/utf8.hpp"
+#include "target.hpp"
 
 namespace atelier::http {
 

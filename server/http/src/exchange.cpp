@@ -3,8 +3,8 @@
 #include <future>
 #include <sstream>
 
-#include "beast_request.hpp"
 #include "atelier/http/error_response.hpp"
+#include "beast_request.hpp"
 
 namespace atelier::http {
 

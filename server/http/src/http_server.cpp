@@ -20,8 +20,8 @@
 #include <unordered_map>
 
 #include "atelier/core/error.hpp"
-#include "beast_request.hpp"
 #include "atelier/http/error_response.hpp"
+#include "beast_request.hpp"
 
 namespace atelier::http {
 

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "atelier/gl/gl_context.hpp"
 #include "atelier/core/image.hpp"
 #include "atelier/core/render_job.hpp"
 #include "atelier/core/scene.hpp"
+#include "atelier/gl/gl_context.hpp"
 
 namespace atelier {
 

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "atelier/core/image.hpp"
-#include "atelier/media/png.hpp"
 #include "atelier/core/render_job.hpp"
+#include "atelier/media/png.hpp"
 
 namespace atelier {
 

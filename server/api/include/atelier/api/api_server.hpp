@@ -7,9 +7,9 @@
 #include <memory>
 #include <string>
 
+#include "atelier/api/server_options.hpp"
 #include "atelier/http/application.hpp"
 #include "atelier/service/render_service.hpp"
-#include "atelier/api/server_options.hpp"
 
 namespace atelier::engine {
 class ImporterPool;
