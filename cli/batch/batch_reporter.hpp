@@ -1,0 +1,45 @@
+#pragma once
+// A batch's progress and events: counters under one mutex, a progress line on stderr printed by
+// its own thread (a bar on a terminal, a line every --progress-seconds otherwise), and with
+// --json one event per job on stdout.
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "batch_plan.hpp"
+#include "batch_runner.hpp"
+
+namespace atelier::batch {
+
+class Reporter {
+ public:
+  Reporter(const RunOptions& o, std::size_t total);
+  ~Reporter() { finish(); }
+  Reporter(const Reporter&) = delete;
+  Reporter& operator=(const Reporter&) = delete;
+
+  // One job's end: `status` is "done", "skipped" or "failed" (with `error`). Thread-safe.
+  void event(const BatchJob& b, const char* status, double ms, const std::string& error = {});
+  // Stops the progress thread and prints the last line; returns the counts (once; later calls
+  // return them again).
+  Summary finish();
+  void interrupted();
+
+ private:
+  void clearLine();
+  void printLoop();
+  void print(bool last);
+
+  const RunOptions& o_;
+  std::chrono::steady_clock::time_point start_;
+  bool tty_ = false;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool finished_ = false;
+  Summary s_;
+  std::thread printer_;
+};
+
+}  // namespace atelier::batch
