@@ -1,6 +1,7 @@
 # Thin wrapper over CMake/CTest: the README's commands.
 BUILD ?= build
 ASAN_BUILD ?= build-asan
+TSAN_BUILD ?= build-tsan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS := query_job json_job style_params multipart request scene_blob texture_decode texture_paths scene_import upload_zip
@@ -11,7 +12,7 @@ ifeq ($(CI),true)
 WERROR := -DCMAKE_COMPILE_WARNING_AS_ERROR=ON
 endif
 
-.PHONY: all deps configure build browser-deps test check-clean test-fleet test-image test-sanitize demo serve bench clean format fuzz soak
+.PHONY: all deps configure build browser-deps test check-clean lint lint-changed test-fleet test-image test-sanitize test-tsan demo serve bench clean format fuzz soak
 
 all: build
 
@@ -28,13 +29,24 @@ build: configure
 browser-deps:
 	@cd tests/browser && { [ -d node_modules/playwright-core ] && [ node_modules/.package-lock.json -nt package-lock.json ] || npm ci --no-audit --no-fund; }
 
-# The whole suite: unit, server, GL, CLI, HTTP, browser, corpus and fuzz-replay tests, then the
-# non-GL tests and the fuzz corpora under ASan+UBSan, then a check that the tree is untouched.
+# The whole suite: the static checks on what changed (lint-changed), unit, engine, server, GL,
+# CLI, HTTP, browser, corpus and fuzz-replay tests, then the non-GL tests and the fuzz corpora
+# under ASan+UBSan, the threaded ones under TSan, then a check that the tree is untouched.
 test: build browser-deps
 	@git status --porcelain > $(BUILD)/git-status.before 2> /dev/null || true
+	@$(MAKE) --no-print-directory lint-changed
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 	@$(MAKE) --no-print-directory test-sanitize
+	@$(MAKE) --no-print-directory test-tsan
 	@$(MAKE) --no-print-directory check-clean
+
+# clang-format over the tree, the include graph's layers and cycles, clang-tidy (.clang-tidy)
+# over every source (lint) or over what changed since the merge base with main (lint-changed,
+# part of make test). CI runs both.
+lint: configure
+	@scripts/lint.sh $(BUILD)
+lint-changed: configure
+	@scripts/lint.sh $(BUILD) --changed
 
 # Tests never write into the source tree: `git status` is what it was before `make test`.
 check-clean:
@@ -64,7 +76,22 @@ test-sanitize: deps
 	    $(ASAN_BUILD)/tests/fuzz/fuzz_$$t tests/fuzz/corpus/$$t tests/fuzz/crashes/$$t || exit 1; \
 	done
 
-# libFuzzer (clang, ASan + UBSan) on each target for FUZZ_SECONDS (default 60). A crash is
+# ThreadSanitizer over the code with threads of its own: the unit and engine tests, the server
+# tests, and the HTTP tests of concurrency against a TSan atelier (its six pools: I/O, handler,
+# import waits, render workers, encoders, importers). Suppressions: tests/tsan.supp says why.
+TSAN_HTTP_TESTS ?= Fleet.*:Deadlines.*:ImportIsolation.*:SlowReaders.*:Uploads.*:HttpServer.*
+TSAN_ENV = TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$(CURDIR)/tests/tsan.supp"
+test-tsan: deps
+	@# -O1 -g1: line tables for the reports at a fraction of RelWithDebInfo's compile time.
+	@cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=None -DCMAKE_C_FLAGS="-O1 -g1" -DCMAKE_CXX_FLAGS="-O1 -g1" -DATELIER_TSAN=ON $(WERROR) > $(TSAN_BUILD).configure.log || (cat $(TSAN_BUILD).configure.log; exit 1)
+	@cmake --build $(TSAN_BUILD) -j$(JOBS) --target atelier_unit_tests atelier_server_tests atelier atelier_http_tests
+	$(TSAN_ENV) $(TSAN_BUILD)/tests/atelier_unit_tests --gtest_brief=1
+	$(TSAN_ENV) $(TSAN_BUILD)/tests/atelier_server_tests --gtest_brief=1
+	$(TSAN_ENV) ATELIER_TEST_BINARY=$(CURDIR)/$(TSAN_BUILD)/cli/atelier $(TSAN_BUILD)/tests/atelier_http_tests --gtest_brief=1 --gtest_filter='$(TSAN_HTTP_TESTS)'
+
+# libFuzzer (clang, ASan + UBSan) on each target for FUZZ_SECONDS (default 60). Its finds go to
+# build-fuzz/corpus/<target>; merged into tests/fuzz/corpus, `scripts/minimise-corpora.sh`
+# keeps what covers the same (docs/RELIABILITY.md has the sizes). A crash is
 # saved under tests/fuzz/crashes/<target>/: commit it, and make test replays it. scene_import
 # runs Debian's Assimp, which crashes every minute or two: it goes on past crashes (-fork) and
 # keeps them in build-fuzz/artifacts/scene_import/ to be triaged into
@@ -128,7 +155,7 @@ format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD) $(BUILD).configure.log $(ASAN_BUILD).configure.log
+	rm -rf $(BUILD) $(ASAN_BUILD) $(TSAN_BUILD) $(BUILD).configure.log $(ASAN_BUILD).configure.log $(TSAN_BUILD).configure.log
 
 # The product's main job: the server on the bundled samples at http://127.0.0.1:8080/.
 serve: build

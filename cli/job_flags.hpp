@@ -27,12 +27,12 @@ struct JobFlags {
 enum class JobFlagScope { kOneJob, kEveryJob };
 
 // Registers the job's flags on `cmd`; `fit` is the default --fit ("box" for stills). The
-// defaults shown are those already in `flags` (set flags.size first for another default).
-void addJobFlags(CLI::App* cmd, JobFlags& flags, const std::string& fit,
+// defaults shown are those already in `o` (set o.size first for another default).
+void addJobFlags(CLI::App* cmd, JobFlags& o, const std::string& fit,
                  JobFlagScope scope = JobFlagScope::kOneJob);
 
 // The job the flags describe, validated (camera, light, size, parameters read). The style is
 // not resolved here (a sheet resolves each of its own). Throws Error(kInvalidArgument).
-RenderJob jobFromFlags(const JobFlags& flags);
+RenderJob jobFromFlags(const JobFlags& o);
 
 }  // namespace atelier::cli

@@ -22,7 +22,7 @@ void limitMallocArenas() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int runCommand(int argc, char** argv) {
   using namespace atelier::cli;
   limitMallocArenas();
   // The server's sandboxed importer (engine/importers/): not a user command.
@@ -80,4 +80,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "atelier: internal error: %s\n", e.what());
     return kExitInternal;
   }
+}
+
+// Nothing escapes main: a failure before or outside a command (building the flags) is an
+// internal error line and exit status 1, like one inside it.
+int main(int argc, char** argv) {
+  try {
+    return runCommand(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "atelier: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "atelier: internal error\n");
+  }
+  return atelier::cli::kExitInternal;
 }

@@ -97,7 +97,7 @@ void writeStdout(const std::vector<std::uint8_t>& bytes) {
 RenderJob buildJob(const RenderOptions& o) {
   if (o.pngLevel < 0 || o.pngLevel > 9)
     throw Error(ErrorCode::kInvalidArgument, "png-level must be in [0, 9]");
-  const RenderJob job = jobFromFlags(o.flags);
+  RenderJob job = jobFromFlags(o.flags);
   if (o.sheet) {
     for (const std::string& name : sheetStyleNames(o)) resolveStyle(name, {});
   } else {

@@ -105,7 +105,7 @@ for t in "${targets[@]}"; do
   echo "fuzz_$t: merging $files_before files ($bytes_before bytes; $named named seeds pinned," \
     "$(find "$candidates" -type f | wc -l) candidates)"
   # detect_leaks=0 as in `make fuzz`: a leak report would end a merge pass like a crash.
-  if ! ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0} "$bin" "${merge_flags[@]}" -timeout=10 -rss_limit_mb=4096 \
+  if ! ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0} "$bin" "${merge_flags[@]}" -timeout=10 -rss_limit_mb=4096 -artifact_prefix="$work/" \
       -merge_control_file="$work/control" "$merged" "$candidates" > "$work/merge.log" 2>&1; then
     tail -40 "$work/merge.log"
     echo "minimise-corpora: the merge of $t failed; corpus left as it was (log: $work/merge.log)" >&2

@@ -111,7 +111,8 @@ std::string expandTemplate(const std::string& pattern,
     const auto found = values.find(name);
     if (found == values.end()) {
       std::string known;
-      for (const auto& [k, v] : values) known += (known.empty() ? "" : ", ") + ("{" + k + "}");
+      for (const auto& [k, v] : values)
+        known.append(known.empty() ? "" : ", ").append("{" + k + "}");
       invalid("unknown placeholder '{" + name + "}' in the output template (" + known + ")",
               "output");
     }
@@ -131,7 +132,7 @@ std::vector<BatchJob> planCartesian(const CartesianSpec& spec) {
       spec.styles.empty() ? std::vector<std::string>{spec.base.style} : spec.styles;
   for (const std::string& s : styles) resolveStyle(s, spec.base.params);  // unknown: fail now
   std::vector<std::string> views = spec.views;
-  if (views.empty()) views.push_back("");
+  if (views.empty()) views.emplace_back();
   for (const std::string& v : views)
     if (!v.empty()) namedView(v, "views");
   std::vector<BatchJob> jobs;

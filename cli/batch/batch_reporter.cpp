@@ -58,7 +58,7 @@ void Reporter::interrupted() {
   s_.interrupted = true;
 }
 
-void Reporter::clearLine() {
+void Reporter::clearLine() const {
   if (tty_ && !o_.quiet) std::fputs("\r\033[K", stderr);
 }
 

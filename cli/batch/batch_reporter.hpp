@@ -28,7 +28,7 @@ class Reporter {
   void interrupted();
 
  private:
-  void clearLine();
+  void clearLine() const;
   void printLoop();
   void print(bool last);
 

@@ -15,7 +15,7 @@ add_dependencies(atelier_media atelier_video_ffmpeg)
 add_library(atelier_video_ffmpeg MODULE src/ffmpeg_video.cpp ${PROJECT_SOURCE_DIR}/renderer/core/src/error.cpp)
 target_include_directories(atelier_video_ffmpeg PRIVATE include src ${PROJECT_SOURCE_DIR}/renderer/core/include)
 target_link_libraries(atelier_video_ffmpeg PRIVATE PkgConfig::FFMPEG)
-if(NOT ATELIER_SANITIZE)  # the sanitizers' runtimes are the executable's
+if(NOT ATELIER_SANITIZE AND NOT ATELIER_TSAN)  # the sanitizers' runtimes are the executable's
   target_link_options(atelier_video_ffmpeg PRIVATE -Wl,--no-undefined)
 endif()
 set_target_properties(atelier_video_ffmpeg PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/cli

@@ -23,7 +23,8 @@ class CliFixture : public ::testing::Test {
     std::filesystem::create_directories(dir);
   }
   // Runs `atelier ARGS...` (with extra environment variables "NAME=value").
-  ProcessResult atelier(std::vector<std::string> args, const std::vector<std::string>& env = {}) {
+  ProcessResult atelier(std::vector<std::string> args,
+                        const std::vector<std::string>& env = {}) const {
     args.insert(args.begin(), atelierBinary().string());
     return runProcess(args, timeoutSeconds, env);
   }

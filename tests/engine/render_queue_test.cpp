@@ -51,7 +51,8 @@ TEST(RenderQueue, IsBoundedButTakesBackARenderThatSteppedAside) {
   EXPECT_TRUE(q.push(render("a", "1"), false));
   QueuedRender refused = render("a", "2");
   EXPECT_FALSE(q.push(std::move(refused), true));
-  EXPECT_EQ(refused.task.job.model, "2");  // refused: left to the caller, not moved from
+  // Refused: left to the caller, not moved from (push takes an rvalue reference).
+  EXPECT_EQ(refused.task.job.model, "2");  // NOLINT(bugprone-use-after-move)
   std::optional<QueuedRender> heavy = q.takeNext();
   ASSERT_TRUE(heavy);
   ASSERT_TRUE(q.push(render("a", "2"), false));  // the queue is full again

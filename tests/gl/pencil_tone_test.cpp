@@ -127,7 +127,7 @@ Peaks peaks(const std::array<double, 18>& raw) {
     h[i] = 0.25 * raw[(i + 17) % 18] + 0.5 * raw[i] + 0.25 * raw[(i + 1) % 18];
   std::vector<std::pair<double, int>> maxima;
   for (int i = 0; i < 18; ++i)
-    if (h[i] >= h[(i + 17) % 18] && h[i] > h[(i + 1) % 18]) maxima.push_back({h[i], i});
+    if (h[i] >= h[(i + 17) % 18] && h[i] > h[(i + 1) % 18]) maxima.emplace_back(h[i], i);
   std::sort(maxima.rbegin(), maxima.rend());
   Peaks p;
   if (!maxima.empty()) p = {maxima[0].second * 10.0 + 5, 0, maxima[0].first, 0};

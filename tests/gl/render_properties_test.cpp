@@ -169,7 +169,7 @@ TEST(Limits, LargestSideRendersAndBadJobsAreRejected) {
   j.height = 8;
   EXPECT_EQ(renderSample("knot.obj", j).image.width, kMaxImageSide);
 
-  const auto expectError = [](RenderJob bad, ErrorCode code) {
+  const auto expectError = [](const RenderJob& bad, ErrorCode code) {
     try {
       renderSample("knot.obj", bad);
       ADD_FAILURE() << "accepted";

@@ -98,7 +98,7 @@ TEST(Watercolor, KeepsTheModelsHueAndLeavesTheHighlightsAsPaper) {
   // Highlights: the lightest 1% of the phong lighting is bare paper in the watercolor (the
   // background's colour, within the paper's grain).
   std::vector<std::pair<double, const Px*>> byLight;
-  for (const Px& p : px) byLight.push_back({lum(phong.pixel(p.x, p.y)), &p});
+  for (const Px& p : px) byLight.emplace_back(lum(phong.pixel(p.x, p.y)), &p);
   std::sort(byLight.rbegin(), byLight.rend());
   const std::uint8_t* bg = paint.pixel(4, 4);
   std::size_t paper = 0;

@@ -260,7 +260,7 @@ void expectValidExposition(const std::string& text, std::size_t maxSeries) {
     ASSERT_NE(eol, std::string::npos) << "the exposition does not end with a newline";
     const std::string line = text.substr(pos, eol - pos);
     pos = eol + 1;
-    if (line.rfind("#", 0) == 0) {
+    if (line.rfind('#', 0) == 0) {
       EXPECT_TRUE(std::regex_match(line, comment)) << line;
       continue;
     }

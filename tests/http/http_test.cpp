@@ -233,8 +233,8 @@ TEST_F(Http, ErrorsAreJsonWithTheRightStatus) {
   errorOf(c.Get("/api/v1/nothing-here"), 404, "not_found");
   e = errorOf(c.Get("/api/v1/render?model=knot.obj&width=5000&height=10"), 413, "limit_exceeded");
   EXPECT_NE(e["message"].get<std::string>().find("--max-side"), std::string::npos);
-  errorOf(c.Post("/api/v1/render", std::string(300 * 1024, ' '), "application/json"), 413,
-          "too_large");
+  errorOf(c.Post("/api/v1/render", std::string(std::size_t{300} * 1024, ' '), "application/json"),
+          413, "too_large");
   errorOf(c.Get("/api/v1/render?model=corrupt.glb"), 422, "invalid_model");
   errorOf(c.Post("/api/v1/models?filename=x.obj", "v 0 0 0", "text/plain"), 403,
           "uploads_disabled");

@@ -80,7 +80,7 @@ class UploadPaths : public ::testing::TestWithParam<bool> {
     std::vector<std::string> args = {"--models",   (base_ / "models").string(),
                                      "-q",         "--allow-upload",
                                      "--data-dir", (base_ / "data").string()};
-    if (GetParam()) args.push_back("--in-process-imports");  // no Landlock: the IO system alone
+    if (GetParam()) args.emplace_back("--in-process-imports");  // no Landlock: the IO system alone
     server_ = std::make_unique<ServerProcess>(args);
     before_ = snapshot(base_, base_ / "data");
   }

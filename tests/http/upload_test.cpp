@@ -26,7 +26,8 @@ std::string read(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
-httplib::MultipartFormDataItems filesOf(const fs::path& dir, std::vector<std::string> names) {
+httplib::MultipartFormDataItems filesOf(const fs::path& dir,
+                                        const std::vector<std::string>& names) {
   httplib::MultipartFormDataItems items;
   for (const std::string& n : names)
     items.push_back({"file", read(dir / n), n, "application/octet-stream"});

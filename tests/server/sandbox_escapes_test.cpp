@@ -167,8 +167,8 @@ TEST(SandboxEscapes, CodeInsideTheSandboxReachesNoOtherProcessAndWritesNoFile) {
   int report[2];
   ASSERT_EQ(pipe(report), 0);
   engine::SandboxLimits limits;
-#if defined(__SANITIZE_ADDRESS__)
-  limits.addressSpaceBytes = 0;  // ASan's shadow memory needs terabytes of address space
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  limits.addressSpaceBytes = 0;  // the sanitizers' shadow memory needs terabytes of address space
 #endif
   const pid_t hostile = fork();
   ASSERT_GE(hostile, 0);

@@ -95,7 +95,7 @@ TEST(Multipart, SplitsPartsAndRefusesMalformedBodies) {
 
 TEST(Router, MatchesTemplatesAndListsAllowedMethods) {
   http::Router r;
-  const auto none = [](http::Request&, http::Responder) {};
+  const auto none = [](http::Request&, const http::Responder&) {};
   r.add("GET", "/api/v1/models", none, {});
   r.add("GET", "/api/v1/models/{id...}", none, {});
   r.add("POST", "/api/v1/models", none, {});
@@ -411,8 +411,8 @@ TEST(Sandbox, ConfinesReadsToTheRootAndRefusesNetworkAndExec) {
   std::ofstream(root / "inside.txt") << "ok";
   const engine::SandboxReport probe = engine::probeSandbox();
   engine::SandboxLimits limits;
-#if defined(__SANITIZE_ADDRESS__)
-  limits.addressSpaceBytes = 0;  // ASan's shadow memory needs terabytes of address space
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  limits.addressSpaceBytes = 0;  // the sanitizers' shadow memory needs terabytes of address space
 #endif
   const pid_t child = fork();
   ASSERT_GE(child, 0);

@@ -43,7 +43,7 @@ RawConnection::RawConnection(RawConnection&& other) noexcept : fd_(other.fd_) {
   other.fd_ = -1;
 }
 
-bool RawConnection::send(const std::string& bytes) {
+bool RawConnection::send(const std::string& bytes) const {
   for (std::size_t done = 0; done < bytes.size();) {
     const ssize_t n = ::send(fd_, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL);
     if (n < 0 && errno == EINTR) continue;

@@ -20,7 +20,7 @@ class RawConnection {
   RawConnection& operator=(const RawConnection&) = delete;
 
   // Sends all bytes; false when the peer has closed (EPIPE/ECONNRESET).
-  bool send(const std::string& bytes);
+  bool send(const std::string& bytes) const;
   // Reads what arrives until `until` returns true for the data so far, the peer closes, or
   // `timeout` passes.
   std::string receive(std::chrono::milliseconds timeout,

@@ -26,7 +26,7 @@ ServerProcess::ServerProcess(const std::vector<std::string>& args) {
     std::vector<std::string> argv = {atelierBinary().string(), "serve", "--port", "0"};
     // Warm-up adds up to a second to each test server; the test of it asks for it.
     if (std::find(args.begin(), args.end(), "--warmup") == args.end())
-      argv.push_back("--no-warmup");
+      argv.emplace_back("--no-warmup");
     // SIGTERM's drain delay would add 5 s to every terminate(); the test of it asks for it.
     if (std::find(args.begin(), args.end(), "--drain-delay") == args.end())
       argv.insert(argv.end(), {"--drain-delay", "0"});

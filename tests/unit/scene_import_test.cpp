@@ -16,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path writeModel(const std::string& name, const std::string& text) {
-  const fs::path p = test::processOutputDir("scene-import") / name;
+  fs::path p = test::processOutputDir("scene-import") / name;
   std::ofstream(p, std::ios::binary) << text;
   return p;
 }
@@ -96,7 +96,8 @@ TEST(SceneImport, TexturesAreDecodedOncePerFileAndFitTheirBudget) {
   EXPECT_NE(testing::PrintToString(fitted->warnings).find("(64x32) is used at 16x8"),
             std::string::npos)
       << testing::PrintToString(fitted->warnings);
-  small.maxTexturePixels = 64 * 64;  // under 64x64 left for the second: dropped, with a warning
+  small.maxTexturePixels =
+      std::size_t{64} * 64;  // under 64x64 left for the second: dropped, with a warning
   const auto dropped = loadScene(dir / "m.obj", small);
   EXPECT_EQ(dropped->textures.size(), 1u);
   EXPECT_NE(testing::PrintToString(dropped->warnings).find("--max-texture-pixels"),

@@ -16,7 +16,8 @@ TEST(Turntable, FrameCountsOutsideTheRangeAreRefusedNamingIt) {
       ADD_FAILURE() << frames << " frames accepted";
     } catch (const Error& e) {
       EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
-      EXPECT_EQ(std::string(e.what()), "frames must be in [2, 3600], got " + std::to_string(frames));
+      EXPECT_EQ(std::string(e.what()),
+                "frames must be in [2, 3600], got " + std::to_string(frames));
     }
   }
   EXPECT_NO_THROW(checkTurntableFrames(kMinTurntableFrames));

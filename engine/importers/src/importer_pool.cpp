@@ -79,6 +79,7 @@ void ImporterPool::spawn(Worker& w) {
   char* argv[] = {arg0, arg1, nullptr};
   std::vector<std::string> env = workerEnvironment();
   std::vector<char*> envp;
+  envp.reserve(env.size() + 1);
   for (std::string& e : env) envp.push_back(e.data());
   envp.push_back(nullptr);
   pid_t pid = -1;

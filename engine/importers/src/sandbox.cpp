@@ -139,7 +139,14 @@ SandboxReport probeSandbox() {
 
 SandboxReport enterSandbox(const std::filesystem::path& readRoot, const SandboxLimits& limits) {
   SandboxReport r;
+  // A sanitizer build's runtime reserves terabytes of shadow address space, so RLIMIT_AS
+  // would stop it at its first allocation: the import's heap budget (and RLIMIT_CPU) still
+  // hold there. Release builds always get it.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  if (limits.addressSpaceBytes) r.notes += "RLIMIT_AS: left out in a sanitizer build; ";
+#else
   if (limits.addressSpaceBytes) setLimit(RLIMIT_AS, limits.addressSpaceBytes);
+#endif
   setLimit(RLIMIT_CPU, static_cast<rlim_t>(limits.cpuSeconds));
   setLimit(RLIMIT_NOFILE, static_cast<rlim_t>(limits.openFiles));
   setLimit(RLIMIT_FSIZE, 0);  // no file is written (the result goes to a pipe)

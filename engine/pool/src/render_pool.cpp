@@ -124,12 +124,12 @@ struct RenderPool::Worker {
   GlContextOptions gl;
   std::unique_ptr<GlContext> context;
   std::unique_ptr<Renderer> renderer;
-  FrameReservation memory;  // its share of the frame memory: kept targets, then the frame
-  SceneResidency scenes;    // the scenes it keeps GPU copies of
+  FrameReservation memory;     // its share of the frame memory: kept targets, then the frame
+  SceneResidency scenes;       // the scenes it keeps GPU copies of
   std::size_t rssAtStart = 0;  // this process's RSS when this worker's context was ready
   std::uint64_t releasesSeen = 0;
 
-  void forgetScenes(const std::vector<std::uint64_t>& ids) {
+  void forgetScenes(const std::vector<std::uint64_t>& ids) const {
     for (std::uint64_t id : ids) renderer->forget(id);
   }
 };
@@ -246,9 +246,9 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
     const std::optional<double> expected = costs_.expectMs(
         costStyle(item.task), item.task.scene->stats.triangles, costPixels(item.task));
     const StartDecision decision =
-        abandon ? StartDecision::kShuttingDown
-                : decideStart(item.task, start, std::chrono::steady_clock::time_point::max(),
-                              expected);
+        abandon
+            ? StartDecision::kShuttingDown
+            : decideStart(item.task, start, std::chrono::steady_clock::time_point::max(), expected);
     if (decision != StartDecision::kRender) {
       RenderOutcome outcome = notStarted(decision);
       outcome.queueMs = msBetween(item.queued, start);
@@ -271,9 +271,8 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
 bool RenderPool::nextRender(Worker& w, QueuedRender& render, bool& abandon) {
   std::unique_lock lock(mutex_);
   for (;;) {
-    wake_.wait(lock, [&] {
-      return stopping_ || queue_.size() > 0 || releasesAsked_ != w.releasesSeen;
-    });
+    wake_.wait(lock,
+               [&] { return stopping_ || queue_.size() > 0 || releasesAsked_ != w.releasesSeen; });
     w.releasesSeen = releasesAsked_;
     if (stopping_ || queue_.size() > 0) break;
     // Idle, and another worker waits for frame memory: give back the targets kept for reuse
@@ -432,8 +431,8 @@ Image RenderPool::draw(Worker& w, RenderTask& task, MemoryNeed& need, RenderOutc
   return image;
 }
 
-void RenderPool::encode(QueuedRender& item, std::shared_ptr<RenderOutcome> outcome, Image image,
-                        std::size_t imagesBytes) {
+void RenderPool::encode(QueuedRender& item, const std::shared_ptr<RenderOutcome>& outcome,
+                        Image image, std::size_t imagesBytes) {
   const RenderTask& task = item.task;
   auto shared = std::make_shared<Image>(std::move(image));
   {

@@ -80,7 +80,7 @@ void applyOrbit(const std::string& text, CameraSpec& camera) {
     bad(field, "'" + part + "' needs a unit (" + std::string(*units.begin()) + ", ...)");
   };
   std::string unit;
-  if (parts.size() > 0 && parts[0] != "auto") {
+  if (!parts.empty() && parts[0] != "auto") {
     const double v = value(parts[0], {"deg", "rad"}, unit);
     camera.azimuth = unit == "rad" ? v * 180.0 / M_PI : v;
   }

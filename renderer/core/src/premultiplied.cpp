@@ -6,7 +6,7 @@
 
 namespace atelier {
 
-Image convertPremultiplied(const std::uint8_t* src, int width, int height,
+Image convertPremultiplied(const std::uint8_t* premultiplied, int width, int height,
                            const Background& background) {
   Image out(width, height);
   const size_t stride = static_cast<size_t>(width) * 4;
@@ -20,7 +20,7 @@ Image convertPremultiplied(const std::uint8_t* src, int width, int height,
       under[c][a] = static_cast<std::uint8_t>((bg * (255 - a) + 127) / 255);
   }
   for (int y = 0; y < height; ++y) {
-    const std::uint8_t* in = src + stride * (height - 1 - y);  // GL rows are bottom-up
+    const std::uint8_t* in = premultiplied + stride * (height - 1 - y);  // GL rows are bottom-up
     std::uint8_t* o = out.rgba.data() + stride * y;
     if (background.transparent) {
       for (int x = 0; x < width; ++x, in += 4, o += 4) {

@@ -99,6 +99,7 @@ GreyTexture makePaper(std::uint64_t seed, int size) {
 GreyTexture makeNoise(std::uint64_t seed, int size, int cells, int octaves) {
   Random rng(seed ^ (0x6e6f697365ull + static_cast<std::uint64_t>(cells)));
   std::vector<ValueNoise> layers;
+  layers.reserve(static_cast<std::size_t>(std::max(0, octaves)));
   for (int o = 0; o < octaves; ++o) layers.emplace_back(rng, cells << o);
   GreyTexture t{size, std::vector<std::uint8_t>(static_cast<size_t>(size) * size)};
   for (int y = 0; y < size; ++y)

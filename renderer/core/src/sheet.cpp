@@ -26,7 +26,7 @@ void drawText(Image& img, int x0, int y0, const std::string& text, const std::ui
   };
   const V* v = reinterpret_cast<const V*>(buffer.data());
   for (int q = 0; q < quads; ++q) {
-    const V* quad = v + q * 4;
+    const V* quad = v + static_cast<std::ptrdiff_t>(q) * 4;
     const int qx0 = x0 + static_cast<int>(quad[0].x) * kTextScale,
               qy0 = y0 + static_cast<int>(quad[0].y) * kTextScale;
     const int qx1 = x0 + static_cast<int>(quad[2].x) * kTextScale,
@@ -39,7 +39,8 @@ void drawText(Image& img, int x0, int y0, const std::string& text, const std::ui
 
 }  // namespace
 
-SheetSize sheetSize(int w, int h, int n, int columns) {
+SheetSize sheetSize(int cellWidth, int cellHeight, int count, int columns) {
+  const int w = cellWidth, h = cellHeight, n = count;
   if (n <= 0) throw Error(ErrorCode::kInvalidArgument, "a sheet needs at least one image");
   const int cols = columns > 0 ? std::min(columns, n) : static_cast<int>(std::ceil(std::sqrt(n)));
   const int rows = (n + cols - 1) / cols;
@@ -55,7 +56,7 @@ SheetSize sheetSize(int w, int h, int n, int columns) {
   return {static_cast<int>(width), static_cast<int>(height)};
 }
 
-Image composeSheet(const std::vector<SheetCell>& cells, int columns, const Background& bg) {
+Image composeSheet(const std::vector<SheetCell>& cells, int columns, const Background& background) {
   if (cells.empty()) throw Error(ErrorCode::kInvalidArgument, "a sheet needs at least one image");
   const int w = cells[0].image.width, h = cells[0].image.height;
   for (const SheetCell& c : cells)
@@ -66,22 +67,24 @@ Image composeSheet(const std::vector<SheetCell>& cells, int columns, const Backg
   const int cellH = h + kLabelHeight;
   const SheetSize size = sheetSize(w, h, n, columns);
   Image sheet(size.width, size.height);
-  const std::uint8_t paper[4] = {static_cast<std::uint8_t>(std::lround(bg.color.r * 255)),
-                                 static_cast<std::uint8_t>(std::lround(bg.color.g * 255)),
-                                 static_cast<std::uint8_t>(std::lround(bg.color.b * 255)),
-                                 static_cast<std::uint8_t>(bg.transparent ? 0 : 255)};
+  const std::uint8_t paper[4] = {static_cast<std::uint8_t>(std::lround(background.color.r * 255)),
+                                 static_cast<std::uint8_t>(std::lround(background.color.g * 255)),
+                                 static_cast<std::uint8_t>(std::lround(background.color.b * 255)),
+                                 static_cast<std::uint8_t>(background.transparent ? 0 : 255)};
   for (size_t i = 0; i < sheet.rgba.size(); i += 4) std::copy(paper, paper + 4, &sheet.rgba[i]);
   // Labels contrast with the background: dark on light, light on dark, dark on transparent.
-  const double luma = 0.2126 * bg.color.r + 0.7152 * bg.color.g + 0.0722 * bg.color.b;
-  const std::uint8_t ink[4] = {static_cast<std::uint8_t>(luma > 0.5 || bg.transparent ? 30 : 235),
-                               static_cast<std::uint8_t>(luma > 0.5 || bg.transparent ? 30 : 235),
-                               static_cast<std::uint8_t>(luma > 0.5 || bg.transparent ? 30 : 235),
-                               255};
+  const double luma =
+      0.2126 * background.color.r + 0.7152 * background.color.g + 0.0722 * background.color.b;
+  const std::uint8_t ink[4] = {
+      static_cast<std::uint8_t>(luma > 0.5 || background.transparent ? 30 : 235),
+      static_cast<std::uint8_t>(luma > 0.5 || background.transparent ? 30 : 235),
+      static_cast<std::uint8_t>(luma > 0.5 || background.transparent ? 30 : 235), 255};
   for (int i = 0; i < n; ++i) {
     const int cx = kGap + (i % cols) * (w + kGap), cy = kGap + (i / cols) * (cellH + kGap);
     const Image& img = cells[i].image;
     for (int y = 0; y < h; ++y)
-      std::copy(img.pixel(0, y), img.pixel(0, y) + w * 4, sheet.pixel(cx, cy + y));
+      std::copy(img.pixel(0, y), img.pixel(0, y) + static_cast<std::ptrdiff_t>(w) * 4,
+                sheet.pixel(cx, cy + y));
     const int textWidth =
         stb_easy_font_width(const_cast<char*>(cells[i].label.c_str())) * kTextScale;
     drawText(sheet, cx + std::max(0, (w - textWidth) / 2), cy + h + 4, cells[i].label, ink);

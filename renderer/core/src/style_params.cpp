@@ -155,10 +155,15 @@ ParamSet validateParams(const std::string& styleName, const std::vector<ParamSpe
     if (!spec) {
       std::string known;
       for (const ParamSpec& s : specs) known += (known.empty() ? "" : ", ") + s.name;
-      throw Error(
-          ErrorCode::kInvalidArgument,
-          "style '" + styleName + "' has no parameter '" + name + "' (it has: " + known + ")",
-          "params." + name);
+      throw Error(ErrorCode::kInvalidArgument,
+                  std::string("style '")
+                      .append(styleName)
+                      .append("' has no parameter '")
+                      .append(name)
+                      .append("' (it has: ")
+                      .append(known)
+                      .append(")"),
+                  "params." + name);
     }
     set.values[name] = convert(styleName, *spec, input);
   }

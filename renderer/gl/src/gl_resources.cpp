@@ -192,8 +192,7 @@ Program::Program(std::string_view vertexFile, const ShaderSource& fragment) {
     glGetProgramiv(program_.id(), GL_INFO_LOG_LENGTH, &size);
     std::string log(static_cast<size_t>(std::max(size, 1)), '\0');
     glGetProgramInfoLog(program_.id(), size, nullptr, log.data());
-    throw Error(ErrorCode::kInternal,
-                "program " + name_ + ": " + oneLine(log));
+    throw Error(ErrorCode::kInternal, "program " + name_ + ": " + oneLine(log));
   }
 }
 

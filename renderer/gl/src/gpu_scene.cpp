@@ -36,8 +36,10 @@ GpuScene::GpuScene(const Scene& scene, int maxTextureSize) {
                  mesh.indices.data(), GL_STATIC_DRAW);
     const auto attrib = [](GLuint index, GLint size, size_t offset) {
       glEnableVertexAttribArray(index);
-      glVertexAttribPointer(index, size, GL_FLOAT, GL_FALSE, sizeof(Vertex),
-                            reinterpret_cast<const void*>(offset));
+      glVertexAttribPointer(
+          index, size, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+          // GL's API: a buffer offset passed as a pointer.
+          reinterpret_cast<const void*>(offset));  // NOLINT(performance-no-int-to-ptr)
     };
     attrib(0, 3, offsetof(Vertex, position));
     attrib(1, 3, offsetof(Vertex, normal));
@@ -138,9 +140,10 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Sc
     for (GLsizei first = 0; first < gpu.indexCount;) {
       const GLsizei count =
           std::min<GLsizei>(gpu.indexCount - first, 3 * (kTrianglesPerBatch - sinceCheckpoint));
-      glDrawElements(
-          GL_TRIANGLES, count, GL_UNSIGNED_INT,
-          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(first) * sizeof(GLuint)));
+      glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT,
+                     // GL's API: an index buffer offset passed as a pointer.
+                     reinterpret_cast<const void*>(  // NOLINT(performance-no-int-to-ptr)
+                         static_cast<std::uintptr_t>(first) * sizeof(GLuint)));
       first += count;
       sinceCheckpoint += count / 3;
       if (sinceCheckpoint >= kTrianglesPerBatch) {

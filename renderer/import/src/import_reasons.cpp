@@ -36,7 +36,8 @@ std::string quotedAfter(const std::string& text, std::string_view marker) {
 
 }  // namespace
 
-std::string importFailureReason(const std::string& m) {
+std::string importFailureReason(const std::string& assimpMessage) {
+  const std::string& m = assimpMessage;
   for (std::string_view marker : {"referenced file", "unable to open file", "failed to open file"})
     if (const std::string missing = quotedAfter(m, marker); !missing.empty())
       return "it needs the file '" + missing +

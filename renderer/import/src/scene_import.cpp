@@ -227,7 +227,7 @@ class Importer {
   // texture pixels (a warning says so); false, with `why`, when not even a small one fits.
   bool fitBudget(TextureImage& image, const std::string& reference, std::string& why) {
     const int fromW = image.width, fromH = image.height;
-    constexpr std::size_t kSmallest = 64 * 64;
+    constexpr std::size_t kSmallest = std::size_t{64} * 64;
     if (texturePixelsLeft_ < kSmallest) {
       why = "the model's textures already hold their limit of pixels (--max-texture-pixels)";
       return false;

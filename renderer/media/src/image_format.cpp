@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
@@ -167,8 +168,8 @@ std::array<std::uint8_t, 3> matteOf(const Background& background) {
   std::array<std::uint8_t, 3> matte{255, 255, 255};
   if (!background.transparent)
     for (int c = 0; c < 3; ++c)
-      matte[c] =
-          static_cast<std::uint8_t>(std::clamp(background.color[c], 0.0f, 1.0f) * 255.0f + 0.5f);
+      matte[c] = static_cast<std::uint8_t>(
+          std::lround(std::clamp(background.color[c], 0.0f, 1.0f) * 255.0f));
   return matte;
 }
 

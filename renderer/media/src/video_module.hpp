@@ -19,8 +19,9 @@ struct VideoWriteStatus {
 };
 
 // The module's entry point: writes the video as writeVideo says; never throws.
-using WriteVideoEntry = void (*)(const std::vector<Image>& frames, const std::filesystem::path& path,
-                                 const VideoOptions& options, VideoWriteStatus& status) noexcept;
+using WriteVideoEntry = void (*)(const std::vector<Image>& frames,
+                                 const std::filesystem::path& path, const VideoOptions& options,
+                                 VideoWriteStatus& status) noexcept;
 constexpr const char* kWriteVideoSymbol = "atelierWriteVideo";
 
 }  // namespace atelier

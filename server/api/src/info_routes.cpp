@@ -70,14 +70,14 @@ void addInfoRoutes(http::Router& router, ApiContext& api) {
   // Liveness: the process answers (a balancer's or kubelet's restart decision). Never blocks.
   router.add(
       "GET", "/api/v1/health/live",
-      [&api](http::Request&, http::Responder respond) {
+      [&api](http::Request&, const http::Responder& respond) {
         respond(jsonResponse({{"status", "live"}, {"instance", api.instance}}));
       },
       cheap);
   // Readiness: whether to send this server traffic now; 503 names the reason.
   router.add(
       "GET", "/api/v1/health/ready",
-      [&api](http::Request&, http::Responder respond) {
+      [&api](http::Request&, const http::Responder& respond) {
         const std::string reason = notReadyReason(api);
         nlohmann::json body = {{"ready", reason.empty()}, {"instance", api.instance}};
         if (!reason.empty()) body["reason"] = reason;
@@ -88,7 +88,7 @@ void addInfoRoutes(http::Router& router, ApiContext& api) {
       cheap);
   router.add(
       "GET", "/api/v1/health",
-      [&api](http::Request&, http::Responder respond) {
+      [&api](http::Request&, const http::Responder& respond) {
         const engine::RenderService& r = api.renderer;
         const GlInfo& gl = r.glInfo();
         const int failures = r.warmupFailures();
@@ -125,24 +125,24 @@ void addInfoRoutes(http::Router& router, ApiContext& api) {
       cheap);
   router.add(
       "GET", "/api/v1/styles",
-      [](http::Request&, http::Responder respond) {
+      [](http::Request&, const http::Responder& respond) {
         respond(text(styleSchemaJson(), "application/json"));
       },
       cheap);
   router.add(
       "GET", "/api/v1/openapi.json",
-      [](http::Request&, http::Responder respond) {
+      [](http::Request&, const http::Responder& respond) {
         respond(text(std::string(web::find("openapi.json")), "application/json"));
       },
       cheap);
   router.add(
       "GET", "/metrics",
-      [&api](http::Request&, http::Responder respond) {
+      [&api](http::Request&, const http::Responder& respond) {
         respond(text(api.metrics.render(), "text/plain; version=0.0.4"));
       },
       cheap);
   // The web client (web/, embedded at build time).
-  const auto file = [](http::Request& req, http::Responder respond) {
+  const auto file = [](http::Request& req, const http::Responder& respond) {
     const std::string name = req.pathParams.empty() ? "index.html" : req.pathParams[0];
     const bool plain =
         name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-.") == std::string::npos;

@@ -157,8 +157,8 @@ constexpr QueryField kQueryFields[] = {
 
 std::vector<std::string> renderQueryParameters(bool sheet) {
   std::vector<std::string> names;
-  for (const QueryField& f : kQueryFields) names.push_back(f.name);
-  names.push_back("p.NAME");
+  for (const QueryField& f : kQueryFields) names.emplace_back(f.name);
+  names.emplace_back("p.NAME");
   names.insert(names.end(), {"format", "quality"});
   if (sheet) names.insert(names.end(), {"styles", "columns"});
   return names;

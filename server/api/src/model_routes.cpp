@@ -87,7 +87,7 @@ std::chrono::steady_clock::time_point deadlineOf(const http::Request& req,
 
 void addModelRoutes(http::Router& router, ApiContext& api) {
   router.add("GET", "/api/v1/models",
-             [&api](http::Request&, http::Responder respond) {
+             [&api](http::Request&, const http::Responder& respond) {
                nlohmann::json list = nlohmann::json::array();
                for (const ModelRef& m : api.models.list()) {
                  std::string ext = m.file.extension().string();
@@ -102,7 +102,7 @@ void addModelRoutes(http::Router& router, ApiContext& api) {
              },
              {});
   router.add("GET", "/api/v1/models/{id...}",
-             [&api](http::Request& req, http::Responder respond) {
+             [&api](http::Request& req, const http::Responder& respond) {
                respond(jsonResponse(api.models.describe(api.models.resolve(req.pathParams[0]),
                                                         deadlineOf(req, api.options))));
              },
@@ -110,7 +110,7 @@ void addModelRoutes(http::Router& router, ApiContext& api) {
   const ServerOptions& o = api.options;
   router.add(
       "POST", "/api/v1/models",
-      [&api](http::Request& req, http::Responder respond) {
+      [&api](http::Request& req, const http::Responder& respond) {
         if (!api.options.allowUpload)
           return respond(http::errorResponse(
               403, "uploads_disabled", "uploads are off (start the server with --allow-upload)"));

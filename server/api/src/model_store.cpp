@@ -74,9 +74,10 @@ std::string displayName(const std::string& id) {
   return slash == std::string::npos ? id : id.substr(slash + 1);
 }
 
-ModelStore::ModelStore(fs::path modelsDir, fs::path uploadsDir, std::size_t cacheBytes,
-                       ImportOptions options, engine::ImporterPool* importer)
-    : options_(options), importer_(importer), cache_(cacheBytes) {
+ModelStore::ModelStore(const fs::path& modelsDir, const fs::path& uploadsDir,
+                       std::size_t cacheBytes, ImportOptions options,
+                       engine::ImporterPool* importer)
+    : options_(std::move(options)), importer_(importer), cache_(cacheBytes) {
   std::error_code ec;
   modelsDir_ = fs::canonical(modelsDir, ec);
   if (ec || !fs::is_directory(modelsDir_))

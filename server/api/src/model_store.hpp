@@ -39,7 +39,7 @@ class ModelStore {
  public:
   // Throws Error(kInvalidArgument) when `modelsDir` is not a directory. Imports run in
   // `importer`'s sandboxed processes when given, else in this process.
-  ModelStore(std::filesystem::path modelsDir, std::filesystem::path uploadsDir,
+  ModelStore(const std::filesystem::path& modelsDir, const std::filesystem::path& uploadsDir,
              std::size_t cacheBytes, ImportOptions options,
              engine::ImporterPool* importer = nullptr);
 

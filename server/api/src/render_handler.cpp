@@ -132,7 +132,7 @@ struct RenderHandler::Pending {
   Clock::time_point start;
 };
 
-void RenderHandler::handle(const http::Request& req, http::Responder respond, bool sheet) {
+void RenderHandler::handle(const http::Request& req, const http::Responder& respond, bool sheet) {
   // The deadline counts from the request's arrival: time spent waiting for a thread counts.
   const auto start = req.received == Clock::time_point() ? Clock::now() : req.received;
   const RenderRequest parsed = parseRenderRequest(req, sheet);

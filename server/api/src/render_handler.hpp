@@ -48,7 +48,7 @@ class RenderHandler {
   // image, or a job whose model is loaded, is answered or queued at once (so it may run on an
   // I/O thread); a model still to be imported is waited for through `offload`, within the
   // request's deadline (from Request::received).
-  void handle(const http::Request& request, http::Responder respond, bool sheet);
+  void handle(const http::Request& request, const http::Responder& respond, bool sheet);
 
   std::size_t cacheBytes() const;
 

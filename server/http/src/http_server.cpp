@@ -324,7 +324,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
   // reads 0 bytes is an end of input, which may be a half-close (the client still reads): an
   // HTTP/1.1 client is sent an interim 100 (Continue), which every HTTP/1.1 client reads past
   // (RFC 9110 section 15.2), and is gone only when its host answers that with a reset.
-  void watchForDisconnect(std::shared_ptr<std::atomic<bool>> gone) {
+  void watchForDisconnect(const std::shared_ptr<std::atomic<bool>>& gone) {
     if (buffer_.size() > 0) return;  // a pipelined request is already read: the client is there
     stream_.socket().async_wait(tcp::socket::wait_read, [self = shared_from_this(),
                                                          gone](beast::error_code ec) {
@@ -345,7 +345,8 @@ class Connection : public std::enable_shared_from_this<Connection> {
 
   // After the probe: a reset means the client closed its socket; none, that it only stopped
   // sending. Checked until the request is answered.
-  void checkDeparture(std::shared_ptr<std::atomic<bool>> gone, std::chrono::milliseconds delay) {
+  void checkDeparture(const std::shared_ptr<std::atomic<bool>>& gone,
+                      std::chrono::milliseconds delay) {
     departureTimer_.expires_after(delay);
     departureTimer_.async_wait([self = shared_from_this(), gone](beast::error_code ec) {
       if (ec || self->state_ != State::kBusy) return;
@@ -565,7 +566,7 @@ void HttpServer::Impl::closeAll() {
     if (auto c = weak.lock()) c->closeFromOutside(false);
 }
 
-HttpServer::HttpServer(Application& app, ServerLimits limits)
+HttpServer::HttpServer(Application& app, const ServerLimits& limits)
     : impl_(std::make_unique<Impl>(app, limits)) {}
 
 HttpServer::~HttpServer() {

@@ -54,7 +54,7 @@ std::optional<std::string> attribute(std::string_view header, std::string_view k
 std::optional<std::string> multipartBoundary(std::string_view contentType) {
   const std::string type = lowerAscii(trim(contentType.substr(0, contentType.find(';'))));
   if (type != "multipart/form-data") return std::nullopt;
-  const auto boundary = attribute(contentType, "boundary");
+  auto boundary = attribute(contentType, "boundary");
   if (!boundary || boundary->empty() || boundary->size() > 70)
     throw HttpError(400, "bad_request",
                     "multipart/form-data needs a boundary of 1 to 70 characters", "content-type");

@@ -55,7 +55,7 @@ class RenderPool final : public RenderService {
   // Starts the workers, each creating its context, then rendering the warm-up jobs before it
   // takes requests. Throws Error(kGlUnavailable) when the first context cannot be created.
   explicit RenderPool(RenderPoolOptions options);
-  ~RenderPool();
+  ~RenderPool() override;
 
   bool submit(RenderTask task, RenderCallback done) override;
   // Also joins the threads and destroys the contexts on their own threads.
@@ -91,7 +91,7 @@ class RenderPool final : public RenderService {
   // style needed more than its measured footprint); sets the outcome's error on failure.
   Image draw(Worker& worker, RenderTask& task, MemoryNeed& need, RenderOutcome& outcome);
   // Queues the encoding; the encoder gives `imagesBytes` of frame memory back and delivers.
-  void encode(QueuedRender& item, std::shared_ptr<RenderOutcome> outcome, Image image,
+  void encode(QueuedRender& item, const std::shared_ptr<RenderOutcome>& outcome, Image image,
               std::size_t imagesBytes);
   // After a heavy job: a fresh GL context when llvmpipe's own memory grew too much.
   void maybeRestartContext(Worker& worker, std::size_t rss, bool idle);

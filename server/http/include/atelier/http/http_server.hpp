@@ -13,7 +13,7 @@ namespace atelier::http {
 
 class HttpServer {
  public:
-  HttpServer(Application& app, ServerLimits limits);
+  HttpServer(Application& app, const ServerLimits& limits);
   ~HttpServer();  // stops and joins everything (use drain() first for a graceful stop)
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;
