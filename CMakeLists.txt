@@ -29,7 +29,9 @@ if(ATELIER_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(ATELIER_TSAN)
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  # -Wno-tsan: Boost.Asio's headers use std::atomic_thread_fence, which TSan does not model; GCC
+  # says so at every use (an error with CI's -Werror). Our code uses no fences.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan)
   add_link_options(-fsanitize=thread)
 endif()
 if(ATELIER_FUZZ)
