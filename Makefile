@@ -67,27 +67,31 @@ test-image: build
 	scripts/test-image.sh $(BUILD)
 
 test-sanitize: deps
-	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DATELIER_SANITIZE=ON $(WERROR) > $(ASAN_BUILD).configure.log || (cat $(ASAN_BUILD).configure.log; exit 1)
-	@cmake --build $(ASAN_BUILD) -j$(JOBS) --target atelier_unit_tests atelier_server_tests $(addprefix fuzz_,$(FUZZ_TARGETS))
+	@# -O1 -g1, as ASan's authors advise: faster to build and run than -O0 -g, line tables kept.
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=None -DCMAKE_C_FLAGS="-O1 -g1" -DCMAKE_CXX_FLAGS="-O1 -g1" -DATELIER_SANITIZE=ON $(WERROR) > $(ASAN_BUILD).configure.log || (cat $(ASAN_BUILD).configure.log; exit 1)
+	@cmake --build $(ASAN_BUILD) -j$(JOBS) --target atelier_unit_tests atelier_engine_tests atelier_server_tests $(addprefix fuzz_,$(FUZZ_TARGETS))
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 $(ASAN_BUILD)/tests/atelier_unit_tests --gtest_brief=1
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 $(ASAN_BUILD)/tests/atelier_engine_tests --gtest_brief=1
 	ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 $(ASAN_BUILD)/tests/atelier_server_tests --gtest_brief=1
 	@for t in $(FUZZ_TARGETS); do \
 	  ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	    $(ASAN_BUILD)/tests/fuzz/fuzz_$$t tests/fuzz/corpus/$$t tests/fuzz/crashes/$$t || exit 1; \
 	done
 
-# ThreadSanitizer over the code with threads of its own: the unit and engine tests, the server
-# tests, and the HTTP tests of concurrency against a TSan atelier (its six pools: I/O, handler,
-# import waits, render workers, encoders, importers). Suppressions: tests/tsan.supp says why.
-TSAN_HTTP_TESTS ?= Fleet.*:Deadlines.*:ImportIsolation.*:SlowReaders.*:Uploads.*:HttpServer.*
+# ThreadSanitizer over the code with threads of its own: the engine tests (queue, frame memory),
+# the server tests, and a TSan `atelier serve` under the HTTP tests of concurrency (its six
+# pools: I/O, handlers, import waits, render workers, encoders, importers), driven by the main
+# build's test binary (the client needs no TSan). Tests that assert timings are left out: TSan
+# runs the server several times slower. Suppressions: tests/tsan.supp says why each is there.
+TSAN_HTTP_TESTS ?= HttpServer.ConcurrentMixedRequestsAllGetTheirImage:HttpServer.SigtermDuringLoadDrainsAndExitsZero:Deadlines.RendersOfClientsThatLeftAreDroppedFromTheQueue:Deadlines.ATurntableWhoseClientLeftIsA499NotA504:ImportIsolation.HangingImportsDelayNeitherCachedRendersNorOtherAnswers:ImportIsolation.AnImporterThatCrashesOrIsKilledIsA422:SlowReaders.ShareOneCachedImageStayLiveAndAreCutWhenTheyTakeNothing:Fleet.SigtermReportsNotReadyWhileServingThenExitsZero
 TSAN_ENV = TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$(CURDIR)/tests/tsan.supp"
-test-tsan: deps
+test-tsan: build
 	@# -O1 -g1: line tables for the reports at a fraction of RelWithDebInfo's compile time.
 	@cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=None -DCMAKE_C_FLAGS="-O1 -g1" -DCMAKE_CXX_FLAGS="-O1 -g1" -DATELIER_TSAN=ON $(WERROR) > $(TSAN_BUILD).configure.log || (cat $(TSAN_BUILD).configure.log; exit 1)
-	@cmake --build $(TSAN_BUILD) -j$(JOBS) --target atelier_unit_tests atelier_server_tests atelier atelier_http_tests
-	$(TSAN_ENV) $(TSAN_BUILD)/tests/atelier_unit_tests --gtest_brief=1
+	@cmake --build $(TSAN_BUILD) -j$(JOBS) --target atelier_engine_tests atelier_server_tests atelier
+	$(TSAN_ENV) $(TSAN_BUILD)/tests/atelier_engine_tests --gtest_brief=1
 	$(TSAN_ENV) $(TSAN_BUILD)/tests/atelier_server_tests --gtest_brief=1
-	$(TSAN_ENV) ATELIER_TEST_BINARY=$(CURDIR)/$(TSAN_BUILD)/cli/atelier $(TSAN_BUILD)/tests/atelier_http_tests --gtest_brief=1 --gtest_filter='$(TSAN_HTTP_TESTS)'
+	$(TSAN_ENV) ATELIER_TEST_BINARY=$(CURDIR)/$(TSAN_BUILD)/cli/atelier $(BUILD)/tests/atelier_http_tests --gtest_brief=1 --gtest_filter='$(TSAN_HTTP_TESTS)'
 
 # libFuzzer (clang, ASan + UBSan) on each target for FUZZ_SECONDS (default 60). Its finds go to
 # build-fuzz/corpus/<target>; merged into tests/fuzz/corpus, `scripts/minimise-corpora.sh`

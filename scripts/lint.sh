@@ -33,4 +33,6 @@ fi
 count=$(printf '%s\n' $tidy | grep -c . || true)
 echo "lint: clang-tidy on $count files ($mode)"
 [ "$count" -gt 0 ] || exit 0
-printf '%s\n' $tidy | xargs -P "$jobs" -n 4 clang-tidy -p "$build" --quiet
+# -Wno-error: CI builds with -Werror, which would make clang's own warnings (not gcc's, which the
+# build keeps clean) fatal here; .clang-tidy's checks are errors either way.
+printf '%s\n' $tidy | xargs -P "$jobs" -n 4 clang-tidy -p "$build" --quiet --extra-arg=-Wno-error

@@ -33,14 +33,17 @@ add_executable(atelier_unit_tests
   unit/styles_test.cpp
   unit/scene_blob_test.cpp
   unit/image_format_test.cpp
-  unit/turntable_test.cpp
-  engine/memory_budget_test.cpp
-  engine/render_queue_test.cpp
-  engine/frame_reservation_test.cpp
-  engine/scene_residency_test.cpp)
+  unit/turntable_test.cpp)
 target_include_directories(atelier_unit_tests PRIVATE ${ATELIER_IMPORT_SRC})
-target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_service atelier_import atelier_media atelier_test_support GTest::gtest_main PkgConfig::WEBP)
+target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_import atelier_media atelier_test_support GTest::gtest_main PkgConfig::WEBP)
 gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+
+# The engine's policy as logic (queue, frame memory, GPU copies): threads of its own, no GL. Its
+# own executable so that make test-tsan builds and runs it without the rest of the unit tests.
+add_executable(atelier_engine_tests engine/memory_budget_test.cpp engine/render_queue_test.cpp
+  engine/frame_reservation_test.cpp engine/scene_residency_test.cpp)
+target_link_libraries(atelier_engine_tests PRIVATE atelier_service GTest::gtest_main)
+gtest_discover_tests(atelier_engine_tests TEST_PREFIX "engine." DISCOVERY_TIMEOUT 60)
 
 # The import heap budget with the replaced operator new it needs: its own executable, since
 # linking atelier::allocation_hooks is a whole-process choice (it hides new/delete mismatches

@@ -113,7 +113,11 @@ std::string expandTemplate(const std::string& pattern,
       std::string known;
       for (const auto& [k, v] : values)
         known.append(known.empty() ? "" : ", ").append("{" + k + "}");
-      invalid("unknown placeholder '{" + name + "}' in the output template (" + known + ")",
+      invalid(std::string("unknown placeholder '{")
+                  .append(name)
+                  .append("}' in the output template (")
+                  .append(known)
+                  .append(")"),
               "output");
     }
     std::string value = found->second;

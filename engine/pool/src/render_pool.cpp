@@ -376,7 +376,7 @@ void RenderPool::renderItem(Worker& w, QueuedRender& item,
   // glibc keeps freed heap pages of mid-sized blocks; hand large frees back to the system.
   if (settled.freed >= 64 * kMiB) malloc_trim(0);
   if (outcome->error) return deliver(item.done, std::move(*outcome));
-  encode(item, std::move(outcome), std::move(image), settled.images);
+  encode(item, outcome, std::move(image), settled.images);
 }
 
 bool RenderPool::reserve(Worker& w, const RenderTask& task, std::size_t bytes) {
@@ -437,10 +437,10 @@ void RenderPool::encode(QueuedRender& item, const std::shared_ptr<RenderOutcome>
   auto shared = std::make_shared<Image>(std::move(image));
   {
     std::lock_guard lock(encodeMutex_);
-    encodeQueue_.push_back([this, outcome, done = std::move(item.done), shared, imagesBytes,
-                            encoding = task.encoding, raw = task.rawImage, style = costStyle(task),
-                            triangles = task.scene->stats.triangles,
-                            pixels = costPixels(task)]() mutable {
+    encodeQueue_.emplace_back([this, outcome, done = std::move(item.done), shared, imagesBytes,
+                               encoding = task.encoding, raw = task.rawImage,
+                               style = costStyle(task), triangles = task.scene->stats.triangles,
+                               pixels = costPixels(task)]() mutable {
       const auto t = std::chrono::steady_clock::now();
       try {
         if (raw)

@@ -12,8 +12,8 @@ void addRenderRoutes(http::Router& router, ApiContext& api) {
   // imports hold.
   const http::RouteOptions render{.bodyLimit = api.options.maxBodyKb << 10, .runInline = true};
   for (const bool sheet : {false, true}) {
-    const auto handler = [&api, sheet](http::Request& req, http::Responder respond) {
-      api.renders.handle(req, std::move(respond), sheet);
+    const auto handler = [&api, sheet](http::Request& req, const http::Responder& respond) {
+      api.renders.handle(req, respond, sheet);
     };
     const std::string path = sheet ? "/api/v1/sheet" : "/api/v1/render";
     router.add("GET", path, handler, render);
