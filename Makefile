@@ -67,8 +67,10 @@ test-image: build
 	scripts/test-image.sh $(BUILD)
 
 test-sanitize: deps
-	@# -O1 -g1, as ASan's authors advise: faster to build and run than -O0 -g, line tables kept.
-	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=None -DCMAKE_C_FLAGS="-O1 -g1" -DCMAKE_CXX_FLAGS="-O1 -g1" -DATELIER_SANITIZE=ON $(WERROR) > $(ASAN_BUILD).configure.log || (cat $(ASAN_BUILD).configure.log; exit 1)
+	@# -O0 -g1: line tables for the reports, less to compile than -g. Not -O1: with ASan's
+	@# instrumentation, GCC 12 then warns maybe-uninitialized inside Boost.Beast's parser
+	@# (an error under CI's -Werror), a false positive in code that is not ours.
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=None -DCMAKE_C_FLAGS="-O0 -g1" -DCMAKE_CXX_FLAGS="-O0 -g1" -DATELIER_SANITIZE=ON $(WERROR) > $(ASAN_BUILD).configure.log || (cat $(ASAN_BUILD).configure.log; exit 1)
 	@cmake --build $(ASAN_BUILD) -j$(JOBS) --target atelier_unit_tests atelier_engine_tests atelier_server_tests $(addprefix fuzz_,$(FUZZ_TARGETS))
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 $(ASAN_BUILD)/tests/atelier_unit_tests --gtest_brief=1
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 $(ASAN_BUILD)/tests/atelier_engine_tests --gtest_brief=1
