@@ -83,9 +83,10 @@ test-sanitize: deps
 # ThreadSanitizer over the code with threads of its own: the engine tests (queue, frame memory),
 # the server tests, and a TSan `atelier serve` under the HTTP tests of concurrency (its six
 # pools: I/O, handlers, import waits, render workers, encoders, importers), driven by the main
-# build's test binary (the client needs no TSan). Tests that assert timings are left out: TSan
-# runs the server several times slower. Suppressions: tests/tsan.supp says why each is there.
-TSAN_HTTP_TESTS ?= HttpServer.ConcurrentMixedRequestsAllGetTheirImage:HttpServer.SigtermDuringLoadDrainsAndExitsZero:Deadlines.RendersOfClientsThatLeftAreDroppedFromTheQueue:Deadlines.ATurntableWhoseClientLeftIsA499NotA504:ImportIsolation.HangingImportsDelayNeitherCachedRendersNorOtherAnswers:ImportIsolation.AnImporterThatCrashesOrIsKilledIsA422:SlowReaders.ShareOneCachedImageStayLiveAndAreCutWhenTheyTakeNothing:Fleet.SigtermReportsNotReadyWhileServingThenExitsZero
+# build's test binary (the client needs no TSan). Left out: tests that assert timings (TSan
+# runs the server several times slower) and the one that signals the importer (TSan's runtime
+# in the child turns the signal into an exit status, so the answer names no signal). Suppressions: tests/tsan.supp says why each is there.
+TSAN_HTTP_TESTS ?= HttpServer.ConcurrentMixedRequestsAllGetTheirImage:HttpServer.SigtermDuringLoadDrainsAndExitsZero:Deadlines.RendersOfClientsThatLeftAreDroppedFromTheQueue:Deadlines.ATurntableWhoseClientLeftIsA499NotA504:ImportIsolation.HangingImportsDelayNeitherCachedRendersNorOtherAnswers:SlowReaders.ShareOneCachedImageStayLiveAndAreCutWhenTheyTakeNothing:Fleet.SigtermReportsNotReadyWhileServingThenExitsZero
 TSAN_ENV = TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$(CURDIR)/tests/tsan.supp"
 test-tsan: build
 	@# -O1 -g1: line tables for the reports at a fraction of RelWithDebInfo's compile time.
