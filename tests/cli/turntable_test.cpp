@@ -144,7 +144,7 @@ TEST_F(Turntable, Mp4AndGifHaveTheFramesAndTheDuration) {
     for (int c = 0; c < 3; ++c) diff += std::abs(first.rgba[i + c] - expected.rgba[i + c]);
   // Mean difference per channel, in levels: palette quantisation and dithering stay small
   // on a cel image of a few flat tones; a wrong frame or a broken palette is far off.
-  EXPECT_LT(diff / static_cast<double>(first.rgba.size() / 4 * 3), 3.0);
+  EXPECT_LT(diff / (static_cast<double>(first.rgba.size()) / 4 * 3), 3.0);
   // Odd sizes cannot be 4:2:0 H.264: refused before rendering.
   const ProcessResult odd =
       atelier({"turntable", knot, "-o", (dir / "odd.mp4").string(), "--size", "101x100"});

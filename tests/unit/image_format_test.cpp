@@ -41,7 +41,7 @@ double meanAbsDifference(const Image& a, const Image& b, int channels) {
   double sum = 0;
   for (std::size_t i = 0; i < a.rgba.size(); i += 4)
     for (int c = 0; c < channels; ++c) sum += std::abs(a.rgba[i + c] - b.rgba[i + c]);
-  return sum / static_cast<double>(a.rgba.size() / 4 * channels);
+  return sum / (static_cast<double>(a.rgba.size()) / 4 * channels);
 }
 
 TEST(ImageFormat, LosslessWebpDecodesToExactlyThePixels) {

@@ -19,8 +19,8 @@ void addRenderRoutes(http::Router& router, ApiContext& api) {
     router.add("GET", path, handler, render);
     router.add("POST", path, handler, render);
   }
-  const auto turntable = [&api](http::Request& req, http::Responder respond) {
-    api.turntables.handle(req, std::move(respond));
+  const auto turntable = [&api](http::Request& req, const http::Responder& respond) {
+    api.turntables.handle(req, respond);
   };
   router.add("GET", "/api/v1/turntable", turntable, render);
   router.add("POST", "/api/v1/turntable", turntable, render);

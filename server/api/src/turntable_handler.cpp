@@ -71,7 +71,7 @@ TurntableHandler::TurntableHandler(const ServerOptions& options, ModelStore& mod
       cache_(options.turntableCacheMb << 20),
       offload_(std::move(offload)) {}
 
-void TurntableHandler::handle(const http::Request& req, http::Responder respond) {
+void TurntableHandler::handle(const http::Request& req, const http::Responder& respond) {
   // The deadline counts from the request's arrival.
   const auto start = req.received == Clock::time_point() ? Clock::now() : req.received;
   const TurntableRequest t = parseTurntableRequest(req);

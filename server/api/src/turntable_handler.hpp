@@ -34,7 +34,7 @@ class TurntableHandler {
   // Answers one request; throws Error / HttpError for a bad one (the caller maps them) and
   // answers 429 (queue or turntables full), 503 and 504 itself. Never blocks (a cached
   // turntable or a loaded model's frames at once; an import through `offload`).
-  void handle(const http::Request& request, http::Responder respond);
+  void handle(const http::Request& request, const http::Responder& respond);
 
  private:
   // Submits the turntable's next frame, if any is left.

@@ -48,7 +48,7 @@ class Connection;
 
 class HttpServer::Impl {
  public:
-  Impl(Application& app, ServerLimits limits)
+  Impl(Application& app, const ServerLimits& limits)
       : app_(app),
         limits_(limits),
         acceptor_(asio::make_strand(io_)),
