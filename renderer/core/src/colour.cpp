@@ -1,25 +1,16 @@
 #include "atelier/core/colour.hpp"
 
+#include "atelier/core/hex_digit.hpp"
+
 namespace atelier {
-
-namespace {
-
-int hexDigit(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
-}  // namespace
 
 std::optional<glm::vec3> parseHexColour(std::string_view text) {
   const bool shortForm = text.size() == 4, longForm = text.size() == 7;
   if (text.empty() || text[0] != '#' || !(shortForm || longForm)) return std::nullopt;
   int channel[3];
   for (int i = 0; i < 3; ++i) {
-    const int hi = hexDigit(text[1 + (longForm ? 2 * i : i)]);
-    const int lo = longForm ? hexDigit(text[2 + 2 * i]) : hi;
+    const int hi = hexDigitValue(text[1 + (longForm ? 2 * i : i)]);
+    const int lo = longForm ? hexDigitValue(text[2 + 2 * i]) : hi;
     if (hi < 0 || lo < 0) return std::nullopt;
     channel[i] = hi * 16 + lo;
   }

@@ -1,18 +1,12 @@
 #include "target.hpp"
 
+#include "atelier/core/hex_digit.hpp"
 #include "atelier/http/http_error.hpp"
 #include "atelier/http/utf8.hpp"
 
 namespace atelier::http {
 
 namespace {
-
-int hexValue(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
 
 // Decodes one component and checks it: UTF-8, no NUL.
 std::string component(std::string_view raw, bool plusIsSpace, const std::string& field,
@@ -37,7 +31,7 @@ std::optional<std::string> percentDecode(std::string_view text, bool plusIsSpace
     const char c = text[i];
     if (c == '%') {
       if (i + 2 >= text.size()) return std::nullopt;
-      const int hi = hexValue(text[i + 1]), lo = hexValue(text[i + 2]);
+      const int hi = hexDigitValue(text[i + 1]), lo = hexDigitValue(text[i + 2]);
       if (hi < 0 || lo < 0) return std::nullopt;
       out += static_cast<char>(hi * 16 + lo);
       i += 2;
