@@ -63,11 +63,19 @@ void printScene(const Scene& s) {
   for (const TextureReport& t : s.textureReports) found += t.found;
   std::printf(
       "file:       %s\nformat:     %s\nmeshes:     %zu (%zu instances)\ntriangles:  %zu"
-      " (%zu points, lines or degenerate faces skipped)\nmaterials:  %zu\n"
-      "textures:   %zu found, %zu missing\n",
+      " (%zu points, lines or degenerate faces skipped)\nmaterials:  %zu\n",
       s.source.c_str(), s.stats.format.c_str(), s.stats.meshes, s.stats.instances,
-      s.stats.triangles, s.stats.skippedPrimitives, s.materials.size(), found,
-      s.textureReports.size() - found);
+      s.stats.triangles, s.stats.skippedPrimitives, s.materials.size());
+  for (const Material& m : s.materials) {
+    const nlohmann::json d = describeMaterial(m);
+    std::string maps;
+    for (const auto& name : d["maps"]) maps += (maps.empty() ? "" : ", ") + name.get<std::string>();
+    std::printf("  %s: %s, %s%s%s, maps: %s\n", m.name.empty() ? "(unnamed)" : m.name.c_str(),
+                d["model"].get<std::string>().c_str(), d["alpha_mode"].get<std::string>().c_str(),
+                m.unlit ? ", unlit" : "", m.doubleSided ? "" : ", single-sided",
+                maps.empty() ? "none" : maps.c_str());
+  }
+  std::printf("textures:   %zu found, %zu missing\n", found, s.textureReports.size() - found);
   for (const TextureReport& t : s.textureReports)
     std::printf("  %-7s %s%s%s\n", t.found ? "found" : "MISSING", t.reference.c_str(),
                 t.found && t.resolved != t.reference ? " -> " : "",

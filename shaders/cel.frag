@@ -24,24 +24,25 @@ uniform vec3 uFacingColor;     // linear
 
 void main() {
   vec3 v = viewDirection();
-  vec3 n = facingNormal(v);
+  Surface sf = surface(v);
+  vec3 n = sf.normal;
   vec3 base = albedoBlurred(uTextureBlur).rgb;
-  float nDotL = lambert(n);
-  float band = bandValue(clamp(nDotL * uLightIntensity, 0.0, 1.0));
+  float nDotL = sf.unlit ? 1.0 : lambert(n);
+  float band = bandValue(clamp(nDotL * (sf.unlit ? 1.0 : uLightIntensity), 0.0, 1.0));
 
 #if CEL_TINT
   vec3 lit = base * mix(uShadeColor, vec3(1.0), band);
 #else
   vec3 lit = base * band;
 #endif
-  lit += base * uCelAmbient;
+  lit += base * uCelAmbient * sf.occlusion;
 
 #if CEL_SPECULAR == 1 || CEL_SPECULAR == 2
-  float spec = phongSpecular(n, v, uShininess) * uSpecularScale;
+  vec3 spec = blinnPhongSpecular(sf, v, uLightDir) * uSpecularScale;
 #if CEL_SPECULAR == 2
   spec *= band;
 #endif
-  lit += spec * uSpecularColor;
+  if (!sf.unlit) lit += spec;
 #elif CEL_SPECULAR == 3
   float h = blinnHalf(n, v);
   float edge = mix(0.995, 0.90, uSpecularSize);
@@ -53,6 +54,8 @@ void main() {
   float rim = smoothstep(1.0 - uRimWidth, 1.0 - uRimWidth * 0.5, 1.0 - max(dot(n, v), 0.0));
   lit += uRimColor * rim * uRim * (0.4 + 0.6 * band);
 #endif
+  // Emissive areas glow flat: their own colour added whatever band they fall in.
+  lit += sf.emissive;
 #if CEL_FACING
   if (dot(flatNormal(v), v) < uFacingThreshold) lit = uFacingColor;
 #endif

@@ -17,8 +17,9 @@ vec2 octahedralEncode(vec3 n) {
 }
 
 void writeGBuffer(vec3 shadedLinear, vec3 albedoLinear, vec3 n, float nDotL, float band) {
-  outColor = vec4(encodeSrgb(shadedLinear), 1.0);
-  outAlbedo = vec4(encodeSrgb(albedoLinear), 1.0);
+  // Alpha: coverage, and a BLEND surface's opacity (blended over what is behind, gpu_scene.cpp).
+  outColor = vec4(encodeSrgb(shadedLinear), gSurfaceAlpha);
+  outAlbedo = vec4(encodeSrgb(albedoLinear), gSurfaceAlpha);
   outNormal = vec4(octahedralEncode(n), uObjectId, uMaterialId);
   outShading = vec4(0.0, 0.0, clamp(nDotL, 0.0, 1.0), band);
 }

@@ -15,12 +15,17 @@ uniform float uHighlight;
 
 void main() {
   vec3 v = viewDirection();
-  vec3 n = facingNormal(v);
-  vec3 base = albedo().rgb;
+  Surface s = surface(v);
+  vec3 n = s.normal;
+  vec3 base = s.albedo.rgb;
   vec3 kd = encodeSrgb(base);
-  float t = 0.5 * (1.0 + dot(n, uLightDir));
+  float t = s.unlit ? 1.0 : 0.5 * (1.0 + dot(n, uLightDir));
   vec3 cool = uCool + uAlpha * kd;
   vec3 warm = uWarm + uBeta * kd;
-  vec3 c = mix(cool, warm, t) + vec3(phongSpecular(n, v, max(uShininess, 16.0)) * uHighlight);
-  writeGBuffer(decodeSrgb(clamp(c, 0.0, 1.0)), base, n, lambert(n), t);
+  // The paper's white highlight, as wide as the material's roughness says (never broader than
+  // a Phong 16 so that rough materials keep a highlight to read the form by).
+  float highlight = pow(blinnHalf(n, v), max(blinnExponent(s.roughness), 64.0)) *
+                    float(dot(n, uLightDir) > 0.0);
+  vec3 c = mix(cool, warm, t) + vec3(highlight * uHighlight);
+  writeGBuffer(decodeSrgb(clamp(c, 0.0, 1.0)) + s.emissive, base, n, lambert(n), t);
 }

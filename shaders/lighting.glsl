@@ -5,9 +5,4 @@ uniform float uAmbient;
 
 float lambert(vec3 n) { return max(dot(n, uLightDir), 0.0); }
 
-float phongSpecular(vec3 n, vec3 v, float shininess) {
-  if (dot(n, uLightDir) <= 0.0) return 0.0;
-  return pow(max(dot(reflect(-uLightDir, n), v), 0.0), shininess);
-}
-
 float blinnHalf(vec3 n, vec3 v) { return max(dot(n, normalize(uLightDir + v)), 0.0); }

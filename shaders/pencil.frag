@@ -22,7 +22,6 @@ uniform float uContrast;
 uniform float uGrain;         // 0-1: how much the paper tooth breaks the graphite
 uniform float uTint;          // 0 greyscale .. 1 model colours
 uniform float uDarkest;       // darkest graphite value (never pure black)
-uniform float uModelScale;    // 1 / bounding radius
 uniform float uPaperLight;    // lighting above which the surface is left as paper
 uniform float uCrossFrom;     // darkness at which cross-hatching starts
 uniform vec3 uFallbackAxis;   // x or z: the horizontal axis across which the model is thinner
@@ -122,17 +121,20 @@ float hatching(float t) {
 
 void main() {
   vec3 v = viewDirection();
-  vec3 n = facingNormal(v);
-  vec3 base = albedo().rgb;
+  Surface sf = surface(v);
+  vec3 n = sf.normal;
+  vec3 base = sf.albedo.rgb;
   float lum = luminance(encodeSrgb(base));
-  float diffuse = lambert(n) * uLightIntensity;
+  // Emissive (and unlit) areas are drawn as light: the pencil leaves them paper.
+  float glow = sf.unlit ? 1.0 : clamp(luminance(sf.emissive) * 2.0, 0.0, 1.0);
+  float diffuse = mix(lambert(n) * uLightIntensity, 1.0, glow);
   float paper = paperAt(gl_FragCoord.xy);
 #if PENCIL_MODE == 0
   // Tone follows the light: at and above uPaperLight the surface is left as paper, below it
   // darkness grows to 1 in the deepest shadow (ambient only); dark materials darken it a
   // little; contrast
   // pushes the midtones apart.
-  float light = clamp(uAmbient + diffuse, 0.0, 1.0) * mix(0.45, 1.0, lum);
+  float light = mix(clamp(uAmbient + diffuse, 0.0, 1.0) * mix(0.45, 1.0, lum), 1.0, glow);
   float shadow = uAmbient * 0.7;  // the lighting of the deepest shadow: darkness 1
   float t = clamp((uPaperLight - light) / max(uPaperLight - shadow, 0.05), 0.0, 1.0);
   t = pow(t, 1.0 / max(uContrast, 0.05));
@@ -143,11 +145,11 @@ void main() {
   vec2 uv = gl_FragCoord.xy / (256.0 * max(uGrainScale, 0.2));
   float stroke = 1.0 - hatchLevel2(uv);
   float dark = 1.0 - hatchDarkest(uv);
-  float spec = phongSpecular(n, v, uShininess) * 0.3;
+  float spec = dot(blinnPhongSpecular(sf, v, uLightDir), vec3(0.333)) * 0.3;
   float value = uAmbient * lum + diffuse * stroke + spec;
   value = mix(max(dark, uDarkest), value, smoothstep(0.05, 0.25, value));  // no black areas
   value += 0.35 * (0.5 + 0.5 * lum) * diffuse;  // the greyscale texture, lightened
-  value = clamp(value, uDarkest, 1.0);
+  value = clamp(mix(value, 1.0, glow), uDarkest, 1.0);
 #endif
   vec3 graphiteColor = mix(vec3(value), base * value / max(lum, 0.05), uTint * (1.0 - value));
   writeGBuffer(decodeSrgb(graphiteColor), base, n, diffuse, 1.0 - value);

@@ -15,7 +15,8 @@ uniform float uGreyPalette; // 0 grey stays grey .. 1 full pigment
 
 void main() {
   vec3 v = viewDirection();
-  vec3 n = facingNormal(v);
+  Surface sf = surface(v);
+  vec3 n = sf.normal;
   vec3 base = albedoBlurred(uTextureBlur).rgb;
   // A grey, untextured surface is painted, not photographed: a wash of uGreyPigment at its
   // lightness, and its shadows mostly in shade_color (a limited palette, as a painter would
@@ -26,14 +27,16 @@ void main() {
   vec3 pigment = uGreyPigment * (luminance(base) / max(luminance(uGreyPigment), 1e-3));
   base = mix(base, clamp(pigment, 0.0, 1.0), grey);
   float shadeMix = mix(uShadeMix, max(uShadeMix, 0.8), grey);
-  float nDotL = lambert(n);
-  float light = clamp(uAmbient + nDotL * uLightIntensity, 0.0, 1.0);
+  float nDotL = sf.unlit ? 1.0 : lambert(n);
+  float light = clamp(uAmbient * sf.occlusion + nDotL * uLightIntensity, 0.0, 1.0);
   float band = bandValue(light);
   vec3 shadow = mix(base, base * uShadeColor * 1.6, shadeMix);
   vec3 lit = mix(shadow * band, base, smoothstep(0.0, 1.0, band) * band);
   // Highlights are left as paper: the wash thins to nothing where the light is strongest.
-  float shine = phongSpecular(n, v, uShininess) * dot(uSpecularColor, vec3(0.333));
+  float shine = dot(blinnPhongSpecular(sf, v, uLightDir), vec3(0.333));
   float raw = uAmbient + nDotL * uLightIntensity;  // unclamped: the lightest stay apart
   lit = mix(lit, vec3(1.0), smoothstep(uPaperLight, uPaperLight + 0.06, raw + 0.6 * shine));
+  // Emissive areas stay bright pigment: their colour laid on at full strength.
+  lit = mix(lit, max(lit, sf.emissive), clamp(luminance(sf.emissive) * 4.0, 0.0, 1.0));
   writeGBuffer(lit, base, n, nDotL, band);
 }

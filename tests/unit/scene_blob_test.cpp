@@ -36,12 +36,31 @@ void expectSameScene(const Scene& a, const Scene& b) {
   for (std::size_t i = 0; i < a.materials.size(); ++i) {
     EXPECT_EQ(a.materials[i].name, b.materials[i].name);
     EXPECT_EQ(a.materials[i].baseColor, b.materials[i].baseColor);
-    EXPECT_EQ(a.materials[i].texture, b.materials[i].texture);
-    EXPECT_EQ(a.materials[i].wrapV, b.materials[i].wrapV);
+    const Material &ma = a.materials[i], &mb = b.materials[i];
+    EXPECT_EQ(ma.model, mb.model);
+    EXPECT_EQ(ma.metallic, mb.metallic);
+    EXPECT_EQ(ma.roughness, mb.roughness);
+    EXPECT_EQ(ma.specularColor, mb.specularColor);
+    EXPECT_EQ(ma.emissive, mb.emissive);
+    EXPECT_EQ(ma.normalScale, mb.normalScale);
+    EXPECT_EQ(ma.occlusionStrength, mb.occlusionStrength);
+    EXPECT_EQ(ma.alphaCutoff, mb.alphaCutoff);
+    EXPECT_EQ(ma.alphaMode, mb.alphaMode);
+    EXPECT_EQ(ma.doubleSided, mb.doubleSided);
+    EXPECT_EQ(ma.unlit, mb.unlit);
+    EXPECT_EQ(ma.heightBump, mb.heightBump);
+    for (std::size_t k = 0; k < kMapKinds; ++k) {
+      EXPECT_EQ(ma.maps[k].image, mb.maps[k].image);
+      EXPECT_EQ(ma.maps[k].uvSet, mb.maps[k].uvSet);
+      EXPECT_EQ(ma.maps[k].wrapU, mb.maps[k].wrapU);
+      EXPECT_EQ(ma.maps[k].wrapV, mb.maps[k].wrapV);
+    }
   }
   ASSERT_EQ(a.textures.size(), b.textures.size());
-  for (std::size_t i = 0; i < a.textures.size(); ++i)
+  for (std::size_t i = 0; i < a.textures.size(); ++i) {
     EXPECT_EQ(a.textures[i].rgba, b.textures[i].rgba);
+    EXPECT_EQ(a.textures[i].srgb, b.textures[i].srgb);
+  }
   ASSERT_EQ(a.textureReports.size(), b.textureReports.size());
   EXPECT_EQ(a.warnings, b.warnings);
 }

@@ -172,7 +172,7 @@ TEST(SceneImport, MissingTextureIsAWarningNotAFailure) {
   ASSERT_FALSE(scene->warnings.empty());
   EXPECT_NE(scene->warnings[0].find("missing.png"), std::string::npos);
   const Material& m = scene->materials[scene->meshes[0].material];
-  EXPECT_EQ(m.texture, -1);
+  EXPECT_FALSE(m.map(MapKind::kBaseColor).used());
   EXPECT_NEAR(m.baseColor.r, 0.5f, 1e-6);  // falls back to the material colour
 }
 
@@ -205,9 +205,9 @@ TEST(SceneImport, SampleCrateHasItsTextureAndMirroredWrap) {
   EXPECT_EQ(scene->textures[0].width, 256);
   EXPECT_TRUE(scene->warnings.empty());
   const Material& m = scene->materials[scene->meshes[0].material];
-  EXPECT_EQ(m.texture, 0);
-  EXPECT_EQ(m.wrapU, WrapMode::kRepeat);
-  EXPECT_EQ(m.wrapV, WrapMode::kMirroredRepeat);
+  EXPECT_EQ(m.map(MapKind::kBaseColor).image, 0);
+  EXPECT_EQ(m.map(MapKind::kBaseColor).wrapU, WrapMode::kRepeat);
+  EXPECT_EQ(m.map(MapKind::kBaseColor).wrapV, WrapMode::kMirroredRepeat);
 }
 
 }  // namespace

@@ -15,6 +15,13 @@ std::size_t Scene::bytes() const {
   return total;
 }
 
+const char* mapKindName(MapKind kind) {
+  static constexpr const char* kNames[kMapKinds] = {
+      "base_color", "metallic_roughness", "normal", "occlusion", "emissive", "specular", "opacity"};
+  const auto i = static_cast<std::size_t>(kind);
+  return i < kMapKinds ? kNames[i] : "unknown";
+}
+
 std::uint64_t newSceneId() {
   static std::atomic<std::uint64_t> next{1};
   return next++;

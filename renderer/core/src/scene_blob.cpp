@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <type_traits>
 
 #include "atelier/core/error.hpp"
@@ -12,11 +13,11 @@ namespace atelier {
 namespace {
 
 constexpr char kMagic[8] = {'A', 'T', 'S', 'C', 'E', 'N', 'E', '\n'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: metallic-roughness materials, tangents, UV set 1
 constexpr std::size_t kMaxString = 1 << 16;
 
-static_assert(std::is_trivially_copyable_v<Vertex> && sizeof(Vertex) == 12 * sizeof(float),
-              "the blob stores vertices as 12 packed floats");
+static_assert(std::is_trivially_copyable_v<Vertex> && sizeof(Vertex) == 18 * sizeof(float),
+              "the blob stores vertices as 18 packed floats");
 
 class Writer {
  public:
@@ -96,6 +97,33 @@ WrapMode wrapFrom(std::uint8_t v) {
   return static_cast<WrapMode>(v);
 }
 
+// An enum stored as one byte, at most `last`.
+template <typename E>
+E enumFrom(std::uint8_t v, E last, const char* what) {
+  if (v > static_cast<std::uint8_t>(last)) corrupt(std::string("an unknown ") + what);
+  return static_cast<E>(v);
+}
+
+bool flagFrom(std::uint8_t v) {
+  if (v > 1) corrupt("a flag is neither set nor clear");
+  return v == 1;
+}
+
+// A material number that must be finite and within [lo, hi].
+float numberIn(float v, float lo, float hi) {
+  if (!std::isfinite(v) || v < lo || v > hi) corrupt("a material's number is out of range");
+  return v;
+}
+
+glm::vec3 colourIn(const glm::vec3& v, float hi) {
+  for (int i = 0; i < 3; ++i) numberIn(v[i], 0.0f, hi);
+  return v;
+}
+
+// A material's bytes at least: the name's length and every fixed field.
+constexpr std::size_t kMaterialBytes =
+    4 + 1 + 16 + 4 + 4 + 12 + 12 + 4 + 4 + 4 + 1 + 1 + 1 + 1 + kMapKinds * (4 + 1 + 1 + 1);
+
 }  // namespace
 
 std::string serializeScene(const Scene& s) {
@@ -114,16 +142,28 @@ std::string serializeScene(const Scene& s) {
   w.put<std::uint64_t>(s.materials.size());
   for (const Material& m : s.materials) {
     w.putString(m.name);
+    w.put(static_cast<std::uint8_t>(m.model));
     w.put(m.baseColor);
+    w.put(m.metallic);
+    w.put(m.roughness);
     w.put(m.specularColor);
-    w.put(m.shininess);
-    w.put<std::int32_t>(m.texture);
-    w.put(static_cast<std::uint8_t>(m.wrapU));
-    w.put(static_cast<std::uint8_t>(m.wrapV));
+    w.put(m.emissive);
+    w.put(m.normalScale);
+    w.put(m.occlusionStrength);
+    w.put(m.alphaCutoff);
+    w.put(static_cast<std::uint8_t>(m.alphaMode));
+    for (bool flag : {m.doubleSided, m.unlit, m.heightBump}) w.put<std::uint8_t>(flag ? 1 : 0);
+    for (const TextureSlot& t : m.maps) {
+      w.put<std::int32_t>(t.image);
+      w.put(static_cast<std::uint8_t>(t.uvSet));
+      w.put(static_cast<std::uint8_t>(t.wrapU));
+      w.put(static_cast<std::uint8_t>(t.wrapV));
+    }
   }
   w.put<std::uint64_t>(s.textures.size());
   for (const TextureImage& t : s.textures) {
     w.putString(t.source);
+    w.put<std::uint8_t>(t.srgb ? 1 : 0);
     w.put<std::int32_t>(t.width);
     w.put<std::int32_t>(t.height);
     w.putArray(t.rgba);
@@ -172,20 +212,37 @@ std::shared_ptr<const Scene> deserializeScene(std::string_view blob,
       !std::isfinite(s->bounds.radius) || s->bounds.radius < 0)
     corrupt("its bounds are not finite");
   // Each record's smallest size bounds its count by the bytes left.
-  s->materials.resize(r.getCount(4 + 16 + 12 + 4 + 4 + 2, "materials"));
+  s->materials.resize(r.getCount(kMaterialBytes, "materials"));
   if (s->materials.empty()) corrupt("it has no material");
   for (Material& m : s->materials) {
     m.name = r.getString();
+    m.model = enumFrom(r.get<std::uint8_t>(), MaterialModel::kPhong, "material model");
     m.baseColor = r.get<glm::vec4>();
-    m.specularColor = r.get<glm::vec3>();
-    m.shininess = r.get<float>();
-    m.texture = r.get<std::int32_t>();
-    m.wrapU = wrapFrom(r.get<std::uint8_t>());
-    m.wrapV = wrapFrom(r.get<std::uint8_t>());
+    colourIn(glm::vec3(m.baseColor), 1.0f);
+    m.baseColor.a = numberIn(m.baseColor.a, 0.0f, 1.0f);
+    m.metallic = numberIn(r.get<float>(), 0.0f, 1.0f);
+    m.roughness = numberIn(r.get<float>(), 0.0f, 1.0f);
+    m.specularColor = colourIn(r.get<glm::vec3>(), 1.0f);
+    m.emissive = colourIn(r.get<glm::vec3>(), 1e4f);
+    m.normalScale = numberIn(r.get<float>(), -100.0f, 100.0f);
+    m.occlusionStrength = numberIn(r.get<float>(), 0.0f, 1.0f);
+    m.alphaCutoff = numberIn(r.get<float>(), 0.0f, 1.0f);
+    m.alphaMode = enumFrom(r.get<std::uint8_t>(), AlphaMode::kBlend, "alpha mode");
+    m.doubleSided = flagFrom(r.get<std::uint8_t>());
+    m.unlit = flagFrom(r.get<std::uint8_t>());
+    m.heightBump = flagFrom(r.get<std::uint8_t>());
+    for (TextureSlot& t : m.maps) {
+      t.image = r.get<std::int32_t>();
+      t.uvSet = r.get<std::uint8_t>();
+      if (t.uvSet > 1) corrupt("a texture names a UV set other than 0 and 1");
+      t.wrapU = wrapFrom(r.get<std::uint8_t>());
+      t.wrapV = wrapFrom(r.get<std::uint8_t>());
+    }
   }
-  s->textures.resize(r.getCount(4 + 8 + 8, "textures"));
+  s->textures.resize(r.getCount(4 + 1 + 8 + 8, "textures"));
   for (TextureImage& t : s->textures) {
     t.source = r.getString();
+    t.srgb = flagFrom(r.get<std::uint8_t>());
     t.width = r.get<std::int32_t>();
     t.height = r.get<std::int32_t>();
     if (t.width < 1 || t.height < 1 || t.width > limits.maxTextureSide ||
@@ -196,8 +253,9 @@ std::shared_ptr<const Scene> deserializeScene(std::string_view blob,
       corrupt("a texture's bytes do not match its size");
   }
   for (const Material& m : s->materials)
-    if (m.texture < -1 || m.texture >= static_cast<int>(s->textures.size()))
-      corrupt("a material names a texture that is not there");
+    for (const TextureSlot& t : m.maps)
+      if (t.image < -1 || t.image >= static_cast<int>(s->textures.size()))
+        corrupt("a material names a texture that is not there");
   s->meshes.resize(r.getCount(8 + 8 + 4, "meshes"));
   std::size_t triangles = 0;
   for (Mesh& m : s->meshes) {
@@ -211,6 +269,8 @@ std::shared_ptr<const Scene> deserializeScene(std::string_view blob,
       if (i >= m.vertices.size()) corrupt("a mesh indexes a vertex that is not there");
     for (const Vertex& v : m.vertices)
       if (!finite(v.position)) corrupt("a vertex position is not finite");
+    // Normals, tangents, UVs and colours reach shaders only: non-finite ones draw nothing
+    // sensible but harm nothing else, so they are not checked here.
     triangles += m.indices.size() / 3;
   }
   s->instances.resize(r.getCount(4 + 128, "instances"));

@@ -2,6 +2,46 @@
 
 namespace atelier {
 
+namespace {
+
+const char* modelName(MaterialModel m) {
+  switch (m) {
+    case MaterialModel::kSpecularGlossiness: return "specular-glossiness";
+    case MaterialModel::kPhong: return "phong";
+    default: return "metallic-roughness";
+  }
+}
+
+const char* alphaModeName(AlphaMode m) {
+  switch (m) {
+    case AlphaMode::kMask: return "mask";
+    case AlphaMode::kBlend: return "blend";
+    default: return "opaque";
+  }
+}
+
+}  // namespace
+
+nlohmann::json describeMaterial(const Material& m) {
+  nlohmann::json maps = nlohmann::json::array();
+  for (std::size_t k = 0; k < kMapKinds; ++k)
+    if (m.maps[k].used()) maps.push_back(mapKindName(static_cast<MapKind>(k)));
+  nlohmann::json out = {
+      {"name", m.name},
+      {"model", modelName(m.model)},
+      {"base_color", {m.baseColor.r, m.baseColor.g, m.baseColor.b, m.baseColor.a}},
+      {"metallic", m.metallic},
+      {"roughness", m.roughness},
+      {"emissive", {m.emissive.r, m.emissive.g, m.emissive.b}},
+      {"maps", maps},
+      {"alpha_mode", alphaModeName(m.alphaMode)},
+      {"double_sided", m.doubleSided},
+      {"unlit", m.unlit},
+      {"textured", m.map(MapKind::kBaseColor).used()}};
+  if (m.alphaMode == AlphaMode::kMask) out["alpha_cutoff"] = m.alphaCutoff;
+  return out;
+}
+
 nlohmann::json describeScene(const Scene& s) {
   nlohmann::json textures = nlohmann::json::array();
   std::size_t found = 0;
@@ -10,11 +50,7 @@ nlohmann::json describeScene(const Scene& s) {
     found += t.found;
   }
   nlohmann::json materials = nlohmann::json::array();
-  for (const Material& m : s.materials)
-    materials.push_back(
-        {{"name", m.name},
-         {"base_color", {m.baseColor.r, m.baseColor.g, m.baseColor.b, m.baseColor.a}},
-         {"textured", m.texture >= 0}});
+  for (const Material& m : s.materials) materials.push_back(describeMaterial(m));
   const Bounds& b = s.bounds;
   return {{"format", s.stats.format},
           {"meshes", s.stats.meshes},

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
+#include <utility>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -18,7 +20,50 @@ GLint glWrap(WrapMode m) {
   }
 }
 
+// The material.glsl sampler of each MapKind (its texture unit is the kind's number).
+constexpr const char* kMapSamplers[kMapKinds] = {
+    "uBaseTexture",     "uMetalRoughTexture", "uNormalTexture", "uOcclusionTexture",
+    "uEmissiveTexture", "uSpecularTexture",   "uOpacityTexture"};
+
+// The material uniforms of one program, looked up once per draw.
+struct MaterialLocations {
+  explicit MaterialLocations(const gl::Program& p)
+      : mapMask(p.uniform("uMapMask")),
+        uv1Mask(p.uniform("uUv1Mask")),
+        hasTexture(p.uniform("uHasTexture")),
+        baseColor(p.uniform("uBaseColor")),
+        metallic(p.uniform("uMetallic")),
+        roughness(p.uniform("uRoughness")),
+        specularColor(p.uniform("uSpecularColor")),
+        emissive(p.uniform("uEmissive")),
+        normalScale(p.uniform("uNormalScale")),
+        occlusionStrength(p.uniform("uOcclusionStrength")),
+        alphaCutoff(p.uniform("uAlphaCutoff")),
+        alphaMode(p.uniform("uAlphaMode")),
+        unlit(p.uniform("uUnlit")),
+        heightBump(p.uniform("uHeightBump")),
+        materialId(p.uniform("uMaterialId")) {}
+  GLint mapMask, uv1Mask, hasTexture, baseColor, metallic, roughness, specularColor, emissive,
+      normalScale, occlusionStrength, alphaCutoff, alphaMode, unlit, heightBump, materialId;
+};
+
 }  // namespace
+
+int materialFeatures(const Scene& scene) {
+  int f = 0;
+  for (const Material& m : scene.materials) {
+    for (std::size_t k = 0; k < kMapKinds; ++k)
+      if (m.maps[k].used()) {
+        f |= 1 << k;
+        if (m.maps[k].uvSet == 1) f |= kFeatureUv1;
+      }
+    if (m.alphaMode == AlphaMode::kMask) f |= kFeatureMask;
+    if (m.alphaMode == AlphaMode::kBlend) f |= kFeatureBlend;
+    if (m.unlit) f |= kFeatureUnlit;
+    if (m.heightBump && m.map(MapKind::kNormal).used()) f |= kFeatureHeight;
+  }
+  return f;
+}
 
 GpuScene::GpuScene(const Scene& scene, int maxTextureSize) {
   for (const Mesh& mesh : scene.meshes) {
@@ -45,7 +90,15 @@ GpuScene::GpuScene(const Scene& scene, int maxTextureSize) {
     attrib(1, 3, offsetof(Vertex, normal));
     attrib(2, 2, offsetof(Vertex, uv));
     attrib(3, 4, offsetof(Vertex, color));
+    attrib(4, 4, offsetof(Vertex, tangent));
+    attrib(5, 2, offsetof(Vertex, uv1));
     gpu.indexCount = static_cast<GLsizei>(mesh.indices.size());
+    glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (const Vertex& v : mesh.vertices) {
+      lo = glm::min(lo, glm::dvec3(v.position));
+      hi = glm::max(hi, glm::dvec3(v.position));
+    }
+    if (!mesh.vertices.empty()) gpu.center = (lo + hi) * 0.5;
     meshes_.push_back(std::move(gpu));
   }
   glBindVertexArray(0);
@@ -57,14 +110,15 @@ GpuScene::GpuScene(const Scene& scene, int maxTextureSize) {
       tex = gl::makeTexture();
       glBindTexture(GL_TEXTURE_2D, tex.id());
       glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, image.width, image.height, 0, GL_RGBA,
-                   GL_UNSIGNED_BYTE, image.rgba.data());
+      glTexImage2D(GL_TEXTURE_2D, 0, image.srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, image.width,
+                   image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
       glGenerateMipmap(GL_TEXTURE_2D);
     }
     textures_.push_back(std::move(tex));
   }
   glBindTexture(GL_TEXTURE_2D, 0);
   gl::checkError("uploading textures");
+  features_ = materialFeatures(scene);
 
   for (int u = 0; u < 3; ++u)
     for (int v = 0; v < 3; ++v) {
@@ -83,58 +137,108 @@ const gl::Sampler& GpuScene::sampler(WrapMode u, WrapMode v) const {
 
 void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Scene& scene,
                     const std::function<void()>& checkpoint) const {
-  // A checkpoint may throw: leave no vertex array or sampler bound behind for the next pass.
-  struct Unbind {
-    ~Unbind() {
+  // A checkpoint may throw: leave no vertex array, sampler or state behind for the next pass.
+  struct Restore {
+    ~Restore() {
       glBindVertexArray(0);
-      glBindSampler(0, 0);
+      for (int unit = kMaterialUnits - 1; unit >= 0; --unit) {
+        glActiveTexture(GL_TEXTURE0 + unit);
+        glBindSampler(unit, 0);
+        glBindTexture(GL_TEXTURE_2D, 0);
+      }
+      glDisable(GL_BLEND);
+      glColorMaski(2, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      glColorMaski(3, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      glDepthMask(GL_TRUE);
+      glDisable(GL_CULL_FACE);
+      glFrontFace(GL_CCW);
     }
-  } unbind;
+  } restore;
   const GLint modelView = program.uniform("uModelView");
   const GLint normalMatrix = program.uniform("uNormalMatrix");
-  const GLint hasTexture = program.uniform("uHasTexture");
-  const GLint baseColor = program.uniform("uBaseColor");
-  const GLint specularColor = program.uniform("uSpecularColor");
-  const GLint shininess = program.uniform("uShininess");
   const GLint objectId = program.uniform("uObjectId");
-  const GLint materialId = program.uniform("uMaterialId");
-  glUniform1i(program.uniform("uBaseTexture"), 0);
-  glActiveTexture(GL_TEXTURE0);
+  const MaterialLocations loc(program);
+  for (std::size_t k = 0; k < kMapKinds; ++k)
+    glUniform1i(program.uniform(kMapSamplers[k]), static_cast<GLint>(k));
+
+  const auto bindMaterial = [&](int index) {
+    const Material& m = scene.materials[static_cast<std::size_t>(index)];
+    int mapMask = 0, uv1Mask = 0;
+    for (std::size_t k = 0; k < kMapKinds; ++k) {
+      const TextureSlot& slot = m.maps[k];
+      const bool present = slot.used() && textures_[static_cast<std::size_t>(slot.image)];
+      if (!present) continue;
+      mapMask |= 1 << k;
+      if (slot.uvSet == 1) uv1Mask |= 1 << k;
+      glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(k));
+      glBindTexture(GL_TEXTURE_2D, textures_[static_cast<std::size_t>(slot.image)].id());
+      glBindSampler(static_cast<GLuint>(k), sampler(slot.wrapU, slot.wrapV).id());
+    }
+    glActiveTexture(GL_TEXTURE0);
+    glUniform1i(loc.mapMask, mapMask);
+    glUniform1i(loc.uv1Mask, uv1Mask);
+    glUniform1i(loc.hasTexture, (mapMask & 1) != 0);
+    glUniform4fv(loc.baseColor, 1, glm::value_ptr(m.baseColor));
+    glUniform1f(loc.metallic, m.metallic);
+    glUniform1f(loc.roughness, m.roughness);
+    glUniform3fv(loc.specularColor, 1, glm::value_ptr(m.specularColor));
+    glUniform3fv(loc.emissive, 1, glm::value_ptr(m.emissive));
+    glUniform1f(loc.normalScale, m.normalScale);
+    glUniform1f(loc.occlusionStrength, m.occlusionStrength);
+    glUniform1f(loc.alphaCutoff, m.alphaCutoff);
+    glUniform1i(loc.alphaMode, static_cast<GLint>(m.alphaMode));
+    glUniform1i(loc.unlit, m.unlit);
+    glUniform1i(loc.heightBump, m.heightBump);
+    glUniform1f(loc.materialId, static_cast<float>(index % 255 + 1) / 255.0f);
+    if (m.doubleSided)
+      glDisable(GL_CULL_FACE);
+    else
+      glEnable(GL_CULL_FACE);
+  };
+
+  // Opaque and MASK instances in file order; BLEND ones after them, farthest first.
+  std::vector<std::size_t> opaque;
+  std::vector<std::pair<double, std::size_t>> blended;  // view depth (negative z), instance
+  for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+    const Instance& inst = scene.instances[i];
+    const Mesh& mesh = scene.meshes[static_cast<std::size_t>(inst.mesh)];
+    if (scene.materials[static_cast<std::size_t>(mesh.material)].alphaMode != AlphaMode::kBlend) {
+      opaque.push_back(i);
+      continue;
+    }
+    const glm::dvec4 c = view * inst.transform *
+                         glm::dvec4(meshes_[static_cast<std::size_t>(inst.mesh)].center, 1.0);
+    blended.emplace_back(c.z, i);
+  }
+  std::stable_sort(blended.begin(), blended.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
 
   int boundMaterial = -1;
-  int instanceIndex = 0;
   GLsizei sinceCheckpoint = 0;  // triangles drawn since the last checkpoint
-  for (const Instance& inst : scene.instances) {
-    glUniform1f(objectId, static_cast<float>(instanceIndex++ % 255 + 1) / 255.0f);
+  const auto drawInstance = [&](std::size_t index) {
+    const Instance& inst = scene.instances[index];
+    glUniform1f(objectId, static_cast<float>(index % 255 + 1) / 255.0f);
     // view * model in double precision: models far from the origin keep their precision.
     const glm::dmat4 mv = view * inst.transform;
     const glm::dmat3 linear(mv);
-    if (std::abs(glm::determinant(linear)) < 1e-300) continue;  // collapsed instance
+    const double det = glm::determinant(linear);
+    if (std::abs(det) < 1e-300) return;     // collapsed instance
+    glFrontFace(det < 0 ? GL_CW : GL_CCW);  // a mirroring transform turns the winding round
     const glm::mat4 mvf(mv);
     const glm::mat3 nf(glm::transpose(glm::inverse(linear)));
     glUniformMatrix4fv(modelView, 1, GL_FALSE, glm::value_ptr(mvf));
     glUniformMatrix3fv(normalMatrix, 1, GL_FALSE, glm::value_ptr(nf));
 
-    const Mesh& mesh = scene.meshes[inst.mesh];
+    const Mesh& mesh = scene.meshes[static_cast<std::size_t>(inst.mesh)];
     if (mesh.material != boundMaterial) {
-      const Material& m = scene.materials[mesh.material];
-      const bool textured = m.texture >= 0 && textures_[m.texture];
-      glUniform1i(hasTexture, textured);
-      if (textured) {
-        glBindTexture(GL_TEXTURE_2D, textures_[m.texture].id());
-        glBindSampler(0, sampler(m.wrapU, m.wrapV).id());
-      }
-      glUniform4fv(baseColor, 1, glm::value_ptr(m.baseColor));
-      glUniform3fv(specularColor, 1, glm::value_ptr(m.specularColor));
-      glUniform1f(shininess, m.shininess);
-      glUniform1f(materialId, static_cast<float>(mesh.material % 255 + 1) / 255.0f);
+      bindMaterial(mesh.material);
       boundMaterial = mesh.material;
     }
-    const GpuMesh& gpu = meshes_[inst.mesh];
+    const GpuMesh& gpu = meshes_[static_cast<std::size_t>(inst.mesh)];
     glBindVertexArray(gpu.vao.id());
     if (!checkpoint) {
       glDrawElements(GL_TRIANGLES, gpu.indexCount, GL_UNSIGNED_INT, nullptr);
-      continue;
+      return;
     }
     // Batches across instances too: many small instances add up like one large mesh.
     for (GLsizei first = 0; first < gpu.indexCount;) {
@@ -151,7 +255,20 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Sc
         sinceCheckpoint = 0;
       }
     }
-  }
+  };
+  for (std::size_t i : opaque) drawInstance(i);
+  if (blended.empty()) return;
+  // Blended over what is drawn: colour and albedo (premultiplied, coverage adding up in
+  // alpha); normals, ids, N.L and depth stay those of what is behind, so lines and NPR
+  // passes see through glass. No order-independent transparency: instances sort by their
+  // centres, and triangles within one draw in their file order.
+  glEnablei(GL_BLEND, 0);
+  glEnablei(GL_BLEND, 1);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glColorMaski(2, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  glColorMaski(3, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  glDepthMask(GL_FALSE);
+  for (const auto& [depth, i] : blended) drawInstance(i);
 }
 
 }  // namespace atelier

@@ -13,7 +13,20 @@ struct GpuMesh {
   gl::Buffer vertices;
   gl::Buffer indices;
   GLsizei indexCount = 0;
+  glm::dvec3 center{0.0};  // of its vertices' box: BLEND draws sort by its depth
 };
+
+// shaders/material.glsl's MATERIAL_FEATURES bits beyond the maps (bits 0-6, by MapKind).
+enum MaterialFeature : int {
+  kFeatureMask = 128,
+  kFeatureUnlit = 256,
+  kFeatureHeight = 512,
+  kFeatureUv1 = 1024,
+  kFeatureBlend = 2048,
+};
+
+// What any of the scene's materials uses (MATERIAL_FEATURES).
+int materialFeatures(const Scene& scene);
 
 class GpuScene {
  public:
@@ -21,13 +34,21 @@ class GpuScene {
   // materials fall back to colour). Throws Error(kLimitExceeded) when GL runs out of memory.
   GpuScene(const Scene& scene, int maxTextureSize);
 
-  // Draws every instance with `program`, which must use shaders/mesh.vert and material.glsl.
-  // `scene` must be the Scene this was built from. When `checkpoint` is set, draws in batches
-  // of at most kTrianglesPerBatch triangles and calls it between them (it may throw to stop
-  // the draw: a deadline); the vertex array and sampler are unbound either way.
+  // The texture units draw binds the material maps on: 0 to kMapKinds - 1.
+  static constexpr int kMaterialUnits = static_cast<int>(kMapKinds);
+
+  // Draws every instance with `program`, which must use shaders/mesh.vert and material.glsl
+  // compiled with this scene's features(). Opaque and MASK materials first, then BLEND ones back
+  // to front, blended over them in outputs 0 and 1 (colour, albedo) without writing depth,
+  // normals or ids; single-sided materials cull their back faces. `scene` must be the Scene
+  // this was built from. When `checkpoint` is set, draws in batches of at most
+  // kTrianglesPerBatch triangles and calls it between them (it may throw to stop the draw: a
+  // deadline); the vertex array, samplers and GL state are restored either way.
   static constexpr GLsizei kTrianglesPerBatch = 256 * 1024;
   void draw(const gl::Program& program, const glm::dmat4& view, const Scene& scene,
             const std::function<void()>& checkpoint = {}) const;
+
+  int features() const { return features_; }
 
  private:
   const gl::Sampler& sampler(WrapMode u, WrapMode v) const;
@@ -35,6 +56,7 @@ class GpuScene {
   std::vector<GpuMesh> meshes_;
   std::vector<gl::Texture> textures_;  // parallel to scene.textures; empty handle = dropped
   gl::Sampler samplers_[3][3];
+  int features_ = 0;
 };
 
 }  // namespace atelier

@@ -373,7 +373,11 @@ class Frame final : public StyleContext {
     glDisable(GL_CULL_FACE);  // many models are open or inconsistently wound
     glDisable(GL_BLEND);
 
-    const gl::Program& program = r_.program("mesh.vert", fragmentShader);
+    // The scene's material features compiled in (material.glsl): a scene without normal maps
+    // does not pay for them.
+    gl::ShaderSource withMaterial = fragmentShader;
+    withMaterial.defines.emplace_back("MATERIAL_FEATURES", gpu_.features());
+    const gl::Program& program = r_.program("mesh.vert", withMaterial);
     glUseProgram(program.id());
     program.set("uProjection", glm::mat4(view_.projection));
     program.set("uLightDir", glm::vec3(view_.lightDirView));
@@ -384,7 +388,7 @@ class Frame final : public StyleContext {
     program.setIfUsed("uGrainScale", height() / 1080.0);
     program.setIfUsed("uModelScale", inverseRadius());
     units_.reset();
-    units_.take();  // the material texture's (GpuScene::draw binds it there)
+    for (int i = 0; i < GpuScene::kMaterialUnits; ++i) units_.take();  // GpuScene::draw's maps
     if (uniforms) uniforms(program);
     gpu_.draw(program, view_.view, scene_,
               hasDeadline() ? std::function<void()>([this] { checkpoint(); }) : nullptr);

@@ -20,6 +20,7 @@
 #include "atelier/import/scene_import.hpp"
 #include "confined_io.hpp"
 #include "import_reasons.hpp"
+#include "material_import.hpp"
 #include "material_libraries.hpp"
 #include "texture_decode.hpp"
 #include "texture_paths.hpp"
@@ -84,15 +85,6 @@ glm::dmat4 fbxAxisConversion(const aiScene& scene) {
   return m;
 }
 
-WrapMode wrapFrom(int mode) {
-  switch (mode) {
-    case aiTextureMapMode_Mirror: return WrapMode::kMirroredRepeat;
-    case aiTextureMapMode_Clamp:
-    case aiTextureMapMode_Decal: return WrapMode::kClampToEdge;
-    default: return WrapMode::kRepeat;
-  }
-}
-
 class Importer {
  public:
   Importer(const fs::path& file, const aiScene& ai, Scene& scene, const ImportOptions& options)
@@ -105,7 +97,9 @@ class Importer {
 
   void run() {
     for (unsigned i = 0; i < ai_.mNumMaterials; ++i)
-      scene_.materials.push_back(material(*ai_.mMaterials[i]));
+      scene_.materials.push_back(materialFromAssimp(
+          *ai_.mMaterials[i], scene_.stats.format,
+          [this](const std::string& reference, bool srgb) { return texture(reference, srgb); }));
     if (scene_.materials.empty()) scene_.materials.push_back(Material{});
     meshIndex_.assign(ai_.mNumMeshes, -1);
     for (unsigned i = 0; i < ai_.mNumMeshes; ++i) convertMesh(i);
@@ -116,57 +110,12 @@ class Importer {
   }
 
  private:
-  Material material(const aiMaterial& m) {
-    Material out;
-    aiString name;
-    if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) out.name = name.C_Str();
-    aiColor4D c;
-    if (m.Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS ||
-        m.Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS)
-      out.baseColor = glm::vec4(c.r, c.g, c.b, 1.0f);
-    float opacity = 1.0f;
-    if (m.Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS && opacity > 0.0f && opacity <= 1.0f)
-      out.baseColor.a = opacity;
-    aiColor3D spec;
-    if (m.Get(AI_MATKEY_COLOR_SPECULAR, spec) == AI_SUCCESS)
-      out.specularColor = {spec.r, spec.g, spec.b};
-    float shininess = 0.0f;
-    if (m.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && shininess >= 1.0f)
-      out.shininess = std::min(shininess, 512.0f);
-    // glTF's metallic-roughness: a dielectric reflects ~4% white, a metal its base colour;
-    // roughness maps to a Phong exponent (the usual Blinn-Phong equivalence).
-    float roughness = 0.0f, metallic = 0.0f;
-    if (m.Get(AI_MATKEY_ROUGHNESS_FACTOR, roughness) == AI_SUCCESS && roughness >= 0.0f &&
-        roughness <= 1.0f) {
-      if (m.Get(AI_MATKEY_METALLIC_FACTOR, metallic) != AI_SUCCESS || !(metallic >= 0.0f))
-        metallic = 0.0f;
-      metallic = std::min(metallic, 1.0f);
-      const float r4 = std::max(std::pow(roughness, 4.0f), 1e-4f);
-      out.shininess = std::clamp(2.0f / r4 - 2.0f, 2.0f, 512.0f);
-      out.specularColor = glm::mix(glm::vec3(0.04f), glm::vec3(out.baseColor), metallic);
-    }
-    for (const glm::vec3& f : {glm::vec3(out.baseColor)})
-      if (!std::isfinite(f.x) || !std::isfinite(f.y) || !std::isfinite(f.z))
-        out.baseColor = {0.8f, 0.8f, 0.8f, 1.0f};
-
-    for (aiTextureType type : {aiTextureType_BASE_COLOR, aiTextureType_DIFFUSE}) {
-      if (m.GetTextureCount(type) == 0) continue;
-      aiString path;
-      if (m.GetTexture(type, 0, &path) != AI_SUCCESS || path.length == 0) continue;
-      int mode = aiTextureMapMode_Wrap;
-      if (m.Get(AI_MATKEY_MAPPINGMODE_U(type, 0), mode) == AI_SUCCESS) out.wrapU = wrapFrom(mode);
-      mode = aiTextureMapMode_Wrap;
-      if (m.Get(AI_MATKEY_MAPPINGMODE_V(type, 0), mode) == AI_SUCCESS) out.wrapV = wrapFrom(mode);
-      out.texture = texture(path.C_Str());
-      break;
-    }
-    return out;
-  }
-
   // Loads (once) the texture a material references; -1 with a warning when it is missing.
-  int texture(const std::string& reference) {
-    if (auto it = textureByReference_.find(reference); it != textureByReference_.end())
-      return it->second;
+  // Colour maps are decoded as sRGB, data maps (normals, roughness) as linear: a file used as
+  // both is two textures.
+  int texture(const std::string& reference, bool srgb) {
+    const std::string key = (srgb ? "srgb:" : "linear:") + reference;
+    if (auto it = textureByReference_.find(key); it != textureByReference_.end()) return it->second;
     TextureReport report{reference, "", false};
     // A server names no folder of its own (the display name is set): "beside the model".
     std::string why = !tDisplayName.empty()
@@ -196,11 +145,11 @@ class Importer {
       report.resolved = path->string();
       // One file, one decode: "t.png", "./t.png" and "T.PNG" are the same texture.
       std::error_code ec;
-      fileKey = fs::weakly_canonical(*path, ec).string();
+      fileKey = (srgb ? "srgb:" : "linear:") + fs::weakly_canonical(*path, ec).string();
       if (auto it = textureByFile_.find(fileKey); it != textureByFile_.end()) {
         report.found = it->second >= 0;
         scene_.textureReports.push_back(report);
-        textureByReference_[reference] = it->second;
+        textureByReference_[key] = it->second;
         return it->second;
       }
       std::ifstream in(*path, std::ios::binary);
@@ -210,6 +159,7 @@ class Importer {
     if (image && !fitBudget(*image, reference, why)) image.reset();
     int index = -1;
     if (image) {
+      image->srgb = srgb;
       report.found = true;
       index = static_cast<int>(scene_.textures.size());
       scene_.textures.push_back(std::move(*image));
@@ -218,7 +168,7 @@ class Importer {
                                 "; using the material colour");
     }
     scene_.textureReports.push_back(report);
-    textureByReference_[reference] = index;
+    textureByReference_[key] = index;
     if (!fileKey.empty()) textureByFile_[fileKey] = index;
     return index;
   }
@@ -268,6 +218,11 @@ class Importer {
       if (m.mTextureCoords[0] && std::isfinite(m.mTextureCoords[0][v].x) &&
           std::isfinite(m.mTextureCoords[0][v].y))
         out.uv = glm::vec2(m.mTextureCoords[0][v].x, m.mTextureCoords[0][v].y);
+      out.uv1 = out.uv;
+      if (m.mTextureCoords[1] && std::isfinite(m.mTextureCoords[1][v].x) &&
+          std::isfinite(m.mTextureCoords[1][v].y))
+        out.uv1 = glm::vec2(m.mTextureCoords[1][v].x, m.mTextureCoords[1][v].y);
+      out.tangent = tangentOf(m, v, n);
       out.color = glm::vec4(1.0f);
       if (m.mColors[0]) {
         const aiColor4D& c = m.mColors[0][v];
@@ -300,6 +255,19 @@ class Importer {
     compact(mesh);
     meshIndex_[index] = static_cast<int>(scene_.meshes.size());
     scene_.meshes.push_back(std::move(mesh));
+  }
+
+  // The unit tangent (w: the bitangent's sign, glTF's convention) or zero when there is none
+  // or it is degenerate. Assimp's tangent space follows its own V-up UVs, so its bitangent
+  // points up the image, as glTF's does.
+  static glm::vec4 tangentOf(const aiMesh& m, unsigned v, const glm::vec3& n) {
+    if (!m.mTangents || !m.mBitangents || !finite(m.mTangents[v]) || !finite(m.mBitangents[v]))
+      return glm::vec4(0.0f);
+    glm::vec3 t(m.mTangents[v].x, m.mTangents[v].y, m.mTangents[v].z);
+    const glm::vec3 b(m.mBitangents[v].x, m.mBitangents[v].y, m.mBitangents[v].z);
+    t -= n * glm::dot(n, t);  // Gram-Schmidt: the tangent must lie in the surface
+    if (glm::length(t) < 1e-6f || glm::length(b) < 1e-12f) return glm::vec4(0.0f);
+    return glm::vec4(glm::normalize(t), glm::dot(glm::cross(n, t), b) < 0.0f ? -1.0f : 1.0f);
   }
 
   // Keeps only vertices that kept triangles use, so skipped data never reaches the bounds.
@@ -398,10 +366,10 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, 0);
   // Generated normals keep creases sharper than 80 degrees (hard-surface models stay crisp).
   importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, 80.0f);
-  const unsigned flags = aiProcess_Triangulate | aiProcess_GenSmoothNormals |
-                         aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                         aiProcess_ValidateDataStructure | aiProcess_GenUVCoords |
-                         aiProcess_TransformUVCoords | aiProcess_FlipUVs;
+  const unsigned flags =
+      aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
+      aiProcess_SortByPType | aiProcess_ValidateDataStructure | aiProcess_GenUVCoords |
+      aiProcess_TransformUVCoords | aiProcess_FlipUVs | aiProcess_CalcTangentSpace;
   const auto memoryExceeded = [&] {
     invalidModel(file, "importing needs more than " + std::to_string(memoryLimit >> 20) +
                            " MiB of memory (corrupt element counts?)");

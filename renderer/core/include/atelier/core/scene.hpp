@@ -1,6 +1,8 @@
 #pragma once
 // CPU-side scene data imported from a model file. Immutable after import: a Scene is shared as
 // std::shared_ptr<const Scene> across threads and uploaded to each GL context separately.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -14,27 +16,74 @@ namespace atelier {
 struct Vertex {
   glm::vec3 position;
   glm::vec3 normal;
-  glm::vec2 uv;     // (0,0) = first texel of the first row of the texture image
+  glm::vec2 uv;     // set 0; (0,0) = first texel of the first row of the texture image
   glm::vec4 color;  // vertex colour, (1,1,1,1) when the file has none
+  // Unit tangent along +u and, in w, the bitangent's sign (bitangent = cross(normal, tangent)
+  // * w, glTF's convention; it points up the image). (0,0,0,0) when the mesh has none: shaders
+  // then build the frame from screen-space derivatives.
+  glm::vec4 tangent{0.0f};
+  glm::vec2 uv1{0.0f};  // set 1 (glTF TEXCOORD_1); a copy of set 0 when the file has one set
 };
 
-enum class WrapMode { kRepeat, kMirroredRepeat, kClampToEdge };
+enum class WrapMode : std::uint8_t { kRepeat, kMirroredRepeat, kClampToEdge };
 
 struct TextureImage {
   std::string source;  // resolved file path or "embedded:N", for reports
   int width = 0;
   int height = 0;
-  std::vector<std::uint8_t> rgba;  // rows top to bottom, sRGB-encoded colour
+  std::vector<std::uint8_t> rgba;  // rows top to bottom
+  bool srgb = true;  // colour (base, emissive) is sRGB-encoded; data maps (normals, ...) linear
 };
 
-struct Material {
-  std::string name;
-  glm::vec4 baseColor{0.8f, 0.8f, 0.8f, 1.0f};  // linear; multiplies the texture
-  glm::vec3 specularColor{0.25f};
-  float shininess = 32.0f;
-  int texture = -1;  // index into Scene::textures, -1 = none
+enum class AlphaMode : std::uint8_t { kOpaque, kMask, kBlend };
+
+// Which terms the file wrote: every format is mapped to one metallic-roughness model
+// (scene_import's materialFromAssimp), this says from what.
+enum class MaterialModel : std::uint8_t { kMetallicRoughness, kSpecularGlossiness, kPhong };
+
+// One texture as a material uses it. UV transforms (KHR_texture_transform, 3DS, FBX) are
+// already applied to the vertices' UV sets by the importer.
+struct TextureSlot {
+  int image = -1;  // index into Scene::textures, -1 = none
+  int uvSet = 0;   // 0 or 1 (Vertex::uv, Vertex::uv1)
   WrapMode wrapU = WrapMode::kRepeat;
   WrapMode wrapV = WrapMode::kRepeat;
+  bool used() const { return image >= 0; }
+};
+
+// The maps a material may have; also the texture units shaders bind them on (material.glsl).
+enum class MapKind : std::uint8_t {
+  kBaseColor,          // sRGB RGBA: multiplies baseColor
+  kMetallicRoughness,  // linear: G multiplies roughness, B metallic
+  kNormal,             // linear: tangent-space normal, or heights when heightBump
+  kOcclusion,          // linear: R
+  kEmissive,           // sRGB: multiplies emissive
+  kSpecular,           // sRGB: RGB multiplies specularColor, A the glossiness (1 - roughness)
+  kOpacity,            // linear: R multiplies alpha (OBJ map_d, FBX/COLLADA transparency maps)
+};
+inline constexpr std::size_t kMapKinds = 7;
+// Their names in reports (atelier info, the API): "base_color", "metallic_roughness", ...
+const char* mapKindName(MapKind kind);
+
+// A physically based material (glTF 2.0 metallic-roughness), whatever the file's format.
+struct Material {
+  std::string name;
+  MaterialModel model = MaterialModel::kMetallicRoughness;
+  glm::vec4 baseColor{0.8f, 0.8f, 0.8f, 1.0f};  // linear RGB + alpha; multiplies the map
+  float metallic = 0.0f;                        // multiplies the map's blue channel
+  float roughness = 0.5f;                       // perceptual; multiplies the map's green
+  glm::vec3 specularColor{0.04f};  // a dielectric's reflectance at normal incidence (F0)
+  glm::vec3 emissive{0.0f};        // linear, any strength folded in; multiplies the map
+  float normalScale = 1.0f;        // scales the normal map's x and y (or a height map's bumps)
+  float occlusionStrength = 1.0f;  // 0 = no occlusion, 1 = the map's full value
+  float alphaCutoff = 0.5f;        // kMask: alpha below it is cut out
+  AlphaMode alphaMode = AlphaMode::kOpaque;
+  bool doubleSided = true;  // false: back faces are not drawn (glTF's default)
+  bool unlit = false;       // KHR_materials_unlit: the base colour as is, no lighting
+  bool heightBump = false;  // normalMap holds heights (OBJ bump), not tangent-space normals
+  std::array<TextureSlot, kMapKinds> maps;  // by MapKind
+  TextureSlot& map(MapKind k) { return maps[static_cast<std::size_t>(k)]; }
+  const TextureSlot& map(MapKind k) const { return maps[static_cast<std::size_t>(k)]; }
 };
 
 struct Mesh {

@@ -7,10 +7,17 @@
 
 namespace atelier {
 
-// {"format", "meshes", "instances", "triangles", "skipped_primitives", "materials": [{"name",
-// "base_color", "textured"}], "textures": {"found", "missing", "list": [{"reference",
+// {"format", "meshes", "instances", "triangles", "skipped_primitives", "materials": [one
+// describeMaterial each], "textures": {"found", "missing", "list": [{"reference",
 // "found"}]}, "bounds": {"min", "max", "center", "radius"}, "warnings"}. Names and references
 // are the file's bytes: dump with error_handler_t::replace. No paths of this machine.
 nlohmann::json describeScene(const Scene& scene);
+
+// {"name", "model" ("metallic-roughness", "specular-glossiness", "phong": what the file wrote),
+// "base_color" (linear RGBA), "metallic", "roughness", "emissive" (linear RGB), "maps" (the
+// MapKind names the material has: "base_color", "normal", ...), "alpha_mode" ("opaque", "mask",
+// "blend"), "alpha_cutoff" (mask only), "double_sided", "unlit", "textured" (has a base colour
+// map; kept for clients of version 1)}.
+nlohmann::json describeMaterial(const Material& material);
 
 }  // namespace atelier
