@@ -30,6 +30,13 @@ add_library(atelier_core STATIC
   src/sheet.cpp
   src/resident_memory.cpp
   src/turntable.cpp
+  src/environment.cpp
+  src/environment_sampling.cpp
+  src/environment_irradiance.cpp
+  src/environment_prefilter.cpp
+  src/studio_environment.cpp
+  src/brdf_lut.cpp
+  src/hdr_scan.cpp
   ${ATELIER_PRESETS_CPP})
 target_include_directories(atelier_core PUBLIC include PRIVATE src)
 target_link_libraries(atelier_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE PkgConfig::STB)
