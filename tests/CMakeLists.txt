@@ -33,7 +33,8 @@ add_executable(atelier_unit_tests
   unit/styles_test.cpp
   unit/scene_blob_test.cpp
   unit/image_format_test.cpp
-  unit/turntable_test.cpp)
+  unit/turntable_test.cpp
+  unit/environment_test.cpp)
 target_include_directories(atelier_unit_tests PRIVATE ${ATELIER_IMPORT_SRC})
 target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_import atelier_media atelier_test_support GTest::gtest_main PkgConfig::WEBP)
 gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)

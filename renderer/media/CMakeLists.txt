@@ -5,7 +5,8 @@ add_library(atelier_media STATIC
   src/png_codec.cpp
   src/image_format.cpp
   src/animated_webp.cpp
-  src/video_loader.cpp)
+  src/video_loader.cpp
+  src/environment_decode.cpp)
 target_include_directories(atelier_media PUBLIC include PRIVATE src)
 target_link_libraries(atelier_media PUBLIC atelier_core
   PRIVATE PNG::PNG JPEG::JPEG PkgConfig::STB PkgConfig::WEBP PkgConfig::WEBPMUX ${CMAKE_DL_LIBS})
