@@ -2,6 +2,7 @@
 # `make fuzz`. Always: a replay executable per target that `make test` runs over the seed
 # corpus and every input that ever crashed (corpus/<target>, crashes/<target>).
 set(ATELIER_FUZZ_TARGETS query_job json_job style_params multipart request scene_blob texture_decode
+  environment_decode
   texture_paths scene_import upload_zip)
 # Their replay runs each input's Assimp part in a sandboxed child (isolate.hpp): Debian's
 # Assimp is not instrumented and may crash, which must not end the replay.
