@@ -1,12 +1,17 @@
 #include "job_flags.hpp"
 
+#include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "atelier/core/camera.hpp"
+#include "atelier/core/environment.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/param_json.hpp"
+#include "atelier/media/environment_decode.hpp"
 
 namespace atelier::cli {
 
@@ -94,6 +99,31 @@ void addJobFlags(CLI::App* cmd, JobFlags& o, const std::string& fit, JobFlagScop
   cmd->add_option("--ambient", o.job.light.ambient, "Ambient light in [0, 1]")
       ->capture_default_str();
   cmd->add_option("--seed", o.job.seed, "Seed for procedural textures")->capture_default_str();
+  cmd->add_option("--environment", o.environment,
+                  "Environment for image-based lighting (pbr): an equirectangular .hdr, PNG or "
+                  "JPEG, 2:1 (default: the style's built-in studio)");
+}
+
+JobEnvironment loadEnvironmentFile(const std::string& file) {
+  constexpr std::uintmax_t kMaxBytes = std::uintmax_t{256} << 20;  // a 4096x2048 .hdr is ~32 MiB
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (ec)
+    throw Error(ErrorCode::kInvalidArgument, "--environment " + file + ": " + ec.message());
+  if (size > kMaxBytes)
+    throw Error(ErrorCode::kInvalidArgument,
+                "--environment " + file + ": larger than " + std::to_string(kMaxBytes >> 20) +
+                    " MiB");
+  std::ifstream in(file, std::ios::binary);
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
+  if (!in && !in.eof())
+    throw Error(ErrorCode::kInvalidArgument, "--environment " + file + ": could not be read");
+  JobEnvironment env;
+  env.name = std::filesystem::path(file).filename().string();
+  auto image = std::make_shared<EnvironmentImage>(decodeEnvironment(bytes, env.name));
+  env.key = environmentKey(*image);
+  env.image = std::move(image);
+  return env;
 }
 
 RenderJob jobFromFlags(const JobFlags& o) {
@@ -113,6 +143,7 @@ RenderJob jobFromFlags(const JobFlags& o) {
   if (!o.target.empty()) job.camera.target = parseVec3(o.target);
   if (!o.up.empty()) job.camera.up = parseVec3(o.up);
   job.params = collectParams(o);
+  if (!o.environment.empty()) job.environment = loadEnvironmentFile(o.environment);
   validateJob(job);
   return job;
 }

@@ -19,6 +19,7 @@ struct JobFlags {
   std::string view;                 // a named view, instead of --azimuth/--elevation
   std::vector<std::string> params;  // key=value
   std::string paramsFile;
+  std::string environment;  // an environment image file for the pbr style
   RenderJob job;
 };
 
@@ -34,5 +35,10 @@ void addJobFlags(CLI::App* cmd, JobFlags& o, const std::string& fit,
 // The job the flags describe, validated (camera, light, size, parameters read). The style is
 // not resolved here (a sheet resolves each of its own). Throws Error(kInvalidArgument).
 RenderJob jobFromFlags(const JobFlags& o);
+
+// An environment image file (--environment), decoded and keyed. Throws
+// Error(kInvalidArgument, "--environment FILE: reason") for a missing, unreadable, oversized or
+// undecodable file.
+JobEnvironment loadEnvironmentFile(const std::string& file);
 
 }  // namespace atelier::cli

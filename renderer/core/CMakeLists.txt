@@ -19,6 +19,7 @@ add_library(atelier_core STATIC
   src/styles/pencil_info.cpp
   src/styles/watercolor_info.cpp
   src/styles/gooch_info.cpp
+  src/styles/pbr_info.cpp
   src/bands.cpp
   src/procedural.cpp
   src/srgb.cpp

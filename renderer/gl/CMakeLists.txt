@@ -21,6 +21,8 @@ add_library(atelier_gl STATIC
   src/styles/pencil_style.cpp
   src/styles/watercolor_style.cpp
   src/styles/gooch_style.cpp
+  src/styles/pbr_style.cpp
+  src/environment_textures.cpp
   ${ATELIER_SHADERS_CPP})
 target_include_directories(atelier_gl PUBLIC include PRIVATE src)
 target_link_libraries(atelier_gl PUBLIC atelier_core PRIVATE GLEW::GLEW OpenGL::OpenGL OpenGL::EGL)

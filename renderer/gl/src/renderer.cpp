@@ -14,6 +14,7 @@
 
 #include "atelier/core/error.hpp"
 #include "gl_resources.hpp"
+#include "environment_textures.hpp"
 #include "gpu_scene.hpp"
 #include "procedural_textures.hpp"
 #include "readback.hpp"
@@ -119,6 +120,8 @@ struct Renderer::Impl {
   std::list<std::pair<std::uint64_t, ProceduralSet>> procedural;  // most recent first
   gl::VertexArray emptyVao;
   gl::Framebuffer readFbo;
+  std::list<std::pair<std::uint64_t, EnvironmentTextures>> environments;  // most recent first
+  gl::Texture brdfLut;
   double frameLimit = 0;  // bytes of targets + pass textures allowed (limitFrameBytes); 0 = none
   bool hitFrameLimit = false;               // the last render stopped at frameLimit
   std::shared_ptr<const Scene> probeScene;  // probeFrameBytes draws this small sphere
@@ -156,6 +159,25 @@ struct Renderer::Impl {
     glActiveTexture(static_cast<GLenum>(active));
     if (procedural.size() > 4) procedural.pop_back();
     return procedural.front().second;
+  }
+
+  // The environment's textures in this context, uploaded on first use (the last 4 kept).
+  const EnvironmentTextures& environmentFor(const EnvironmentImage& image, std::uint64_t key) {
+    for (auto it = environments.begin(); it != environments.end(); ++it)
+      if (it->first == key) {
+        environments.splice(environments.begin(), environments, it);
+        return environments.front().second;
+      }
+    GLint active = GL_TEXTURE0;
+    glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
+    glActiveTexture(GL_TEXTURE0 + kScratchTextureUnit);
+    environments.emplace_front(key, uploadEnvironment(*prefilteredFor(image, key)));
+    if (!brdfLut) brdfLut = uploadBrdfLut();
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    glActiveTexture(static_cast<GLenum>(active));
+    if (environments.size() > 4) environments.pop_back();
+    return environments.front().second;
   }
 
   // Targets and pass textures held now (kept ones and the frame's).
@@ -464,6 +486,35 @@ class Frame final : public StyleContext {
     }
     glActiveTexture(GL_TEXTURE0);
   }
+
+  void bindEnvironment(const gl::Program& program, const std::string& builtin) override {
+    // The built-in environments, made once per process.
+    static const EnvironmentImage studio = makeStudioEnvironment();
+    static const EnvironmentImage white = makeUniformEnvironment(glm::vec3(1.0f));
+    static const std::uint64_t studioKey = environmentKey(studio), whiteKey = environmentKey(white);
+    const JobEnvironment& chosen = job_.environment;
+    const EnvironmentTextures& env =
+        chosen.image ? r_.environmentFor(*chosen.image, chosen.key)
+        : builtin == "white" ? r_.environmentFor(white, whiteKey)
+                             : r_.environmentFor(studio, studioKey);
+    const std::pair<const char*, std::pair<GLenum, GLuint>> textures[] = {
+        {"uIrradiance", {GL_TEXTURE_2D, env.irradiance.id()}},
+        {"uSpecularEnv", {GL_TEXTURE_2D_ARRAY, env.specular.id()}},
+        {"uBrdfLut", {GL_TEXTURE_2D, r_.brdfLut.id()}}};
+    for (const auto& [name, target] : textures) {
+      const int unit = units_.take();
+      glActiveTexture(GL_TEXTURE0 + unit);
+      glBindTexture(target.first, target.second);
+      program.set(name, unit);
+    }
+    glActiveTexture(GL_TEXTURE0);
+    program.set("uSpecularLayers", static_cast<float>(env.layers));
+    // View-space directions back to world space: the inverse of the view's rotation.
+    const glm::mat3 viewToWorld(glm::transpose(glm::dmat3(view_.view)));
+    glUniformMatrix3fv(program.uniform("uViewToWorld"), 1, GL_FALSE, &viewToWorld[0][0]);
+  }
+
+  const View& view() const override { return view_; }
 
   void present(GLuint texture) override { presented_ = texture; }
 

@@ -72,6 +72,15 @@ class StyleContext {
   // in progress (call it from the draw's or pass's uniforms callback).
   virtual void bindProcedural(const gl::Program& program) = 0;
 
+  // Binds the image-based lighting of the job's environment (or, when the job names none, the
+  // built-in `builtin`: "studio" or "white") to `program`'s uIrradiance, uSpecularEnv and
+  // uBrdfLut on the next free units, and sets uSpecularLayers and uViewToWorld. Call it from
+  // the draw's uniforms callback. Prefiltering happens once per environment per process.
+  virtual void bindEnvironment(const gl::Program& program, const std::string& builtin) = 0;
+
+  // The frame's camera: view and projection matrices.
+  virtual const View& view() const = 0;
+
   // Background uniforms for final passes that composite themselves (uBackground: rgb + 1 when
   // opaque, 0 when transparent).
   void setBackground(const gl::Program& program) const;
@@ -107,6 +116,7 @@ void renderCel(StyleContext& context, const ParamSet& params);
 void renderPencil(StyleContext& context, const ParamSet& params);
 void renderWatercolor(StyleContext& context, const ParamSet& params);
 void renderGooch(StyleContext& context, const ParamSet& params);
+void renderPbr(StyleContext& context, const ParamSet& params);
 
 // Sets each uniform of `program` to a number parameter, as {uniform, parameter} pairs:
 // setNumbers(prog, p, {{"uAlpha", "alpha"}, {"uBeta", "beta"}}).

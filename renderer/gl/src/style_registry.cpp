@@ -8,7 +8,7 @@ const std::vector<Style>& registeredStyles() {
   static const std::vector<Style> styles = {
       {phongStyleInfo(), renderPhong},   {celStyleInfo(), renderCel},
       {pencilStyleInfo(), renderPencil}, {watercolorStyleInfo(), renderWatercolor},
-      {goochStyleInfo(), renderGooch},
+      {goochStyleInfo(), renderGooch},   {pbrStyleInfo(), renderPbr},
   };
   return styles;
 }

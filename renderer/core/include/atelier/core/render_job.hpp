@@ -3,6 +3,7 @@
 // and the tests.
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -17,6 +18,16 @@ struct Background {
   glm::vec3 color{1.0f, 1.0f, 1.0f};  // sRGB 0-1, used when not transparent
 };
 
+struct EnvironmentImage;  // environment.hpp
+
+// An environment image for image-based lighting (the pbr style), decoded by whoever made the
+// job (the CLI's --environment, the server's environment=). No image: the style's built-in one.
+struct JobEnvironment {
+  std::string name;        // for messages and caches' reports
+  std::uint64_t key = 0;   // environmentKey(*image): prefiltered maps are cached by it
+  std::shared_ptr<const EnvironmentImage> image;
+};
+
 struct RenderJob {
   std::string model;            // what to render: a file path (CLI) or a model id (server)
   std::string style = "phong";  // a style or a preset name (atelier styles)
@@ -28,6 +39,7 @@ struct RenderJob {
   Background background;
   int samples = 4;  // MSAA samples per pixel; 1 = off; clamped to the driver's GL_MAX_SAMPLES
   std::uint64_t seed = 1;
+  JobEnvironment environment;
 };
 
 // Hard limits a job must respect whatever the driver allows.

@@ -40,5 +40,6 @@ StyleInfo celStyleInfo();
 StyleInfo pencilStyleInfo();
 StyleInfo watercolorStyleInfo();
 StyleInfo goochStyleInfo();
+StyleInfo pbrStyleInfo();
 
 }  // namespace atelier

@@ -1,0 +1,116 @@
+#include "environment_textures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <list>
+#include <mutex>
+#include <utility>
+#include <vector>
+
+namespace atelier {
+
+namespace {
+
+// Bilinear sample of an equirectangular image at texel-centre coordinates (wraps in u).
+glm::vec3 sample(const EnvironmentImage& img, float u, float v) {
+  const float x = u * static_cast<float>(img.width) - 0.5f;
+  const float y = std::clamp(v * static_cast<float>(img.height) - 0.5f, 0.0f,
+                             static_cast<float>(img.height - 1));
+  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
+  const auto at = [&](int xi, int yi) {
+    xi = ((xi % img.width) + img.width) % img.width;
+    yi = std::clamp(yi, 0, img.height - 1);
+    const float* p = &img.rgb[(static_cast<std::size_t>(yi) * img.width + xi) * 3];
+    return glm::vec3(p[0], p[1], p[2]);
+  };
+  return glm::mix(glm::mix(at(x0, y0), at(x0 + 1, y0), fx),
+                  glm::mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), fx), fy);
+}
+
+std::vector<float> resampled(const EnvironmentImage& img, int width, int height) {
+  if (img.width == width && img.height == height) return img.rgb;
+  std::vector<float> out(static_cast<std::size_t>(width) * height * 3);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const glm::vec3 c = sample(img, (static_cast<float>(x) + 0.5f) / static_cast<float>(width),
+                                 (static_cast<float>(y) + 0.5f) / static_cast<float>(height));
+      float* p = &out[(static_cast<std::size_t>(y) * width + x) * 3];
+      p[0] = c.r;
+      p[1] = c.g;
+      p[2] = c.b;
+    }
+  return out;
+}
+
+void setFiltering(GLenum target) {
+  glTexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_REPEAT);  // u wraps round the sphere
+  glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+}  // namespace
+
+std::shared_ptr<const PrefilteredEnvironment> prefilteredFor(const EnvironmentImage& source,
+                                                             std::uint64_t key) {
+  static std::mutex mutex;
+  static std::list<std::pair<std::uint64_t, std::shared_ptr<const PrefilteredEnvironment>>> kept;
+  constexpr std::size_t kKept = 4;
+  {
+    std::lock_guard lock(mutex);
+    for (auto it = kept.begin(); it != kept.end(); ++it)
+      if (it->first == key) {
+        kept.splice(kept.begin(), kept, it);
+        return kept.front().second;
+      }
+  }
+  auto maps = std::make_shared<const PrefilteredEnvironment>(prefilterEnvironment(source));
+  std::lock_guard lock(mutex);
+  kept.emplace_front(key, maps);
+  if (kept.size() > kKept) kept.pop_back();
+  return maps;
+}
+
+EnvironmentTextures uploadEnvironment(const PrefilteredEnvironment& maps) {
+  EnvironmentTextures t;
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  t.irradiance = gl::makeTexture();
+  glBindTexture(GL_TEXTURE_2D, t.irradiance.id());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB16F, maps.irradiance.width, maps.irradiance.height, 0,
+               GL_RGB, GL_FLOAT, maps.irradiance.rgb.data());
+  setFiltering(GL_TEXTURE_2D);
+
+  const EnvironmentImage& top = maps.specular.front();
+  t.layers = static_cast<int>(maps.specular.size());
+  t.specular = gl::makeTexture();
+  glBindTexture(GL_TEXTURE_2D_ARRAY, t.specular.id());
+  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGB16F, top.width, top.height, t.layers, 0, GL_RGB,
+               GL_FLOAT, nullptr);
+  for (int i = 0; i < t.layers; ++i) {
+    const std::vector<float> level = resampled(maps.specular[static_cast<std::size_t>(i)],
+                                               top.width, top.height);
+    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, top.width, top.height, 1, GL_RGB, GL_FLOAT,
+                    level.data());
+  }
+  setFiltering(GL_TEXTURE_2D_ARRAY);
+  gl::checkError("uploading an environment");
+  return t;
+}
+
+gl::Texture uploadBrdfLut() {
+  static const std::vector<glm::vec2> lut = makeBrdfLut(kBrdfLutSize);  // every context's
+  const int size = kBrdfLutSize;
+  gl::Texture tex = gl::makeTexture();
+  glBindTexture(GL_TEXTURE_2D, tex.id());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RG16F, size, size, 0, GL_RG, GL_FLOAT, lut.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl::checkError("uploading the BRDF table");
+  return tex;
+}
+
+}  // namespace atelier
