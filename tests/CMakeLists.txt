@@ -10,7 +10,7 @@ set(ATELIER_TEST_DEFINES
 
 find_package(PkgConfig REQUIRED)
 add_library(atelier_test_support STATIC support/image_compare.cpp support/test_paths.cpp support/run_process.cpp
-  support/server_process.cpp support/raw_http.cpp support/zip_archive.cpp)
+  support/server_process.cpp support/raw_http.cpp support/zip_archive.cpp support/gltf_writer.cpp)
 target_include_directories(atelier_test_support PUBLIC support)
 target_compile_definitions(atelier_test_support PUBLIC ${ATELIER_TEST_DEFINES})
 target_link_libraries(atelier_test_support PUBLIC atelier_core atelier_media GTest::gtest PRIVATE PkgConfig::LIBARCHIVE)
@@ -66,7 +66,8 @@ add_executable(atelier_gl_tests
   gl/golden_test.cpp
   gl/render_properties_test.cpp
   gl/style_properties_test.cpp gl/pencil_tone_test.cpp gl/watercolor_test.cpp
-  gl/line_ends_test.cpp gl/gl_resources_test.cpp)
+  gl/line_ends_test.cpp gl/gl_resources_test.cpp
+  gl/material_suite.cpp gl/material_suite_test.cpp gl/material_alpha_test.cpp gl/material_uv_test.cpp)
 target_include_directories(atelier_gl_tests PRIVATE ${ATELIER_GL_SRC})
 target_link_libraries(atelier_gl_tests PRIVATE atelier_gl atelier_import atelier_test_support GTest::gtest)
 gtest_discover_tests(atelier_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
