@@ -30,12 +30,14 @@ void main() {
   float nDotL = sf.unlit ? 1.0 : lambert(n);
   float band = bandValue(clamp(nDotL * (sf.unlit ? 1.0 : uLightIntensity), 0.0, 1.0));
 
+  // Metals take no diffuse light: their colour comes back in the ambient and the highlight.
+  vec3 diffuseBase = base * (1.0 - sf.metallic);
 #if CEL_TINT
-  vec3 lit = base * mix(uShadeColor, vec3(1.0), band);
+  vec3 lit = diffuseBase * mix(uShadeColor, vec3(1.0), band);
 #else
-  vec3 lit = base * band;
+  vec3 lit = diffuseBase * band;
 #endif
-  lit += base * uCelAmbient * sf.occlusion;
+  lit += (diffuseBase + sf.f0 * sf.metallic) * uCelAmbient * sf.occlusion;
 
 #if CEL_SPECULAR == 1 || CEL_SPECULAR == 2
   vec3 spec = blinnPhongSpecular(sf, v, uLightDir) * uSpecularScale;
@@ -56,6 +58,7 @@ void main() {
 #endif
   // Emissive areas glow flat: their own colour added whatever band they fall in.
   lit += sf.emissive;
+  if (sf.unlit) lit = base;  // KHR_materials_unlit: no bands, tint or highlight
 #if CEL_FACING
   if (dot(flatNormal(v), v) < uFacingThreshold) lit = uFacingColor;
 #endif

@@ -13,6 +13,7 @@
 #define MATERIAL_HEIGHT 512
 #define MATERIAL_UV1 1024
 #define MATERIAL_BLEND 2048
+#define MATERIAL_UV_TRANSFORM 4096
 #define MATERIAL_HAS(bits) ((MATERIAL_FEATURES & (bits)) != 0)
 #define MAP_BASE 0
 #define MAP_METAL_ROUGH 1
@@ -31,6 +32,7 @@ uniform sampler2D uSpecularTexture;   // unit 5, sRGB: RGB specular colour, A gl
 uniform sampler2D uOpacityTexture;    // unit 6: R
 uniform int uMapMask;    // bit k: this material has map k
 uniform int uUv1Mask;    // bit k: map k reads UV set 1
+uniform mat3 uUvTransform[7];  // per map: KHR_texture_transform (identity when none)
 uniform bool uHasTexture;  // has a base colour map (the styles' "textured" tests)
 uniform vec4 uBaseColor;   // linear
 uniform float uMetallic;
@@ -62,10 +64,14 @@ bool hasMap(int kind) { return ((uMapMask >> kind) & 1) != 0; }
 
 vec2 mapUv(int kind) {
 #if MATERIAL_HAS(MATERIAL_UV1)
-  return ((uUv1Mask >> kind) & 1) != 0 ? vUv1 : vUv;
+  vec2 uv = ((uUv1Mask >> kind) & 1) != 0 ? vUv1 : vUv;
 #else
-  return vUv;
+  vec2 uv = vUv;
 #endif
+#if MATERIAL_HAS(MATERIAL_UV_TRANSFORM)
+  uv = (uUvTransform[kind] * vec3(uv, 1.0)).xy;
+#endif
+  return uv;
 }
 
 // The base colour's factors: material x vertex colour, alpha x the opacity map.

@@ -3,6 +3,7 @@
 add_library(atelier_import STATIC
   src/scene_import.cpp
   src/material_import.cpp
+  src/gltf_extensions.cpp
   src/confined_io.cpp
   src/import_reasons.cpp
   src/material_libraries.cpp

@@ -169,8 +169,10 @@ TEST_P(MaterialDoubleSided, SingleSidedBackIsCulled) {
 // (its normal turned to the viewer, the light beside the viewer): within 10 levels of the
 // front view and not dark.
 TEST_P(MaterialDoubleSided, DoubleSidedBackIsLitLikeTheFront) {
-  const Image back = render(sidedQuad(true), "double-sided-back", fromBehind(job()));
   RenderJob j = job();
+  // pbr's studio is lit differently from behind; a uniform environment lights both alike.
+  if (GetParam() == "pbr") j.params["environment"] = std::string("white");
+  const Image back = render(sidedQuad(true), "double-sided-back", fromBehind(j));
   j.background.transparent = true;
   const Image front = render(sidedQuad(true), "double-sided-front", j);
   const glm::dvec3 b = centreOf(back), f = centreOf(front);

@@ -224,6 +224,9 @@ TEST_P(MaterialMetallicRoughness, TextureScalesTheFactors) {
 // dielectric darkens clearly (> 40 levels: its N.L is 0.66).
 TEST_P(MaterialMetallicRoughness, MetalByTextureTakesNoDiffuseLight) {
   RenderJob lit = job(), dark = job();
+  // pbr's environment lights both quads as well; what is measured is the key light's share.
+  if (GetParam() == "pbr")
+    lit.params["environment_intensity"] = dark.params["environment_intensity"] = 0.0;
   dark.light.intensity = 0;
   const auto change = [&](const GltfBuilder& file, const std::string& name) {
     const glm::dvec3 on = centreOf(render(file, name + "-lit", lit));

@@ -122,7 +122,7 @@ glm::vec3 colourIn(const glm::vec3& v, float hi) {
 
 // A material's bytes at least: the name's length and every fixed field.
 constexpr std::size_t kMaterialBytes =
-    4 + 1 + 16 + 4 + 4 + 12 + 12 + 4 + 4 + 4 + 1 + 1 + 1 + 1 + kMapKinds * (4 + 1 + 1 + 1);
+    4 + 1 + 16 + 4 + 4 + 12 + 12 + 4 + 4 + 4 + 1 + 1 + 1 + 1 + kMapKinds * (4 + 1 + 1 + 1 + 1 + 20);
 
 }  // namespace
 
@@ -158,6 +158,10 @@ std::string serializeScene(const Scene& s) {
       w.put(static_cast<std::uint8_t>(t.uvSet));
       w.put(static_cast<std::uint8_t>(t.wrapU));
       w.put(static_cast<std::uint8_t>(t.wrapV));
+      w.put<std::uint8_t>(t.transformed ? 1 : 0);
+      w.put(t.offset);
+      w.put(t.scale);
+      w.put(t.rotation);
     }
   }
   w.put<std::uint64_t>(s.textures.size());
@@ -237,6 +241,12 @@ std::shared_ptr<const Scene> deserializeScene(std::string_view blob,
       if (t.uvSet > 1) corrupt("a texture names a UV set other than 0 and 1");
       t.wrapU = wrapFrom(r.get<std::uint8_t>());
       t.wrapV = wrapFrom(r.get<std::uint8_t>());
+      t.transformed = flagFrom(r.get<std::uint8_t>());
+      t.offset = r.get<glm::vec2>();
+      t.scale = r.get<glm::vec2>();
+      t.rotation = r.get<float>();
+      for (float f : {t.offset.x, t.offset.y, t.scale.x, t.scale.y, t.rotation})
+        numberIn(f, -1e6f, 1e6f);
     }
   }
   s->textures.resize(r.getCount(4 + 1 + 8 + 8, "textures"));

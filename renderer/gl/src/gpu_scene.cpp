@@ -1,6 +1,8 @@
 #include "gpu_scene.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -42,10 +44,21 @@ struct MaterialLocations {
         alphaMode(p.uniform("uAlphaMode")),
         unlit(p.uniform("uUnlit")),
         heightBump(p.uniform("uHeightBump")),
+        uvTransform(p.uniform("uUvTransform")),
         materialId(p.uniform("uMaterialId")) {}
   GLint mapMask, uv1Mask, hasTexture, baseColor, metallic, roughness, specularColor, emissive,
-      normalScale, occlusionStrength, alphaCutoff, alphaMode, unlit, heightBump, materialId;
+      normalScale, occlusionStrength, alphaCutoff, alphaMode, unlit, heightBump, uvTransform,
+      materialId;
 };
+
+// KHR_texture_transform's T * R * S on (u, v, 1).
+glm::mat3 textureTransform(const TextureSlot& slot) {
+  const float c = std::cos(slot.rotation), s = std::sin(slot.rotation);
+  const glm::mat3 translation(1, 0, 0, 0, 1, 0, slot.offset.x, slot.offset.y, 1);
+  const glm::mat3 rotation(c, s, 0, -s, c, 0, 0, 0, 1);  // columns, as the extension's GLSL
+  const glm::mat3 scale(slot.scale.x, 0, 0, 0, slot.scale.y, 0, 0, 0, 1);
+  return translation * rotation * scale;
+}
 
 }  // namespace
 
@@ -56,6 +69,7 @@ int materialFeatures(const Scene& scene) {
       if (m.maps[k].used()) {
         f |= 1 << k;
         if (m.maps[k].uvSet == 1) f |= kFeatureUv1;
+        if (m.maps[k].transformed) f |= kFeatureUvTransform;
       }
     if (m.alphaMode == AlphaMode::kMask) f |= kFeatureMask;
     if (m.alphaMode == AlphaMode::kBlend) f |= kFeatureBlend;
@@ -164,8 +178,10 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Sc
   const auto bindMaterial = [&](int index) {
     const Material& m = scene.materials[static_cast<std::size_t>(index)];
     int mapMask = 0, uv1Mask = 0;
+    std::array<glm::mat3, kMapKinds> transforms;
     for (std::size_t k = 0; k < kMapKinds; ++k) {
       const TextureSlot& slot = m.maps[k];
+      transforms[k] = slot.transformed ? textureTransform(slot) : glm::mat3(1.0f);
       const bool present = slot.used() && textures_[static_cast<std::size_t>(slot.image)];
       if (!present) continue;
       mapMask |= 1 << k;
@@ -176,6 +192,8 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Sc
     }
     glActiveTexture(GL_TEXTURE0);
     glUniform1i(loc.mapMask, mapMask);
+    glUniformMatrix3fv(loc.uvTransform, static_cast<GLsizei>(kMapKinds), GL_FALSE,
+                       glm::value_ptr(transforms[0]));
     glUniform1i(loc.uv1Mask, uv1Mask);
     glUniform1i(loc.hasTexture, (mapMask & 1) != 0);
     glUniform4fv(loc.baseColor, 1, glm::value_ptr(m.baseColor));

@@ -23,6 +23,7 @@ enum MaterialFeature : int {
   kFeatureHeight = 512,
   kFeatureUv1 = 1024,
   kFeatureBlend = 2048,
+  kFeatureUvTransform = 4096,
 };
 
 // What any of the scene's materials uses (MATERIAL_FEATURES).

@@ -20,6 +20,7 @@
 #include "atelier/import/scene_import.hpp"
 #include "confined_io.hpp"
 #include "import_reasons.hpp"
+#include "gltf_extensions.hpp"
 #include "material_import.hpp"
 #include "material_libraries.hpp"
 #include "texture_decode.hpp"
@@ -100,6 +101,7 @@ class Importer {
       scene_.materials.push_back(materialFromAssimp(
           *ai_.mMaterials[i], scene_.stats.format,
           [this](const std::string& reference, bool srgb) { return texture(reference, srgb); }));
+    if (isGltfFile(file_)) applyGltfExtras();
     if (scene_.materials.empty()) scene_.materials.push_back(Material{});
     meshIndex_.assign(ai_.mNumMeshes, -1);
     for (unsigned i = 0; i < ai_.mNumMeshes; ++i) convertMesh(i);
@@ -110,6 +112,25 @@ class Importer {
   }
 
  private:
+  // KHR_texture_transform and KHR_materials_emissive_strength, which Assimp does not hand over.
+  void applyGltfExtras() {
+    const std::vector<GltfMaterialExtras> extras = readGltfMaterialExtras(file_);
+    for (std::size_t i = 0; i < extras.size() && i < scene_.materials.size(); ++i) {
+      Material& m = scene_.materials[i];
+      m.emissive *= extras[i].emissiveStrength;
+      for (std::size_t k = 0; k < kMapKinds; ++k) {
+        const auto& t = extras[i].transforms[k];
+        TextureSlot& slot = m.maps[k];
+        if (!t || !slot.used()) continue;
+        slot.transformed = true;
+        slot.offset = t->offset;
+        slot.scale = t->scale;
+        slot.rotation = t->rotation;
+        if (t->texCoord >= 0) slot.uvSet = t->texCoord;
+      }
+    }
+  }
+
   // Loads (once) the texture a material references; -1 with a warning when it is missing.
   // Colour maps are decoded as sRGB, data maps (normals, roughness) as linear: a file used as
   // both is two textures.
@@ -253,13 +274,13 @@ class Importer {
     }
     if (mesh.indices.empty()) return;
     compact(mesh);
+    if (!m.mTangents && m.mTextureCoords[0]) generateTangents(mesh);
     meshIndex_[index] = static_cast<int>(scene_.meshes.size());
     scene_.meshes.push_back(std::move(mesh));
   }
 
-  // The unit tangent (w: the bitangent's sign, glTF's convention) or zero when there is none
-  // or it is degenerate. Assimp's tangent space follows its own V-up UVs, so its bitangent
-  // points up the image, as glTF's does.
+  // The file's unit tangent (w: the bitangent's sign, glTF's convention), or zero when it has
+  // none (generateTangents fills those in) or it is degenerate.
   static glm::vec4 tangentOf(const aiMesh& m, unsigned v, const glm::vec3& n) {
     if (!m.mTangents || !m.mBitangents || !finite(m.mTangents[v]) || !finite(m.mBitangents[v]))
       return glm::vec4(0.0f);
@@ -268,6 +289,37 @@ class Importer {
     t -= n * glm::dot(n, t);  // Gram-Schmidt: the tangent must lie in the surface
     if (glm::length(t) < 1e-6f || glm::length(b) < 1e-12f) return glm::vec4(0.0f);
     return glm::vec4(glm::normalize(t), glm::dot(glm::cross(n, t), b) < 0.0f ? -1.0f : 1.0f);
+  }
+
+  // Tangents from the UVs for a mesh whose file has none: per vertex, the sum of its
+  // triangles' +u directions, and the bitangent up the image (towards smaller v: UVs here
+  // have v = 0 at the image's first row), glTF's convention. Assimp's CalcTangentSpace is not
+  // used: its bitangent points down the image, the opposite of the tangents files carry.
+  static void generateTangents(Mesh& mesh) {
+    std::vector<glm::vec3> t(mesh.vertices.size(), glm::vec3(0.0f)), b(t);
+    for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+      const std::uint32_t ia = mesh.indices[i], ib = mesh.indices[i + 1], ic = mesh.indices[i + 2];
+      const Vertex &a = mesh.vertices[ia], &vb = mesh.vertices[ib], &c = mesh.vertices[ic];
+      const glm::vec3 e1 = vb.position - a.position, e2 = c.position - a.position;
+      const glm::vec2 d1 = vb.uv - a.uv, d2 = c.uv - a.uv;
+      const float det = d1.x * d2.y - d2.x * d1.y;
+      if (!std::isfinite(det) || std::abs(det) < 1e-20f) continue;
+      const glm::vec3 du = (e1 * d2.y - e2 * d1.y) / det;  // position change per unit u
+      const glm::vec3 dv = (e2 * d1.x - e1 * d2.x) / det;  // per unit v (down the image)
+      if (!std::isfinite(du.x + du.y + du.z + dv.x + dv.y + dv.z)) continue;
+      for (std::uint32_t k : {ia, ib, ic}) {
+        t[k] += du;
+        b[k] -= dv;
+      }
+    }
+    for (std::size_t k = 0; k < mesh.vertices.size(); ++k) {
+      Vertex& v = mesh.vertices[k];
+      if (v.tangent != glm::vec4(0.0f)) continue;  // the file's own
+      glm::vec3 tk = t[k] - v.normal * glm::dot(v.normal, t[k]);
+      if (!(glm::length(tk) > 1e-12f)) continue;  // no UVs, or they collapse here
+      tk = glm::normalize(tk);
+      v.tangent = glm::vec4(tk, glm::dot(glm::cross(v.normal, tk), b[k]) < 0.0f ? -1.0f : 1.0f);
+    }
   }
 
   // Keeps only vertices that kept triangles use, so skipped data never reaches the bounds.
@@ -366,10 +418,14 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, 0);
   // Generated normals keep creases sharper than 80 degrees (hard-surface models stay crisp).
   importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, 80.0f);
+  // glTF's KHR_texture_transform is read from the file itself (gltf_extensions.cpp): Assimp's
+  // TransformUVCoords scales u about the centre and drops V offsets for it. Other formats' UV
+  // transforms (3DS, FBX) are Assimp's own and it bakes them right.
+  const bool gltf = isGltfFile(file);
   const unsigned flags =
       aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
       aiProcess_SortByPType | aiProcess_ValidateDataStructure | aiProcess_GenUVCoords |
-      aiProcess_TransformUVCoords | aiProcess_FlipUVs | aiProcess_CalcTangentSpace;
+      aiProcess_FlipUVs | (gltf ? 0u : unsigned{aiProcess_TransformUVCoords});
   const auto memoryExceeded = [&] {
     invalidModel(file, "importing needs more than " + std::to_string(memoryLimit >> 20) +
                            " MiB of memory (corrupt element counts?)");

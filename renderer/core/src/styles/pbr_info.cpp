@@ -13,9 +13,11 @@ StyleInfo pbrStyleInfo() {
   p.push_back(enumParam("environment", "studio", {"studio", "white"},
                         "Image-based lighting when the job names no environment file: a "
                         "neutral studio (soft boxes in a grey room) or a uniform white"));
-  p.push_back(numberParam("environment_intensity", 1.0, 0, 16, "",
-                          "Multiplies the environment's light"));
-  p.push_back(numberParam("exposure", 0.0, -8, 8, "EV", "Exposure in stops before tone mapping"));
+  p.push_back(
+      numberParam("environment_intensity", 0.5, 0, 16, "", "Multiplies the environment's light"));
+  p.push_back(numberParam("exposure", -0.5, -8, 8, "EV",
+                          "Exposure in stops before tone mapping (the key light and the "
+                          "environment together: -0.5 keeps white surfaces off white)"));
   p.push_back(enumParam("tone_mapping", "neutral", {"neutral", "aces", "none"},
                         "Khronos PBR Neutral (keeps base colours), ACES filmic, or none (clip)"));
   p.push_back(boolParam("ground_shadow", false,

@@ -41,13 +41,18 @@ enum class AlphaMode : std::uint8_t { kOpaque, kMask, kBlend };
 // (scene_import's materialFromAssimp), this says from what.
 enum class MaterialModel : std::uint8_t { kMetallicRoughness, kSpecularGlossiness, kPhong };
 
-// One texture as a material uses it. UV transforms (KHR_texture_transform, 3DS, FBX) are
-// already applied to the vertices' UV sets by the importer.
+// One texture as a material uses it. Other formats' UV transforms (3DS, FBX) are baked into
+// the UV sets by the importer; glTF's KHR_texture_transform is kept here, per texture.
 struct TextureSlot {
   int image = -1;  // index into Scene::textures, -1 = none
   int uvSet = 0;   // 0 or 1 (Vertex::uv, Vertex::uv1)
   WrapMode wrapU = WrapMode::kRepeat;
   WrapMode wrapV = WrapMode::kRepeat;
+  // KHR_texture_transform: uv' = Translation(offset) * Rotation(rotation) * Scale(scale) * uv.
+  bool transformed = false;
+  glm::vec2 offset{0.0f};
+  glm::vec2 scale{1.0f};
+  float rotation = 0.0f;  // radians
   bool used() const { return image >= 0; }
 };
 
