@@ -55,7 +55,8 @@ struct MaterialLocations {
 glm::mat3 textureTransform(const TextureSlot& slot) {
   const float c = std::cos(slot.rotation), s = std::sin(slot.rotation);
   const glm::mat3 translation(1, 0, 0, 0, 1, 0, slot.offset.x, slot.offset.y, 1);
-  const glm::mat3 rotation(c, s, 0, -s, c, 0, 0, 0, 1);  // columns, as the extension's GLSL
+  // Columns: u' = cos u + sin v, v' = -sin u + cos v (Khronos TextureTransformTest agrees).
+  const glm::mat3 rotation(c, -s, 0, s, c, 0, 0, 0, 1);
   const glm::mat3 scale(slot.scale.x, 0, 0, 0, slot.scale.y, 0, 0, 0, 1);
   return translation * rotation * scale;
 }

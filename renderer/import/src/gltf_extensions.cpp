@@ -92,6 +92,8 @@ std::vector<GltfMaterialExtras> readGltfMaterialExtras(const std::filesystem::pa
   if (!materials || !materials->is_array()) return out;
   for (const json& m : *materials) {
     GltfMaterialExtras extras;
+    if (m.is_object() && m.contains("name") && m["name"].is_string())
+      extras.name = m["name"].get<std::string>();
     const auto set = [&](MapKind kind, const json* info) {
       if (info) extras.transforms[static_cast<std::size_t>(kind)] = transformOf(*info);
     };

@@ -5,6 +5,7 @@
 #include <array>
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "atelier/core/scene.hpp"
@@ -19,6 +20,7 @@ struct GltfTextureTransform {
 };
 
 struct GltfMaterialExtras {
+  std::string name;  // the material's "name": Assimp reorders materials, names match them up
   float emissiveStrength = 1.0f;
   std::array<std::optional<GltfTextureTransform>, kMapKinds> transforms;  // by MapKind
 };
@@ -26,7 +28,8 @@ struct GltfMaterialExtras {
 // .gltf or .glb (by extension, any case).
 bool isGltfFile(const std::filesystem::path& file);
 
-// Per glTF material (the file's order, which is Assimp's), what it says beyond Assimp. Never
+// Per glTF material (in the file's order, which is not always Assimp's), what it says beyond
+// Assimp. Never
 // throws: a file whose JSON cannot be read (or exceeds 64 MiB) gives an empty list, and
 // out-of-range or non-finite values are left at their defaults.
 std::vector<GltfMaterialExtras> readGltfMaterialExtras(const std::filesystem::path& file);

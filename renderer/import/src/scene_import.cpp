@@ -115,11 +115,19 @@ class Importer {
   // KHR_texture_transform and KHR_materials_emissive_strength, which Assimp does not hand over.
   void applyGltfExtras() {
     const std::vector<GltfMaterialExtras> extras = readGltfMaterialExtras(file_);
-    for (std::size_t i = 0; i < extras.size() && i < scene_.materials.size(); ++i) {
+    // Assimp does not keep the file's order of materials: match them by name (each glTF
+    // material once), by position when the file's materials have no names.
+    std::vector<bool> taken(extras.size(), false);
+    for (std::size_t i = 0; i < scene_.materials.size(); ++i) {
       Material& m = scene_.materials[i];
-      m.emissive *= extras[i].emissiveStrength;
+      std::size_t j = 0;
+      while (j < extras.size() && (taken[j] || extras[j].name != m.name)) ++j;
+      if (j == extras.size() && m.name.empty() && i < extras.size() && !taken[i]) j = i;
+      if (j == extras.size()) continue;
+      taken[j] = true;
+      m.emissive *= extras[j].emissiveStrength;
       for (std::size_t k = 0; k < kMapKinds; ++k) {
-        const auto& t = extras[i].transforms[k];
+        const auto& t = extras[j].transforms[k];
         TextureSlot& slot = m.maps[k];
         if (!t || !slot.used()) continue;
         slot.transformed = true;
