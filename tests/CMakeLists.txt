@@ -68,7 +68,8 @@ add_executable(atelier_gl_tests
   gl/render_properties_test.cpp
   gl/style_properties_test.cpp gl/pencil_tone_test.cpp gl/watercolor_test.cpp
   gl/line_ends_test.cpp gl/gl_resources_test.cpp
-  gl/material_suite.cpp gl/material_suite_test.cpp gl/material_alpha_test.cpp gl/material_uv_test.cpp)
+  gl/material_suite.cpp gl/material_suite_test.cpp gl/material_alpha_test.cpp gl/material_uv_test.cpp
+  gl/pbr_test.cpp)
 target_include_directories(atelier_gl_tests PRIVATE ${ATELIER_GL_SRC})
 target_link_libraries(atelier_gl_tests PRIVATE atelier_gl atelier_import atelier_test_support GTest::gtest)
 gtest_discover_tests(atelier_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
