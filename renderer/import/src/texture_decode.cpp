@@ -2,8 +2,11 @@
 
 #include <stb/stb_image.h>
 
+#include "atelier/core/hdr_scan.hpp"
+
 #include <algorithm>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace atelier {
@@ -25,6 +28,11 @@ std::optional<TextureImage> decodeTexture(const unsigned char* bytes, size_t siz
   }
   if (static_cast<std::size_t>(w) * static_cast<std::size_t>(h) > kMaxDecodedPixels) {
     why = std::to_string(w) + "x" + std::to_string(h) + " pixels is more than 8192x8192";
+    return std::nullopt;
+  }
+  // Debian's stb loops for ever on a Radiance file whose run-length data ends early.
+  if (hdrRunsTruncated(std::span<const std::uint8_t>(bytes, size))) {
+    why = "a Radiance (.hdr) image whose pixel data ends early";
     return std::nullopt;
   }
   stbi_uc* data = stbi_load_from_memory(bytes, static_cast<int>(size), &w, &h, &n, 4);

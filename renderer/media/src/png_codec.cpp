@@ -10,6 +10,7 @@
 #include <string>
 
 #include "atelier/core/error.hpp"
+#include "atelier/core/hdr_scan.hpp"
 #include "atelier/media/png.hpp"
 
 namespace atelier {
@@ -61,6 +62,10 @@ std::vector<std::uint8_t> encodePng(const Image& image, const PngOptions& option
 
 Image decodeImage(std::span<const std::uint8_t> bytes) {
   int w = 0, h = 0, channels = 0;
+  // Debian's stb loops for ever on a Radiance file whose run-length data ends early.
+  if (hdrRunsTruncated(bytes))
+    throw Error(ErrorCode::kInvalidArgument,
+                "cannot decode image: a Radiance (.hdr) file whose pixel data ends early");
   stbi_uc* data =
       stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w, &h, &channels, 4);
   if (!data)
