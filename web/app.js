@@ -613,6 +613,14 @@ async function showModelInfo() {
     box.append(dt, dd);
   };
   for (const [t, v] of facts) add(t, v);
+  // Each material: its maps, alpha mode and whether it is unlit (what the styles will use).
+  for (const m of info.materials.slice(0, 12)) {
+    const traits = [m.alpha_mode !== 'opaque' ? m.alpha_mode : '', m.unlit ? 'unlit' : '',
+      m.double_sided === false ? 'single-sided' : ''].filter(Boolean);
+    const maps = (m.maps || []).map((k) => k.replace('_', ' '));
+    add(m.name || '(unnamed)', [maps.length ? maps.join(', ') : 'no maps', ...traits].join('; '));
+  }
+  if (info.materials.length > 12) add('', `and ${info.materials.length - 12} more materials`);
   if (missing.length) add('Missing', missing.join(', '), true);
   for (const w of info.warnings || []) add('Warning', w, true);
 }
