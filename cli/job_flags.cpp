@@ -108,12 +108,10 @@ JobEnvironment loadEnvironmentFile(const std::string& file) {
   constexpr std::uintmax_t kMaxBytes = std::uintmax_t{256} << 20;  // a 4096x2048 .hdr is ~32 MiB
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(file, ec);
-  if (ec)
-    throw Error(ErrorCode::kInvalidArgument, "--environment " + file + ": " + ec.message());
+  if (ec) throw Error(ErrorCode::kInvalidArgument, "--environment " + file + ": " + ec.message());
   if (size > kMaxBytes)
-    throw Error(ErrorCode::kInvalidArgument,
-                "--environment " + file + ": larger than " + std::to_string(kMaxBytes >> 20) +
-                    " MiB");
+    throw Error(ErrorCode::kInvalidArgument, "--environment " + file + ": larger than " +
+                                                 std::to_string(kMaxBytes >> 20) + " MiB");
   std::ifstream in(file, std::ios::binary);
   std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
   if (!in && !in.eof())

@@ -91,9 +91,9 @@ json paramSpecToJson(const ParamSpec& s) {
 
 // The techniques, one line each, in display order (their GL side: style_registry.cpp).
 const std::vector<StyleInfo>& styleCatalogue() {
-  static const std::vector<StyleInfo> catalogue = {
-      phongStyleInfo(), celStyleInfo(), pencilStyleInfo(), watercolorStyleInfo(), goochStyleInfo(),
-      pbrStyleInfo()};
+  static const std::vector<StyleInfo> catalogue = {phongStyleInfo(),  celStyleInfo(),
+                                                   pencilStyleInfo(), watercolorStyleInfo(),
+                                                   goochStyleInfo(),  pbrStyleInfo()};
   return catalogue;
 }
 

@@ -88,8 +88,8 @@ EnvironmentTextures uploadEnvironment(const PrefilteredEnvironment& maps) {
   glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGB16F, top.width, top.height, t.layers, 0, GL_RGB,
                GL_FLOAT, nullptr);
   for (int i = 0; i < t.layers; ++i) {
-    const std::vector<float> level = resampled(maps.specular[static_cast<std::size_t>(i)],
-                                               top.width, top.height);
+    const std::vector<float> level =
+        resampled(maps.specular[static_cast<std::size_t>(i)], top.width, top.height);
     glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, top.width, top.height, 1, GL_RGB, GL_FLOAT,
                     level.data());
   }

@@ -13,8 +13,8 @@
 #include <string>
 
 #include "atelier/core/error.hpp"
-#include "gl_resources.hpp"
 #include "environment_textures.hpp"
+#include "gl_resources.hpp"
 #include "gpu_scene.hpp"
 #include "procedural_textures.hpp"
 #include "readback.hpp"
@@ -493,10 +493,9 @@ class Frame final : public StyleContext {
     static const EnvironmentImage white = makeUniformEnvironment(glm::vec3(1.0f));
     static const std::uint64_t studioKey = environmentKey(studio), whiteKey = environmentKey(white);
     const JobEnvironment& chosen = job_.environment;
-    const EnvironmentTextures& env =
-        chosen.image ? r_.environmentFor(*chosen.image, chosen.key)
-        : builtin == "white" ? r_.environmentFor(white, whiteKey)
-                             : r_.environmentFor(studio, studioKey);
+    const EnvironmentTextures& env = chosen.image ? r_.environmentFor(*chosen.image, chosen.key)
+                                     : builtin == "white" ? r_.environmentFor(white, whiteKey)
+                                                          : r_.environmentFor(studio, studioKey);
     const std::pair<const char*, std::pair<GLenum, GLuint>> textures[] = {
         {"uIrradiance", {GL_TEXTURE_2D, env.irradiance.id()}},
         {"uSpecularEnv", {GL_TEXTURE_2D_ARRAY, env.specular.id()}},

@@ -19,8 +19,8 @@
 #include "atelier/core/scene_ids.hpp"
 #include "atelier/import/scene_import.hpp"
 #include "confined_io.hpp"
-#include "import_reasons.hpp"
 #include "gltf_extensions.hpp"
+#include "import_reasons.hpp"
 #include "material_import.hpp"
 #include "material_libraries.hpp"
 #include "texture_decode.hpp"
@@ -430,10 +430,10 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   // TransformUVCoords scales u about the centre and drops V offsets for it. Other formats' UV
   // transforms (3DS, FBX) are Assimp's own and it bakes them right.
   const bool gltf = isGltfFile(file);
-  const unsigned flags =
-      aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
-      aiProcess_SortByPType | aiProcess_ValidateDataStructure | aiProcess_GenUVCoords |
-      aiProcess_FlipUVs | (gltf ? 0u : unsigned{aiProcess_TransformUVCoords});
+  const unsigned flags = aiProcess_Triangulate | aiProcess_GenSmoothNormals |
+                         aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
+                         aiProcess_ValidateDataStructure | aiProcess_GenUVCoords |
+                         aiProcess_FlipUVs | (gltf ? 0u : unsigned{aiProcess_TransformUVCoords});
   const auto memoryExceeded = [&] {
     invalidModel(file, "importing needs more than " + std::to_string(memoryLimit >> 20) +
                            " MiB of memory (corrupt element counts?)");

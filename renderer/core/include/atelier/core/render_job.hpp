@@ -23,8 +23,8 @@ struct EnvironmentImage;  // environment.hpp
 // An environment image for image-based lighting (the pbr style), decoded by whoever made the
 // job (the CLI's --environment, the server's environment=). No image: the style's built-in one.
 struct JobEnvironment {
-  std::string name;        // for messages and caches' reports
-  std::uint64_t key = 0;   // environmentKey(*image): prefiltered maps are cached by it
+  std::string name;       // for messages and caches' reports
+  std::uint64_t key = 0;  // environmentKey(*image): prefiltered maps are cached by it
   std::shared_ptr<const EnvironmentImage> image;
 };
 
