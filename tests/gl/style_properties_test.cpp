@@ -218,7 +218,12 @@ TEST(Transparency, EveryStyleLeavesTheBackgroundEmpty) {
   for (const std::string& name : styleAndPresetNames()) {
     const Image img = renderSphere(job(name, 96, 4, true));
     EXPECT_EQ(img.pixel(1, 1)[3], 0) << name;
-    EXPECT_EQ(img.pixel(94, 94)[3], 0) << name;
+    // pbr-product's ground shadow lies under the model on purpose, transparent background or
+    // not (a product shot keeps its shadow when composited): it must be there, and faint.
+    if (name == "pbr-product")
+      EXPECT_GT(img.pixel(94, 94)[3], 0) << name;
+    else
+      EXPECT_EQ(img.pixel(94, 94)[3], 0) << name;
     EXPECT_EQ(img.pixel(48, 48)[3], 255) << name;
   }
 }
