@@ -7,6 +7,7 @@
 #include <string>
 
 #include "atelier/core/error.hpp"
+#include "environment_sampling.hpp"
 
 namespace atelier {
 
@@ -57,6 +58,23 @@ std::uint64_t environmentKey(const EnvironmentImage& image) {
   mix(dims, sizeof dims);
   mix(image.rgb.data(), image.rgb.size() * sizeof(float));
   return hash;
+}
+
+EnvironmentImage resampleEnvironment(const EnvironmentImage& image, int width, int height) {
+  if (image.width == width && image.height == height) return image;
+  EnvironmentImage out{width, height,
+                       std::vector<float>(static_cast<std::size_t>(width) * height * 3)};
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const glm::vec3 c = envmap::sampleBilinear(
+          image, {(static_cast<float>(x) + 0.5f) / static_cast<float>(width),
+                  (static_cast<float>(y) + 0.5f) / static_cast<float>(height)});
+      float* p = &out.rgb[(static_cast<std::size_t>(y) * width + x) * 3];
+      p[0] = c.r;
+      p[1] = c.g;
+      p[2] = c.b;
+    }
+  return out;
 }
 
 }  // namespace atelier

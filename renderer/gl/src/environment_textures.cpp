@@ -11,38 +11,6 @@ namespace atelier {
 
 namespace {
 
-// Bilinear sample of an equirectangular image at texel-centre coordinates (wraps in u).
-glm::vec3 sample(const EnvironmentImage& img, float u, float v) {
-  const float x = u * static_cast<float>(img.width) - 0.5f;
-  const float y = std::clamp(v * static_cast<float>(img.height) - 0.5f, 0.0f,
-                             static_cast<float>(img.height - 1));
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-  const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
-  const auto at = [&](int xi, int yi) {
-    xi = ((xi % img.width) + img.width) % img.width;
-    yi = std::clamp(yi, 0, img.height - 1);
-    const float* p = &img.rgb[(static_cast<std::size_t>(yi) * img.width + xi) * 3];
-    return glm::vec3(p[0], p[1], p[2]);
-  };
-  return glm::mix(glm::mix(at(x0, y0), at(x0 + 1, y0), fx),
-                  glm::mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), fx), fy);
-}
-
-std::vector<float> resampled(const EnvironmentImage& img, int width, int height) {
-  if (img.width == width && img.height == height) return img.rgb;
-  std::vector<float> out(static_cast<std::size_t>(width) * height * 3);
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      const glm::vec3 c = sample(img, (static_cast<float>(x) + 0.5f) / static_cast<float>(width),
-                                 (static_cast<float>(y) + 0.5f) / static_cast<float>(height));
-      float* p = &out[(static_cast<std::size_t>(y) * width + x) * 3];
-      p[0] = c.r;
-      p[1] = c.g;
-      p[2] = c.b;
-    }
-  return out;
-}
-
 void setFiltering(GLenum target) {
   glTexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -88,10 +56,10 @@ EnvironmentTextures uploadEnvironment(const PrefilteredEnvironment& maps) {
   glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGB16F, top.width, top.height, t.layers, 0, GL_RGB,
                GL_FLOAT, nullptr);
   for (int i = 0; i < t.layers; ++i) {
-    const std::vector<float> level =
-        resampled(maps.specular[static_cast<std::size_t>(i)], top.width, top.height);
+    const EnvironmentImage level =
+        resampleEnvironment(maps.specular[static_cast<std::size_t>(i)], top.width, top.height);
     glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, top.width, top.height, 1, GL_RGB, GL_FLOAT,
-                    level.data());
+                    level.rgb.data());
   }
   setFiltering(GL_TEXTURE_2D_ARRAY);
   gl::checkError("uploading an environment");

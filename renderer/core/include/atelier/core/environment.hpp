@@ -75,6 +75,10 @@ PrefilteredEnvironment prefilterEnvironment(const EnvironmentImage& source, int 
 // for a size below 1.
 std::vector<glm::vec2> makeBrdfLut(int size = 64);
 
+// `image` resampled bilinearly to width x height (wrapping in u, clamped in v), e.g. every
+// specular level to level 0's size for one GL array texture. A copy when the size is the same.
+EnvironmentImage resampleEnvironment(const EnvironmentImage& image, int width, int height);
+
 // FNV-1a 64 over the width, height and float bytes: a cache key for prefiltered maps.
 std::uint64_t environmentKey(const EnvironmentImage& image);
 
