@@ -2,7 +2,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -105,20 +104,10 @@ void addJobFlags(CLI::App* cmd, JobFlags& o, const std::string& fit, JobFlagScop
 }
 
 JobEnvironment loadEnvironmentFile(const std::string& file) {
-  constexpr std::uintmax_t kMaxBytes = std::uintmax_t{256} << 20;  // a 4096x2048 .hdr is ~32 MiB
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(file, ec);
-  if (ec) throw Error(ErrorCode::kInvalidArgument, "--environment " + file + ": " + ec.message());
-  if (size > kMaxBytes)
-    throw Error(ErrorCode::kInvalidArgument, "--environment " + file + ": larger than " +
-                                                 std::to_string(kMaxBytes >> 20) + " MiB");
-  std::ifstream in(file, std::ios::binary);
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), {});
-  if (!in && !in.eof())
-    throw Error(ErrorCode::kInvalidArgument, "--environment " + file + ": could not be read");
   JobEnvironment env;
   env.name = std::filesystem::path(file).filename().string();
-  auto image = std::make_shared<EnvironmentImage>(decodeEnvironment(bytes, env.name));
+  auto image =
+      std::make_shared<EnvironmentImage>(readEnvironmentFile(file, "--environment " + file));
   env.key = environmentKey(*image);
   env.image = std::move(image);
   return env;

@@ -56,7 +56,7 @@ gtest_discover_tests(atelier_budget_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 
 
 # The HTTP side without sockets or GL (a render service that answers at once).
 add_executable(atelier_server_tests server/server_test.cpp
-  server/upload_bundle_test.cpp server/sandbox_escapes_test.cpp)
+  server/upload_bundle_test.cpp server/sandbox_escapes_test.cpp server/environment_request_test.cpp)
 target_include_directories(atelier_server_tests PRIVATE ${ATELIER_API_SRC} ${ATELIER_HTTP_SRC})
 target_link_libraries(atelier_server_tests PRIVATE atelier_api atelier_import atelier_test_support PkgConfig::WEBPDEMUX GTest::gtest_main)
 gtest_discover_tests(atelier_server_tests TEST_PREFIX "server." DISCOVERY_TIMEOUT 60)

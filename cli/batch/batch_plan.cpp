@@ -4,13 +4,17 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 
 #include "atelier/core/camera.hpp"
+#include "atelier/core/environment.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/job_json.hpp"
 #include "atelier/core/styles.hpp"
+#include "atelier/media/environment_decode.hpp"
 #include "split_list.hpp"
 
 namespace atelier::batch {
@@ -193,6 +197,7 @@ std::vector<BatchJob> planCartesian(const CartesianSpec& spec) {
 
 std::vector<BatchJob> planManifest(std::istream& in, const fs::path& baseDir) {
   std::vector<BatchJob> jobs;
+  std::map<std::string, JobEnvironment> environments;  // each file read once per manifest
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     const std::size_t first = line.find_first_not_of(" \t\r");
@@ -221,6 +226,18 @@ std::vector<BatchJob> planManifest(std::istream& in, const fs::path& baseDir) {
       if (b.job.model.empty()) invalid("needs \"model\"", "model");
       b.model = fs::path(b.job.model).is_relative() ? baseDir / b.job.model : fs::path(b.job.model);
       b.job.model = b.model.string();
+      if (!b.job.environment.name.empty()) {
+        fs::path file(b.job.environment.name);
+        if (file.is_relative()) file = baseDir / file;
+        const std::string path = file.lexically_normal().string();
+        auto& env = environments[path];
+        if (!env.image) {
+          auto image = std::make_shared<EnvironmentImage>(
+              readEnvironmentFile(path, "environment " + b.job.environment.name));
+          env = {b.job.environment.name, environmentKey(*image), std::move(image)};
+        }
+        b.job.environment = env;
+      }
       b.modelKey = fs::path(b.job.model).lexically_normal().generic_string();
       b.encoding.format =
           format.empty() ? imageFormatOfPath(b.output) : imageFormatNamed(format, "format");

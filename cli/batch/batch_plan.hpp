@@ -50,9 +50,10 @@ std::string expandTemplate(const std::string& pattern,
 std::vector<BatchJob> planCartesian(const CartesianSpec& spec);
 
 // One job a line: the job document of POST /api/v1/render plus "output" (and optionally
-// "format", "quality", "view"); relative model and output paths are taken from `baseDir`.
-// Blank lines and lines starting with '#' are skipped. Throws Error(kInvalidArgument) naming
-// the line, or when two jobs would write one path.
+// "format", "quality", "view"); relative model, output and "environment" paths are taken from
+// `baseDir` (each environment file is read once). Blank lines and lines starting with '#' are
+// skipped. Throws Error(kInvalidArgument / kLimitExceeded) naming the line, or when two jobs
+// would write one path.
 std::vector<BatchJob> planManifest(std::istream& in, const std::filesystem::path& baseDir);
 
 // Two jobs writing one path: Error(kInvalidArgument, "output") naming both, before any work.

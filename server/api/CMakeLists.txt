@@ -15,6 +15,8 @@ add_library(atelier_api STATIC
   src/json_response.cpp
   src/deadline_timer.cpp
   src/model_store.cpp
+  src/environment_store.cpp
+  src/folder_paths.cpp
   src/upload_bundle.cpp
   src/metrics.cpp
   src/sha256.cpp

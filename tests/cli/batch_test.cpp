@@ -3,12 +3,15 @@
 // exactly, the JSON event stream, progress lines, and template collisions refused up front.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "atelier/media/png.hpp"
 #include "cli_fixture.hpp"
+#include "hdr_writer.hpp"
 
 namespace atelier::test {
 namespace {
@@ -255,6 +258,56 @@ TEST_F(Batch, TheJobFlagsOfRenderApplyToEveryJob) {
           .exitCode,
       0);
   EXPECT_NE(fileBytes(dir / "d-cel.png"), fileBytes(dir / "r.png"));
+}
+
+// The mean of the non-background pixels' channels (background white).
+std::array<double, 3> modelMean(const Image& image) {
+  std::array<double, 3> sum{};
+  int n = 0;
+  for (std::size_t i = 0; i + 3 < image.rgba.size(); i += 4) {
+    if (image.rgba[i] == 255 && image.rgba[i + 1] == 255 && image.rgba[i + 2] == 255) continue;
+    for (int c = 0; c < 3; ++c) sum[c] += image.rgba[i + c];
+    ++n;
+  }
+  for (double& v : sum) v /= std::max(n, 1);
+  return sum;
+}
+
+// A manifest's "environment" is a file beside the manifest (like its models), read once; a
+// missing one refuses the manifest naming its line.
+TEST_F(Batch, AManifestJobLightsPbrWithItsEnvironmentFile) {
+  const auto hdr = uniformHdrFile(64, 32, 250, 40, 30, 129);  // red light
+  std::ofstream(dir / "red.hdr", std::ios::binary)
+      .write(reinterpret_cast<const char*>(hdr.data()), static_cast<std::streamsize>(hdr.size()));
+  const std::string knot = samplePath("knot.obj").string();
+  const json base = {{"model", knot}, {"style", "pbr"}, {"width", 64}, {"height", 64}};
+  json red = base, plain = base, red2 = base;
+  red["environment"] = "red.hdr";
+  red["output"] = "out/red.png";
+  red2["environment"] = "red.hdr";
+  red2["camera"] = {{"view", "top"}};
+  red2["output"] = "out/red-top.png";
+  plain["output"] = "out/plain.png";
+  std::ofstream(dir / "env.jsonl") << red.dump() << "\n"
+                                   << plain.dump() << "\n"
+                                   << red2.dump() << "\n";
+  const ProcessResult r = atelier({"batch", (dir / "env.jsonl").string(), "--json"});
+  ASSERT_EQ(r.exitCode, 0) << r.err << r.out;
+  const auto redMean = modelMean(decodeImage(fileBytes(dir / "out/red.png")));
+  const auto plainMean = modelMean(decodeImage(fileBytes(dir / "out/plain.png")));
+  // The studio is neutral grey; the red room tints the model red (by far more than noise).
+  EXPECT_GT(redMean[0] - redMean[2], plainMean[0] - plainMean[2] + 20)
+      << redMean[0] << " " << redMean[2] << " vs " << plainMean[0] << " " << plainMean[2];
+  EXPECT_TRUE(fs::exists(dir / "out/red-top.png"));
+
+  json missing = base;
+  missing["environment"] = "nowhere.hdr";
+  missing["output"] = "out/missing.png";
+  std::ofstream(dir / "missing.jsonl") << plain.dump() << "\n" << missing.dump() << "\n";
+  const ProcessResult bad = atelier({"batch", (dir / "missing.jsonl").string(), "--force"});
+  EXPECT_EQ(bad.exitCode, 2) << bad.err;
+  EXPECT_NE(bad.err.find("manifest line 2: environment nowhere.hdr"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // A RenderService without GL: answers every task at once with a 2x2 image (or, for seeds that
 // are multiples of 3, a render error), so the HTTP side runs in unit tests and fuzzers.
 #include <atomic>
+#include <cstdint>
 
 #include "atelier/media/image_format.hpp"
 #include "atelier/service/render_service.hpp"
@@ -12,6 +13,7 @@ class InstantRenders final : public engine::RenderService {
  public:
   bool submit(engine::RenderTask task, engine::RenderCallback done) override {
     ++submitted;
+    lastEnvironmentKey = task.job.environment.image ? task.job.environment.key : 0;
     engine::RenderOutcome out;
     if (task.job.seed % 3 == 0) {
       out.error = Error(ErrorCode::kLimitExceeded, "pretend the render ran out of memory");
@@ -36,6 +38,8 @@ class InstantRenders final : public engine::RenderService {
   const GlInfo& glInfo() const override { return info_; }
 
   std::atomic<int> submitted{0};
+  // environmentKey of the last task's environment image; 0 when it had none.
+  std::atomic<std::uint64_t> lastEnvironmentKey{0};
   // What the pool reports, set by readiness tests.
   std::atomic<std::size_t> queued{0};
   std::atomic<int> warm{1}, failures{0};

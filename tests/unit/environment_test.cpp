@@ -13,9 +13,12 @@
 #include "atelier/core/hdr_scan.hpp"
 #include "atelier/media/environment_decode.hpp"
 #include "atelier/media/png.hpp"
+#include "hdr_writer.hpp"
 
 namespace atelier {
 namespace {
+
+using test::hdrFile;
 
 constexpr float kPi = 3.14159265358979f;
 
@@ -218,15 +221,6 @@ TEST(BrdfLut, KnownProperties) {
     EXPECT_LE(now.x + now.y, before.x + before.y + 1e-3f) << "roughness row " << y;
   }
   EXPECT_LT(at(size - 1, size - 1).x + at(size - 1, size - 1).y, 0.9f);
-}
-
-// A flat (uncompressed) Radiance file: each pixel's RGBE bytes after the header.
-std::vector<std::uint8_t> hdrFile(int width, int height, const std::vector<std::uint8_t>& rgbe) {
-  const std::string header = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y " + std::to_string(height) +
-                             " +X " + std::to_string(width) + "\n";
-  std::vector<std::uint8_t> bytes(header.begin(), header.end());
-  bytes.insert(bytes.end(), rgbe.begin(), rgbe.end());
-  return bytes;
 }
 
 void expectRefused(const std::vector<std::uint8_t>& bytes, std::size_t maxPixels,

@@ -115,5 +115,24 @@ TEST(JobJson, ViewsOrbitsAndFitsOfTheCamera) {
   EXPECT_EQ(canonicalJob(jobFromJson(json{{"model", "m"}}))["camera"]["fit"], "box");
 }
 
+// "environment" names a file (the reader of the job decides where it may be) and is part of
+// the canonical job only when given: jobs without one keep their keys.
+TEST(JobJson, EnvironmentIsANameKeptInTheCanonicalJob) {
+  using nlohmann::json;
+  const RenderJob j = jobFromJson(json{{"model", "m"}, {"environment", "sky/loft.hdr"}});
+  EXPECT_EQ(j.environment.name, "sky/loft.hdr");
+  EXPECT_EQ(j.environment.image, nullptr);
+  EXPECT_EQ(canonicalJob(j)["environment"], "sky/loft.hdr");
+  EXPECT_FALSE(canonicalJob(jobFromJson(json{{"model", "m"}})).contains("environment"));
+  for (const json& bad : {json(3), json(""), json(std::string(1025, 'a')), json::array()}) {
+    try {
+      jobFromJson(json{{"model", "m"}, {"environment", bad}});
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), "environment") << bad;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace atelier

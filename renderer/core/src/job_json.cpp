@@ -105,7 +105,7 @@ RenderJob jobFromJson(const json& d) {
   if (!d.is_object()) throw Error(ErrorCode::kInvalidArgument, "the job must be a JSON object");
   checkKeys(d, "",
             {"model", "style", "params", "camera", "light", "width", "height", "background",
-             "samples", "seed"});
+             "samples", "seed", "environment"});
   RenderJob job;
   if (!d.contains("model") || !d["model"].is_string() || d["model"].get<std::string>().empty())
     bad("model", "is required: a model id from GET /api/v1/models");
@@ -194,6 +194,12 @@ RenderJob jobFromJson(const json& d) {
       throw Error(e.code(), e.what(), "background");
     }
   }
+  if (d.contains("environment")) {
+    const json& e = d["environment"];
+    if (!e.is_string() || e.get<std::string>().empty() || e.get<std::string>().size() > 1024)
+      bad("environment", "must be the name of an environment image file (.hdr, .png, .jpg)");
+    job.environment.name = e.get<std::string>();
+  }
   validateJob(job);  // its errors name the field
   return job;
 }
@@ -215,7 +221,7 @@ json canonicalJob(const RenderJob& job) {
   if (c.eye) camera["eye"] = vecJson(*c.eye);
   if (c.target) camera["target"] = vecJson(*c.target);
   const Background& bg = job.background;
-  return {
+  json doc = {
       {"model", job.model},
       {"style", style.style},
       {"params", params},
@@ -230,6 +236,8 @@ json canonicalJob(const RenderJob& job) {
       {"background", bg.transparent ? json("transparent") : paramValueToJson(ParamValue(bg.color))},
       {"samples", job.samples},
       {"seed", job.seed}};
+  if (!job.environment.name.empty()) doc["environment"] = job.environment.name;
+  return doc;
 }
 
 }  // namespace atelier

@@ -75,7 +75,8 @@ class Reader {
   std::vector<T> getArray(const char* what) {
     const std::size_t n = getCount(sizeof(T), what);
     std::vector<T> v(n);
-    std::memcpy(v.data(), in_.data(), n * sizeof(T));
+    // memcpy's pointers must not be null even for zero bytes; an empty vector's data() may be.
+    if (n > 0) std::memcpy(v.data(), in_.data(), n * sizeof(T));
     in_.remove_prefix(n * sizeof(T));
     return v;
   }

@@ -6,9 +6,13 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <climits>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <memory>
+#include <vector>
 
 #include "atelier/core/error.hpp"
 #include "atelier/core/hdr_scan.hpp"
@@ -106,6 +110,24 @@ EnvironmentImage decodeEnvironment(std::span<const std::uint8_t> bytes, const st
   return boxFilter(w, h, factor, [p, row, linear](int x, int y, int c) {
     return linear[p[y * row + x * std::size_t{3} + c]];
   });
+}
+
+EnvironmentImage readEnvironmentFile(const std::filesystem::path& file, const std::string& name,
+                                     std::size_t maxBytes) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) refuse(name, std::string("cannot be opened: ") + std::strerror(errno));
+  std::vector<std::uint8_t> bytes;
+  std::array<char, 1 << 16> chunk{};
+  while (in) {
+    in.read(chunk.data(), chunk.size());
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (bytes.size() + got > maxBytes)
+      throw Error(ErrorCode::kLimitExceeded,
+                  name + ": larger than " + std::to_string(maxBytes >> 20) + " MiB");
+    bytes.insert(bytes.end(), chunk.data(), chunk.data() + got);
+  }
+  if (!in.eof()) refuse(name, "could not be read");
+  return decodeEnvironment(bytes, name);
 }
 
 }  // namespace atelier

@@ -19,7 +19,9 @@
 #include "atelier/http/http_server.hpp"
 #include "atelier/import/scene_import.hpp"
 #include "atelier/importers/importer_pool.hpp"
+#include "atelier/media/environment_decode.hpp"
 #include "deadline_timer.hpp"
+#include "environment_store.hpp"
 #include "json_response.hpp"
 #include "model_store.hpp"
 #include "render_handler.hpp"
@@ -31,6 +33,9 @@ namespace atelier::server {
 using nlohmann::json;
 
 namespace {
+
+// Decoded environments are at most 1024 x 512 linear RGB floats (6 MiB): five are kept.
+constexpr std::size_t kEnvironmentCacheBytes = std::size_t{30} << 20;
 
 std::string nowIso() {
   const std::time_t t = std::time(nullptr);
@@ -111,10 +116,12 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<engine::RenderServic
   const Offload offload = [pool = &importWaits_->pool](std::function<void()> work) {
     boost::asio::post(*pool, std::move(work));
   };
-  renders_ =
-      std::make_unique<RenderHandler>(options_, *models_, *renderer_, *metrics_, *timer_, offload);
-  turntables_ =
-      std::make_unique<TurntableHandler>(options_, *models_, *renderer_, *timer_, offload);
+  environments_ = std::make_unique<EnvironmentStore>(options_.models, kMaxEnvironmentFileBytes,
+                                                     kEnvironmentCacheBytes);
+  renders_ = std::make_unique<RenderHandler>(options_, *models_, *environments_, *renderer_,
+                                             *metrics_, *timer_, offload);
+  turntables_ = std::make_unique<TurntableHandler>(options_, *models_, *environments_, *renderer_,
+                                                   *timer_, offload);
   context_ = std::make_unique<ApiContext>(ApiContext{options_, *models_, *renderer_, *metrics_,
                                                      *renders_, *turntables_, importers_.get(),
                                                      stopping_, draining_, started_, instance_});
@@ -122,6 +129,9 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<engine::RenderServic
                      [this] { return static_cast<double>(renderer_->queueDepth()); });
   metrics_->addGauge("atelier_models_loaded", "Imported models in the model cache.",
                      [this] { return static_cast<double>(models_->loaded()); });
+  metrics_->addGauge("atelier_environment_cache_bytes",
+                     "Bytes of decoded environment images (environment=) kept.",
+                     [this] { return static_cast<double>(environments_->cachedBytes()); });
   metrics_->addGauge("atelier_response_cache_bytes", "Bytes of PNG in the response cache.",
                      [this] { return static_cast<double>(renders_->cacheBytes()); });
   metrics_->addGauge("atelier_render_memory_bytes",

@@ -151,6 +151,7 @@ constexpr QueryField kQueryFields[] = {
     {"margin", Kind::kNumber, "camera", "margin"},
     {"view", Kind::kText, "camera", "view"},
     {"orbit", Kind::kText, "camera", "orbit"},
+    {"environment", Kind::kText, "", "environment"},
 };
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "atelier/core/scene_json.hpp"
 #include "atelier/import/scene_import.hpp"
 #include "atelier/importers/importer_pool.hpp"
+#include "folder_paths.hpp"
 #include "sha256.hpp"
 
 namespace atelier::server {
@@ -41,18 +42,6 @@ namespace {
   if (err == ENOSPC || err == EDQUOT)
     throw Error(ErrorCode::kNoSpace, "the server has no space left to store the upload");
   throw Error(ErrorCode::kIo, std::string("cannot store the upload: ") + std::strerror(err));
-}
-
-bool inside(const fs::path& root, const fs::path& p) {
-  const fs::path rel = p.lexically_relative(root);
-  return !rel.empty() && *rel.begin() != "..";
-}
-
-std::string versionOf(const fs::path& file) {
-  std::error_code ec;
-  const auto size = fs::file_size(file, ec);
-  const auto time = fs::last_write_time(file, ec).time_since_epoch().count();
-  return std::to_string(size) + "-" + std::to_string(time);
 }
 
 // Writes all of `bytes` to `fd`: 0, or the errno that stopped it.
@@ -104,10 +93,10 @@ std::vector<ModelRef> ModelStore::list() const {
       }
       if (!it->is_regular_file() || !isModelFile(it->path())) continue;
       std::error_code real;
-      if (!inside(root, fs::canonical(it->path(), real)) || real)
+      if (!isInside(root, fs::canonical(it->path(), real)) || real)
         continue;  // symlinks out are not served
       const fs::path rel = it->path().lexically_relative(root);
-      out.push_back({prefix + rel.generic_string(), it->path(), versionOf(it->path()),
+      out.push_back({prefix + rel.generic_string(), it->path(), fileVersion(it->path()),
                      prefix.empty() ? fs::path() : root / *rel.begin()});
     }
   };
@@ -119,22 +108,17 @@ std::vector<ModelRef> ModelStore::list() const {
 }
 
 ModelRef ModelStore::resolve(const std::string& id) const {
-  if (id.empty() || id.size() > 1024 || id[0] == '/' || id.find('\\') != std::string::npos ||
-      id.find('\0') != std::string::npos)
-    notFound(id);
-  fs::path rel(id);
-  for (const auto& part : rel)
-    if (part.empty() || part.string()[0] == '.') notFound(id);  // "..", ".", hidden files
+  if (!isSafeId(id)) notFound(id);
   fs::path root = modelsDir_;
+  fs::path rel(id);
   if (id.rfind("uploads/", 0) == 0 && !uploadsDir_.empty()) {
     rel = fs::path(id.substr(8));
     root = uploadsDir_ / *rel.begin();  // the bundle's own folder
     rel = rel.lexically_relative(*rel.begin());
   }
-  std::error_code ec;
-  const fs::path real = fs::canonical(root / rel, ec);
-  if (ec || !inside(root, real) || !fs::is_regular_file(real, ec)) notFound(id);
-  return {id, real, versionOf(real), root == modelsDir_ ? fs::path() : root};
+  const auto real = fileInside(root, rel.generic_string());
+  if (!real) notFound(id);
+  return {id, *real, fileVersion(*real), root == modelsDir_ ? fs::path() : root};
 }
 
 std::shared_ptr<const Scene> ModelStore::loadedScene(const ModelRef& ref) {
@@ -271,7 +255,7 @@ ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main
   const fs::path dir = uploadsDir_ / hash;
   std::error_code ec;
   if (fs::is_regular_file(dir / mainPath, ec)) {  // published before: validated then, kept
-    ModelRef ref{id, dir / mainPath, versionOf(dir / mainPath), dir};
+    ModelRef ref{id, dir / mainPath, fileVersion(dir / mainPath), dir};
     scene(ref, nullptr, deadline);
     return ref;
   }
@@ -299,7 +283,7 @@ ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main
     }
   ::close(root);
   try {
-    scene({id, tmp / mainPath, versionOf(tmp / mainPath), tmp}, nullptr,
+    scene({id, tmp / mainPath, fileVersion(tmp / mainPath), tmp}, nullptr,
           deadline);  // a bundle that does not
   } catch (...) {     // import is refused
     discard();
@@ -310,7 +294,7 @@ ModelRef ModelStore::storeBundle(std::vector<UploadFile> files, std::size_t main
     discard();
     if (err != EEXIST && err != ENOTEMPTY) storeFailed(err);  // else a concurrent upload won
   }
-  return {id, dir / mainPath, versionOf(dir / mainPath), dir};
+  return {id, dir / mainPath, fileVersion(dir / mainPath), dir};
 }
 
 nlohmann::json ModelStore::describe(const ModelRef& ref,

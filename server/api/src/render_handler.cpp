@@ -103,11 +103,19 @@ struct Race {
 
 }  // namespace
 
+std::string responseKey(const nlohmann::json& canonical, const std::string& modelVersion,
+                        const std::optional<EnvironmentRef>& environment) {
+  std::string text = canonical.dump() + "\n" + modelVersion;
+  if (environment) text += "\n" + environment->version;
+  return sha256Hex(text);
+}
+
 RenderHandler::RenderHandler(const ServerOptions& options, ModelStore& models,
-                             engine::RenderService& renderer, Metrics& metrics,
-                             DeadlineTimer& timer, Offload offload)
+                             EnvironmentStore& environments, engine::RenderService& renderer,
+                             Metrics& metrics, DeadlineTimer& timer, Offload offload)
     : options_(options),
       models_(models),
+      environments_(environments),
       renderer_(renderer),
       metrics_(metrics),
       timer_(timer),
@@ -128,6 +136,7 @@ struct RenderHandler::Pending {
   std::function<void(http::Response)> fail;
   engine::RenderTask task;  // without its scene
   ModelRef model;
+  std::optional<EnvironmentRef> environment;  // to be decoded before the render, if named
   std::string key, etag, style, logStyle, stream;
   Clock::time_point start;
 };
@@ -143,9 +152,12 @@ void RenderHandler::handle(const http::Request& req, const http::Responder& resp
   nlohmann::json canonical = parsed.canonical;
   canonical["output"] = {{"format", formatName(encoding.format)}, {"quality", encoding.quality}};
   const ModelRef model = models_.resolve(parsed.job.model);
+  std::optional<EnvironmentRef> environment;
+  if (!parsed.job.environment.name.empty())
+    environment = environments_.resolve(parsed.job.environment.name);
   if (sheet)
     canonical["sheet"] = {{"styles", parsed.sheetStyles}, {"columns", parsed.sheetColumns}};
-  const std::string key = sha256Hex(canonical.dump() + "\n" + model.version);
+  const std::string key = responseKey(canonical, model.version, environment);
   const std::string etag = "\"" + key.substr(0, 32) + "\"";
   // A technique name, never a client's string: metric labels stay a fixed set.
   const std::string style = sheet ? std::string("sheet") : canonical["style"].get<std::string>();
@@ -197,10 +209,19 @@ void RenderHandler::handle(const http::Request& req, const http::Responder& resp
                              "the request did not finish within " +
                                  std::to_string(options_.timeoutMs) + " ms (--timeout-ms)"));
   });
-  if (auto scene = models_.loadedScene(model)) return submit(p, std::move(scene), 0);
-  // The model is to be imported: waited for on a thread that may block, never this one.
+  if (environment) {
+    if (auto env = environments_.loaded(*environment))
+      p->task.job.environment = *env;
+    else
+      p->environment = environment;
+  }
+  if (!p->environment)
+    if (auto scene = models_.loadedScene(model)) return submit(p, std::move(scene), 0);
+  // The model is to be imported or the environment decoded: waited for on a thread that may
+  // block, never this one.
   const auto waitForImport = [this, p] {
     try {
+      if (p->environment) p->task.job.environment = environments_.load(*p->environment);
       double importMs = 0;
       auto scene = models_.scene(p->model, &importMs, p->task.deadline);
       if (p->race->answered) return;  // the deadline passed during the import: nobody waits

@@ -4,10 +4,14 @@
 // a cacheable Cache-Control.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "atelier/api/server_options.hpp"
 #include "atelier/http/router.hpp"
+#include "environment_store.hpp"
 #include "lru_cache.hpp"
 #include "render_streams.hpp"
 
@@ -22,6 +26,7 @@ struct Scene;
 namespace atelier::server {
 
 class ModelStore;
+class EnvironmentStore;
 class Metrics;
 class DeadlineTimer;
 
@@ -36,18 +41,25 @@ struct CachedResponse {
 // Runs work that may block (waiting for a model's import) away from the caller's thread.
 using Offload = std::function<void(std::function<void()>)>;
 
+// The key of a response: the canonical job (with its output, sheet or turn), the model's
+// version and the version of the environment it names, if any.
+std::string responseKey(const nlohmann::json& canonical, const std::string& modelVersion,
+                        const std::optional<EnvironmentRef>& environment);
+
 class RenderHandler {
  public:
   // `offload` takes the part of a request that waits for an import; empty: run it in place.
-  RenderHandler(const ServerOptions& options, ModelStore& models, engine::RenderService& renderer,
-                Metrics& metrics, DeadlineTimer& timer, Offload offload = {});
+  // `environments` reads the files that jobs name in "environment".
+  RenderHandler(const ServerOptions& options, ModelStore& models, EnvironmentStore& environments,
+                engine::RenderService& renderer, Metrics& metrics, DeadlineTimer& timer,
+                Offload offload = {});
   ~RenderHandler();
 
   // Answers one render (sheet = false) or sheet request; throws Error / HttpError for a bad
   // request (the caller maps them), answers 429, 503 and 504 itself. Never blocks: a cached
   // image, or a job whose model is loaded, is answered or queued at once (so it may run on an
-  // I/O thread); a model still to be imported is waited for through `offload`, within the
-  // request's deadline (from Request::received).
+  // I/O thread); a model still to be imported, or an environment still to be decoded, is
+  // waited for through `offload`, within the request's deadline (from Request::received).
   void handle(const http::Request& request, const http::Responder& respond, bool sheet);
 
   std::size_t cacheBytes() const;
@@ -60,6 +72,7 @@ class RenderHandler {
 
   const ServerOptions& options_;
   ModelStore& models_;
+  EnvironmentStore& environments_;
   engine::RenderService& renderer_;
   Metrics& metrics_;
   DeadlineTimer& timer_;

@@ -1,6 +1,7 @@
 #include "turntable_handler.hpp"
 
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "atelier/core/clock.hpp"
@@ -62,10 +63,11 @@ http::Response animation(std::shared_ptr<const std::string> bytes, const std::st
 }  // namespace
 
 TurntableHandler::TurntableHandler(const ServerOptions& options, ModelStore& models,
-                                   engine::RenderService& renderer, DeadlineTimer& timer,
-                                   Offload offload)
+                                   EnvironmentStore& environments, engine::RenderService& renderer,
+                                   DeadlineTimer& timer, Offload offload)
     : options_(options),
       models_(models),
+      environments_(environments),
       renderer_(renderer),
       timer_(timer),
       cache_(options.turntableCacheMb << 20),
@@ -77,9 +79,12 @@ void TurntableHandler::handle(const http::Request& req, const http::Responder& r
   const TurntableRequest t = parseTurntableRequest(req);
   checkServerLimits(t, options_);
   const ModelRef model = models_.resolve(t.still.job.model);
+  std::optional<EnvironmentRef> environment;
+  if (!t.still.job.environment.name.empty())
+    environment = environments_.resolve(t.still.job.environment.name);
   nlohmann::json canonical = t.still.canonical;
   canonical["turntable"] = {{"frames", t.frames}, {"fps", t.fps}, {"quality", t.quality}};
-  const std::string key = sha256Hex(canonical.dump() + "\n" + model.version);
+  const std::string key = responseKey(canonical, model.version, environment);
   const std::string etag = "\"" + key.substr(0, 32) + "\"";
   if (auto hit = cache_.get(key)) {
     if (req.header("if-none-match") == etag) {
@@ -123,13 +128,23 @@ void TurntableHandler::handle(const http::Request& req, const http::Responder& r
   gather->frame.clientGone = req.clientGone;
   gather->frame.client = req.peer;
   gather->azimuth = t.still.job.camera.azimuth;
-  const auto begin = [this, gather, t, model, window, deadline] {
+  std::optional<EnvironmentRef> toDecode;
+  if (environment) {
+    if (auto env = environments_.loaded(*environment))
+      gather->frame.job.environment = *env;
+    else
+      toDecode = environment;
+  }
+  const auto begin = [this, gather, t, model, window, deadline, toDecode] {
     try {
+      std::optional<JobEnvironment> env;
+      if (toDecode) env = environments_.load(*toDecode);
       auto scene = models_.scene(model, nullptr, deadline);
       {
         std::lock_guard lock(gather->mutex);
         if (gather->answered) return;  // the deadline passed during the import
         gather->frame.scene = std::move(scene);
+        if (env) gather->frame.job.environment = *env;
       }
       for (int i = 0; i < window; ++i) feed(gather, t);
     } catch (...) {  // answered here, and the turntable's place is given back
@@ -140,8 +155,9 @@ void TurntableHandler::handle(const http::Request& req, const http::Responder& r
       gather->respond(std::move(r));
     }
   };
-  // A loaded model is fed at once; one still to be imported is waited for off this thread.
-  if (models_.loadedScene(model) || !offload_)
+  // A loaded model is fed at once; one still to be imported (or an environment still to be
+  // decoded) is waited for off this thread.
+  if ((models_.loadedScene(model) && !toDecode) || !offload_)
     begin();
   else
     offload_(begin);

@@ -21,6 +21,7 @@ namespace atelier::server {
 struct TurntableGather;
 struct TurntableRequest;
 class ModelStore;
+class EnvironmentStore;
 class DeadlineTimer;
 
 class TurntableHandler {
@@ -28,7 +29,7 @@ class TurntableHandler {
   static constexpr int kInFlight = 2;
 
   // `offload` takes the wait for a model's import (RenderHandler's); empty: in place.
-  TurntableHandler(const ServerOptions& options, ModelStore& models,
+  TurntableHandler(const ServerOptions& options, ModelStore& models, EnvironmentStore& environments,
                    engine::RenderService& renderer, DeadlineTimer& timer, Offload offload = {});
 
   // Answers one request; throws Error / HttpError for a bad one (the caller maps them) and
@@ -49,6 +50,7 @@ class TurntableHandler {
   };
   const ServerOptions& options_;
   ModelStore& models_;
+  EnvironmentStore& environments_;
   engine::RenderService& renderer_;
   DeadlineTimer& timer_;
   LruCache<std::string, std::shared_ptr<const Cached>> cache_;

@@ -2,6 +2,7 @@
 // Environment maps from files: equirectangular Radiance .hdr (RGBE), PNG or JPEG.
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <span>
 #include <string>
 
@@ -23,5 +24,15 @@ inline constexpr int kMaxEnvironmentHeight = 512;
 // a .hdr whose run-length data ends early (see hdr_scan.hpp).
 EnvironmentImage decodeEnvironment(std::span<const std::uint8_t> bytes, const std::string& name,
                                    std::size_t maxPixels = std::size_t{4096} * 2048);
+
+// The largest environment file readEnvironmentFile reads: a 4096 x 2048 .hdr is about 32 MiB.
+inline constexpr std::size_t kMaxEnvironmentFileBytes = std::size_t{64} << 20;
+
+// Reads at most maxBytes of `file` (counted while reading, so a file that grows meanwhile is
+// still bounded) and decodes it as decodeEnvironment does. `name` is what messages call it.
+// Throws Error(kLimitExceeded, "<name>: larger than N MiB"), Error(kInvalidArgument,
+// "<name>: <reason>") for a file that cannot be opened or read, and decodeEnvironment's errors.
+EnvironmentImage readEnvironmentFile(const std::filesystem::path& file, const std::string& name,
+                                     std::size_t maxBytes = kMaxEnvironmentFileBytes);
 
 }  // namespace atelier

@@ -22,6 +22,7 @@ class HttpServer;
 namespace atelier::server {
 
 class ModelStore;
+class EnvironmentStore;
 class RenderHandler;
 class TurntableHandler;
 class Metrics;
@@ -64,6 +65,7 @@ class ApiServer final : public http::Application {
   std::unique_ptr<Metrics> metrics_;
   std::unique_ptr<engine::ImporterPool> importers_;  // null: imports in this process
   std::unique_ptr<ModelStore> models_;
+  std::unique_ptr<EnvironmentStore> environments_;  // the pbr style's files, from the models
   std::unique_ptr<engine::RenderService> renderer_;
   std::unique_ptr<DeadlineTimer> timer_;
   std::unique_ptr<RenderHandler> renders_;
