@@ -136,7 +136,11 @@ void main() {
   // pushes the midtones apart.
   float light = mix(clamp(uAmbient + diffuse, 0.0, 1.0) * mix(0.45, 1.0, lum), 1.0, glow);
   float shadow = uAmbient * 0.7;  // the lighting of the deepest shadow: darkness 1
-  float t = clamp((uPaperLight - light) / max(uPaperLight - shadow, 0.05), 0.0, 1.0);
+  // A draughtsman leaves the lit faces of a white object paper and gathers the strokes in the
+  // shade: for near-white materials (sRGB luminance 0.9 to 0.98, so not the default 0.8 linear
+  // grey) the paper begins up to 0.3 lower.
+  float paperFrom = uPaperLight - 0.3 * smoothstep(0.9, 0.98, lum);
+  float t = clamp((paperFrom - light) / max(paperFrom - shadow, 0.05), 0.0, 1.0);
   t = pow(t, 1.0 / max(uContrast, 0.05));
   float graphite = hatching(t);
   graphite *= mix(1.0, smoothstep(0.15, 0.75, paper) * 1.4, uGrain);

@@ -21,12 +21,15 @@ void main() {
   // A grey, untextured surface is painted, not photographed: a wash of uGreyPigment at its
   // lightness, and its shadows mostly in shade_color (a limited palette, as a painter would
   // use). A texture's own greys are the model's colours and stay.
+  // White and near-white are painted as a watercolorist paints them: the paper is the white,
+  // and the form is a cool shadow wash (shade_color at full strength) on the shaded side.
+  float pale = smoothstep(0.82, 0.95, luminance(base));
   float hi = max(base.r, max(base.g, base.b)), lo = min(base.r, min(base.g, base.b));
   float grey = (1.0 - smoothstep(0.06, 0.2, hi > 1e-4 ? (hi - lo) / hi : 0.0)) * uGreyPalette *
-               (uHasTexture ? 0.0 : 1.0);
+               (uHasTexture ? 0.0 : 1.0) * (1.0 - pale);
   vec3 pigment = uGreyPigment * (luminance(base) / max(luminance(uGreyPigment), 1e-3));
   base = mix(base, clamp(pigment, 0.0, 1.0), grey);
-  float shadeMix = mix(uShadeMix, max(uShadeMix, 0.8), grey);
+  float shadeMix = mix(mix(uShadeMix, max(uShadeMix, 0.8), grey), 1.0, pale);
   float nDotL = sf.unlit ? 1.0 : lambert(n);
   float light = clamp(uAmbient * sf.occlusion + nDotL * uLightIntensity, 0.0, 1.0);
   float band = bandValue(light);

@@ -25,6 +25,7 @@ uniform float uPaperStrength;
 uniform float uDilution;     // 0-1: water in the wash; paper shows through the pigment
 uniform float uGaps;         // 0-1: paper gaps and darker overlaps where two washes meet
 uniform float uDryBrush;     // 0-1: the brush skips the paper's peaks near a wash's edge
+uniform vec3 uPoolColor;     // sRGB: the pigment a white wash leaves along its edge (shade_color)
 
 vec3 density(vec3 c, float d) { return c - (c - c * c) * (d - 1.0); }
 
@@ -64,6 +65,11 @@ void main() {
   d += uGaps * meet * smoothstep(0.38, 0.28, n2) * 0.8;
   c = 1.0 - (1.0 - c) * (1.0 - uDilution);  // a transparent wash, lighter than the body colour
   c = clamp(density(c, d), 0.0, 1.0);
+  // Density darkens pigment, and a white wash has none: where the paper itself is the colour,
+  // the wash's edge is a tide line of the shade colour, so a white model keeps its silhouette.
+  float pale = smoothstep(0.86, 0.97, min(c.r, min(c.g, c.b)));
+  float tide = clamp((p.a - eb.a) * 3.0, 0.0, 1.0) * pale * min(uEdgeDarkening * 0.5, 1.0);
+  c = mix(c, mix(vec3(1.0), uPoolColor, 0.75), tide);
   // Granulation: pigment settles into the paper's valleys.
   c = pow(c, vec3(1.0 + uGranulation * (1.0 - paper) * 1.5));
   // Dry brush: near a wash's edge the brush skips the paper's peaks; and the gaps.

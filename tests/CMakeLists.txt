@@ -67,6 +67,7 @@ add_executable(atelier_gl_tests
   gl/golden_test.cpp
   gl/render_properties_test.cpp
   gl/style_properties_test.cpp gl/pencil_tone_test.cpp gl/watercolor_test.cpp
+  gl/white_model_test.cpp
   gl/line_ends_test.cpp gl/gl_resources_test.cpp
   gl/material_suite.cpp gl/material_suite_test.cpp gl/material_alpha_test.cpp gl/material_uv_test.cpp
   gl/pbr_test.cpp)

@@ -21,7 +21,8 @@ StyleInfo pencilStyleInfo() {
       numberParam("stroke_angle", 45, -90, 90, "deg", "Hatching direction (screen strokes)"));
   p.push_back(numberParam("stroke_scale", 1.0, 0.25, 4, "", "Stroke length and spacing"));
   p.push_back(numberParam("paper_light", 0.85, 0.3, 1, "",
-                          "Lighting (ambient + N.L) from which the surface is left as paper"));
+                          "Lighting (ambient + N.L) from which the surface is left as paper; up to "
+                          "0.3 lower for near-white materials (their lit faces stay paper)"));
   p.push_back(numberParam("cross_from", 0.55, 0, 1, "",
                           "Darkness (0 paper .. 1 deepest shadow) where cross-hatching starts"));
   p.push_back(

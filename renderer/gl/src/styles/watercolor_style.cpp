@@ -64,6 +64,7 @@ void renderWatercolor(StyleContext& c, const ParamSet& p) {
                    [&](const gl::Program& prog) {
                      c.bindProcedural(prog);
                      prog.set("uPaperColor", p.color("paper_color"));
+                     prog.set("uPoolColor", p.color("shade_color"));
                      prog.set("uWobble", c.scaledPixels(p.number("wobble"), 0.0));
                      setNumbers(prog, p,
                                 {{"uBleed", "bleed"},
