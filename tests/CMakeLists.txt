@@ -29,6 +29,7 @@ add_executable(atelier_unit_tests
   unit/png_test.cpp
   unit/texture_paths_test.cpp
   unit/scene_import_test.cpp
+  unit/gltf_extensions_test.cpp
   unit/readback_test.cpp
   unit/styles_test.cpp
   unit/scene_blob_test.cpp
@@ -51,7 +52,7 @@ gtest_discover_tests(atelier_engine_tests TEST_PREFIX "engine." DISCOVERY_TIMEOU
 # from ASan), which the other unit tests do not make.
 add_executable(atelier_budget_tests unit/allocation_budget_test.cpp)
 target_include_directories(atelier_budget_tests PRIVATE ${ATELIER_IMPORT_SRC})
-target_link_libraries(atelier_budget_tests PRIVATE atelier_import atelier::allocation_hooks GTest::gtest_main)
+target_link_libraries(atelier_budget_tests PRIVATE atelier_import atelier_test_support atelier::allocation_hooks GTest::gtest_main)
 gtest_discover_tests(atelier_budget_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 # The HTTP side without sockets or GL (a render service that answers at once).

@@ -86,7 +86,14 @@ bool isGltfFile(const std::filesystem::path& file) {
 }
 
 std::vector<GltfMaterialExtras> readGltfMaterialExtras(const std::filesystem::path& file) {
-  const json doc = json::parse(jsonText(file), nullptr, false);
+  // Only the top level's "materials" is kept as it is parsed: meshes, accessors, nodes and
+  // animations may be most of 64 MiB, and a DOM of them several times that.
+  const json doc = json::parse(
+      jsonText(file),
+      [](int depth, json::parse_event_t event, const json& parsed) {
+        return !(depth == 1 && event == json::parse_event_t::key && parsed != "materials");
+      },
+      false);
   std::vector<GltfMaterialExtras> out;
   const json* materials = member(doc, "materials");
   if (!materials || !materials->is_array()) return out;
