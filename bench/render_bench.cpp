@@ -15,6 +15,7 @@
 #include <memory>
 #include <tuple>
 
+#include "atelier/core/environment.hpp"
 #include "atelier/core/styles.hpp"
 #include "atelier/gl/gl_context.hpp"
 #include "atelier/gl/renderer.hpp"
@@ -89,7 +90,24 @@ void add(const std::string& name, const std::string& style, const std::string& m
       ->MinTime(0.3);
 }
 
+// Image-based lighting's CPU work: the built-in studio made and prefiltered (at start-up, once
+// per process), and a new environment at decodeEnvironment's largest size (1024 x 512)
+// prefiltered (the first render that names it); the BRDF table (once per process).
+void registerEnvironment() {
+  benchmark::RegisterBenchmark("environment/studio_make_and_prefilter", [](benchmark::State& st) {
+    for (auto _ : st) benchmark::DoNotOptimize(prefilterEnvironment(makeStudioEnvironment()));
+  })->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("environment/prefilter_1024x512", [](benchmark::State& st) {
+    const EnvironmentImage big = resampleEnvironment(makeStudioEnvironment(), 1024, 512);
+    for (auto _ : st) benchmark::DoNotOptimize(prefilterEnvironment(big));
+  })->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("environment/brdf_lut", [](benchmark::State& st) {
+    for (auto _ : st) benchmark::DoNotOptimize(makeBrdfLut(64));
+  })->Unit(benchmark::kMillisecond);
+}
+
 void registerAll() {
+  registerEnvironment();
   // The jobs behind the end-to-end figures (server load: cel Wuson 512x512; peers: cel and
   // phong Wuson 800x600), in process with encoding, and as the limit: a bare loop that only
   // draws and reads back (no encode, no HTTP). bench/report.py divides by the limit.
