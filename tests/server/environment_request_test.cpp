@@ -28,7 +28,12 @@ void writeFile(const fs::path& p, const std::vector<std::uint8_t>& bytes) {
 struct Answer {
   int status = 0;
   std::string etag;
-  json error;  // the error object of a JSON error
+  std::string body;  // a JSON error's document
+  // The error object of a JSON error (null otherwise).
+  json error() const {
+    const json doc = json::parse(body, nullptr, false);
+    return doc.is_object() && doc.contains("error") ? doc["error"] : json();
+  }
 };
 
 class EnvironmentRequests : public ::testing::Test {
@@ -79,7 +84,7 @@ class EnvironmentRequests : public ::testing::Test {
     if (const auto at = raw.find("\r\nETag: "); at != std::string::npos)
       a.etag = raw.substr(at + 8, raw.find("\r\n", at + 8) - at - 8);
     if (raw.find("Content-Type: application/json") != std::string::npos)
-      a.error = json::parse(raw.substr(raw.find("\r\n\r\n") + 4), nullptr, false)["error"];
+      a.body = raw.substr(raw.find("\r\n\r\n") + 4);
     return a;
   }
   static bool live() { return get("/api/v1/health/live", "").status == 200; }
@@ -99,7 +104,7 @@ TEST_F(EnvironmentRequests, AFileInTheModelsFolderLightsTheJobAndKeysItsResponse
   ASSERT_EQ(builtin.status, 200);
   EXPECT_EQ(renders_->lastEnvironmentKey, 0u);
   const Answer warm = get("/api/v1/render", kRender + "&environment=sky/warm.hdr");
-  ASSERT_EQ(warm.status, 200) << warm.error;
+  ASSERT_EQ(warm.status, 200) << warm.error();
   const std::uint64_t key = renders_->lastEnvironmentKey;
   EXPECT_NE(key, 0u) << "the render got the decoded image";
   EXPECT_NE(warm.etag, builtin.etag);
@@ -109,7 +114,7 @@ TEST_F(EnvironmentRequests, AFileInTheModelsFolderLightsTheJobAndKeysItsResponse
   EXPECT_EQ(renders_->submitted, before);
   const Answer posted = post(R"({"model": "knot.obj", "style": "pbr", "width": 9, "height": 8,
                                  "seed": 4, "environment": "sky/warm.hdr"})");
-  EXPECT_EQ(posted.status, 200) << posted.error;
+  EXPECT_EQ(posted.status, 200) << posted.error();
   EXPECT_EQ(renders_->lastEnvironmentKey, key);
   // Sheets and turntables take it too.
   EXPECT_EQ(get("/api/v1/sheet", kRender + "&styles=pbr,cel&environment=sky/warm.hdr").status, 200);
@@ -121,12 +126,12 @@ TEST_F(EnvironmentRequests, ANewVersionOfTheFileIsANewResponse) {
   const fs::path file = *dir_ / "models/sky/changing.hdr";
   writeFile(file, uniformHdrFile(64, 32, 10, 20, 30));
   const Answer first = get("/api/v1/render", kRender + "&environment=sky/changing.hdr");
-  ASSERT_EQ(first.status, 200) << first.error;
+  ASSERT_EQ(first.status, 200) << first.error();
   const std::uint64_t firstKey = renders_->lastEnvironmentKey;
   writeFile(file, uniformHdrFile(64, 32, 90, 20, 30));
   fs::last_write_time(file, fs::last_write_time(file) + std::chrono::seconds(5));
   const Answer second = get("/api/v1/render", kRender + "&environment=sky/changing.hdr");
-  ASSERT_EQ(second.status, 200) << second.error;
+  ASSERT_EQ(second.status, 200) << second.error();
   EXPECT_NE(second.etag, first.etag);
   EXPECT_NE(renders_->lastEnvironmentKey, firstKey) << "decoded again, not the cached image";
 }
@@ -157,13 +162,13 @@ TEST_F(EnvironmentRequests, HostileNamesAndFilesAreRefusedNamingTheField) {
   };
   for (const Case& c : cases) {
     const Answer a = get("/api/v1/render", kRender + "&environment=" + c.name);
-    EXPECT_EQ(a.status, c.status) << c.name.substr(0, 40) << ": " << a.error;
-    EXPECT_EQ(a.error["field"], "environment") << c.name.substr(0, 40) << ": " << a.error;
-    const std::string message = a.error["message"].is_string() ? a.error["message"] : "";
+    EXPECT_EQ(a.status, c.status) << c.name.substr(0, 40) << ": " << a.error();
+    EXPECT_EQ(a.error()["field"], "environment") << c.name.substr(0, 40) << ": " << a.error();
+    const std::string message = a.error()["message"].is_string() ? a.error()["message"] : "";
     EXPECT_EQ(message.find(dir_->string()), std::string::npos) << "no server path: " << message;
     EXPECT_TRUE(live());
   }
-  EXPECT_EQ(post(R"({"model": "knot.obj", "environment": 3})").error["field"], "environment");
+  EXPECT_EQ(post(R"({"model": "knot.obj", "environment": 3})").error()["field"], "environment");
   EXPECT_EQ(get("/api/v1/turntable", kRender + "&frames=3&environment=sky/huge.hdr").status, 413);
 }
 

@@ -15,7 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path write(const std::string& name, const std::string& bytes) {
-  const fs::path p = test::processOutputDir("gltf-extensions") / name;
+  fs::path p = test::processOutputDir("gltf-extensions") / name;
   std::ofstream(p, std::ios::binary) << bytes;
   return p;
 }
