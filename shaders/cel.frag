@@ -26,7 +26,7 @@ void main() {
   vec3 v = viewDirection();
   Surface sf = surface(v);
   vec3 n = sf.normal;
-  vec3 base = albedoBlurred(uTextureBlur).rgb;
+  vec3 base = paintBase(sf, uTextureBlur);
   float nDotL = sf.unlit ? 1.0 : lambert(n);
   float band = bandValue(clamp(nDotL * (sf.unlit ? 1.0 : uLightIntensity), 0.0, 1.0));
 
@@ -38,6 +38,10 @@ void main() {
   vec3 lit = diffuseBase * band;
 #endif
   lit += (diffuseBase + sf.f0 * sf.metallic) * uCelAmbient * sf.occlusion;
+  // A metal has no diffuse bands, and with only the ambient it would be a black shape: it
+  // reflects a neutral room instead, flat in its own colour (45%), whatever the key light, and
+  // its highlight comes on top as for every material.
+  lit += sf.f0 * sf.metallic * 0.45 * sf.occlusion;
 
 #if CEL_SPECULAR == 1 || CEL_SPECULAR == 2
   vec3 spec = blinnPhongSpecular(sf, v, uLightDir) * uSpecularScale;

@@ -14,6 +14,7 @@
 #define MATERIAL_UV1 1024
 #define MATERIAL_BLEND 2048
 #define MATERIAL_UV_TRANSFORM 4096
+#define MATERIAL_SPEC_GLOSS 8192
 #define MATERIAL_HAS(bits) ((MATERIAL_FEATURES & (bits)) != 0)
 #define MAP_BASE 0
 #define MAP_METAL_ROUGH 1
@@ -37,7 +38,8 @@ uniform bool uHasTexture;  // has a base colour map (the styles' "textured" test
 uniform vec4 uBaseColor;   // linear
 uniform float uMetallic;
 uniform float uRoughness;
-uniform vec3 uSpecularColor;  // a dielectric's F0
+uniform vec3 uSpecularColor;  // a dielectric's F0; spec-gloss materials: the specular colour
+uniform bool uSpecGloss;      // KHR_materials_pbrSpecularGlossiness: converted per pixel below
 uniform vec3 uEmissive;       // linear
 uniform float uNormalScale;
 uniform float uOcclusionStrength;
@@ -194,6 +196,31 @@ struct Surface {
   bool unlit;
 };
 
+#if MATERIAL_HAS(MATERIAL_SPEC_GLOSS)
+float perceivedBrightness(vec3 c) { return sqrt(dot(c * c, vec3(0.299, 0.587, 0.114))); }
+
+// Specular-glossiness to metallic-roughness as the Khronos converter does it (solveMetallic):
+// a strong, coloured specular is a metal of that colour, so a spec-gloss gold bottle reflects
+// its ambient in gold in every style, as its metal-rough twin does. A dielectric's (specular
+// 0.04) is unchanged: metallic 0, base colour the diffuse.
+void specularGlossinessToMetalRoughness(inout Surface s, inout vec3 specular) {
+  const float dielectric = 0.04;
+  float oneMinusSpecular = 1.0 - max(specular.r, max(specular.g, specular.b));
+  float d = perceivedBrightness(s.albedo.rgb), sp = perceivedBrightness(specular);
+  float m = 0.0;
+  if (sp >= dielectric) {
+    float b = d * oneMinusSpecular / (1.0 - dielectric) + sp - 2.0 * dielectric;
+    float c = dielectric - sp;
+    m = clamp((-b + sqrt(max(b * b - 4.0 * dielectric * c, 0.0))) / (2.0 * dielectric), 0.0, 1.0);
+  }
+  vec3 fromDiffuse = s.albedo.rgb * oneMinusSpecular / ((1.0 - dielectric) * max(1.0 - m, 1e-4));
+  vec3 fromSpecular = (specular - dielectric * (1.0 - m)) / max(m, 1e-4);
+  s.albedo.rgb = clamp(mix(fromDiffuse, fromSpecular, m * m), 0.0, 1.0);
+  s.metallic = m;
+  specular = vec3(dielectric);
+}
+#endif
+
 // Samples the material; discards MASK fragments below the cutoff and sets gSurfaceAlpha.
 Surface surface(vec3 v) {
   Surface s;
@@ -224,6 +251,9 @@ Surface surface(vec3 v) {
     s.roughness = 1.0 - (1.0 - s.roughness) * sg.a;
   }
 #endif
+#if MATERIAL_HAS(MATERIAL_SPEC_GLOSS)
+  if (uSpecGloss) specularGlossinessToMetalRoughness(s, specular);
+#endif
   s.metallic = clamp(s.metallic, 0.0, 1.0);
   s.roughness = clamp(s.roughness, 0.0, 1.0);
   s.f0 = mix(specular, s.albedo.rgb, s.metallic);
@@ -242,6 +272,16 @@ Surface surface(vec3 v) {
   s.unlit = uUnlit;
 #endif
   return s;
+}
+
+// The colour cel and watercolor paint with: the base colour with its texture blurred over
+// (2r+1)^2 texels; a spec-gloss material's converted base colour (surface()), unblurred, so a
+// spec-gloss gold is painted gold as its metal-rough twin is.
+vec3 paintBase(Surface s, int radius) {
+#if MATERIAL_HAS(MATERIAL_SPEC_GLOSS)
+  if (uSpecGloss) return s.albedo.rgb;
+#endif
+  return albedoBlurred(radius).rgb;
 }
 
 // The Blinn-Phong exponent with the highlight width of this GGX roughness (n = 2 / a^2 - 2,

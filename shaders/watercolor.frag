@@ -17,7 +17,7 @@ void main() {
   vec3 v = viewDirection();
   Surface sf = surface(v);
   vec3 n = sf.normal;
-  vec3 base = albedoBlurred(uTextureBlur).rgb;
+  vec3 base = paintBase(sf, uTextureBlur);
   // A grey, untextured surface is painted, not photographed: a wash of uGreyPigment at its
   // lightness, and its shadows mostly in shade_color (a limited palette, as a painter would
   // use). A texture's own greys are the model's colours and stay.

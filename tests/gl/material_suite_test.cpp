@@ -331,6 +331,33 @@ TEST_P(MaterialSpecularGlossiness, DiffuseRedLooksLikeARedDielectric) {
   EXPECT_LT(maxChannelDifference(a, b), 30) << show(a) << " vs " << show(b);
 }
 
+// A spec-gloss metal (black diffuse, a gold specular: the WaterBottle's spec-gloss twin) is
+// converted as the Khronos converter does: it looks like the metal-rough gold (base gold,
+// metallic 1) within 12 levels (the converter's base colour is the specular minus 4%), not a
+// black dielectric with a gold highlight (before: its ambient reflection was lost, the centre
+// black).
+TEST_P(MaterialSpecularGlossiness, AGoldSpecularIsAGoldMetal) {
+  const glm::dvec3 gold(1.0, 0.766, 0.336);
+  GltfBuilder specGloss;
+  specGloss.addObject(makeQuad(),
+                      specGloss.addMaterial({{"extensions",
+                                              {{"KHR_materials_pbrSpecularGlossiness",
+                                                {{"diffuseFactor", {0.0, 0.0, 0.0, 1.0}},
+                                                 {"specularFactor", {gold.r, gold.g, gold.b}},
+                                                 {"glossinessFactor", 0.5}}}}}}));
+  GltfBuilder metalRough;
+  metalRough.addObject(makeQuad(),
+                       metalRough.addMaterial({{"pbrMetallicRoughness",
+                                                {{"baseColorFactor", {gold.r, gold.g, gold.b, 1.0}},
+                                                 {"metallicFactor", 1.0},
+                                                 {"roughnessFactor", 0.5}}}}));
+  const RenderJob j = job();
+  const glm::dvec3 a = centreOf(render(specGloss, "spec-gloss-gold", j));
+  const glm::dvec3 b = centreOf(render(metalRough, "metal-rough-gold", j));
+  EXPECT_LT(maxChannelDifference(a, b), 12) << show(a) << " vs " << show(b);
+  EXPECT_GT(a.r, a.b + 10) << "gold, not grey or black: " << show(a);
+}
+
 ATELIER_MATERIAL_STYLES(MaterialSpecularGlossiness);
 
 // --- Vertex colours (REGRESSION GUARD: passes today): COLOR_0 multiplies the base colour.

@@ -44,11 +44,12 @@ struct MaterialLocations {
         alphaMode(p.uniform("uAlphaMode")),
         unlit(p.uniform("uUnlit")),
         heightBump(p.uniform("uHeightBump")),
+        specGloss(p.uniform("uSpecGloss")),
         uvTransform(p.uniform("uUvTransform")),
         materialId(p.uniform("uMaterialId")) {}
   GLint mapMask, uv1Mask, hasTexture, baseColor, metallic, roughness, specularColor, emissive,
-      normalScale, occlusionStrength, alphaCutoff, alphaMode, unlit, heightBump, uvTransform,
-      materialId;
+      normalScale, occlusionStrength, alphaCutoff, alphaMode, unlit, heightBump, specGloss,
+      uvTransform, materialId;
 };
 
 // KHR_texture_transform's T * R * S on (u, v, 1).
@@ -75,6 +76,7 @@ int materialFeatures(const Scene& scene) {
     if (m.alphaMode == AlphaMode::kMask) f |= kFeatureMask;
     if (m.alphaMode == AlphaMode::kBlend) f |= kFeatureBlend;
     if (m.unlit) f |= kFeatureUnlit;
+    if (m.model == MaterialModel::kSpecularGlossiness) f |= kFeatureSpecGloss;
     if (m.heightBump && m.map(MapKind::kNormal).used()) f |= kFeatureHeight;
   }
   return f;
@@ -208,6 +210,7 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Sc
     glUniform1i(loc.alphaMode, static_cast<GLint>(m.alphaMode));
     glUniform1i(loc.unlit, m.unlit);
     glUniform1i(loc.heightBump, m.heightBump);
+    glUniform1i(loc.specGloss, m.model == MaterialModel::kSpecularGlossiness);
     glUniform1f(loc.materialId, static_cast<float>(index % 255 + 1) / 255.0f);
     if (m.doubleSided)
       glDisable(GL_CULL_FACE);

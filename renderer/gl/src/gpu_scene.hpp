@@ -24,6 +24,7 @@ enum MaterialFeature : int {
   kFeatureUv1 = 1024,
   kFeatureBlend = 2048,
   kFeatureUvTransform = 4096,
+  kFeatureSpecGloss = 8192,
 };
 
 // What any of the scene's materials uses (MATERIAL_FEATURES).
