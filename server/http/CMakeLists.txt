@@ -4,6 +4,7 @@ add_library(atelier_http STATIC
   src/message.cpp
   src/target.cpp
   src/multipart.cpp
+  src/negotiation.cpp
   src/router.cpp
   src/error_response.cpp
   src/beast_request.cpp

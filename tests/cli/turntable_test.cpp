@@ -4,6 +4,7 @@
 #include <webp/demux.h>
 
 extern "C" {
+#include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
 }
 
@@ -78,9 +79,11 @@ TEST_F(Turntable, NumberedStillsAndUnsupportedFormats) {
   EXPECT_FALSE(fs::exists(dir / "spin.avi"));
 }
 
-// Frames (packets) and duration of a video file, read back with libavformat.
+// Frames (packets), the frames a player decodes and shows (libavformat applies the MP4's edit
+// list: packets it marks discard are decoded but not shown) and duration of a video file.
 struct VideoFacts {
   int frames = 0;
+  int decoded = 0;
   double seconds = 0;
   std::string codec;
   int width = 0, height = 0;
@@ -97,20 +100,54 @@ VideoFacts readVideo(const fs::path& path) {
     v.codec = avcodec_get_name(st->codecpar->codec_id);
     v.width = st->codecpar->width;
     v.height = st->codecpar->height;
+    const AVCodec* decoder = avcodec_find_decoder(st->codecpar->codec_id);
+    AVCodecContext* dec = decoder ? avcodec_alloc_context3(decoder) : nullptr;
+    if (dec && (avcodec_parameters_to_context(dec, st->codecpar) < 0 ||
+                avcodec_open2(dec, decoder, nullptr) < 0))
+      avcodec_free_context(&dec);
     AVPacket* p = av_packet_alloc();
+    AVFrame* f = av_frame_alloc();
+    const auto drain = [&] {
+      while (dec && avcodec_receive_frame(dec, f) >= 0) {
+        ++v.decoded;
+        av_frame_unref(f);
+      }
+    };
     std::int64_t end = 0;
     while (av_read_frame(ctx, p) >= 0) {
       if (p->stream_index == s) {
         ++v.frames;
         end = std::max<std::int64_t>(end, p->pts + p->duration);
+        if (dec && avcodec_send_packet(dec, p) >= 0) drain();
       }
       av_packet_unref(p);
     }
+    if (dec && avcodec_send_packet(dec, nullptr) >= 0) drain();
+    av_frame_free(&f);
+    avcodec_free_context(&dec);
     av_packet_free(&p);
     v.seconds = end * av_q2d(st->time_base);
   }
   avformat_close_input(&ctx);
   return v;
+}
+
+// Every frame in, every frame out, whatever the count: a player decodes and shows all of them
+// for the whole duration (12 frames gave 11 shown, 2.75 s of 3, when the encoder's B-frames
+// made the muxer cut the first frame with an edit list).
+TEST_F(Turntable, Mp4ShowsEveryFrameForAnyCount) {
+  const std::string knot = samplePath("knot.obj").string();
+  for (const int count : {2, 12, 13, 36}) {
+    const fs::path mp4 = dir / ("count" + std::to_string(count) + ".mp4");
+    const ProcessResult r =
+        atelier({"turntable", knot, "-o", mp4.string(), "--frames", std::to_string(count), "--fps",
+                 "4", "--size", "64x48", "--style", "phong"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const VideoFacts m = readVideo(mp4);
+    EXPECT_EQ(m.frames, count);
+    EXPECT_EQ(m.decoded, count) << count << " frames";
+    EXPECT_NEAR(m.seconds, count / 4.0, 0.01) << count << " frames";
+  }
 }
 
 TEST_F(Turntable, Mp4AndGifHaveTheFramesAndTheDuration) {
@@ -124,6 +161,7 @@ TEST_F(Turntable, Mp4AndGifHaveTheFramesAndTheDuration) {
   const VideoFacts m = readVideo(mp4);
   EXPECT_EQ(m.codec, "h264");
   EXPECT_EQ(m.frames, 24);
+  EXPECT_EQ(m.decoded, 24) << "every frame shown";
   EXPECT_NEAR(m.seconds, 2.0, 0.01);
   EXPECT_EQ(m.width, 128);
   const VideoFacts g = readVideo(gif);

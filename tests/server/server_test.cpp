@@ -340,12 +340,40 @@ TEST(Exchange, FormatsAreNamedOrNegotiatedByAccept) {
   EXPECT_NE(header(browser, "ETag"), header(png, "ETag"));
   EXPECT_EQ(header(get("", "image/webp;q=0, */*"), "Content-Type"), "image/png");
   EXPECT_EQ(header(get("", "*/*"), "Content-Type"), "image/png");
+  // JPEG is negotiated too: asked alone, or ranked above the others; PNG wins ties.
+  EXPECT_EQ(header(get("", "image/jpeg"), "Content-Type"), "image/jpeg");
+  EXPECT_EQ(header(get("", "image/png;q=0.5, image/jpeg"), "Content-Type"), "image/jpeg");
+  EXPECT_EQ(header(get("", "image/*"), "Content-Type"), "image/png");
+  EXPECT_EQ(header(get("", "image/jpeg;q=0.9, image/*"), "Content-Type"), "image/png");
+  EXPECT_EQ(header(get("", "text/html"), "Content-Type"), "image/png") << "nothing acceptable";
   // A named format wins over Accept.
   EXPECT_EQ(header(get("&format=jpeg&quality=80", "image/webp"), "Content-Type"), "image/jpeg");
   EXPECT_EQ(header(get("&format=png", "image/webp"), "Content-Type"), "image/png");
   EXPECT_EQ(statusesOf(get("&format=tiff")), std::vector<int>{400});
   EXPECT_EQ(statusesOf(get("&quality=80")), std::vector<int>{400}) << "quality without a format";
   EXPECT_EQ(statusesOf(get("&format=webp&quality=101")), std::vector<int>{400});
+}
+
+// If-None-Match compares weakly (RFC 9110 13.1.2): the strong tag, the same tag marked W/,
+// one of a list and "*" all revalidate (304) an image this server made; another tag is a 200.
+TEST(Exchange, IfNoneMatchComparesWeaklyAndTakesListsAndStar) {
+  const http::ServerLimits limits;
+  const auto get = [&](const std::string& ifNoneMatch) {
+    return http::exchange(
+        "GET /api/v1/render?model=knot.obj&width=8&height=8&seed=7 HTTP/1.1\r\nHost: x\r\n" +
+            (ifNoneMatch.empty() ? "" : "If-None-Match: " + ifNoneMatch + "\r\n") + "\r\n",
+        api(), limits);
+  };
+  const std::string first = get("");
+  const std::size_t at = first.find("\r\nETag: ");
+  ASSERT_NE(at, std::string::npos);
+  const std::string etag = first.substr(at + 8, first.find("\r\n", at + 8) - at - 8);
+  EXPECT_EQ(statusesOf(get(etag)), std::vector<int>{304});
+  EXPECT_EQ(statusesOf(get("W/" + etag)), std::vector<int>{304});
+  EXPECT_EQ(statusesOf(get("\"other\", W/" + etag)), std::vector<int>{304});
+  EXPECT_EQ(statusesOf(get("*")), std::vector<int>{304});
+  EXPECT_EQ(statusesOf(get("\"other\"")), std::vector<int>{200});
+  EXPECT_EQ(statusesOf(get("W/\"other\", \"x\"")), std::vector<int>{200});
 }
 
 // A turntable: an animated WebP of the asked frames (each a job of the render service),

@@ -30,6 +30,25 @@ TEST(Png, RoundTripIsLosslessForEverySetting) {
     }
 }
 
+// The colour space is stated: an sRGB chunk, with gAMA (1/2.2: 45455) and cHRM for older
+// readers, before the pixels.
+TEST(Png, SaysItsPixelsAreSrgb) {
+  Image img(4, 4);
+  const std::vector<std::uint8_t> png = encodePng(img);
+  const std::string bytes(png.begin(), png.end());
+  const std::size_t srgb = bytes.find("sRGB"), gama = bytes.find("gAMA"), idat = bytes.find("IDAT");
+  ASSERT_NE(srgb, std::string::npos);
+  ASSERT_NE(gama, std::string::npos);
+  EXPECT_NE(bytes.find("cHRM"), std::string::npos);
+  EXPECT_LT(srgb, idat);
+  const auto be32 = [&](std::size_t at) {
+    return static_cast<std::uint32_t>(png[at]) << 24 |
+           static_cast<std::uint32_t>(png[at + 1]) << 16 |
+           static_cast<std::uint32_t>(png[at + 2]) << 8 | png[at + 3];
+  };
+  EXPECT_EQ(be32(gama + 4), 45455u);
+}
+
 TEST(Png, FlatImagesCompressWell) {
   Image img(256, 256);
   for (size_t i = 0; i < img.rgba.size(); i += 4) img.rgba[i + 3] = 255;

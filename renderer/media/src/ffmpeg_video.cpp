@@ -81,6 +81,7 @@ void encode(AVCodecContext* codec, AVFrame* frame, AVFormatContext* out, AVStrea
     const int r = avcodec_receive_packet(codec, packet.get());
     if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
     check(r, "encoding a frame");
+    if (packet->duration == 0) packet->duration = 1;  // one frame: the last one lasts too
     av_packet_rescale_ts(packet.get(), codec->time_base, stream->time_base);
     packet->stream_index = stream->index;
     check(av_interleaved_write_frame(out, packet.get()), "writing the video");
@@ -142,6 +143,10 @@ void writeVideoFile(const std::vector<Image>& frames, const std::filesystem::pat
   if (mp4) {
     av_dict_set(&opts, "crf", std::to_string(o.crf).c_str(), 0);
     av_dict_set(&opts, "preset", "veryfast", 0);
+    // No B-frames: with them the MP4 muxer starts the track with an edit list that players
+    // apply by dropping the first frame (12 frames in, 11 shown). A turntable is short and
+    // loops; B-frames would save little.
+    av_dict_set(&opts, "bf", "0", 0);
   }
   const int opened = avcodec_open2(codec.get(), encoder, &opts);
   av_dict_free(&opts);

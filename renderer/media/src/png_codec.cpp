@@ -51,6 +51,9 @@ std::vector<std::uint8_t> encodePng(const Image& image, const PngOptions& option
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_compression_level(png, options.compressionLevel);
   png_set_filter(png, PNG_FILTER_TYPE_BASE, options.subFilter ? PNG_FILTER_SUB : PNG_FILTER_NONE);
+  // The pixels are sRGB: say so (sRGB, with the gAMA and cHRM it implies for readers that know
+  // only those), so that viewers and browsers do not guess.
+  png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
   png_write_info(png, info);
   const size_t stride = static_cast<size_t>(image.width) * 4;
   for (int y = 0; y < image.height; ++y)

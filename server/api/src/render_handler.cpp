@@ -11,6 +11,7 @@
 
 #include "atelier/api/metrics.hpp"
 #include "atelier/http/error_response.hpp"
+#include "atelier/http/negotiation.hpp"
 #include "atelier/service/render_service.hpp"
 #include "deadline_timer.hpp"
 #include "job_request.hpp"
@@ -57,29 +58,6 @@ void annotate(http::Response& r, const std::string& style, const char* cache,
 
 // Whether an Accept header names image/webp with a quality above 0 ("*/*" does not: PNG stays
 // the default for clients that did not say).
-bool acceptsWebp(const std::optional<std::string>& accept) {
-  if (!accept) return false;
-  std::string_view rest = *accept;
-  while (!rest.empty()) {
-    const std::size_t comma = rest.find(',');
-    std::string_view item = rest.substr(0, comma);
-    rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
-    const std::size_t semicolon = item.find(';');
-    std::string_view type = item.substr(0, semicolon);
-    while (!type.empty() && (type.front() == ' ' || type.front() == '\t')) type.remove_prefix(1);
-    while (!type.empty() && (type.back() == ' ' || type.back() == '\t')) type.remove_suffix(1);
-    if (type != "image/webp") continue;
-    double q = 1;
-    if (semicolon != std::string_view::npos) {
-      const std::string params(item.substr(semicolon));
-      const std::size_t at = params.find("q=");
-      if (at != std::string::npos) q = std::atof(params.c_str() + at + 2);
-    }
-    return q > 0;
-  }
-  return false;
-}
-
 http::Response image(const CachedResponse& c, const std::string& serverTiming) {
   http::Response r;
   r.contentType = c.contentType;
@@ -147,8 +125,14 @@ void RenderHandler::handle(const http::Request& req, const http::Responder& resp
   const RenderRequest parsed = parseRenderRequest(req, sheet);
   checkServerLimits(parsed, options_);
   EncodeOptions encoding = parsed.encoding;
-  if (!parsed.formatNamed && acceptsWebp(req.header("accept")))
-    encoding.format = ImageFormat::kWebp;  // lossless: the same pixels, smaller
+  // Without format=, the client's Accept chooses: PNG on ties and by default, WebP (lossless:
+  // the same pixels, smaller) or JPEG when the client ranks them higher.
+  if (!parsed.formatNamed) {
+    const std::string type =
+        http::negotiateMediaType(req.header("accept"), {"image/png", "image/webp", "image/jpeg"});
+    if (type == "image/webp") encoding.format = ImageFormat::kWebp;
+    if (type == "image/jpeg") encoding.format = ImageFormat::kJpeg;
+  }
   nlohmann::json canonical = parsed.canonical;
   canonical["output"] = {{"format", formatName(encoding.format)}, {"quality", encoding.quality}};
   const ModelRef model = models_.resolve(parsed.job.model);
@@ -163,7 +147,7 @@ void RenderHandler::handle(const http::Request& req, const http::Responder& resp
   const std::string style = sheet ? std::string("sheet") : canonical["style"].get<std::string>();
   const std::string logStyle = sheet ? std::string("sheet") : parsed.job.style;
 
-  if (req.header("if-none-match") == etag && produced_.get(key)) {
+  if (http::ifNoneMatch(req.header("if-none-match"), etag) && produced_.get(key)) {
     http::Response r;
     r.status = 304;
     r.set("ETag", etag);

@@ -7,6 +7,7 @@
 #include "atelier/core/clock.hpp"
 #include "atelier/core/turntable.hpp"
 #include "atelier/http/error_response.hpp"
+#include "atelier/http/negotiation.hpp"
 #include "atelier/media/animated_webp.hpp"
 #include "atelier/service/render_service.hpp"
 #include "deadline_timer.hpp"
@@ -87,7 +88,7 @@ void TurntableHandler::handle(const http::Request& req, const http::Responder& r
   const std::string key = responseKey(canonical, model.version, environment);
   const std::string etag = "\"" + key.substr(0, 32) + "\"";
   if (auto hit = cache_.get(key)) {
-    if (req.header("if-none-match") == etag) {
+    if (http::ifNoneMatch(req.header("if-none-match"), etag)) {
       http::Response r;
       r.status = 304;
       r.set("ETag", etag);
