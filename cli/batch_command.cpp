@@ -38,7 +38,7 @@ struct BatchOptions {
   std::string styles, views;
   JobFlags job;  // size, camera, light, background, samples, seed, parameters: every job's
   batch::RunOptions run;
-  std::string shard;  // "K/N", K in [0, N)
+  std::string shard;  // "K/N", K in [1, N]
   int shardIndex = -1, shardCount = 0;
 };
 
@@ -47,6 +47,8 @@ struct BatchOptions {
 std::pair<int, int> shardOf(const BatchOptions& o) {
   int k = 0, n = 1;
   if (!o.shard.empty()) {
+    // K/N counts from 1 (1/3 to 3/3), as Playwright, Jest and Vitest do; --shard-index and
+    // JOB_COMPLETION_INDEX count from 0, as Kubernetes does.
     const auto slash = o.shard.find('/');
     try {
       if (slash == std::string::npos) throw std::invalid_argument("no slash");
@@ -59,6 +61,13 @@ std::pair<int, int> shardOf(const BatchOptions& o) {
       throw Error(ErrorCode::kInvalidArgument, "--shard must be K/N, got '" + o.shard + "'",
                   "shard");
     }
+    if (n < 1 || k < 1 || k > n)
+      throw Error(ErrorCode::kInvalidArgument,
+                  "--shard K/N counts from 1 (1/" + std::to_string(std::max(n, 1)) + " to " +
+                      std::to_string(std::max(n, 1)) + "/" + std::to_string(std::max(n, 1)) +
+                      "), got '" + o.shard + "' (--shard-index counts from 0)",
+                  "shard");
+    --k;
   } else if (o.shardCount > 0) {
     n = o.shardCount;
     k = o.shardIndex;
@@ -144,8 +153,9 @@ Run addBatchCommand(CLI::App& app) {
   cmd->add_flag("-q,--quiet", o->run.quiet, "No progress on stderr");
   cmd->add_flag("--force", o->run.force, "Redo outputs whose job is unchanged");
   cmd->add_flag("--fail-fast", o->run.failFast, "Stop at the first failure");
-  cmd->add_option("--shard", o->shard, "K/N: this machine's share, K in [0, N)");
-  cmd->add_option("--shard-index", o->shardIndex, "K (default: JOB_COMPLETION_INDEX)");
+  cmd->add_option("--shard", o->shard, "K/N: this machine's share, K from 1 to N");
+  cmd->add_option("--shard-index", o->shardIndex,
+                  "K from 0 to N - 1 (default: JOB_COMPLETION_INDEX)");
   cmd->add_option("--shard-count", o->shardCount, "N");
   cmd->add_option("--progress-seconds", o->run.progressSeconds,
                   "Seconds between progress lines when stderr is not a terminal")

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
+#include <ctime>
 
 #include <nlohmann/json.hpp>
 
@@ -18,7 +20,30 @@ Reporter::Reporter(const RunOptions& o, std::size_t total) : o_(o), start_(Clock
   if (!o_.quiet) printer_ = std::thread([this] { printLoop(); });
 }
 
-void Reporter::event(const BatchJob& b, const char* status, double ms, const std::string& error) {
+namespace {
+
+// Now as 2026-12-20T00:21:07.123Z.
+std::string utcNow() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t t = std::chrono::system_clock::to_time_t(now);
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()) % 1000;
+  std::tm parts{};
+  gmtime_r(&t, &parts);
+  char buf[40];
+  const std::size_t n = std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &parts);
+  std::snprintf(buf + n, sizeof buf - n, ".%03dZ", static_cast<int>(ms.count()));
+  return buf;
+}
+
+double rounded(double ms) {
+  return std::round(ms * 100) / 100;
+}
+
+}  // namespace
+
+void Reporter::event(const BatchJob& b, const char* status, const JobTimes& t,
+                     const std::string& error) {
   std::lock_guard lock(mutex_);
   if (std::string(status) == "done") ++s_.done;
   if (std::string(status) == "skipped") ++s_.skipped;
@@ -31,8 +56,17 @@ void Reporter::event(const BatchJob& b, const char* status, double ms, const std
     }
   }
   if (!o_.json) return;
-  nlohmann::json e = {{"index", b.index}, {"model", b.model.string()},   {"style", b.job.style},
-                      {"view", b.view},   {"output", b.output.string()}, {"ms", ms},
+  nlohmann::json e = {{"index", b.index},
+                      {"model", b.model.string()},
+                      {"style", b.job.style},
+                      {"view", b.view},
+                      {"output", b.output.string()},
+                      {"ms", rounded(t.renderMs + t.readbackMs + t.encodeMs)},
+                      {"render_ms", rounded(t.renderMs)},
+                      {"readback_ms", rounded(t.readbackMs)},
+                      {"encode_ms", rounded(t.encodeMs)},
+                      {"queue_ms", rounded(t.queueMs)},
+                      {"time", utcNow()},
                       {"status", status}};
   if (!error.empty()) e["error"] = error;
   std::fputs((e.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n").c_str(),

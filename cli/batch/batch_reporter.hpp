@@ -13,6 +13,12 @@
 
 namespace atelier::batch {
 
+// What one job cost on its own (a worker's render and readback, an encoder's encode) and how
+// long it waited in the queue; zero for skipped jobs and those that failed before rendering.
+struct JobTimes {
+  double queueMs = 0, renderMs = 0, readbackMs = 0, encodeMs = 0;
+};
+
 class Reporter {
  public:
   Reporter(const RunOptions& o, std::size_t total);
@@ -20,8 +26,11 @@ class Reporter {
   Reporter(const Reporter&) = delete;
   Reporter& operator=(const Reporter&) = delete;
 
-  // One job's end: `status` is "done", "skipped" or "failed" (with `error`). Thread-safe.
-  void event(const BatchJob& b, const char* status, double ms, const std::string& error = {});
+  // One job's end: `status` is "done", "skipped" or "failed" (with `error`). Thread-safe. The
+  // --json event carries "ms" (render + readback + encode: the job's own cost, not the time
+  // since the batch began), each part, "queue_ms", and "time" (UTC, ISO 8601, milliseconds).
+  void event(const BatchJob& b, const char* status, const JobTimes& times = {},
+             const std::string& error = {});
   // Stops the progress thread and prints the last line; returns the counts (once; later calls
   // return them again).
   Summary finish();

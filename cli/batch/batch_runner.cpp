@@ -47,7 +47,7 @@ std::vector<const BatchJob*> pendingJobs(const std::vector<BatchJob>& jobs, cons
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     hashes[i] = jobHash(jobs[i]);
     if (!o.force && upToDate(jobs[i].output, hashes[i]))
-      report.event(jobs[i], "skipped", 0);
+      report.event(jobs[i], "skipped");
     else
       todo.push_back(&jobs[i]);
   }
@@ -189,17 +189,15 @@ class BatchRun {
     task.scene = std::move(scene);
     task.encoding = b.encoding;
     task.deadline = Clock::time_point::max();
-    const auto started = Clock::now();
-    const bool queued =
-        pool_.submit(std::move(task), [this, &b, started](engine::RenderOutcome out) {
-          const std::string error =
-              out.error ? std::string(out.error->what()) : write(b, out.encoded);
-          report_.event(b, error.empty() ? "done" : "failed", msSince(started), error);
-          std::lock_guard lock(mutex_);
-          if (!error.empty()) failedOnce_ = true;
-          --inFlight_;
-          changed_.notify_all();
-        });
+    const bool queued = pool_.submit(std::move(task), [this, &b](engine::RenderOutcome out) {
+      const std::string error = out.error ? std::string(out.error->what()) : write(b, out.encoded);
+      report_.event(b, error.empty() ? "done" : "failed",
+                    {out.queueMs, out.renderMs, out.readbackMs, out.encodeMs}, error);
+      std::lock_guard lock(mutex_);
+      if (!error.empty()) failedOnce_ = true;
+      --inFlight_;
+      changed_.notify_all();
+    });
     if (!queued) {
       {
         std::lock_guard lock(mutex_);
@@ -226,7 +224,7 @@ class BatchRun {
   }
 
   void fail(const BatchJob& b, const std::string& error) {
-    report_.event(b, "failed", 0, error);
+    report_.event(b, "failed", {}, error);
     std::lock_guard lock(mutex_);
     failedOnce_ = true;
   }

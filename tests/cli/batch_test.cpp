@@ -184,7 +184,7 @@ TEST_F(Batch, ShardsAreDisjointAndTheirUnionIsTheBatch) {
   for (const json& j : events(whole.out))
     all.insert(fs::relative(j["output"].get<std::string>(), dir / "whole"));
   ASSERT_EQ(all.size(), 12u);
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 1; k <= 3; ++k) {  // --shard counts from 1, as Playwright's and Jest's do
     std::vector<std::string> args = cartesian("sharded");
     args.insert(args.end(), {"--shard", std::to_string(k) + "/3"});
     const ProcessResult r = atelier(args);
@@ -195,15 +195,55 @@ TEST_F(Batch, ShardsAreDisjointAndTheirUnionIsTheBatch) {
     }
   }
   EXPECT_EQ(seen, all);
-  // A Kubernetes Indexed Job's JOB_COMPLETION_INDEX picks the shard, as --shard does.
+  // 0/3 and 4/3 are refused, naming the 1-based range.
+  for (const char* bad : {"0/3", "4/3", "1/0"}) {
+    std::vector<std::string> args = cartesian("bad");
+    args.insert(args.end(), {"--shard", bad});
+    const ProcessResult r = atelier(args);
+    EXPECT_EQ(r.exitCode, 2) << bad;
+    EXPECT_NE(r.err.find("counts from 1"), std::string::npos) << bad << ": " << r.err;
+  }
+  // A Kubernetes Indexed Job's JOB_COMPLETION_INDEX (from 0) picks the shard: index 1 is 2/3.
   std::vector<std::string> args = cartesian("indexed");
   args.insert(args.end(), {"--shard-count", "3"});
   args.insert(args.begin(), {"/usr/bin/env", "JOB_COMPLETION_INDEX=1"});
   args.insert(args.begin() + 2, atelierBinary().string());
   const ProcessResult indexed = runProcess(args, 300);
   std::vector<std::string> shard1 = cartesian("indexed2");
-  shard1.insert(shard1.end(), {"--shard", "1/3"});
+  shard1.insert(shard1.end(), {"--shard", "2/3"});
   EXPECT_EQ(events(indexed.out).size(), events(atelier(shard1).out).size());
+}
+
+// "ms" is the job's own cost (render, readback, encode: each given too), not the time since the
+// batch began: the jobs' costs cannot add up to more than the workers' time (before: 12 jobs
+// summed to several times the run's length). Every event says when it ended (UTC, ISO 8601).
+TEST_F(Batch, EventsCarryEachJobsOwnCostAndATimestamp) {
+  std::vector<std::string> args = cartesian("timed");
+  args.insert(args.end(), {"--workers", "1"});
+  const ProcessResult r = atelier(args);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  json summary;
+  const std::vector<json> e = events(r.out, &summary);
+  ASSERT_EQ(e.size(), 12u);
+  double sum = 0;
+  for (const json& j : e) {
+    ASSERT_TRUE(j["ms"].is_number()) << j;
+    EXPECT_GT(j["render_ms"].get<double>(), 0) << j;
+    EXPECT_NEAR(j["ms"].get<double>(),
+                j["render_ms"].get<double>() + j["readback_ms"].get<double>() +
+                    j["encode_ms"].get<double>(),
+                0.05)
+        << j;
+    EXPECT_GE(j["queue_ms"].get<double>(), 0) << j;
+    const std::string time = j["time"].get<std::string>();
+    EXPECT_EQ(time.size(), 24u) << time;  // 2026-12-20T00:21:07.123Z
+    EXPECT_EQ(time.substr(10, 1), "T") << time;
+    EXPECT_EQ(time.back(), 'Z') << time;
+    sum += j["ms"].get<double>();
+  }
+  // One worker: its jobs' own costs fit in the run's wall time (the encoder overlaps renders,
+  // so allow the encode time twice over).
+  EXPECT_LT(sum, summary["seconds"].get<double>() * 1000 * 2) << r.out;
 }
 
 TEST_F(Batch, ProgressLinesTemplatesAndCollisions) {
