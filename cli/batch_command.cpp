@@ -12,6 +12,7 @@
 
 #include "atelier/core/error.hpp"
 #include "atelier/core/render_job.hpp"
+#include "atelier/import/scene_import.hpp"
 #include "batch/batch_plan.hpp"
 #include "batch/batch_runner.hpp"
 #include "commands.hpp"
@@ -99,7 +100,15 @@ int run(BatchOptions& o) {
     o.spec.base = jobFromFlags(o.job);
     o.spec.styles = splitList(o.styles, ',');
     o.spec.views = splitList(o.views, ',');
-    jobs = batch::planCartesian(o.spec);
+    o.spec.isModel = [](const std::filesystem::path& f) { return isModelFile(f); };
+    batch::PlanNotes notes;
+    jobs = batch::planCartesian(o.spec, &notes);
+    for (const std::string& w : notes.warnings)
+      std::fprintf(stderr, "atelier: warning: %s\n", w.c_str());
+    if (notes.notModels > 0)
+      std::fprintf(stderr, "atelier: skipped %zu matched file%s that %s not a model format\n",
+                   notes.notModels, notes.notModels == 1 ? "" : "s",
+                   notes.notModels == 1 ? "is" : "are");
   }
   const auto [k, n] = shardOf(o);
   std::vector<batch::BatchJob> mine;

@@ -3,6 +3,7 @@
 #include <fnmatch.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -44,8 +45,18 @@ bool matchSegments(const std::vector<std::string>& pat, std::size_t p,
       if (matchSegments(pat, p + 1, name, skip)) return true;
     return false;
   }
-  return n < name.size() && fnmatch(pat[p].c_str(), name[n].c_str(), FNM_PERIOD) == 0 &&
+  return n < name.size() &&
+         fnmatch(pat[p].c_str(), name[n].c_str(), FNM_PERIOD | FNM_CASEFOLD) == 0 &&
          matchSegments(pat, p + 1, name, n + 1);
+}
+
+// A model's own extension without its dot, lower case: "dae" for duck.DAE.
+std::string sourceExtension(const fs::path& model) {
+  std::string ext = model.extension().string();
+  if (!ext.empty()) ext.erase(0, 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
 }
 
 std::string formatNumber(double v) {
@@ -63,33 +74,89 @@ std::uint64_t fnv1a(const std::string& s) {
 
 }  // namespace
 
-std::vector<fs::path> expandGlob(const std::string& pattern, fs::path& root) {
-  const bool absolute = !pattern.empty() && pattern[0] == '/';
-  const std::vector<std::string> parts = segments(pattern);
-  std::size_t fixed = 0;
-  while (fixed < parts.size() && !hasWildcard(parts[fixed])) ++fixed;
-  root = absolute ? fs::path("/") : fs::path(".");
-  for (std::size_t i = 0; i < fixed && i + 1 < parts.size(); ++i) root /= parts[i];
-  std::vector<fs::path> out;
-  if (fixed == parts.size()) {  // no wildcard: one file
-    const fs::path file(pattern);
-    root = file.parent_path().empty() ? fs::path(".") : file.parent_path();
-    if (fs::is_regular_file(file)) out.push_back(file);
-  } else {
-    const std::vector<std::string> rest(parts.begin() + static_cast<long>(fixed), parts.end());
+namespace {
+
+// "a{b,c{d,e}}f" -> abf, acdf, acef: the first top-level group expanded, then the rest in
+// turn. A '{' without its '}' is literal. At most 256 alternatives (a glob, not a program).
+void expandBraces(const std::string& pattern, std::vector<std::string>& out) {
+  std::size_t open = std::string::npos, close = std::string::npos;
+  std::vector<std::size_t> commas;
+  int depth = 0;
+  for (std::size_t i = 0; i < pattern.size(); ++i) {
+    if (pattern[i] == '{') {
+      if (depth++ == 0) {
+        open = i;
+        commas.clear();
+      }
+    } else if (pattern[i] == '}' && depth > 0) {
+      if (--depth == 0) {
+        close = i;
+        break;
+      }
+    } else if (pattern[i] == ',' && depth == 1) {
+      commas.push_back(i);
+    }
+  }
+  if (close == std::string::npos || commas.empty()) {
+    out.push_back(pattern);
+    return;
+  }
+  std::size_t from = open + 1;
+  commas.push_back(close);
+  for (std::size_t comma : commas) {
+    if (out.size() >= 256) invalid("'" + pattern + "' has more than 256 alternatives", "models");
+    expandBraces(
+        pattern.substr(0, open) + pattern.substr(from, comma - from) + pattern.substr(close + 1),
+        out);
+    from = comma + 1;
+  }
+}
+
+}  // namespace
+
+GlobResult expandModelGlob(const std::string& pattern,
+                           const std::function<bool(const fs::path&)>& isModel) {
+  GlobResult result;
+  std::set<fs::path> seen;
+  const auto add = [&](const fs::path& file, const fs::path& root, bool named) {
+    if (!named && isModel && !isModel(file)) {
+      ++result.notModels;
+      return;
+    }
+    if (seen.insert(file).second) result.files.push_back({file, root});
+  };
+  std::vector<std::string> alternatives;
+  expandBraces(pattern, alternatives);
+  for (std::string alternative : alternatives) {
     std::error_code ec;
+    // A directory: every model below it.
+    if (!hasWildcard(alternative) && fs::is_directory(alternative, ec))
+      alternative = (fs::path(alternative) / "**" / "*").string();
+    const bool absolute = !alternative.empty() && alternative[0] == '/';
+    const std::vector<std::string> parts = segments(alternative);
+    std::size_t fixed = 0;
+    while (fixed < parts.size() && !hasWildcard(parts[fixed])) ++fixed;
+    fs::path root = absolute ? fs::path("/") : fs::path(".");
+    for (std::size_t i = 0; i < fixed && i + 1 < parts.size(); ++i) root /= parts[i];
+    if (fixed == parts.size()) {  // no wildcard: the file it names, model or not
+      const fs::path file(alternative);
+      if (fs::is_regular_file(file, ec))
+        add(file, file.parent_path().empty() ? fs::path(".") : file.parent_path(), true);
+      continue;
+    }
+    const std::vector<std::string> rest(parts.begin() + static_cast<long>(fixed), parts.end());
     for (fs::recursive_directory_iterator
              it(root, fs::directory_options::skip_permission_denied, ec),
          end;
          !ec && it != end; it.increment(ec)) {
       if (!it->is_regular_file()) continue;
       const std::vector<std::string> rel = segments(fs::relative(it->path(), root).string());
-      if (matchSegments(rest, 0, rel, 0)) out.push_back(it->path());
+      if (matchSegments(rest, 0, rel, 0)) add(it->path(), root, false);
     }
   }
-  std::sort(out.begin(), out.end());
-  if (out.empty()) invalid("no model file matches '" + pattern + "'", "models");
-  return out;
+  std::sort(result.files.begin(), result.files.end(),
+            [](const GlobMatch& a, const GlobMatch& b) { return a.file < b.file; });
+  return result;
 }
 
 std::string expandTemplate(const std::string& pattern,
@@ -133,7 +200,7 @@ std::string expandTemplate(const std::string& pattern,
   return out;
 }
 
-std::vector<BatchJob> planCartesian(const CartesianSpec& spec) {
+std::vector<BatchJob> planCartesian(const CartesianSpec& spec, PlanNotes* notes) {
   if (spec.modelGlobs.empty()) invalid("--models is required (or a manifest)", "models");
   if (spec.outputTemplate.empty()) invalid("-o/--output is required (a template)", "output");
   const std::vector<std::string> styles =
@@ -145,9 +212,12 @@ std::vector<BatchJob> planCartesian(const CartesianSpec& spec) {
     if (!v.empty()) namedView(v, "views");
   std::vector<BatchJob> jobs;
   std::set<fs::path> seen;
+  std::vector<std::string> empty;
   for (const std::string& pattern : spec.modelGlobs) {
-    fs::path root;
-    for (const fs::path& model : expandGlob(pattern, root)) {
+    const GlobResult matched = expandModelGlob(pattern, spec.isModel);
+    if (notes) notes->notModels += matched.notModels;
+    if (matched.files.empty()) empty.push_back(pattern);
+    for (const auto& [model, root] : matched.files) {
       if (!seen.insert(fs::weakly_canonical(model)).second) continue;  // two globs, one file
       fs::path rel = fs::relative(model, root);
       const std::string key = (rel.parent_path() / rel.stem()).generic_string();
@@ -172,6 +242,7 @@ std::vector<BatchJob> planCartesian(const CartesianSpec& spec) {
           const std::map<std::string, std::string> values = {
               {"model", key},
               {"name", model.stem().string()},
+              {"source_ext", sourceExtension(model)},
               {"style", style},
               {"view", view.empty() ? "default" : view},
               {"azimuth", formatNumber(b.job.camera.azimuth)},
@@ -190,6 +261,15 @@ std::vector<BatchJob> planCartesian(const CartesianSpec& spec) {
         }
     }
   }
+  if (jobs.empty())
+    invalid(spec.modelGlobs.size() == 1
+                ? "no model file matches '" + spec.modelGlobs.front() + "'"
+                : "no model file matches any of the " + std::to_string(spec.modelGlobs.size()) +
+                      " --models globs",
+            "models");
+  if (notes)
+    for (const std::string& pattern : empty)
+      notes->warnings.push_back("no model file matches '" + pattern + "'");
   validateJob(jobs.front().job);
   checkCollisions(jobs);
   return jobs;

@@ -4,6 +4,7 @@
 // hash that tells an output already made from an unchanged job. Pure: no GL, no rendering.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <istream>
 #include <map>
 #include <string>
@@ -31,14 +32,37 @@ struct CartesianSpec {
   RenderJob base;                       // size, camera, light, background, samples, seed
   std::string format;                   // empty: from the template's extension ({ext}: png)
   int quality = -1;
-  std::string outputTemplate;  // {model} {name} {style} {view} {azimuth} {width} {height}
-                               // {seed} {ext} {index}
+  std::string outputTemplate;  // {model} {name} {source_ext} {style} {view} {azimuth} {width}
+                               // {height} {seed} {ext} {index}
+  // Which files are models (scene_import's isModelFile in the CLI); unset: every file.
+  std::function<bool(const std::filesystem::path&)> isModel;
 };
 
-// The files a glob matches, sorted; `root` gets the directory before the first wildcard
-// segment. Throws Error(kInvalidArgument, "models") when nothing matches.
-std::vector<std::filesystem::path> expandGlob(const std::string& pattern,
-                                              std::filesystem::path& root);
+// What planning noticed without failing: globs that matched nothing (while others did) and
+// files the globs matched that are not models.
+struct PlanNotes {
+  std::vector<std::string> warnings;
+  std::size_t notModels = 0;
+};
+
+// What one --models glob names.
+struct GlobMatch {
+  std::filesystem::path file;
+  std::filesystem::path root;  // the directory before the first wildcard segment: {model} is
+                               // the file's path below it
+};
+struct GlobResult {
+  std::vector<GlobMatch> files;  // sorted, each once
+  std::size_t notModels = 0;     // files the glob matched that `isModel` refused
+};
+
+// The files a glob names. Brace alternatives ("*.{glb,fbx}", nested too) are expanded first,
+// each globbed with its own root; "**" crosses directories; names match case-insensitively
+// (*.3ds finds DUCK.3DS); a directory means every file below it. Files that `isModel`
+// refuses (a glTF's .bin and textures, notes) are skipped and counted, unless the pattern
+// names the file itself. Nothing matched is an empty result, not an error.
+GlobResult expandModelGlob(const std::string& pattern,
+                           const std::function<bool(const std::filesystem::path&)>& isModel);
 
 // Replaces each {name} (or {name:0N}: zero-padded to N digits) from `values`. Throws
 // Error(kInvalidArgument, "output") for an unknown or unclosed placeholder.
@@ -46,8 +70,9 @@ std::string expandTemplate(const std::string& pattern,
                            const std::map<std::string, std::string>& values);
 
 // Every model x style x view, in that order. Throws Error(kInvalidArgument, field) for a bad
-// style, view, size, format or template, or when two jobs would write one path.
-std::vector<BatchJob> planCartesian(const CartesianSpec& spec);
+// style, view, size, format or template, when two jobs would write one path, or when no glob
+// matches a model (one empty glob among others is a warning in `notes`).
+std::vector<BatchJob> planCartesian(const CartesianSpec& spec, PlanNotes* notes = nullptr);
 
 // One job a line: the job document of POST /api/v1/render plus "output" (and optionally
 // "format", "quality", "view"); relative model, output and "environment" paths are taken from

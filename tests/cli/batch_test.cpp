@@ -246,6 +246,55 @@ TEST_F(Batch, EventsCarryEachJobsOwnCostAndATimestamp) {
   EXPECT_LT(sum, summary["seconds"].get<double>() * 1000 * 2) << r.out;
 }
 
+// Globs as a catalogue needs them: a folder means every model below it, names match in any
+// case, braces give alternatives, files that are not models (a glTF's .bin and textures,
+// notes) are skipped and counted instead of imported (before, `assets/**/*` tried to import
+// them, and a .bin hung the batch), a glob that matches nothing among others is a warning,
+// and {source_ext} tells duck.dae from duck.zae.
+TEST_F(Batch, GlobsSkipWhatIsNotAModelAndMatchLikeAShell) {
+  const fs::path assets = dir / "assets";
+  fs::create_directories(assets / "sub");
+  fs::copy_file(samplePath("knot.obj"), assets / "KNOT.OBJ");
+  fs::copy_file(samplePath("gear.obj"), assets / "sub/gear.obj");
+  fs::copy_file(samplePath("crate.bin"), assets / "sub/crate.bin");
+  fs::copy_file(samplePath("crate.png"), assets / "tex.png");
+  std::ofstream(assets / "readme.txt") << "not a model\n";
+  const auto run = [&](const std::vector<std::string>& models, const std::string& out) {
+    std::vector<std::string> args = {"batch"};
+    for (const std::string& m : models) args.insert(args.end(), {"--models", m});
+    args.insert(args.end(),
+                {"--size", "32x32", "-o", (dir / out).string() + "/{model}.{source_ext}.{ext}",
+                 "--json", "--force"});
+    return atelier(args);
+  };
+  const auto outputs = [&](const ProcessResult& r) {
+    std::set<std::string> names;
+    for (const json& j : events(r.out))
+      names.insert(fs::path(j["output"].get<std::string>()).filename().string());
+    return names;
+  };
+  const std::set<std::string> both = {"KNOT.obj.png", "gear.obj.png"};
+  const ProcessResult folder = run({assets.string()}, "folder");
+  ASSERT_EQ(folder.exitCode, 0) << folder.err;
+  EXPECT_EQ(outputs(folder), both);
+  EXPECT_NE(folder.err.find("skipped 3 matched files that are not a model format"),
+            std::string::npos)
+      << folder.err;
+  const ProcessResult anyCase = run({(assets / "**/*.obj").string()}, "case");
+  EXPECT_EQ(outputs(anyCase), both) << anyCase.err;
+  const ProcessResult braces = run({(assets / "**/*.{obj,bin}").string()}, "braces");
+  EXPECT_EQ(outputs(braces), both) << braces.err;
+  EXPECT_NE(braces.err.find("skipped 1 matched file that is not"), std::string::npos) << braces.err;
+  const ProcessResult oneEmpty =
+      run({(assets / "*.obj").string(), (assets / "none/*.fbx").string()}, "one-empty");
+  EXPECT_EQ(oneEmpty.exitCode, 0) << oneEmpty.err;
+  EXPECT_EQ(outputs(oneEmpty), std::set<std::string>{"KNOT.obj.png"});
+  EXPECT_NE(oneEmpty.err.find("warning: no model file matches"), std::string::npos) << oneEmpty.err;
+  const ProcessResult allEmpty = run({(assets / "none/*.fbx").string()}, "all-empty");
+  EXPECT_EQ(allEmpty.exitCode, 2);
+  EXPECT_NE(allEmpty.err.find("no model file matches"), std::string::npos) << allEmpty.err;
+}
+
 TEST_F(Batch, ProgressLinesTemplatesAndCollisions) {
   // Not a terminal: plain progress lines on stderr, the last with the totals.
   std::vector<std::string> args = cartesian("out");
