@@ -45,6 +45,41 @@ TEST(SceneImport, TriangulatesAndGeneratesNormals) {
 
 // An OBJ whose material library climbs out of the folder the import may read: with readRoot
 // set the library is as if missing (plain grey); without it (the CLI's own files) it is read.
+// STL facet normals of 0 0 0 (common in exporters; Wuson.stl in assimp-testmodels) are
+// regenerated from the triangles: every normal unit length, pointing out of a closed solid.
+// Before, each became (0, 1, 0) and the model rendered flat white.
+TEST(SceneImport, ZeroNormalsAreRegeneratedFromTheTriangles) {
+  // A tetrahedron, counter-clockwise seen from outside, every facet normal zero.
+  const std::string facet = "facet normal 0 0 0\nouter loop\n";
+  const auto tri = [&](const char* a, const char* b, const char* c) {
+    return facet + "vertex " + a + "\nvertex " + b + "\nvertex " + c + "\nendloop\nendfacet\n";
+  };
+  const char *p0 = "0 0 0", *p1 = "1 0 0", *p2 = "0 1 0", *p3 = "0 0 1";
+  const fs::path stl =
+      writeModel("zero-normals.stl", "solid t\n" + tri(p0, p2, p1) + tri(p0, p1, p3) +
+                                         tri(p0, p3, p2) + tri(p1, p2, p3) + "endsolid t\n");
+  const auto scene = loadScene(stl);
+  const glm::vec3 centre(0.25f);
+  std::size_t outward = 0, total = 0;
+  for (const Mesh& m : scene->meshes)
+    for (const Vertex& v : m.vertices) {
+      EXPECT_NEAR(glm::length(v.normal), 1.0f, 1e-4f);
+      outward += glm::dot(v.normal, v.position - centre) > 0.0f;
+      ++total;
+    }
+  EXPECT_EQ(outward, total) << "every regenerated normal points out of the solid";
+  const fs::path wuson = "/usr/share/assimp/models/STL/Wuson.stl";
+  if (!fs::exists(wuson)) GTEST_SKIP() << "assimp-testmodels is not installed";
+  const auto w = loadScene(wuson);
+  std::size_t up = 0, n = 0;
+  for (const Mesh& m : w->meshes)
+    for (const Vertex& v : m.vertices) {
+      up += v.normal == glm::vec3(0.0f, 1.0f, 0.0f);
+      ++n;
+    }
+  EXPECT_LT(up, n / 20) << up << " of " << n << " normals are the (0, 1, 0) fallback";
+}
+
 TEST(SceneImport, ReadRootKeepsCompanionFilesInsideIt) {
   const fs::path dir = test::processOutputDir("scene-import-root");
   fs::create_directories(dir / "inner");

@@ -232,6 +232,7 @@ class Importer {
         m.mMaterialIndex < scene_.materials.size() ? static_cast<int>(m.mMaterialIndex) : 0;
     mesh.vertices.resize(m.mNumVertices);
     std::vector<bool> usable(m.mNumVertices);
+    std::vector<bool> noNormal(m.mNumVertices, true);  // zero or not finite in the file
     for (unsigned v = 0; v < m.mNumVertices; ++v) {
       Vertex& out = mesh.vertices[v];
       usable[v] = finite(m.mVertices[v]);
@@ -240,7 +241,10 @@ class Importer {
       glm::vec3 n(0.0f, 1.0f, 0.0f);
       if (m.mNormals && finite(m.mNormals[v])) {
         const glm::vec3 raw(m.mNormals[v].x, m.mNormals[v].y, m.mNormals[v].z);
-        if (glm::length(raw) > 1e-12f) n = glm::normalize(raw);
+        if (glm::length(raw) > 1e-12f) {
+          n = glm::normalize(raw);
+          noNormal[v] = false;
+        }
       }
       out.normal = n;
       out.uv = glm::vec2(0.0f);
@@ -281,10 +285,29 @@ class Importer {
       mesh.indices.insert(mesh.indices.end(), {a, b, c});
     }
     if (mesh.indices.empty()) return;
+    regenerateMissingNormals(mesh, noNormal);
     compact(mesh);
     if (!m.mTangents && m.mTextureCoords[0]) generateTangents(mesh);
     meshIndex_[index] = static_cast<int>(scene_.meshes.size());
     scene_.meshes.push_back(std::move(mesh));
+  }
+
+  // Vertices whose normal the file gave as zero or not finite (STL exporters write 0 0 0 facet
+  // normals; Assimp's GenSmoothNormals keeps what the file has) get the area-weighted sum of
+  // their triangles' normals: without it such a model is lit as one upward face, flat white.
+  static void regenerateMissingNormals(Mesh& mesh, const std::vector<bool>& noNormal) {
+    if (std::find(noNormal.begin(), noNormal.end(), true) == noNormal.end()) return;
+    std::vector<glm::vec3> sum(mesh.vertices.size(), glm::vec3(0.0f));
+    for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+      const std::uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
+      const glm::vec3 face = glm::cross(mesh.vertices[b].position - mesh.vertices[a].position,
+                                        mesh.vertices[c].position - mesh.vertices[a].position);
+      for (const std::uint32_t v : {a, b, c})
+        if (noNormal[v]) sum[v] += face;  // |face| is twice the area: area-weighted
+    }
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+      if (noNormal[v] && glm::length(sum[v]) > 0.0f && std::isfinite(glm::length(sum[v])))
+        mesh.vertices[v].normal = glm::normalize(sum[v]);
   }
 
   // The file's unit tangent (w: the bitangent's sign, glTF's convention), or zero when it has
