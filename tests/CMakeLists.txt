@@ -103,6 +103,9 @@ find_program(NODE node REQUIRED)
 add_test(NAME browser.client
   COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/client.test.mjs $<TARGET_FILE:atelier> ${PROJECT_SOURCE_DIR}/samples ${ATELIER_TEST_OUTPUT}/browser)
 set_tests_properties(browser.client PROPERTIES TIMEOUT 600)
+# docs/openapi.json against the OpenAPI schema with a real validator (tests/browser's npm deps).
+add_test(NAME docs.openapi_valid
+  COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/openapi_valid.mjs ${PROJECT_SOURCE_DIR}/docs/openapi.json)
 
 # Three servers behind Debian's HAProxy with deploy/haproxy/haproxy.cfg: affinity, failover on
 # kill -9, a rolling restart with no failed request, uploads shared through one data folder.
