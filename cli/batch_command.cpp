@@ -125,6 +125,7 @@ int run(BatchOptions& o) {
                                       {"done", s.done},
                                       {"skipped", s.skipped},
                                       {"failed", s.failed},
+                                      {"warned", s.warned},
                                       {"interrupted", s.interrupted},
                                       {"seconds", s.seconds},
                                       {"shard", {{"index", k}, {"count", n}}}}}};
@@ -162,6 +163,8 @@ Run addBatchCommand(CLI::App& app) {
   cmd->add_flag("-q,--quiet", o->run.quiet, "No progress on stderr");
   cmd->add_flag("--force", o->run.force, "Redo outputs whose job is unchanged");
   cmd->add_flag("--fail-fast", o->run.failFast, "Stop at the first failure");
+  cmd->add_flag("--strict", o->run.strict,
+                "Fail the jobs of a model that imports with warnings (a missing .mtl or texture)");
   cmd->add_option("--shard", o->shard, "K/N: this machine's share, K from 1 to N");
   cmd->add_option("--shard-index", o->shardIndex,
                   "K from 0 to N - 1 (default: JOB_COMPLETION_INDEX)");

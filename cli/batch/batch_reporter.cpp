@@ -43,8 +43,9 @@ double rounded(double ms) {
 }  // namespace
 
 void Reporter::event(const BatchJob& b, const char* status, const JobTimes& t,
-                     const std::string& error) {
+                     const std::string& error, const std::vector<std::string>& warnings) {
   std::lock_guard lock(mutex_);
+  if (!warnings.empty()) ++s_.warned;
   if (std::string(status) == "done") ++s_.done;
   if (std::string(status) == "skipped") ++s_.skipped;
   if (std::string(status) == "failed") {
@@ -69,6 +70,7 @@ void Reporter::event(const BatchJob& b, const char* status, const JobTimes& t,
                       {"time", utcNow()},
                       {"status", status}};
   if (!error.empty()) e["error"] = error;
+  if (!warnings.empty()) e["warnings"] = warnings;
   std::fputs((e.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n").c_str(),
              stdout);
   std::fflush(stdout);

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "batch_plan.hpp"
 #include "batch_runner.hpp"
@@ -29,8 +30,9 @@ class Reporter {
   // One job's end: `status` is "done", "skipped" or "failed" (with `error`). Thread-safe. The
   // --json event carries "ms" (render + readback + encode: the job's own cost, not the time
   // since the batch began), each part, "queue_ms", and "time" (UTC, ISO 8601, milliseconds).
+  // "warnings" lists the model's import warnings (a missing .mtl or texture).
   void event(const BatchJob& b, const char* status, const JobTimes& times = {},
-             const std::string& error = {});
+             const std::string& error = {}, const std::vector<std::string>& warnings = {});
   // Stops the progress thread and prints the last line; returns the counts (once; later calls
   // return them again).
   Summary finish();

@@ -152,6 +152,18 @@ class BatchRun {
         fail(*b, importError);
         continue;
       }
+      if (b == model.jobs.front() && !o_.json)  // once per model; --json events carry them
+        for (const std::string& w : scene->warnings)
+          std::fprintf(stderr, "atelier: warning: %s\n", w.c_str());
+      if (o_.strict && !scene->warnings.empty()) {  // --strict: a grey thumbnail is a failure
+        fail(*b,
+             "import warnings (--strict): " + scene->warnings.front() +
+                 (scene->warnings.size() > 1
+                      ? " (and " + std::to_string(scene->warnings.size() - 1) + " more)"
+                      : ""),
+             scene->warnings);
+        continue;
+      }
       {
         std::unique_lock lock(mutex_);
         changed_.wait(lock, [&] { return inFlight_ < kQueueCapacity; });
@@ -183,16 +195,17 @@ class BatchRun {
     return po;
   }
 
-  void submit(const BatchJob& b, std::shared_ptr<const Scene> scene) {
+  void submit(const BatchJob& b, const std::shared_ptr<const Scene>& scene) {
     engine::RenderTask task;
     task.job = b.job;
-    task.scene = std::move(scene);
+    task.scene = scene;
     task.encoding = b.encoding;
     task.deadline = Clock::time_point::max();
-    const bool queued = pool_.submit(std::move(task), [this, &b](engine::RenderOutcome out) {
+    const bool queued = pool_.submit(std::move(task), [this, &b, scene](engine::RenderOutcome out) {
       const std::string error = out.error ? std::string(out.error->what()) : write(b, out.encoded);
       report_.event(b, error.empty() ? "done" : "failed",
-                    {out.queueMs, out.renderMs, out.readbackMs, out.encodeMs}, error);
+                    {out.queueMs, out.renderMs, out.readbackMs, out.encodeMs}, error,
+                    scene->warnings);
       std::lock_guard lock(mutex_);
       if (!error.empty()) failedOnce_ = true;
       --inFlight_;
@@ -223,8 +236,9 @@ class BatchRun {
     }
   }
 
-  void fail(const BatchJob& b, const std::string& error) {
-    report_.event(b, "failed", {}, error);
+  void fail(const BatchJob& b, const std::string& error,
+            const std::vector<std::string>& warnings = {}) {
+    report_.event(b, "failed", {}, error, warnings);
     std::lock_guard lock(mutex_);
     failedOnce_ = true;
   }

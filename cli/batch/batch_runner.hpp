@@ -15,6 +15,7 @@ struct RunOptions {
   int workers = 2;
   bool force = false;     // redo outputs whose job is unchanged
   bool failFast = false;  // stop at the first failure
+  bool strict = false;    // a model's import warnings (a missing .mtl or texture) fail its jobs
   bool json = false;      // one JSON event per job on stdout, a summary at the end
   bool quiet = false;     // no progress
   bool isolate = false;   // import in sandboxed processes, as the server does
@@ -27,6 +28,7 @@ struct RunOptions {
 
 struct Summary {
   std::size_t total = 0, done = 0, skipped = 0, failed = 0;
+  std::size_t warned = 0;  // jobs whose model imported with warnings (done or, with strict, failed)
   bool interrupted = false;
   double seconds = 0;
 };

@@ -295,6 +295,48 @@ TEST_F(Batch, GlobsSkipWhatIsNotAModelAndMatchLikeAShell) {
   EXPECT_NE(allEmpty.err.find("no model file matches"), std::string::npos) << allEmpty.err;
 }
 
+// A model that imports with warnings (here its .mtl is missing, so it renders plain grey):
+// its events carry them, the summary counts the jobs, plain mode prints them once, and
+// --strict fails those jobs and writes nothing (before: silent successes).
+TEST_F(Batch, ImportWarningsAreReportedAndStrictFailsThem) {
+  std::ofstream(dir / "lost.obj") << "mtllib missing.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                     "f 1 2 3\n";
+  const auto run = [&](const std::vector<std::string>& extra, const std::string& out) {
+    std::vector<std::string> args = {
+        "batch",    "--models",  (dir / "lost.obj").string(),
+        "--styles", "phong,cel", "--size",
+        "32x32",    "-o",        (dir / out).string() + "/{style}.png"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return atelier(args);
+  };
+  const ProcessResult r = run({"--json"}, "warned");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  json summary;
+  const std::vector<json> e = events(r.out, &summary);
+  ASSERT_EQ(e.size(), 2u);
+  for (const json& j : e) {
+    EXPECT_EQ(j["status"], "done");
+    ASSERT_TRUE(j["warnings"].is_array()) << j;
+    EXPECT_NE(j["warnings"][0].get<std::string>().find("missing.mtl"), std::string::npos) << j;
+  }
+  EXPECT_EQ(summary["warned"], 2);
+  const ProcessResult plain = run({}, "plain");
+  EXPECT_EQ(plain.exitCode, 0);
+  const std::string needle = "warning: ";
+  std::size_t count = 0;
+  for (std::size_t at = plain.err.find(needle); at != std::string::npos;
+       at = plain.err.find(needle, at + 1))
+    ++count;
+  EXPECT_EQ(count, 1u) << "once per model: " << plain.err;
+  const ProcessResult strict = run({"--json", "--strict"}, "strict");
+  EXPECT_EQ(strict.exitCode, 7) << strict.err;
+  for (const json& j : events(strict.out)) {
+    EXPECT_EQ(j["status"], "failed") << j;
+    EXPECT_NE(j["error"].get<std::string>().find("--strict"), std::string::npos) << j;
+  }
+  EXPECT_FALSE(fs::exists(dir / "strict"));
+}
+
 TEST_F(Batch, ProgressLinesTemplatesAndCollisions) {
   // Not a terminal: plain progress lines on stderr, the last with the totals.
   std::vector<std::string> args = cartesian("out");
