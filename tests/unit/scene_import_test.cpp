@@ -80,6 +80,33 @@ TEST(SceneImport, ZeroNormalsAreRegeneratedFromTheTriangles) {
   EXPECT_LT(up, n / 20) << up << " of " << n << " normals are the (0, 1, 0) fallback";
 }
 
+// A PLY cube of 8 shared vertices and no normals: every triangle's corners get its face's
+// normal (the vertices are split at the 90-degree creases), not the diagonal average that
+// smeared it into a ball before.
+TEST(SceneImport, SharedVerticesAreSplitAtCreases) {
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int i = 0; i < 8; ++i)
+    ply += std::to_string(i >> 2) + " " + std::to_string((i >> 1) & 1) + " " +
+           std::to_string(i & 1) + "\n";
+  ply += "4 0 2 6 4\n4 1 5 7 3\n4 0 1 3 2\n4 4 6 7 5\n4 0 4 5 1\n4 2 3 7 6\n";
+  const auto scene = loadScene(writeModel("cube8.ply", ply));
+  ASSERT_EQ(scene->meshes.size(), 1u);
+  const Mesh& m = scene->meshes.front();
+  ASSERT_EQ(m.indices.size(), 36u);
+  for (std::size_t t = 0; t < 12; ++t) {
+    const glm::vec3 a = m.vertices[m.indices[3 * t]].position;
+    const glm::vec3 b = m.vertices[m.indices[3 * t + 1]].position;
+    const glm::vec3 c = m.vertices[m.indices[3 * t + 2]].position;
+    const glm::vec3 face = glm::normalize(glm::cross(b - a, c - a));
+    for (int k = 0; k < 3; ++k)
+      EXPECT_GT(std::abs(glm::dot(m.vertices[m.indices[3 * t + k]].normal, face)), 0.999f)
+          << "triangle " << t << " corner " << k;
+  }
+  EXPECT_EQ(m.vertices.size(), 24u) << "each corner of the cube once per face";
+}
+
 TEST(SceneImport, ReadRootKeepsCompanionFilesInsideIt) {
   const fs::path dir = test::processOutputDir("scene-import-root");
   fs::create_directories(dir / "inner");

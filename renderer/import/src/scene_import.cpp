@@ -23,6 +23,7 @@
 #include "import_reasons.hpp"
 #include "material_import.hpp"
 #include "material_libraries.hpp"
+#include "normal_generation.hpp"
 #include "texture_decode.hpp"
 #include "texture_paths.hpp"
 
@@ -285,29 +286,13 @@ class Importer {
       mesh.indices.insert(mesh.indices.end(), {a, b, c});
     }
     if (mesh.indices.empty()) return;
-    regenerateMissingNormals(mesh, noNormal);
+    // Normals the file lacks (or gave as zero: STL exporters write 0 0 0 facets), kept sharp at
+    // creases over 80 degrees: hard-surface models stay crisp, an 8-vertex cube has six faces.
+    generateMissingNormals(mesh, noNormal, 80.0f);
     compact(mesh);
     if (!m.mTangents && m.mTextureCoords[0]) generateTangents(mesh);
     meshIndex_[index] = static_cast<int>(scene_.meshes.size());
     scene_.meshes.push_back(std::move(mesh));
-  }
-
-  // Vertices whose normal the file gave as zero or not finite (STL exporters write 0 0 0 facet
-  // normals; Assimp's GenSmoothNormals keeps what the file has) get the area-weighted sum of
-  // their triangles' normals: without it such a model is lit as one upward face, flat white.
-  static void regenerateMissingNormals(Mesh& mesh, const std::vector<bool>& noNormal) {
-    if (std::find(noNormal.begin(), noNormal.end(), true) == noNormal.end()) return;
-    std::vector<glm::vec3> sum(mesh.vertices.size(), glm::vec3(0.0f));
-    for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
-      const std::uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
-      const glm::vec3 face = glm::cross(mesh.vertices[b].position - mesh.vertices[a].position,
-                                        mesh.vertices[c].position - mesh.vertices[a].position);
-      for (const std::uint32_t v : {a, b, c})
-        if (noNormal[v]) sum[v] += face;  // |face| is twice the area: area-weighted
-    }
-    for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
-      if (noNormal[v] && glm::length(sum[v]) > 0.0f && std::isfinite(glm::length(sum[v])))
-        mesh.vertices[v].normal = glm::normalize(sum[v]);
   }
 
   // The file's unit tangent (w: the bitangent's sign, glTF's convention), or zero when it has
@@ -447,16 +432,16 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   // Degenerate triangles are dropped by our own exact test: Assimp's FindDegenerates uses an
   // absolute area threshold that deletes every triangle of a model made in small units.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, 0);
-  // Generated normals keep creases sharper than 80 degrees (hard-surface models stay crisp).
-  importer.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, 80.0f);
   // glTF's KHR_texture_transform is read from the file itself (gltf_extensions.cpp): Assimp's
   // TransformUVCoords scales u about the centre and drops V offsets for it. Other formats' UV
   // transforms (3DS, FBX) are Assimp's own and it bakes them right.
   const bool gltf = isGltfFile(file);
-  const unsigned flags = aiProcess_Triangulate | aiProcess_GenSmoothNormals |
-                         aiProcess_JoinIdenticalVertices | aiProcess_SortByPType |
-                         aiProcess_ValidateDataStructure | aiProcess_GenUVCoords |
-                         aiProcess_FlipUVs | (gltf ? 0u : unsigned{aiProcess_TransformUVCoords});
+  // No GenSmoothNormals: it cannot split a vertex that several faces share (a PLY cube of 8
+  // vertices became a smeared ball); generateMissingNormals does it after the import.
+  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                         aiProcess_SortByPType | aiProcess_ValidateDataStructure |
+                         aiProcess_GenUVCoords | aiProcess_FlipUVs |
+                         (gltf ? 0u : unsigned{aiProcess_TransformUVCoords});
   const auto memoryExceeded = [&] {
     invalidModel(file, "importing needs more than " + std::to_string(memoryLimit >> 20) +
                            " MiB of memory (corrupt element counts?)");
