@@ -172,8 +172,14 @@ Run addBatchCommand(CLI::App& app) {
   cmd->add_option("--progress-seconds", o->run.progressSeconds,
                   "Seconds between progress lines when stderr is not a terminal")
       ->capture_default_str();
-  cmd->add_flag("--isolate", o->run.isolate, "Import in sandboxed processes, as the server does");
-  cmd->add_option("--import-timeout", o->run.importTimeoutMs, "With --isolate, milliseconds")
+  // Unattended runs import in sandboxed processes by default: an importer that hangs or
+  // crashes on one file is killed at --import-timeout, and the batch goes on.
+  o->run.isolate = true;
+  cmd->add_flag("--isolate,!--no-isolate", o->run.isolate,
+                "Import in sandboxed processes, as the server does (the default; --no-isolate: in "
+                "this process, where a hanging importer stops the batch)");
+  cmd->add_option("--import-timeout", o->run.importTimeoutMs,
+                  "Milliseconds an isolated import may take")
       ->capture_default_str();
   return [o] { return run(*o); };
 }
