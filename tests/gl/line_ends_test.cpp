@@ -84,23 +84,18 @@ Image lines(double overshoot, double taper, const std::string& name) {
   return kept(j, name);
 }
 
-double lum(const Image& img, int x, int y) {
-  const std::uint8_t* p = img.pixel(x, y);
-  return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
-}
-
 // The crease's ink in the middle band of rows (the roof's outline is far above and below):
 // per column, how much darker than the surface (the band's median) summed over the band.
 std::vector<double> creaseInk(const Image& img) {
   const int top = kHeight / 2 - 30, bottom = kHeight / 2 + 30;
   std::vector<double> values;
   for (int y = top; y < bottom; ++y)
-    for (int x = 0; x < kWidth; ++x) values.push_back(lum(img, x, y));
+    for (int x = 0; x < kWidth; ++x) values.push_back(luminanceAt(img, x, y));
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
   const double surface = values[values.size() / 2];
   std::vector<double> columns(kWidth, 0.0);
   for (int y = top; y < bottom; ++y)
-    for (int x = 0; x < kWidth; ++x) columns[x] += std::max(0.0, surface - lum(img, x, y));
+    for (int x = 0; x < kWidth; ++x) columns[x] += std::max(0.0, surface - luminanceAt(img, x, y));
   return columns;
 }
 

@@ -56,51 +56,42 @@ Image MaterialTest::render(const GltfBuilder& file, const std::string& name,
   return image;
 }
 
-Image solidImage(glm::u8vec4 rgba, int w, int h) {
+namespace {
+
+// A w x h image whose pixel (x, y) is colour(x, y).
+template <typename Colour>
+Image paintedImage(int w, int h, Colour colour) {
   Image image(w, h);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) std::copy(&rgba[0], &rgba[0] + 4, image.pixel(x, y));
+    for (int x = 0; x < w; ++x) {
+      const glm::u8vec4 c = colour(x, y);
+      std::copy(&c[0], &c[0] + 4, image.pixel(x, y));
+    }
   return image;
+}
+
+}  // namespace
+
+Image solidImage(glm::u8vec4 rgba, int w, int h) {
+  return paintedImage(w, h, [&](int, int) { return rgba; });
 }
 
 Image halvesImage(glm::u8vec4 left, glm::u8vec4 right, int size) {
-  Image image(size, size);
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x) {
-      const glm::u8vec4& c = x < size / 2 ? left : right;
-      std::copy(&c[0], &c[0] + 4, image.pixel(x, y));
-    }
-  return image;
+  return paintedImage(size, size, [&](int x, int) { return x < size / 2 ? left : right; });
 }
 
 Image topBottomImage(glm::u8vec4 top, glm::u8vec4 bottom, int size) {
-  Image image(size, size);
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x) {
-      const glm::u8vec4& c = y < size / 2 ? top : bottom;
-      std::copy(&c[0], &c[0] + 4, image.pixel(x, y));
-    }
-  return image;
+  return paintedImage(size, size, [&](int, int y) { return y < size / 2 ? top : bottom; });
 }
 
 Image checkerImage(glm::u8vec4 a, glm::u8vec4 b, int n, int cell) {
-  Image image(n * cell, n * cell);
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      const glm::u8vec4& c = (x / cell + y / cell) % 2 ? b : a;
-      std::copy(&c[0], &c[0] + 4, image.pixel(x, y));
-    }
-  return image;
+  return paintedImage(n * cell, n * cell,
+                      [&](int x, int y) { return (x / cell + y / cell) % 2 ? b : a; });
 }
 
 Image stripesImage(glm::u8vec4 a, glm::u8vec4 b, int n, int cell, bool horizontal) {
-  Image image(horizontal ? cell : n * cell, horizontal ? n * cell : cell);
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      const glm::u8vec4& c = ((horizontal ? y : x) / cell) % 2 ? b : a;
-      std::copy(&c[0], &c[0] + 4, image.pixel(x, y));
-    }
-  return image;
+  return paintedImage(horizontal ? cell : n * cell, horizontal ? n * cell : cell,
+                      [&](int x, int y) { return ((horizontal ? y : x) / cell) % 2 ? b : a; });
 }
 
 nlohmann::json dielectric(glm::vec4 baseColor, const nlohmann::json& extra) {

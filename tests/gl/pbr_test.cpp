@@ -7,6 +7,7 @@
 
 #include "atelier/core/scene.hpp"
 #include "gl_test_environment.hpp"
+#include "image_compare.hpp"
 
 namespace atelier::test {
 namespace {
@@ -33,10 +34,6 @@ RenderJob pbrJob(const std::string& environment, int size = 96) {
   j.params["exposure"] = 0.0;
   j.params["tone_mapping"] = std::string("none");
   return j;
-}
-
-double luma(const std::uint8_t* p) {
-  return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
 }
 
 // Pixels of the sphere's disc within `fromR`..`toR` of its radius (the image centre is the
@@ -66,8 +63,8 @@ TEST(Pbr, WhiteFurnaceGreyRoughDielectricIsUniform) {
   const Image img = sharedRenderer().render(*sphere(grey), pbrJob("white")).image;
   double lo = 255, hi = 0;
   for (const std::uint8_t* p : ring(img, 0.0, 0.9)) {
-    lo = std::min(lo, luma(p));
-    hi = std::max(hi, luma(p));
+    lo = std::min(lo, luminance(p));
+    hi = std::max(hi, luminance(p));
   }
   EXPECT_LT(hi - lo, 7.0) << "from " << lo << " to " << hi;
   EXPECT_GT(lo, 170.0);  // 0.5 linear is 188 sRGB: the light is kept, not lost
@@ -83,7 +80,7 @@ TEST(Pbr, WhiteFurnaceWhiteMetalReflectsEverything) {
     metal.roughness = roughness;
     const Image img = sharedRenderer().render(*sphere(metal), pbrJob("white")).image;
     for (const std::uint8_t* p : ring(img, 0.0, 0.9))
-      ASSERT_GT(luma(p), 250.0) << "roughness " << roughness;
+      ASSERT_GT(luminance(p), 250.0) << "roughness " << roughness;
   }
 }
 
@@ -103,9 +100,9 @@ TEST(Pbr, HighlightWidensWithRoughness) {
     const Image img = sharedRenderer().render(*sphere(m), j).image;
     const auto disc = ring(img, 0.0, 1.0);
     double peak = 0;
-    for (const std::uint8_t* p : disc) peak = std::max(peak, luma(p));
+    for (const std::uint8_t* p : disc) peak = std::max(peak, luminance(p));
     double area = 0;
-    for (const std::uint8_t* p : disc) area += luma(p) > peak / 2 ? 1 : 0;
+    for (const std::uint8_t* p : disc) area += luminance(p) > peak / 2 ? 1 : 0;
     EXPECT_GT(area, previous * 1.2) << "roughness " << roughness;  // 20%: clearly wider
     previous = area;
   }
@@ -140,8 +137,8 @@ TEST(Pbr, FresnelBrightensGrazingAngles) {
   const Image img = sharedRenderer().render(*sphere(black), pbrJob("white")).image;
   double centre = 0, rim = 0;
   const auto inner = ring(img, 0.0, 0.3), outer = ring(img, 0.9, 0.97);
-  for (const std::uint8_t* p : inner) centre += luma(p) / inner.size();
-  for (const std::uint8_t* p : outer) rim += luma(p) / outer.size();
+  for (const std::uint8_t* p : inner) centre += luminance(p) / inner.size();
+  for (const std::uint8_t* p : outer) rim += luminance(p) / outer.size();
   EXPECT_GT(rim, centre + 40) << "centre " << centre << " rim " << rim;
 }
 

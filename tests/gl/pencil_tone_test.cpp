@@ -72,11 +72,6 @@ Image kept(Image img, const std::string& name) {
   return img;
 }
 
-double lum(const Image& img, int x, int y) {
-  const std::uint8_t* p = img.pixel(x, y);
-  return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
-}
-
 // The model's pixels (opaque in a transparent render, away from the silhouette's 2 px) with
 // their lighting (phong luminance) and pencil luminance, lightest first.
 struct Toned {
@@ -92,7 +87,7 @@ std::vector<Toned> toned(const Scene& scene, const Image& pencil) {
       bool inside = true;
       for (int d = -2; d <= 2 && inside; ++d)
         inside = mask.pixel(x + d, y)[3] == 255 && mask.pixel(x, y + d)[3] == 255;
-      if (inside) out.push_back({x, y, lum(phong, x, y), lum(pencil, x, y)});
+      if (inside) out.push_back({x, y, luminanceAt(phong, x, y), luminanceAt(pencil, x, y)});
     }
   std::sort(out.begin(), out.end(),
             [](const Toned& a, const Toned& b) { return a.light > b.light; });
@@ -104,14 +99,10 @@ std::vector<Toned> toned(const Scene& scene, const Image& pencil) {
 std::array<double, 18> orientations(const Image& img, const std::vector<Toned>& pixels) {
   std::array<double, 18> bins{};
   for (const Toned& t : pixels) {
-    const int x = t.x, y = t.y;
-    const double gx = (lum(img, x + 1, y - 1) + 2 * lum(img, x + 1, y) + lum(img, x + 1, y + 1)) -
-                      (lum(img, x - 1, y - 1) + 2 * lum(img, x - 1, y) + lum(img, x - 1, y + 1));
-    const double gy = (lum(img, x - 1, y + 1) + 2 * lum(img, x, y + 1) + lum(img, x + 1, y + 1)) -
-                      (lum(img, x - 1, y - 1) + 2 * lum(img, x, y - 1) + lum(img, x + 1, y - 1));
-    double angle = std::atan2(gy, gx) * 180 / M_PI;
+    const glm::dvec2 g = sobelAt(img, t.x, t.y);
+    double angle = std::atan2(g.y, g.x) * 180 / M_PI;
     if (angle < 0) angle += 180;
-    bins[static_cast<std::size_t>(angle / 10) % 18] += gx * gx + gy * gy;
+    bins[static_cast<std::size_t>(angle / 10) % 18] += glm::dot(g, g);
   }
   return bins;
 }

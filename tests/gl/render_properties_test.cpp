@@ -26,10 +26,6 @@ RenderJob smallJob(int samples = 4, bool transparent = false) {
   return j;
 }
 
-double luminance(const std::uint8_t* p) {
-  return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
-}
-
 struct AlphaCounts {
   size_t empty = 0, partial = 0, opaque = 0;
   double partialLuma = 0, opaqueLuma = 0;  // means

@@ -39,10 +39,6 @@ void keep(const Image& img, const std::string& name) {
   writePng(img, outputDir("watercolor") / (name + ".png"));
 }
 
-double lum(const std::uint8_t* p) {
-  return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
-}
-
 // Hue in degrees and saturation (HSV) of a pixel.
 std::pair<double, double> hueSat(const std::uint8_t* p) {
   const double r = p[0] / 255.0, g = p[1] / 255.0, b = p[2] / 255.0;
@@ -86,7 +82,7 @@ TEST(Watercolor, KeepsTheModelsHueAndLeavesTheHighlightsAsPaper) {
   for (const Px& p : px) {
     const auto [hp, sp] = hueSat(phong.pixel(p.x, p.y));
     const auto [hw, sw] = hueSat(paint.pixel(p.x, p.y));
-    if (lum(phong.pixel(p.x, p.y)) < 110 || sp < 0.3 || sw < 0.3) continue;
+    if (luminance(phong.pixel(p.x, p.y)) < 110 || sp < 0.3 || sw < 0.3) continue;
     sx += std::cos(hw * M_PI / 180), sy += std::sin(hw * M_PI / 180);
     px_ += std::cos(hp * M_PI / 180), py_ += std::sin(hp * M_PI / 180);
     ++n;
@@ -98,7 +94,7 @@ TEST(Watercolor, KeepsTheModelsHueAndLeavesTheHighlightsAsPaper) {
   // Highlights: the lightest 1% of the phong lighting is bare paper in the watercolor (the
   // background's colour, within the paper's grain).
   std::vector<std::pair<double, const Px*>> byLight;
-  for (const Px& p : px) byLight.emplace_back(lum(phong.pixel(p.x, p.y)), &p);
+  for (const Px& p : px) byLight.emplace_back(luminance(phong.pixel(p.x, p.y)), &p);
   std::sort(byLight.rbegin(), byLight.rend());
   const std::uint8_t* bg = paint.pixel(4, 4);
   std::size_t paper = 0;
@@ -107,7 +103,8 @@ TEST(Watercolor, KeepsTheModelsHueAndLeavesTheHighlightsAsPaper) {
     const std::uint8_t* q = paint.pixel(byLight[i].second->x, byLight[i].second->y);
     // Paper: its lightness (within the grain's 0.82-1 of the sheet) and no more colour than
     // the sheet itself (a thin tint of the wash at the soft border is allowed).
-    paper += std::abs(lum(q) - lum(bg)) < 20 && hueSat(q).second < hueSat(bg).second + 0.1;
+    paper +=
+        std::abs(luminance(q) - luminance(bg)) < 20 && hueSat(q).second < hueSat(bg).second + 0.1;
   }
   EXPECT_GE(static_cast<double>(paper) / top, 0.7) << "the highlight is not paper";
 }
@@ -123,10 +120,12 @@ TEST(Watercolor, PigmentPoolsAlongTheEdgeOfAWash) {
   for (const Px& p : px) {
     const double depth = sil - p.radius;  // px inside the silhouette
     if (depth >= 1 && depth <= 4) {
-      ringWith += lum(with.pixel(p.x, p.y)), ringWithout += lum(without.pixel(p.x, p.y));
+      ringWith += luminance(with.pixel(p.x, p.y)),
+          ringWithout += luminance(without.pixel(p.x, p.y));
       ++ring;
     } else if (depth >= 30) {
-      innerWith += lum(with.pixel(p.x, p.y)), innerWithout += lum(without.pixel(p.x, p.y));
+      innerWith += luminance(with.pixel(p.x, p.y)),
+          innerWithout += luminance(without.pixel(p.x, p.y));
       ++inner;
     }
   }
@@ -158,9 +157,9 @@ TEST(Watercolor, GranulationSettlesInThePapersValleys) {
   std::size_t count = 0;
   for (const Px& p : px) {
     if (sil - p.radius < 12) continue;
-    const double b = lum(bare.pixel(p.x, p.y)), a = lum(g0.pixel(p.x, p.y));
+    const double b = luminance(bare.pixel(p.x, p.y)), a = luminance(g0.pixel(p.x, p.y));
     if (b < 20) continue;
-    const double settled = (a - lum(g1.pixel(p.x, p.y))) / std::max(a, 1.0);
+    const double settled = (a - luminance(g1.pixel(p.x, p.y))) / std::max(a, 1.0);
     auto& [valley, darkening] = bins[static_cast<int>(b / 6)];
     valley.push_back(1.0 - a / b);  // low paper: the sheet darker
     darkening.push_back(settled);

@@ -81,11 +81,6 @@ Image kept(Image img, const std::string& name) {
   return img;
 }
 
-double lum(const Image& img, int x, int y) {
-  const std::uint8_t* p = img.pixel(x, y);
-  return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
-}
-
 // Whether (x, y) is the model's with every pixel within `r` the model's too.
 bool insideBy(const Image& mask, int x, int y, int r) {
   for (int dy = -r; dy <= r; ++dy)
@@ -120,7 +115,7 @@ double paperLuminance(const Image& styled, const Image& mask) {
         for (int d = -6; d <= 6 && far; d += 3)
           far = mask.pixel(std::clamp(x + d, 0, kSize - 1), y)[3] == 0 &&
                 mask.pixel(x, std::clamp(y + d, 0, kSize - 1))[3] == 0;
-        if (far) v.push_back(lum(styled, x, y));
+        if (far) v.push_back(luminanceAt(styled, x, y));
       }
   std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
   return v[v.size() / 2];
@@ -152,13 +147,13 @@ TEST_P(WhiteWatercolor, TheShadedSideGetsACoolWashAndTheSilhouetteStays) {
   std::vector<Px> model;
   for (int y = 0; y < kSize; ++y)
     for (int x = 0; x < kSize; ++x)
-      if (insideBy(l.mask, x, y, 4)) model.push_back({lum(l.phong, x, y), x, y});
+      if (insideBy(l.mask, x, y, 4)) model.push_back({luminanceAt(l.phong, x, y), x, y});
   ASSERT_GT(model.size(), 5000u);
   std::sort(model.begin(), model.end(), [](const Px& a, const Px& b) { return a.light < b.light; });
   double shadeLum = 0, red = 0, blue = 0;
   const std::size_t third = model.size() / 3;
   for (std::size_t i = 0; i < third; ++i) {
-    shadeLum += lum(img, model[i].x, model[i].y);
+    shadeLum += luminanceAt(img, model[i].x, model[i].y);
     red += img.pixel(model[i].x, model[i].y)[0];
     blue += img.pixel(model[i].x, model[i].y)[2];
   }
@@ -183,16 +178,8 @@ TEST_P(WhiteWatercolor, TheShadedSideGetsACoolWashAndTheSilhouetteStays) {
       ++silhouette;
       double best = 0;
       for (int dy = -2; dy <= 2; ++dy)
-        for (int dx = -2; dx <= 2; ++dx) {
-          const int X = x + dx, Y = y + dy;
-          const double gx = lum(img, X + 1, Y - 1) + 2 * lum(img, X + 1, Y) +
-                            lum(img, X + 1, Y + 1) - lum(img, X - 1, Y - 1) -
-                            2 * lum(img, X - 1, Y) - lum(img, X - 1, Y + 1);
-          const double gy = lum(img, X - 1, Y + 1) + 2 * lum(img, X, Y + 1) +
-                            lum(img, X + 1, Y + 1) - lum(img, X - 1, Y - 1) -
-                            2 * lum(img, X, Y - 1) - lum(img, X + 1, Y - 1);
-          best = std::max(best, std::hypot(gx, gy));
-        }
+        for (int dx = -2; dx <= 2; ++dx)
+          best = std::max(best, glm::length(sobelAt(img, x + dx, y + dy)));
       found += best > 60;
     }
   ASSERT_GT(silhouette, 300);
@@ -226,16 +213,16 @@ TEST_P(WhitePencil, TheLitFacesOfAWhiteBoxStayPaper) {
   for (int y = 0; y < kSize; ++y)
     for (int x = 0; x < kSize; ++x) {
       if (!insideBy(l.mask, x, y, 6)) continue;
-      const int key = static_cast<int>(std::lround(lum(l.phong, x, y) / 4));
+      const int key = static_cast<int>(std::lround(luminanceAt(l.phong, x, y) / 4));
       bool flat = true;
       for (int d = -6; d <= 6 && flat; d += 2)
-        flat = std::lround(lum(l.phong, x + d, y) / 4) == key &&
-               std::lround(lum(l.phong, x, y + d) / 4) == key;
+        flat = std::lround(luminanceAt(l.phong, x + d, y) / 4) == key &&
+               std::lround(luminanceAt(l.phong, x, y + d) / 4) == key;
       if (!flat) continue;
       auto& f = faces[key];
       ++f.first;
       // Paper: within 12 levels of the paper's median (its grain spans about +-6).
-      f.second += lum(img, x, y) > paper - 12;
+      f.second += luminanceAt(img, x, y) > paper - 12;
     }
   std::vector<std::pair<int, std::pair<int, int>>> big;  // the three faces, lightest first
   for (const auto& f : faces)

@@ -95,4 +95,18 @@ std::string checkGolden(const Image& actual, const std::string& name) {
   return msg.str();
 }
 
+double luminance(const std::uint8_t* rgba) {
+  return 0.2126 * rgba[0] + 0.7152 * rgba[1] + 0.0722 * rgba[2];
+}
+
+double luminanceAt(const Image& image, int x, int y) {
+  return luminance(image.pixel(x, y));
+}
+
+glm::dvec2 sobelAt(const Image& image, int x, int y) {
+  const auto l = [&](int dx, int dy) { return luminanceAt(image, x + dx, y + dy); };
+  return {(l(1, -1) + 2 * l(1, 0) + l(1, 1)) - (l(-1, -1) + 2 * l(-1, 0) + l(-1, 1)),
+          (l(-1, 1) + 2 * l(0, 1) + l(1, 1)) - (l(-1, -1) + 2 * l(0, -1) + l(1, -1))};
+}
+
 }  // namespace atelier::test

@@ -1,7 +1,10 @@
 #pragma once
 // Golden-image comparison with a tolerance, and small image statistics for property tests.
+#include <cstdint>
 #include <filesystem>
 #include <string>
+
+#include <glm/glm.hpp>
 
 #include "atelier/core/image.hpp"
 
@@ -21,6 +24,13 @@ ImageDifference compareImages(const Image& a, const Image& b);
 // With ATELIER_UPDATE_GOLDEN=1 in the environment, (re)writes the golden instead (review it by
 // eye before committing).
 std::string checkGolden(const Image& actual, const std::string& name);
+
+// Rec. 709 luminance (0-255) of an RGBA pixel's colour, as the property tests measure tone.
+double luminance(const std::uint8_t* rgba);
+double luminanceAt(const Image& image, int x, int y);
+// The 3x3 Sobel gradient of luminance at (x, y): x to the right, y down. (x, y) must be at
+// least one pixel inside the image.
+glm::dvec2 sobelAt(const Image& image, int x, int y);
 
 Image readPng(const std::filesystem::path& file);
 void writePng(const Image& image, const std::filesystem::path& file);
