@@ -2,12 +2,10 @@
 
 #include <filesystem>
 #include <fstream>
-#include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "atelier/core/camera.hpp"
-#include "atelier/core/environment.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/param_json.hpp"
 #include "atelier/media/environment_decode.hpp"
@@ -104,13 +102,8 @@ void addJobFlags(CLI::App* cmd, JobFlags& o, const std::string& fit, JobFlagScop
 }
 
 JobEnvironment loadEnvironmentFile(const std::string& file) {
-  JobEnvironment env;
-  env.name = std::filesystem::path(file).filename().string();
-  auto image =
-      std::make_shared<EnvironmentImage>(readEnvironmentFile(file, "--environment " + file));
-  env.key = environmentKey(*image);
-  env.image = std::move(image);
-  return env;
+  return readJobEnvironment(file, std::filesystem::path(file).filename().string(),
+                            "--environment " + file);
 }
 
 RenderJob jobFromFlags(const JobFlags& o) {

@@ -3,16 +3,14 @@
 #include <fnmatch.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cstdio>
 #include <map>
-#include <memory>
 #include <set>
 #include <sstream>
 
 #include "atelier/core/camera.hpp"
-#include "atelier/core/environment.hpp"
 #include "atelier/core/error.hpp"
+#include "atelier/core/file_extension.hpp"
 #include "atelier/core/job_json.hpp"
 #include "atelier/core/styles.hpp"
 #include "atelier/media/environment_decode.hpp"
@@ -48,15 +46,6 @@ bool matchSegments(const std::vector<std::string>& pat, std::size_t p,
   return n < name.size() &&
          fnmatch(pat[p].c_str(), name[n].c_str(), FNM_PERIOD | FNM_CASEFOLD) == 0 &&
          matchSegments(pat, p + 1, name, n + 1);
-}
-
-// A model's own extension without its dot, lower case: "dae" for duck.DAE.
-std::string sourceExtension(const fs::path& model) {
-  std::string ext = model.extension().string();
-  if (!ext.empty()) ext.erase(0, 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
 }
 
 std::string formatNumber(double v) {
@@ -242,7 +231,7 @@ std::vector<BatchJob> planCartesian(const CartesianSpec& spec, PlanNotes* notes)
           const std::map<std::string, std::string> values = {
               {"model", key},
               {"name", model.stem().string()},
-              {"source_ext", sourceExtension(model)},
+              {"source_ext", lowerExtension(model)},
               {"style", style},
               {"view", view.empty() ? "default" : view},
               {"azimuth", formatNumber(b.job.camera.azimuth)},
@@ -311,11 +300,9 @@ std::vector<BatchJob> planManifest(std::istream& in, const fs::path& baseDir) {
         if (file.is_relative()) file = baseDir / file;
         const std::string path = file.lexically_normal().string();
         auto& env = environments[path];
-        if (!env.image) {
-          auto image = std::make_shared<EnvironmentImage>(
-              readEnvironmentFile(path, "environment " + b.job.environment.name));
-          env = {b.job.environment.name, environmentKey(*image), std::move(image)};
-        }
+        if (!env.image)
+          env = readJobEnvironment(path, b.job.environment.name,
+                                   "environment " + b.job.environment.name);
         b.job.environment = env;
       }
       b.modelKey = fs::path(b.job.model).lexically_normal().generic_string();

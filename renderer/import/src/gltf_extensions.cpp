@@ -1,7 +1,6 @@
 #include "gltf_extensions.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -9,6 +8,8 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "atelier/core/file_extension.hpp"
 
 namespace atelier {
 
@@ -79,10 +80,8 @@ const json* member(const json& j, const char* key) {
 }  // namespace
 
 bool isGltfFile(const std::filesystem::path& file) {
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext == ".gltf" || ext == ".glb";
+  const std::string ext = lowerExtension(file);
+  return ext == "gltf" || ext == "glb";
 }
 
 std::vector<GltfMaterialExtras> readGltfMaterialExtras(const std::filesystem::path& file) {

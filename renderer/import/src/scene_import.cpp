@@ -15,6 +15,7 @@
 
 #include "allocation_budget.hpp"
 #include "atelier/core/error.hpp"
+#include "atelier/core/file_extension.hpp"
 #include "atelier/core/scene.hpp"
 #include "atelier/core/scene_ids.hpp"
 #include "atelier/import/scene_import.hpp"
@@ -476,16 +477,13 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   auto scene = std::make_shared<Scene>();
   scene->id = newSceneId();
   scene->source = file;
-  std::string ext = file.extension().string();
-  if (!ext.empty()) ext.erase(0, 1);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  scene->stats.format = ext;
+  scene->stats.format = lowerExtension(file);
   try {
     Importer(file, *ai, *scene, options).run();
   } catch (const std::bad_alloc&) {
     memoryExceeded();
   }
-  if (ext == "obj")
+  if (scene->stats.format == "obj")
     for (const std::string& library : missingMaterialLibraries(file))
       scene->warnings.insert(scene->warnings.begin(),
                              "material library '" + library +
@@ -507,14 +505,11 @@ bool isModelFile(const fs::path& file) {
                    [](unsigned char c) { return std::tolower(c); });
     return ";" + list + ";";
   }();
-  std::string ext = file.extension().string();
-  if (ext.size() < 2) return false;
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".bin" || ext == ".png" || ext == ".jpg" || ext == ".mtl" || ext == ".txt" ||
-      ext == ".json")
+  const std::string ext = lowerExtension(file);
+  if (ext.empty() || ext == "bin" || ext == "png" || ext == "jpg" || ext == "mtl" || ext == "txt" ||
+      ext == "json")
     return false;
-  return extensions.find(";*" + ext + ";") != std::string::npos;
+  return extensions.find(";*." + ext + ";") != std::string::npos;
 }
 
 }  // namespace atelier

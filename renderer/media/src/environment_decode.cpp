@@ -130,4 +130,11 @@ EnvironmentImage readEnvironmentFile(const std::filesystem::path& file, const st
   return decodeEnvironment(bytes, name);
 }
 
+JobEnvironment readJobEnvironment(const std::filesystem::path& file, const std::string& jobName,
+                                  const std::string& name, std::size_t maxBytes) {
+  auto image = std::make_shared<EnvironmentImage>(readEnvironmentFile(file, name, maxBytes));
+  const std::uint64_t key = environmentKey(*image);
+  return {jobName, key, std::move(image)};
+}
+
 }  // namespace atelier

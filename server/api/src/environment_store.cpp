@@ -1,11 +1,7 @@
 #include "environment_store.hpp"
 
-#include <algorithm>
-#include <cctype>
-#include <memory>
-
-#include "atelier/core/environment.hpp"
 #include "atelier/core/error.hpp"
+#include "atelier/core/file_extension.hpp"
 #include "atelier/media/environment_decode.hpp"
 #include "folder_paths.hpp"
 
@@ -25,10 +21,8 @@ EnvironmentRef EnvironmentStore::resolve(const std::string& id) const {
     throw Error(ErrorCode::kNotFound,
                 "unknown environment '" + id + "': name an image file in the models folder",
                 "environment");
-  std::string ext = file->extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext != ".hdr" && ext != ".png" && ext != ".jpg" && ext != ".jpeg")
+  const std::string ext = lowerExtension(*file);
+  if (ext != "hdr" && ext != "png" && ext != "jpg" && ext != "jpeg")
     throw Error(ErrorCode::kInvalidArgument,
                 "environment '" + id + "' must be a .hdr, .png or .jpg image", "environment");
   return {id, *file, fileVersion(*file)};
@@ -42,12 +36,8 @@ JobEnvironment EnvironmentStore::load(const EnvironmentRef& ref) {
   const std::string key = ref.id + "@" + ref.version;
   if (auto hit = cache_.get(key)) return *hit;
   JobEnvironment env;
-  env.name = ref.id;
   try {
-    auto image = std::make_shared<EnvironmentImage>(
-        readEnvironmentFile(ref.file, "environment '" + ref.id + "'", maxFileBytes_));
-    env.key = environmentKey(*image);
-    env.image = std::move(image);
+    env = readJobEnvironment(ref.file, ref.id, "environment '" + ref.id + "'", maxFileBytes_);
   } catch (const Error& e) {
     throw Error(e.code(), e.what(), "environment");
   }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "atelier/core/environment.hpp"
+#include "atelier/core/render_job.hpp"
 
 namespace atelier {
 
@@ -34,5 +35,11 @@ inline constexpr std::size_t kMaxEnvironmentFileBytes = std::size_t{64} << 20;
 // "<name>: <reason>") for a file that cannot be opened or read, and decodeEnvironment's errors.
 EnvironmentImage readEnvironmentFile(const std::filesystem::path& file, const std::string& name,
                                      std::size_t maxBytes = kMaxEnvironmentFileBytes);
+
+// readEnvironmentFile's image as a job's environment called `jobName`, keyed by its content
+// (environmentKey). Throws as readEnvironmentFile does, its messages naming `name`.
+JobEnvironment readJobEnvironment(const std::filesystem::path& file, const std::string& jobName,
+                                  const std::string& name,
+                                  std::size_t maxBytes = kMaxEnvironmentFileBytes);
 
 }  // namespace atelier
