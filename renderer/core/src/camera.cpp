@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "atelier/core/error.hpp"
+#include "atelier/core/finite.hpp"
 
 namespace atelier {
 
@@ -15,10 +16,6 @@ namespace {
 
 [[noreturn]] void invalid(const std::string& what) {
   throw Error(ErrorCode::kInvalidArgument, what);
-}
-
-bool finite(const glm::dvec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
 // Unit vector from azimuth (about +Y, 0 = +Z) and elevation (above the XZ plane), degrees.

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "atelier/core/error.hpp"
+#include "atelier/core/finite.hpp"
 #include "atelier/core/scene_ids.hpp"
 
 namespace atelier {
@@ -85,13 +86,6 @@ class Reader {
  private:
   std::string_view in_;
 };
-
-bool finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-bool finite(const glm::dvec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
 
 WrapMode wrapFrom(std::uint8_t v) {
   if (v > static_cast<std::uint8_t>(WrapMode::kClampToEdge)) corrupt("an unknown wrap mode");

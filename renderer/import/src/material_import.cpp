@@ -8,16 +8,11 @@
 #include <cmath>
 #include <optional>
 
+#include "atelier/core/finite.hpp"
+
 namespace atelier {
 
 namespace {
-
-bool finite(float v) {
-  return std::isfinite(v);
-}
-bool finite(const glm::vec3& v) {
-  return finite(v.x) && finite(v.y) && finite(v.z);
-}
 
 // A number property within [lo, hi], or nothing.
 std::optional<float> number(const aiMaterial& m, const char* key, unsigned type, unsigned index,
