@@ -23,6 +23,9 @@ RenderJob smallJob(int samples = 4, bool transparent = false) {
   j.height = 120;
   j.samples = samples;
   j.background.transparent = transparent;
+  // The model's own coverage: phong's silhouette line (white_model_test) adds partial alpha
+  // just outside the edge, which the coverage tests here would count as the geometry's.
+  if (transparent) j.params["outline"] = 0.0;
   return j;
 }
 

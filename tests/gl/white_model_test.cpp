@@ -100,7 +100,7 @@ struct Lighting {
 Lighting lightingOf(const Scene& scene, const RenderJob& styled) {
   RenderJob m = styled, p = styled;
   m.style = p.style = "phong";
-  m.params = p.params = {{"specular", 0.0}};
+  m.params = p.params = {{"specular", 0.0}, {"outline", 0.0}};
   m.background.transparent = true;
   return {sharedRenderer().render(scene, m).image, sharedRenderer().render(scene, p).image};
 }
@@ -191,6 +191,45 @@ INSTANTIATE_TEST_SUITE_P(Shapes, WhiteWatercolor,
                          ::testing::Values(WatercolorCase{false, false},
                                            WatercolorCase{false, true}, WatercolorCase{true, false},
                                            WatercolorCase{true, true}));
+
+class WhitePhong : public ::testing::TestWithParam<const char*> {};
+
+// A white cube on a default thumbnail (phong, white background, default light) from the
+// default angle and face-on: its lit top face is the background's colour, and before phong's
+// silhouette line the cube lost that side of its outline. Every pixel just outside the
+// model is now at least 20 levels darker than the background: the outline is there all round.
+TEST_P(WhitePhong, AWhiteCubeOnTheDefaultThumbnailKeepsItsOutline) {
+  const std::string view = GetParam();
+  const auto scene = whiteShape(true, false);
+  RenderJob j;  // the defaults of `atelier render` and the API
+  j.width = j.height = 256;
+  if (view == "front") j.camera.azimuth = j.camera.elevation = 0;
+  const Image img = kept(sharedRenderer().render(*scene, j).image, "phong-default-" + view);
+  RenderJob m = j;
+  m.params["outline"] = 0.0;
+  m.background.transparent = true;
+  const Image mask = sharedRenderer().render(*scene, m).image;
+  int ring = 0, visible = 0;
+  double brightest = 0;
+  for (int y = 1; y < 255; ++y)
+    for (int x = 1; x < 255; ++x) {
+      if (mask.pixel(x, y)[3] >= 128) continue;
+      if (mask.pixel(x + 1, y)[3] < 128 && mask.pixel(x - 1, y)[3] < 128 &&
+          mask.pixel(x, y + 1)[3] < 128 && mask.pixel(x, y - 1)[3] < 128)
+        continue;
+      ++ring;
+      const double lum = luminanceAt(img, x, y);
+      brightest = std::max(brightest, lum);
+      // 20 of 255: a step anyone sees on a thumbnail; the background is 255.
+      visible += lum <= 235;
+    }
+  ASSERT_GT(ring, 400);
+  EXPECT_GT(visible, ring * 0.97) << view << ": " << visible << " of " << ring
+                                  << " pixels around the cube stand out (brightest " << brightest
+                                  << ")";
+}
+
+INSTANTIATE_TEST_SUITE_P(Views, WhitePhong, ::testing::Values("default", "front"));
 
 class WhitePencil : public ::testing::TestWithParam<bool> {};
 
