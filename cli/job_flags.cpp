@@ -99,6 +99,10 @@ void addJobFlags(CLI::App* cmd, JobFlags& o, const std::string& fit, JobFlagScop
   cmd->add_option("--environment", o.environment,
                   "Environment for image-based lighting (pbr): an equirectangular .hdr, PNG or "
                   "JPEG, 2:1 (default: the style's built-in studio)");
+  cmd->add_option("--up-axis", o.upAxis,
+                  "The model's axis that points up: y, -y, z, -z, x, -x (STL and PLY files say "
+                  "nothing; many are z). Turns the model, not the camera")
+      ->capture_default_str();
 }
 
 JobEnvironment loadEnvironmentFile(const std::string& file) {
@@ -124,6 +128,7 @@ RenderJob jobFromFlags(const JobFlags& o) {
   if (!o.up.empty()) job.camera.up = parseVec3(o.up);
   job.params = collectParams(o);
   if (!o.environment.empty()) job.environment = loadEnvironmentFile(o.environment);
+  job.upAxis = upAxisNamed(o.upAxis, "up-axis");
   validateJob(job);
   return job;
 }

@@ -19,7 +19,8 @@ struct JobFlags {
   std::string view;                 // a named view, instead of --azimuth/--elevation
   std::vector<std::string> params;  // key=value
   std::string paramsFile;
-  std::string environment;  // an environment image file for the pbr style
+  std::string environment;   // an environment image file for the pbr style
+  std::string upAxis = "y";  // the model's axis that points up
   RenderJob job;
 };
 

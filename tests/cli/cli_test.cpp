@@ -89,6 +89,59 @@ TEST_F(Cli, RendersAPngOfTheRequestedSize) {
   EXPECT_EQ(img.pixel(0, 0)[3], 255);
 }
 
+// --up-axis turns a model whose file has no up axis (STL, PLY, many OBJ): a pyramid standing on
+// its base along +Z lies on its side by default (seen from the front: its square base), stands
+// with --up-axis z (apex up) and hangs with -z (apex down). Rows of the silhouette near the
+// top and the bottom tell which.
+TEST_F(Cli, UpAxisStandsAZUpModelUp) {
+  std::ofstream(dir / "pyramid.obj") << "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nv 0 0 4\n"
+                                        "f 1 4 3 2\nf 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\n";
+  struct Shape {
+    double aspect;            // silhouette height / width
+    double topToBottomWidth;  // silhouette width in the top tenth / in the bottom tenth
+  };
+  const auto shape = [&](const std::string& axis) {
+    const fs::path out = dir / ("pyramid-" + axis + ".png");
+    std::vector<std::string> args = {"render",       (dir / "pyramid.obj").string(),
+                                     "-o",           out.string(),
+                                     "--size",       "200x200",
+                                     "--view",       "front",
+                                     "--background", "transparent"};
+    if (!axis.empty()) args.insert(args.end(), {"--up-axis", axis});
+    const ProcessResult r = atelier(args);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    const Image img = readPng(out);
+    int top = img.height, bottom = -1, left = img.width, right = -1;
+    std::vector<int> rowWidth(static_cast<std::size_t>(img.height), 0);
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x)
+        if (img.pixel(x, y)[3] > 128) {
+          top = std::min(top, y), bottom = std::max(bottom, y);
+          left = std::min(left, x), right = std::max(right, x);
+          ++rowWidth[static_cast<std::size_t>(y)];
+        }
+    const int band = std::max(1, (bottom - top) / 10);
+    double topWidth = 0, bottomWidth = 0;
+    for (int i = 0; i < band; ++i) {
+      topWidth += rowWidth[static_cast<std::size_t>(top + i)];
+      bottomWidth += rowWidth[static_cast<std::size_t>(bottom - i)];
+    }
+    return Shape{double(bottom - top + 1) / (right - left + 1), topWidth / bottomWidth};
+  };
+  const Shape lying = shape(""), standing = shape("z"), hanging = shape("-z");
+  EXPECT_NEAR(lying.aspect, 1.0, 0.1) << "the base, seen from below its apex";
+  // A 2-wide, 4-tall pyramid in perspective: about 2:1, apex a point.
+  EXPECT_GT(standing.aspect, 1.6);
+  EXPECT_LT(standing.topToBottomWidth, 0.3) << "apex up";
+  EXPECT_GT(hanging.aspect, 1.6);
+  EXPECT_GT(hanging.topToBottomWidth, 3.0) << "apex down";
+  EXPECT_NEAR(shape("+y").aspect, lying.aspect, 1e-9);
+
+  const ProcessResult bad = atelier({"render", (dir / "pyramid.obj").string(), "-o",
+                                     (dir / "bad.png").string(), "--up-axis", "w"});
+  expectCleanFailure(bad, 2, "unknown up axis 'w'", dir / "bad.png");
+}
+
 TEST_F(Cli, WritesTheFormatItsExtensionNamesAndStdout) {
   const std::string knot = samplePath("knot.obj").string();
   const fs::path png = dir / "knot.png", webp = dir / "knot.webp", jpg = dir / "knot.jpg";

@@ -189,6 +189,30 @@ TEST_F(Http, EtagRevalidationAndResponseCache) {
   EXPECT_NE(other->get_header_value("ETag"), etag);
 }
 
+TEST_F(Http, UpAxisTurnsTheModelAndIsPartOfTheKey) {
+  auto c = client();
+  const std::string url = "/api/v1/render?model=gear.obj&width=80&height=60&view=front";
+  auto plain = c.Get(url);
+  auto turned = c.Get(url + "&up_axis=z");
+  ASSERT_TRUE(plain && turned);
+  ASSERT_EQ(turned->status, 200) << turned->body;
+  EXPECT_NE(turned->body, plain->body);
+  EXPECT_NE(turned->get_header_value("ETag"), plain->get_header_value("ETag"));
+  // The POST form of the same job: the same image.
+  auto posted = c.Post("/api/v1/render",
+                       json{{"model", "gear.obj"},
+                            {"width", 80},
+                            {"height", 60},
+                            {"camera", {{"view", "front"}}},
+                            {"up_axis", "z"}}
+                           .dump(),
+                       "application/json");
+  ASSERT_TRUE(posted);
+  EXPECT_EQ(posted->body, turned->body);
+  const json e = errorOf(c.Get(url + "&up_axis=w"), 400, "invalid_argument");
+  EXPECT_EQ(e["field"], "up_axis");
+}
+
 TEST_F(Http, SheetsInSeveralStyles) {
   auto c = client();
   const json job = {{"model", "knot.obj"},

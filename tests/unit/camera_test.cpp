@@ -6,6 +6,7 @@
 
 #include "atelier/core/camera.hpp"
 #include "atelier/core/error.hpp"
+#include "atelier/core/up_axis.hpp"
 
 namespace atelier {
 namespace {
@@ -224,6 +225,38 @@ TEST(BoxFit, FramesTheExtentNotTheSphere) {
     EXPECT_NEAR(std::abs(clip.x / clip.w), 0.8, 1e-6);
     EXPECT_LE(std::abs(clip.y / clip.w), 0.8 + 1e-9);
   }
+}
+
+TEST(UpAxis, EachNamedAxisIsTurnedToPlusYByAProperRotation) {
+  const std::pair<const char*, glm::dvec3> axes[] = {
+      {"y", {0, 1, 0}}, {"-y", {0, -1, 0}}, {"z", {0, 0, 1}}, {"-z", {0, 0, -1}},
+      {"x", {1, 0, 0}}, {"-X", {-1, 0, 0}}, {"+z", {0, 0, 1}}};
+  for (const auto& [name, axis] : axes) {
+    const glm::dmat4 r = upAxisRotation(upAxisNamed(name));
+    const glm::dvec3 up(r * glm::dvec4(axis, 0.0));
+    EXPECT_NEAR(glm::length(up - glm::dvec3(0, 1, 0)), 0.0, 1e-12) << name;
+    EXPECT_NEAR(glm::determinant(glm::dmat3(r)), 1.0, 1e-12) << name << ": not a mirror";
+  }
+  // A Z-up model's front (-Y, Blender's) faces the front view (+Z).
+  const glm::dmat4 z = upAxisRotation(UpAxis::kZ);
+  EXPECT_NEAR(glm::length(glm::dvec3(z * glm::dvec4(0, -1, 0, 0)) - glm::dvec3(0, 0, 1)), 0, 1e-12);
+  EXPECT_STREQ(upAxisName(upAxisNamed("-Z")), "-z");
+  try {
+    upAxisNamed("up");
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.field(), "up_axis");
+    EXPECT_NE(std::string(e.what()).find("y, -y, z, -z, x, -x"), std::string::npos);
+  }
+}
+
+TEST(UpAxis, TurnedBoundsAreTheTurnedBox) {
+  Bounds b{{-1, 0, 2}, {3, 1, 10}, {1, 0.5, 6}, 5.0};
+  const Bounds t = rotatedBounds(b, upAxisRotation(UpAxis::kZ));  // (x, y, z) -> (x, z, -y)
+  EXPECT_EQ(t.min, glm::dvec3(-1, 2, -1));
+  EXPECT_EQ(t.max, glm::dvec3(3, 10, 0));
+  EXPECT_EQ(t.center, glm::dvec3(1, 6, -0.5));
+  EXPECT_EQ(t.radius, 5.0);
 }
 
 }  // namespace

@@ -33,15 +33,16 @@ struct BoxFit {
   bool found = false;
 };
 
-BoxFit fitBox(const CameraSpec& c, const Scene& scene, double aspect) {
+BoxFit fitBox(const CameraSpec& c, const Scene& scene, const Bounds& bounds,
+              const glm::dmat4& model, double aspect) {
   BoxFit fit;
   const glm::dvec3 toEye = direction(c.azimuth, std::clamp(c.elevation, -89.9, 89.9));
   const glm::dvec3 right = glm::normalize(glm::cross(-toEye, glm::normalize(c.up)));
   const glm::dvec3 up = glm::cross(right, -toEye);
   const double fill = 1.0 - 2.0 * c.margin;
   const double tanV = std::tan(glm::radians(c.fov) / 2.0) * fill, tanH = tanV * aspect;
-  const glm::dvec3 start = c.target.value_or(scene.bounds.center);
-  const double radius = scene.bounds.radius > 0.0 ? scene.bounds.radius : 1.0;
+  const glm::dvec3 start = c.target.value_or(bounds.center);
+  const double radius = bounds.radius > 0.0 ? bounds.radius : 1.0;
   // Every vertex once, in view axes relative to the first target: (right, up, towards the
   // eye). Moving the target in the view plane by (sx, sy) subtracts it from x and y.
   // Only vertices that triangles use: the rest is never drawn.
@@ -53,11 +54,11 @@ BoxFit fitBox(const CameraSpec& c, const Scene& scene, double aspect) {
   std::vector<glm::vec3> points;
   for (const Instance& inst : scene.instances) {
     const Mesh& mesh = scene.meshes[inst.mesh];
+    const glm::dmat4 transform = model * inst.transform;
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
       if (!used[inst.mesh][i]) continue;
       const glm::dvec3 p =
-          glm::dvec3(inst.transform * glm::dvec4(glm::dvec3(mesh.vertices[i].position), 1.0)) -
-          start;
+          glm::dvec3(transform * glm::dvec4(glm::dvec3(mesh.vertices[i].position), 1.0)) - start;
       points.emplace_back(glm::dot(p, right), glm::dot(p, up), glm::dot(p, toEye));
     }
   }
@@ -132,9 +133,28 @@ NamedView namedView(const std::string& name, const std::string& field) {
   throw Error(ErrorCode::kInvalidArgument, "unknown view '" + name + "' (" + names + ")", field);
 }
 
-View computeView(const CameraSpec& c, const LightSpec& light, const Scene& scene, double aspect) {
+Bounds rotatedBounds(const Bounds& b, const glm::dmat4& rotation) {
+  Bounds out = b;
+  out.center = glm::dvec3(rotation * glm::dvec4(b.center, 1.0));
+  out.min = glm::dvec3(HUGE_VAL);
+  out.max = glm::dvec3(-HUGE_VAL);
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::dvec3 p(corner & 1 ? b.max.x : b.min.x, corner & 2 ? b.max.y : b.min.y,
+                       corner & 4 ? b.max.z : b.min.z);
+    const glm::dvec3 q(rotation * glm::dvec4(p, 1.0));
+    out.min = glm::min(out.min, q);
+    out.max = glm::max(out.max, q);
+  }
+  return out;
+}
+
+namespace {
+
+View framedView(const CameraSpec& c, const LightSpec& light, const Scene& scene, double aspect,
+                const glm::dmat4& model) {
+  const Bounds bounds = rotatedBounds(scene.bounds, model);
   if (c.fit != CameraSpec::Fit::kBox || c.eye || c.distanceIsAbsolute)
-    return computeView(c, light, scene.bounds, aspect);
+    return computeView(c, light, bounds, aspect);
   if (!(c.margin >= 0.0 && c.margin <= 0.45)) invalid("margin must be in [0, 0.45]");
   if (!(c.fov > 1.0 && c.fov < 150.0)) invalid("fov must be in (1, 150) degrees");
   if (!std::isfinite(c.azimuth) || !std::isfinite(c.elevation))
@@ -144,8 +164,8 @@ View computeView(const CameraSpec& c, const LightSpec& light, const Scene& scene
   if (glm::length(glm::cross(direction(c.azimuth, std::clamp(c.elevation, -89.9, 89.9)),
                              glm::normalize(c.up))) < 1e-6)
     invalid("up must not be parallel to the view direction");
-  const BoxFit fit = fitBox(c, scene, aspect);
-  if (!fit.found) return computeView(c, light, scene.bounds, aspect);
+  const BoxFit fit = fitBox(c, scene, bounds, model, aspect);
+  if (!fit.found) return computeView(c, light, bounds, aspect);
   CameraSpec fitted = c;
   fitted.target = fit.target;
   fitted.distanceIsAbsolute = true;
@@ -153,7 +173,16 @@ View computeView(const CameraSpec& c, const LightSpec& light, const Scene& scene
   fitted.distance =
       c.distance *
       (c.orthographic ? fit.distance / std::tan(glm::radians(c.fov) / 2.0) : fit.distance);
-  return computeView(fitted, light, scene.bounds, aspect);
+  return computeView(fitted, light, bounds, aspect);
+}
+
+}  // namespace
+
+View computeView(const CameraSpec& c, const LightSpec& light, const Scene& scene, double aspect,
+                 const glm::dmat4& model) {
+  View v = framedView(c, light, scene, aspect, model);
+  v.model = model;
+  return v;
 }
 
 double framingDistance(double radius, double fovDeg, double aspect) {

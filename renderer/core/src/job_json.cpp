@@ -105,7 +105,7 @@ RenderJob jobFromJson(const json& d) {
   if (!d.is_object()) throw Error(ErrorCode::kInvalidArgument, "the job must be a JSON object");
   checkKeys(d, "",
             {"model", "style", "params", "camera", "light", "width", "height", "background",
-             "samples", "seed", "environment"});
+             "samples", "seed", "environment", "up_axis"});
   RenderJob job;
   if (!d.contains("model") || !d["model"].is_string() || d["model"].get<std::string>().empty())
     bad("model", "is required: a model id from GET /api/v1/models");
@@ -200,6 +200,10 @@ RenderJob jobFromJson(const json& d) {
       bad("environment", "must be the name of an environment image file (.hdr, .png, .jpg)");
     job.environment.name = e.get<std::string>();
   }
+  if (d.contains("up_axis")) {
+    if (!d["up_axis"].is_string()) bad("up_axis", "must be one of y, -y, z, -z, x, -x");
+    job.upAxis = upAxisNamed(d["up_axis"].get<std::string>(), "up_axis");
+  }
   validateJob(job);  // its errors name the field
   return job;
 }
@@ -237,6 +241,8 @@ json canonicalJob(const RenderJob& job) {
       {"samples", job.samples},
       {"seed", job.seed}};
   if (!job.environment.name.empty()) doc["environment"] = job.environment.name;
+  // Only when turned: every Y-up job keeps the key (and ETag) it had before up_axis existed.
+  if (job.upAxis != UpAxis::kY) doc["up_axis"] = upAxisName(job.upAxis);
   return doc;
 }
 

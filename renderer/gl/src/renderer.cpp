@@ -412,7 +412,7 @@ class Frame final : public StyleContext {
     units_.reset();
     for (int i = 0; i < GpuScene::kMaterialUnits; ++i) units_.take();  // GpuScene::draw's maps
     if (uniforms) uniforms(program);
-    gpu_.draw(program, view_.view, scene_,
+    gpu_.draw(program, view_.view * view_.model, scene_,
               hasDeadline() ? std::function<void()>([this] { checkpoint(); }) : nullptr);
     const gl::Program& resolver = r_.program(
         "fullscreen.vert", gl::ShaderSource("resolve.frag", {{"RESOLVE_MASK", sampleMask(formats)},
@@ -660,7 +660,8 @@ RenderResult Renderer::render(const Scene& scene, const RenderJob& job,
   const GpuScene& gpu = impl_->upload(scene, result.timings);
   const int samples = std::clamp(job.samples, 1, std::max(1, impl_->context.info().maxSamples));
   const View view =
-      computeView(job.camera, job.light, scene, static_cast<double>(job.width) / job.height);
+      computeView(job.camera, job.light, scene, static_cast<double>(job.width) / job.height,
+                  upAxisRotation(job.upAxis));
 
   const auto drawStart = std::chrono::steady_clock::now();
   for (PooledTexture& p : impl_->pool) p.busy = false;

@@ -152,6 +152,7 @@ constexpr QueryField kQueryFields[] = {
     {"view", Kind::kText, "camera", "view"},
     {"orbit", Kind::kText, "camera", "orbit"},
     {"environment", Kind::kText, "", "environment"},
+    {"up_axis", Kind::kText, "", "up_axis"},
 };
 
 }  // namespace

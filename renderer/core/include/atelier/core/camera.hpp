@@ -52,7 +52,8 @@ struct LightSpec {
 };
 
 struct View {
-  glm::dmat4 view{1.0};
+  glm::dmat4 model{1.0};  // turns the scene before the view (the job's up axis)
+  glm::dmat4 view{1.0};   // world to view: lights and environments are the world's
   glm::dmat4 projection{1.0};
   glm::dvec3 eye{0.0};
   glm::dvec3 lightDirView{0.0, 0.0, 1.0};  // unit vector towards the light, view space
@@ -64,10 +65,15 @@ struct View {
 // `fovDeg` and aspect ratio width/height (the narrower side decides).
 double framingDistance(double radius, double fovDeg, double aspect);
 
-// The view of a scene: with Fit::kBox (and no explicit eye), framed on the scene's vertices as
-// seen from the orbit's direction, else as computeView(bounds) below. Throws like it.
+// The view of a scene turned by `model` (a rotation: upAxisRotation): with Fit::kBox (and no
+// explicit eye), framed on the turned scene's vertices as seen from the orbit's direction,
+// else as computeView(bounds) below on the turned bounds. Throws like it.
 View computeView(const CameraSpec& camera, const LightSpec& light, const Scene& scene,
-                 double aspect);
+                 double aspect, const glm::dmat4& model = glm::dmat4(1.0));
+
+// `bounds` turned by a rotation (exact for quarter turns: the box's corners are rotated and
+// boxed again; the sphere's centre turns and its radius stays).
+Bounds rotatedBounds(const Bounds& bounds, const glm::dmat4& rotation);
 
 // Builds the view for a scene's bounds (the bounding sphere frames it, whatever `fit`). Throws
 // Error(kInvalidArgument) for a non-finite or out-of-range parameter, a zero-length up vector, an

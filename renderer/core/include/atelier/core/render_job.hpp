@@ -10,6 +10,7 @@
 
 #include "atelier/core/camera.hpp"
 #include "atelier/core/style_params.hpp"
+#include "atelier/core/up_axis.hpp"
 
 namespace atelier {
 
@@ -40,6 +41,7 @@ struct RenderJob {
   int samples = 4;  // MSAA samples per pixel; 1 = off; clamped to the driver's GL_MAX_SAMPLES
   std::uint64_t seed = 1;
   JobEnvironment environment;
+  UpAxis upAxis = UpAxis::kY;  // the model's axis that points up (up_axis.hpp)
 };
 
 // Hard limits a job must respect whatever the driver allows.
