@@ -33,6 +33,7 @@ add_executable(atelier_unit_tests
   unit/readback_test.cpp
   unit/styles_test.cpp
   unit/scene_blob_test.cpp
+  unit/content_key_test.cpp
   unit/image_format_test.cpp
   unit/turntable_test.cpp
   unit/environment_test.cpp)
@@ -86,7 +87,8 @@ gtest_discover_tests(atelier_cli_tests TEST_PREFIX "cli." DISCOVERY_TIMEOUT 60 P
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(atelier_http_tests http/http_test.cpp http/hostile_test.cpp http/deadline_test.cpp
   http/import_isolation_test.cpp http/memory_test.cpp http/drain_test.cpp http/upload_test.cpp
-  http/upload_paths_test.cpp http/memory_bounds_test.cpp http/protocol_test.cpp)
+  http/upload_paths_test.cpp http/memory_bounds_test.cpp http/protocol_test.cpp
+  http/content_key_test.cpp)
 target_link_libraries(atelier_http_tests PRIVATE atelier_test_support PkgConfig::HTTPLIB nlohmann_json::nlohmann_json GTest::gtest_main)
 # Tests that measure what they get under load: one at a time, never beside another's load.
 add_executable(atelier_overload_tests http/overload_test.cpp)
@@ -110,6 +112,12 @@ add_test(NAME docs.openapi_valid
 # Three servers behind Debian's HAProxy with deploy/haproxy/haproxy.cfg: affinity, failover on
 # kill -9, a rolling restart with no failed request, uploads shared through one data folder.
 find_program(PYTHON3 python3 REQUIRED)
+# The Python client (clients/python, imported from the source tree, no pip) against a real
+# `atelier serve` with and without --token: every operation of docs/openapi.json covered both
+# ways, and every answer it gets matching the schema the spec declares for its status.
+add_test(NAME clients.python
+  COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/client_test.py $<TARGET_FILE:atelier> ${PROJECT_SOURCE_DIR} ${ATELIER_TEST_OUTPUT}/python-client)
+set_tests_properties(clients.python PROPERTIES TIMEOUT 180)
 find_program(HAPROXY haproxy PATHS /usr/sbin REQUIRED)
 add_test(NAME fleet.load_balancer
   COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/fleet/fleet_test.py $<TARGET_FILE:atelier> ${PROJECT_SOURCE_DIR} ${ATELIER_TEST_OUTPUT}/fleet)

@@ -12,6 +12,7 @@
 #include "atelier/core/error.hpp"
 #include "atelier/core/file_extension.hpp"
 #include "atelier/core/job_json.hpp"
+#include "atelier/core/sha256.hpp"
 #include "atelier/core/styles.hpp"
 #include "atelier/media/environment_decode.hpp"
 #include "split_list.hpp"
@@ -343,16 +344,16 @@ bool inShard(const BatchJob& job, int k, int n) {
 
 std::string jobHash(const BatchJob& b) {
   nlohmann::json doc = canonicalJob(b.job);
+  // Not the model's path nor the environment's as spelt: the same job from another folder or
+  // a fresh clone is the same job. The model's content is compared apart (sidecars); the
+  // environment's decoded pixels are keyed here.
+  doc.erase("model");
+  doc.erase("environment");
+  if (b.job.environment.image) doc["environment_key"] = b.job.environment.key;
   doc["output"] = {{"format", formatName(b.encoding.format)},
                    {"quality", b.encoding.quality},
                    {"matte", {b.encoding.matte[0], b.encoding.matte[1], b.encoding.matte[2]}}};
-  std::error_code ec;
-  const auto size = fs::file_size(b.model, ec);
-  const auto time = fs::last_write_time(b.model, ec).time_since_epoch().count();
-  doc["model_file"] = {{"size", ec ? 0 : size}, {"mtime", ec ? 0 : time}};
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv1a(doc.dump())));
-  return hex;
+  return sha256Hex(doc.dump());
 }
 
 fs::path sidecarOf(const fs::path& output) {

@@ -88,11 +88,13 @@ void checkCollisions(const std::vector<BatchJob>& jobs);
 // machine (imported once) and the split is the same everywhere, whatever the file order.
 bool inShard(const BatchJob& job, int k, int n);
 
-// A digest of everything the output depends on: the canonical job, the encoding and the
-// model file's size and modification time. Throws like canonicalJob().
+// A digest of everything the output depends on but the model: the canonical job without the
+// model's path, the environment's pixels, the encoding. The model's content key (every file
+// it reads) is compared apart, from the sidecar. Throws like canonicalJob().
 std::string jobHash(const BatchJob& job);
 
-// Where the hash of the job that made `output` is kept: ".NAME.atelier-job" beside it.
+// Where what made `output` is kept: ".NAME.atelier-job" beside it (batch_runner.cpp: the
+// job's hash, the model's content key and the files it read).
 std::filesystem::path sidecarOf(const std::filesystem::path& output);
 
 }  // namespace atelier::batch

@@ -4,20 +4,25 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <fstream>
 #include <functional>
 #include <future>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "atelier/core/clock.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/scene.hpp"
+#include "atelier/core/source_files.hpp"
 #include "atelier/import/scene_import.hpp"
 #include "atelier/importers/importer_pool.hpp"
 #include "atelier/media/png.hpp"
 #include "atelier/pool/render_pool.hpp"
 #include "batch_reporter.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace atelier::batch {
 
@@ -27,26 +32,69 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Whether `output` exists and was made by this very job.
-bool upToDate(const fs::path& output, const std::string& hash) {
-  std::error_code ec;
-  if (!fs::is_regular_file(output, ec)) return false;
-  std::FILE* f = std::fopen(sidecarOf(output).c_str(), "r");
-  if (!f) return false;
-  char buf[64] = {};
-  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
-  std::fclose(f);
-  return std::string(buf, n) == hash + "\n";
+// The sidecar: one JSON line with the job's hash, the model's content key and the files its
+// import read (so that a rerun can tell, by a stat or a re-hash, whether any changed).
+std::string sidecarText(const std::string& jobHash, const Scene& scene) {
+  nlohmann::json files = nlohmann::json::array();
+  for (const SourceFile& f : scene.sources)
+    files.push_back({{"path", f.path},
+                     {"found", f.found},
+                     {"bytes", f.bytes},
+                     {"mtime_ns", f.mtimeNs},
+                     {"sha256", f.sha256}});
+  return nlohmann::json{{"job", jobHash}, {"model", scene.contentKey}, {"files", files}}.dump(
+             -1, ' ', false, nlohmann::json::error_handler_t::replace) +
+         "\n";
 }
 
-// The jobs to do: what is already made from the same job is skipped (unless --force).
-// Fills `hashes` (one per job, by index) on the way.
+// What a sidecar says: the job's hash, the model's key and its files; nullopt when it is
+// missing, unreadable or of an older format (the output is made again).
+struct Sidecar {
+  std::string job, model;
+  std::vector<SourceFile> files;
+};
+std::optional<Sidecar> readSidecar(const fs::path& output) {
+  std::ifstream in(sidecarOf(output), std::ios::binary);
+  std::string line;
+  if (!in || !std::getline(in, line) || line.size() > (std::size_t{4} << 20)) return std::nullopt;
+  const nlohmann::json d = nlohmann::json::parse(line, nullptr, false);
+  if (!d.is_object() || !d.contains("job") || !d.contains("model") || !d.contains("files") ||
+      !d["files"].is_array() || d["files"].empty())
+    return std::nullopt;
+  try {
+    Sidecar s{d["job"].get<std::string>(), d["model"].get<std::string>(), {}};
+    for (const nlohmann::json& f : d["files"])
+      s.files.push_back({f.at("path").get<std::string>(), f.at("found").get<bool>(),
+                         f.at("bytes").get<std::uint64_t>(), f.at("mtime_ns").get<std::int64_t>(),
+                         f.at("sha256").get<std::string>()});
+    return s;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
+}
+
+// The jobs to do: an output made by the same job from a model of the same content is skipped
+// (unless --force). Fills `hashes` (one per job, by index) on the way. A model's files are
+// stat'ed (and re-hashed where their size or date changed) once per list of files.
 std::vector<const BatchJob*> pendingJobs(const std::vector<BatchJob>& jobs, const RunOptions& o,
                                          Reporter& report, std::vector<std::string>& hashes) {
   std::vector<const BatchJob*> todo;
+  std::map<std::string, std::string> contentNow;  // model + its recorded files -> key now
+  const auto upToDate = [&](const BatchJob& b, const std::string& hash) {
+    std::error_code ec;
+    if (!fs::is_regular_file(b.output, ec)) return false;
+    const std::optional<Sidecar> made = readSidecar(b.output);
+    if (!made || made->job != hash) return false;
+    std::string files = b.model.string();
+    for (const SourceFile& f : made->files) files += '\n' + f.path + '\t' + f.sha256;
+    auto it = contentNow.find(files);
+    if (it == contentNow.end())
+      it = contentNow.emplace(files, contentKeyOf(currentSources(b.model, made->files))).first;
+    return it->second == made->model;
+  };
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     hashes[i] = jobHash(jobs[i]);
-    if (!o.force && upToDate(jobs[i].output, hashes[i]))
+    if (!o.force && upToDate(jobs[i], hashes[i]))
       report.event(jobs[i], "skipped");
     else
       todo.push_back(&jobs[i]);
@@ -202,7 +250,8 @@ class BatchRun {
     task.encoding = b.encoding;
     task.deadline = Clock::time_point::max();
     const bool queued = pool_.submit(std::move(task), [this, &b, scene](engine::RenderOutcome out) {
-      const std::string error = out.error ? std::string(out.error->what()) : write(b, out.encoded);
+      const std::string error =
+          out.error ? std::string(out.error->what()) : write(b, *scene, out.encoded);
       report_.event(b, error.empty() ? "done" : "failed",
                     {out.queueMs, out.renderMs, out.readbackMs, out.encodeMs}, error,
                     scene->warnings);
@@ -220,13 +269,15 @@ class BatchRun {
     }
   }
 
-  // Writes the image and, beside it, the job's hash (what resume compares). The error, or "".
-  std::string write(const BatchJob& b, const std::vector<std::uint8_t>& encoded) const {
+  // Writes the image and, beside it, its sidecar (what resume compares). The error, or "".
+  std::string write(const BatchJob& b, const Scene& scene,
+                    const std::vector<std::uint8_t>& encoded) const {
     try {
       fs::create_directories(b.output.parent_path().empty() ? fs::path(".")
                                                             : b.output.parent_path());
       writeFileAtomic(b.output, encoded);
-      const std::string line = hashes_[static_cast<std::size_t>(&b - jobs_.data())] + "\n";
+      const std::string line =
+          sidecarText(hashes_[static_cast<std::size_t>(&b - jobs_.data())], scene);
       writeFileAtomic(sidecarOf(b.output),
                       std::span<const std::uint8_t>(
                           reinterpret_cast<const std::uint8_t*>(line.data()), line.size()));

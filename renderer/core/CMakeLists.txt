@@ -38,6 +38,9 @@ add_library(atelier_core STATIC
   src/studio_environment.cpp
   src/brdf_lut.cpp
   src/hdr_scan.cpp
+  src/sha256.cpp
+  src/source_files.cpp
+  src/up_axis.cpp
   ${ATELIER_PRESETS_CPP})
 target_include_directories(atelier_core PUBLIC include PRIVATE src)
-target_link_libraries(atelier_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE PkgConfig::STB)
+target_link_libraries(atelier_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE PkgConfig::STB OpenSSL::Crypto)

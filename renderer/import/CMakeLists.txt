@@ -6,6 +6,7 @@ add_library(atelier_import STATIC
   src/material_import.cpp
   src/gltf_extensions.cpp
   src/confined_io.cpp
+  src/source_log.cpp
   src/import_reasons.cpp
   src/material_libraries.cpp
   src/texture_paths.cpp

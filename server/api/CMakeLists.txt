@@ -19,8 +19,7 @@ add_library(atelier_api STATIC
   src/folder_paths.cpp
   src/upload_bundle.cpp
   src/metrics.cpp
-  src/sha256.cpp
   ${ATELIER_WEB_CPP})
 target_include_directories(atelier_api PUBLIC include PRIVATE src)
 target_link_libraries(atelier_api PUBLIC atelier_core atelier_http atelier_service atelier_importers
-  PRIVATE atelier_media atelier_import OpenSSL::Crypto PkgConfig::LIBARCHIVE)
+  PRIVATE atelier_media atelier_import PkgConfig::LIBARCHIVE)

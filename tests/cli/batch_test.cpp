@@ -140,6 +140,58 @@ TEST_F(Batch, ResumesWithoutRedoingAndForceRedoes) {
   EXPECT_EQ(s4["done"], 12);
 }
 
+// Resume keys a model by the bytes of every file it reads (before, only the main file's size and
+// date: a replaced texture kept its stale thumbnail, and a fresh clone re-rendered everything).
+TEST_F(Batch, ResumeKeysModelsByTheContentOfEveryFileTheyRead) {
+  const fs::path tree = dir / "project";
+  fs::create_directories(tree / "assets/crate");
+  for (const char* f : {"crate.gltf", "crate.bin", "crate.png"})
+    fs::copy_file(samplePath(f), tree / "assets/crate" / f);
+  fs::copy_file(samplePath("knot.obj"), tree / "assets/knot.obj");
+  std::ofstream(tree / "jobs.jsonl") << json{{"model", "assets/crate/crate.gltf"},
+                                             {"width", 64},
+                                             {"height", 64},
+                                             {"output", "out/crate.png"}}
+                                            .dump()
+                                     << "\n"
+                                     << json{{"model", "assets/knot.obj"},
+                                             {"width", 64},
+                                             {"height", 64},
+                                             {"output", "out/knot.png"}}
+                                            .dump()
+                                     << "\n";
+  const auto run = [&](const fs::path& root) {
+    json summary;
+    const ProcessResult r = atelier({"batch", (root / "jobs.jsonl").string(), "--json"});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    events(r.out, &summary);
+    return std::pair<int, int>(summary["done"].get<int>(), summary["skipped"].get<int>());
+  };
+  EXPECT_EQ(run(tree), std::make_pair(2, 0));
+  EXPECT_EQ(run(tree), std::make_pair(0, 2));
+  const std::vector<std::uint8_t> before = fileBytes(tree / "out/crate.png");
+
+  // The crate's texture replaced (the .gltf untouched): its job alone is redone, and shows it.
+  Image red(64, 64);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      std::uint8_t* p = red.pixel(x, y);
+      p[0] = 230, p[1] = 20, p[2] = 20, p[3] = 255;
+    }
+  writeFileAtomic(tree / "assets/crate/crate.png", encodePng(red));
+  EXPECT_EQ(run(tree), std::make_pair(1, 1));
+  EXPECT_NE(fileBytes(tree / "out/crate.png"), before);
+
+  // A fresh clone elsewhere: new paths, every file newer, the same bytes: nothing to redo.
+  const fs::path clone = dir / "elsewhere/clone";
+  fs::create_directories(clone.parent_path());
+  fs::copy(tree, clone, fs::copy_options::recursive);
+  for (const auto& e : fs::recursive_directory_iterator(clone))
+    if (e.is_regular_file())
+      fs::last_write_time(e.path(), fs::file_time_type::clock::now() + std::chrono::hours(1));
+  EXPECT_EQ(run(clone), std::make_pair(0, 2));
+}
+
 TEST_F(Batch, AnInterruptLeavesNoPartialFileAndARerunFinishes) {
   // Many jobs, SIGINT once a few are done: the images in flight finish, the rest wait.
   const std::string cmd =

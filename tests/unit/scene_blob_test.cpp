@@ -63,6 +63,15 @@ void expectSameScene(const Scene& a, const Scene& b) {
   }
   ASSERT_EQ(a.textureReports.size(), b.textureReports.size());
   EXPECT_EQ(a.warnings, b.warnings);
+  ASSERT_EQ(a.sources.size(), b.sources.size());
+  for (std::size_t i = 0; i < a.sources.size(); ++i) {
+    EXPECT_EQ(a.sources[i].path, b.sources[i].path);
+    EXPECT_EQ(a.sources[i].found, b.sources[i].found);
+    EXPECT_EQ(a.sources[i].bytes, b.sources[i].bytes);
+    EXPECT_EQ(a.sources[i].mtimeNs, b.sources[i].mtimeNs);
+    EXPECT_EQ(a.sources[i].sha256, b.sources[i].sha256);
+  }
+  EXPECT_EQ(a.contentKey, b.contentKey);
 }
 
 TEST(SceneBlob, RoundTripKeepsEverySample) {

@@ -14,7 +14,8 @@ namespace atelier {
 namespace {
 
 constexpr char kMagic[8] = {'A', 'T', 'S', 'C', 'E', 'N', 'E', '\n'};
-constexpr std::uint32_t kVersion = 2;  // 2: metallic-roughness materials, tangents, UV set 1
+constexpr std::uint32_t kVersion = 3;  // 2: metallic-roughness materials, tangents, UV set 1;
+                                       // 3: source files and the content key
 constexpr std::size_t kMaxString = 1 << 16;
 
 static_assert(std::is_trivially_copyable_v<Vertex> && sizeof(Vertex) == 18 * sizeof(float),
@@ -186,6 +187,15 @@ std::string serializeScene(const Scene& s) {
   }
   w.put<std::uint64_t>(s.warnings.size());
   for (const std::string& warning : s.warnings) w.putString(warning);
+  w.put<std::uint64_t>(s.sources.size());
+  for (const SourceFile& f : s.sources) {
+    w.putString(f.path);
+    w.put<std::uint8_t>(f.found ? 1 : 0);
+    w.put<std::uint64_t>(f.bytes);
+    w.put<std::int64_t>(f.mtimeNs);
+    w.putString(f.sha256);
+  }
+  w.putString(s.contentKey);
   return w.take();
 }
 
@@ -305,6 +315,17 @@ std::shared_ptr<const Scene> deserializeScene(std::string_view blob,
   }
   s->warnings.resize(r.getCount(4, "warnings"));
   for (std::string& w : s->warnings) w = r.getString();
+  s->sources.resize(r.getCount(4 + 1 + 8 + 8 + 4, "source files"));
+  for (SourceFile& f : s->sources) {
+    f.path = r.getString();
+    const auto found = r.get<std::uint8_t>();
+    if (found > 1) corrupt("a source file is neither found nor missing");
+    f.found = found == 1;
+    f.bytes = r.get<std::uint64_t>();
+    f.mtimeNs = r.get<std::int64_t>();
+    f.sha256 = r.getString();
+  }
+  s->contentKey = r.getString();
   if (r.left() != 0) corrupt("bytes follow the scene");
   s->id = newSceneId();
   return s;

@@ -51,6 +51,13 @@ nlohmann::json describeScene(const Scene& s) {
   }
   nlohmann::json materials = nlohmann::json::array();
   for (const Material& m : s.materials) materials.push_back(describeMaterial(m));
+  nlohmann::json files = nlohmann::json::array();
+  for (const SourceFile& f : s.sources)
+    files.push_back(f.found ? nlohmann::json{{"path", f.path},
+                                             {"found", true},
+                                             {"bytes", f.bytes},
+                                             {"sha256", f.sha256}}
+                            : nlohmann::json{{"path", f.path}, {"found", false}});
   const Bounds& b = s.bounds;
   return {{"format", s.stats.format},
           {"meshes", s.stats.meshes},
@@ -65,7 +72,9 @@ nlohmann::json describeScene(const Scene& s) {
             {"max", {b.max.x, b.max.y, b.max.z}},
             {"center", {b.center.x, b.center.y, b.center.z}},
             {"radius", b.radius}}},
-          {"warnings", s.warnings}};
+          {"warnings", s.warnings},
+          {"files", files},
+          {"content_key", s.contentKey}};
 }
 
 }  // namespace atelier

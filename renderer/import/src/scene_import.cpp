@@ -18,6 +18,7 @@
 #include "atelier/core/file_extension.hpp"
 #include "atelier/core/scene.hpp"
 #include "atelier/core/scene_ids.hpp"
+#include "atelier/core/source_files.hpp"
 #include "atelier/import/scene_import.hpp"
 #include "confined_io.hpp"
 #include "gltf_extensions.hpp"
@@ -25,6 +26,7 @@
 #include "material_import.hpp"
 #include "material_libraries.hpp"
 #include "normal_generation.hpp"
+#include "source_log.hpp"
 #include "texture_decode.hpp"
 #include "texture_paths.hpp"
 
@@ -90,10 +92,12 @@ glm::dmat4 fbxAxisConversion(const aiScene& scene) {
 
 class Importer {
  public:
-  Importer(const fs::path& file, const aiScene& ai, Scene& scene, const ImportOptions& options)
+  Importer(const fs::path& file, const aiScene& ai, Scene& scene, const ImportOptions& options,
+           SourceLog& log)
       : file_(file),
         ai_(ai),
         scene_(scene),
+        log_(log),
         dir_(file.parent_path()),
         maxTextureSide_(options.maxTextureSide),
         texturePixelsLeft_(options.maxTexturePixels) {}
@@ -173,6 +177,7 @@ class Importer {
         image = std::move(t);
       }
     } else if (auto path = resolveTexturePath(dir_, reference)) {
+      log_.opened(*path);
       report.resolved = path->string();
       // One file, one decode: "t.png", "./t.png" and "T.PNG" are the same texture.
       std::error_code ec;
@@ -186,6 +191,11 @@ class Importer {
       std::ifstream in(*path, std::ios::binary);
       std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), {});
       image = decodeTexture(bytes.data(), bytes.size(), path->string(), why);
+    } else {
+      // Where it was looked for first: the file appearing there changes the model's key.
+      std::string name = reference;
+      std::replace(name.begin(), name.end(), '\\', '/');
+      log_.missed(dir_ / fs::path(name).filename());
     }
     if (image && !fitBudget(*image, reference, why)) image.reset();
     int index = -1;
@@ -404,6 +414,7 @@ class Importer {
   const fs::path& file_;
   const aiScene& ai_;
   Scene& scene_;
+  SourceLog& log_;
   fs::path dir_;
   std::vector<int> meshIndex_;  // Assimp mesh -> Scene mesh, -1 when skipped
   std::map<std::string, int> textureByReference_;
@@ -426,9 +437,9 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
                                       ? options.maxMemoryBytes
                                       : std::clamp<std::size_t>(fileSize * 64, kGiB, 8 * kGiB);
 
+  SourceLog sources(file);
   Assimp::Importer importer;
-  if (!options.readRoot.empty())  // owned by the importer
-    importer.SetIOHandler(new ConfinedIOSystem(options.readRoot));
+  importer.SetIOHandler(new ConfinedIOSystem(options.readRoot, &sources));  // owned by importer
   // Points and lines are kept apart by SortByPType and skipped, so they are counted.
   // Degenerate triangles are dropped by our own exact test: Assimp's FindDegenerates uses an
   // absolute area threshold that deletes every triangle of a model made in small units.
@@ -479,7 +490,7 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   scene->source = file;
   scene->stats.format = lowerExtension(file);
   try {
-    Importer(file, *ai, *scene, options).run();
+    Importer(file, *ai, *scene, options, sources).run();
   } catch (const std::bad_alloc&) {
     memoryExceeded();
   }
@@ -493,6 +504,8 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
     throw Error(ErrorCode::kLimitExceeded,
                 nameOf(file) + ": " + std::to_string(scene->stats.triangles) +
                     " triangles exceed the limit of " + std::to_string(options.maxTriangles));
+  scene->sources = sources.sources();
+  scene->contentKey = contentKeyOf(scene->sources);
   return scene;
 }
 

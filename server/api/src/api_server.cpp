@@ -14,6 +14,7 @@
 #include "atelier/api/metrics.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/resident_memory.hpp"
+#include "atelier/core/sha256.hpp"
 #include "atelier/http/error_response.hpp"
 #include "atelier/http/http_error.hpp"
 #include "atelier/http/http_server.hpp"
@@ -25,7 +26,6 @@
 #include "json_response.hpp"
 #include "model_store.hpp"
 #include "render_handler.hpp"
-#include "sha256.hpp"
 #include "turntable_handler.hpp"
 
 namespace atelier::server {

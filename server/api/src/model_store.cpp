@@ -13,10 +13,11 @@
 
 #include "atelier/core/error.hpp"
 #include "atelier/core/scene_json.hpp"
+#include "atelier/core/sha256.hpp"
+#include "atelier/core/source_files.hpp"
 #include "atelier/import/scene_import.hpp"
 #include "atelier/importers/importer_pool.hpp"
 #include "folder_paths.hpp"
-#include "sha256.hpp"
 
 namespace atelier::server {
 
@@ -121,16 +122,31 @@ ModelRef ModelStore::resolve(const std::string& id) const {
   return {id, *real, fileVersion(*real), root == modelsDir_ ? fs::path() : root};
 }
 
+std::optional<std::string> ModelStore::contentKey(const ModelRef& ref) {
+  const auto known = contents_.get(ref.id);
+  if (!known) return std::nullopt;
+  // A stat of each file its last import read: a texture or .bin replaced beside the model
+  // changes the key as surely as the model file itself.
+  if (!sourcesUnchanged(ref.file, (*known)->sources)) {
+    contents_.erase(ref.id);
+    return std::nullopt;
+  }
+  return (*known)->key;
+}
+
 std::shared_ptr<const Scene> ModelStore::loadedScene(const ModelRef& ref) {
-  auto hit = cache_.get(ref.id + "@" + ref.version);
+  const auto content = contentKey(ref);
+  if (!content) return nullptr;
+  auto hit = cache_.get(ref.id + "@" + *content);
   return hit ? *hit : nullptr;
 }
 
 std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* importMs,
                                                std::chrono::steady_clock::time_point deadline) {
-  const std::string key = ref.id + "@" + ref.version;
   if (importMs) *importMs = 0;
-  if (auto hit = cache_.get(key)) return *hit;
+  if (auto hit = loadedScene(ref)) return hit;
+  // Concurrent importers of one model version share one import.
+  const std::string key = ref.id + "@" + ref.version;
   std::shared_ptr<Pending> pending;
   bool owner = false;
   {
@@ -156,7 +172,10 @@ std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* impo
       // started, runs to its end (--import-timeout) and its scene is kept.
       auto scene = importer_ ? importer_->import(ref.file, options.readRoot, options, deadline)
                              : loadScene(ref.file, options);
-      cache_.put(key, scene, scene->bytes());
+      cache_.put(ref.id + "@" + scene->contentKey, scene, scene->bytes());
+      auto content =
+          std::make_shared<KnownContent>(KnownContent{scene->sources, scene->contentKey});
+      contents_.put(ref.id, content, content->cost());
       pending->scene = scene;
     } catch (...) {
       pending->error = std::current_exception();

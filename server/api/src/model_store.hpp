@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -70,8 +71,14 @@ class ModelStore {
                        std::chrono::steady_clock::time_point deadline =
                            std::chrono::steady_clock::time_point::max());
 
-  // The scene if it is imported already (never imports, never waits), else null.
+  // The scene if it is imported already and none of the files it read changed since (a stat
+  // each; never imports, never waits), else null.
   std::shared_ptr<const Scene> loadedScene(const ModelRef& ref);
+
+  // The model's content key (Scene::contentKey: every file its import read) when an import of
+  // it is remembered and none of those files changed since (a stat each, nothing read; the
+  // scene itself may have left the cache), else nullopt: only an import can tell.
+  std::optional<std::string> contentKey(const ModelRef& ref);
 
   // {id, name, format, bytes, triangles, meshes, materials, bounds, textures found/missing}
   // (imports).
@@ -85,7 +92,18 @@ class ModelStore {
   std::filesystem::path modelsDir_, uploadsDir_;
   ImportOptions options_;
   engine::ImporterPool* importer_ = nullptr;
-  LruCache<std::string, std::shared_ptr<const Scene>> cache_;  // key: id + version
+  LruCache<std::string, std::shared_ptr<const Scene>> cache_;  // key: id + content key
+  // What each model's last import read, kept longer than its scene (a few hundred bytes).
+  struct KnownContent {
+    std::vector<SourceFile> sources;
+    std::string key;
+    std::size_t cost() const {
+      std::size_t bytes = sizeof(KnownContent) + key.size();
+      for (const SourceFile& f : sources) bytes += sizeof f + f.path.size() + f.sha256.size();
+      return bytes;
+    }
+  };
+  LruCache<std::string, std::shared_ptr<const KnownContent>> contents_{std::size_t{4} << 20};
   std::mutex pendingMutex_;
   std::map<std::string, std::shared_ptr<Pending>> pending_;
 };

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "atelier/api/metrics.hpp"
+#include "atelier/core/sha256.hpp"
 #include "atelier/http/error_response.hpp"
 #include "atelier/http/negotiation.hpp"
 #include "atelier/service/render_service.hpp"
@@ -17,7 +18,6 @@
 #include "job_request.hpp"
 #include "json_response.hpp"
 #include "model_store.hpp"
-#include "sha256.hpp"
 
 namespace atelier::server {
 
@@ -81,9 +81,9 @@ struct Race {
 
 }  // namespace
 
-std::string responseKey(const nlohmann::json& canonical, const std::string& modelVersion,
+std::string responseKey(const nlohmann::json& canonical, const std::string& modelContent,
                         const std::optional<EnvironmentRef>& environment) {
-  std::string text = canonical.dump() + "\n" + modelVersion;
+  std::string text = canonical.dump() + "\n" + modelContent;
   if (environment) text += "\n" + environment->version;
   return sha256Hex(text);
 }
@@ -114,8 +114,12 @@ struct RenderHandler::Pending {
   std::function<void(http::Response)> fail;
   engine::RenderTask task;  // without its scene
   ModelRef model;
-  std::optional<EnvironmentRef> environment;  // to be decoded before the render, if named
-  std::string key, etag, style, logStyle, stream;
+  std::optional<EnvironmentRef> environment;     // to be decoded before the render, if named
+  std::optional<EnvironmentRef> environmentRef;  // named by the job: part of the key
+  nlohmann::json canonical;                      // the job, its output and sheet: the key
+  std::optional<std::string> ifNoneMatch;
+  std::string key, etag;  // empty until the model's content key is known
+  std::string style, logStyle, stream;
   Clock::time_point start;
 };
 
@@ -141,28 +145,9 @@ void RenderHandler::handle(const http::Request& req, const http::Responder& resp
     environment = environments_.resolve(parsed.job.environment.name);
   if (sheet)
     canonical["sheet"] = {{"styles", parsed.sheetStyles}, {"columns", parsed.sheetColumns}};
-  const std::string key = responseKey(canonical, model.version, environment);
-  const std::string etag = "\"" + key.substr(0, 32) + "\"";
   // A technique name, never a client's string: metric labels stay a fixed set.
   const std::string style = sheet ? std::string("sheet") : canonical["style"].get<std::string>();
   const std::string logStyle = sheet ? std::string("sheet") : parsed.job.style;
-
-  if (http::ifNoneMatch(req.header("if-none-match"), etag) && produced_.get(key)) {
-    http::Response r;
-    r.status = 304;
-    r.set("ETag", etag);
-    r.set("Cache-Control", "public, max-age=300");
-    r.set("Vary", "Accept");
-    annotate(r, logStyle, "revalidated", start);
-    return respond(std::move(r));
-  }
-  if (auto cached = responses_.get(key)) {
-    metrics_.countCache(true);
-    http::Response r = image(**cached, (*cached)->serverTiming + ", cache;desc=hit");
-    annotate(r, logStyle, "hit", start);
-    return respond(std::move(r));
-  }
-  metrics_.countCache(false);
 
   auto p = std::make_shared<Pending>();
   p->race = std::make_shared<Race>();
@@ -172,8 +157,8 @@ void RenderHandler::handle(const http::Request& req, const http::Responder& resp
     race->respond(std::move(r));
   };
   p->model = model;
-  p->key = key;
-  p->etag = etag;
+  p->canonical = std::move(canonical);
+  p->ifNoneMatch = req.header("if-none-match");
   p->style = style;
   p->logStyle = logStyle;
   p->start = start;
@@ -185,6 +170,14 @@ void RenderHandler::handle(const http::Request& req, const http::Responder& resp
   p->task.clientGone = req.clientGone;
   p->task.client = req.peer;
   p->stream = streamKey(req);
+  p->environmentRef = environment;
+
+  // The key needs the model's content: known without reading a byte when its files are as
+  // they were at its last import (a stat each), else known after the import.
+  if (const auto content = models_.contentKey(model)) {
+    keyResponse(*p, *content);
+    if (answerFromCache(*p)) return;
+  }
   // The deadline covers the import too: the 504 goes out on time while a slow import runs on
   // (up to --import-timeout; its scene is kept for the next request).
   timer_.at(p->task.deadline, [race = p->race, fail = p->fail, this] {
@@ -199,7 +192,7 @@ void RenderHandler::handle(const http::Request& req, const http::Responder& resp
     else
       p->environment = environment;
   }
-  if (!p->environment)
+  if (!p->environment && !p->key.empty())
     if (auto scene = models_.loadedScene(model)) return submit(p, std::move(scene), 0);
   // The model is to be imported or the environment decoded: waited for on a thread that may
   // block, never this one.
@@ -209,6 +202,10 @@ void RenderHandler::handle(const http::Request& req, const http::Responder& resp
       double importMs = 0;
       auto scene = models_.scene(p->model, &importMs, p->task.deadline);
       if (p->race->answered) return;  // the deadline passed during the import: nobody waits
+      if (p->key.empty()) {           // now the content is known: the image may be made already
+        keyResponse(*p, scene->contentKey);
+        if (answerFromCache(*p)) return;
+      }
       submit(p, std::move(scene), importMs);
     } catch (...) {
       if (p->race->claim()) p->fail(responseForCurrentException("render"));
@@ -218,6 +215,35 @@ void RenderHandler::handle(const http::Request& req, const http::Responder& resp
     offload_(waitForImport);
   else
     waitForImport();
+}
+
+void RenderHandler::keyResponse(Pending& p, const std::string& modelContent) const {
+  p.key = responseKey(p.canonical, modelContent, p.environmentRef);
+  p.etag = "\"" + p.key.substr(0, 32) + "\"";
+}
+
+bool RenderHandler::answerFromCache(Pending& p) {
+  if (http::ifNoneMatch(p.ifNoneMatch, p.etag) && produced_.get(p.key)) {
+    if (!p.race->claim()) return true;
+    http::Response r;
+    r.status = 304;
+    r.set("ETag", p.etag);
+    r.set("Cache-Control", "public, max-age=300");
+    r.set("Vary", "Accept");
+    annotate(r, p.logStyle, "revalidated", p.start);
+    p.race->respond(std::move(r));
+    return true;
+  }
+  if (auto cached = responses_.get(p.key)) {
+    if (!p.race->claim()) return true;
+    metrics_.countCache(true);
+    http::Response r = image(**cached, (*cached)->serverTiming + ", cache;desc=hit");
+    annotate(r, p.logStyle, "hit", p.start);
+    p.race->respond(std::move(r));
+    return true;
+  }
+  metrics_.countCache(false);
+  return false;
 }
 
 void RenderHandler::submit(const std::shared_ptr<Pending>& p, std::shared_ptr<const Scene> scene,

@@ -42,8 +42,9 @@ struct CachedResponse {
 using Offload = std::function<void(std::function<void()>)>;
 
 // The key of a response: the canonical job (with its output, sheet or turn), the model's
-// version and the version of the environment it names, if any.
-std::string responseKey(const nlohmann::json& canonical, const std::string& modelVersion,
+// content key (every file it reads: Scene::contentKey) and the version of the environment it
+// names, if any.
+std::string responseKey(const nlohmann::json& canonical, const std::string& modelContent,
                         const std::optional<EnvironmentRef>& environment);
 
 class RenderHandler {
@@ -66,6 +67,10 @@ class RenderHandler {
 
  private:
   struct Pending;
+  // Sets p's response key and ETag from the model's content key.
+  void keyResponse(Pending& p, const std::string& modelContent) const;
+  // Answers p with a 304 or a cached image when it can (true), claiming its race first.
+  bool answerFromCache(Pending& p);
   // Queues the render of `p` on `scene` (any thread); answers 429 when the queue is full.
   void submit(const std::shared_ptr<Pending>& p, std::shared_ptr<const Scene> scene,
               double importMs);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "atelier/core/clock.hpp"
+#include "atelier/core/sha256.hpp"
 #include "atelier/core/turntable.hpp"
 #include "atelier/http/error_response.hpp"
 #include "atelier/http/negotiation.hpp"
@@ -14,7 +15,6 @@
 #include "job_request.hpp"
 #include "json_response.hpp"
 #include "model_store.hpp"
-#include "sha256.hpp"
 
 namespace atelier::server {
 
@@ -85,16 +85,14 @@ void TurntableHandler::handle(const http::Request& req, const http::Responder& r
     environment = environments_.resolve(t.still.job.environment.name);
   nlohmann::json canonical = t.still.canonical;
   canonical["turntable"] = {{"frames", t.frames}, {"fps", t.fps}, {"quality", t.quality}};
-  const std::string key = responseKey(canonical, model.version, environment);
-  const std::string etag = "\"" + key.substr(0, 32) + "\"";
-  if (auto hit = cache_.get(key)) {
-    if (http::ifNoneMatch(req.header("if-none-match"), etag)) {
-      http::Response r;
-      r.status = 304;
-      r.set("ETag", etag);
-      return respond(std::move(r));
-    }
-    return respond(animation((*hit)->bytes, etag));
+  const std::optional<std::string> ifNoneMatch = req.header("if-none-match");
+  // The key needs the model's content key: known at once when its files are as they were at
+  // its last import, else once it is imported (in `begin`).
+  std::string key, etag;
+  if (const auto content = models_.contentKey(model)) {
+    key = responseKey(canonical, *content, environment);
+    etag = "\"" + key.substr(0, 32) + "\"";
+    if (auto hit = answerFromCache(key, etag, ifNoneMatch)) return respond(std::move(*hit));
   }
   // Frames wait in memory until the last is drawn: only a few turntables at once, and only
   // when the queue has room for a window of their frames.
@@ -136,14 +134,24 @@ void TurntableHandler::handle(const http::Request& req, const http::Responder& r
     else
       toDecode = environment;
   }
-  const auto begin = [this, gather, t, model, window, deadline, toDecode] {
+  const auto begin = [this, gather, t, model, window, deadline, toDecode, canonical, environment,
+                      ifNoneMatch] {
     try {
       std::optional<JobEnvironment> env;
       if (toDecode) env = environments_.load(*toDecode);
       auto scene = models_.scene(model, nullptr, deadline);
       {
-        std::lock_guard lock(gather->mutex);
+        std::unique_lock lock(gather->mutex);
         if (gather->answered) return;  // the deadline passed during the import
+        if (gather->key.empty()) {     // the content is known now: the turn may be made already
+          gather->key = responseKey(canonical, scene->contentKey, environment);
+          gather->etag = "\"" + gather->key.substr(0, 32) + "\"";
+          if (auto hit = answerFromCache(gather->key, gather->etag, ifNoneMatch)) {
+            gather->claim();
+            lock.unlock();
+            return gather->respond(std::move(*hit));
+          }
+        }
         gather->frame.scene = std::move(scene);
         if (env) gather->frame.job.environment = *env;
       }
@@ -162,6 +170,20 @@ void TurntableHandler::handle(const http::Request& req, const http::Responder& r
     begin();
   else
     offload_(begin);
+}
+
+std::optional<http::Response> TurntableHandler::answerFromCache(
+    const std::string& key, const std::string& etag,
+    const std::optional<std::string>& ifNoneMatch) {
+  auto hit = cache_.get(key);
+  if (!hit) return std::nullopt;
+  if (http::ifNoneMatch(ifNoneMatch, etag)) {
+    http::Response r;
+    r.status = 304;
+    r.set("ETag", etag);
+    return r;
+  }
+  return animation((*hit)->bytes, etag);
 }
 
 void TurntableHandler::feed(const std::shared_ptr<TurntableGather>& gather,

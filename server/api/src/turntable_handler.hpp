@@ -5,6 +5,7 @@
 // kInFlight turntables are gathered at once: their frames wait in memory.
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "atelier/api/server_options.hpp"
@@ -38,6 +39,9 @@ class TurntableHandler {
   void handle(const http::Request& request, const http::Responder& respond);
 
  private:
+  // A 304 (when If-None-Match names `etag`) or the cached turntable, when `key` is cached.
+  std::optional<http::Response> answerFromCache(const std::string& key, const std::string& etag,
+                                                const std::optional<std::string>& ifNoneMatch);
   // Submits the turntable's next frame, if any is left.
   void feed(const std::shared_ptr<TurntableGather>& gather, const TurntableRequest& t);
   // Submits frame `i`; again shortly when the queue is full.

@@ -117,6 +117,15 @@ struct TextureReport {
   bool found = false;
 };
 
+// A file the import read, or looked for and did not find: what a model's content key covers.
+struct SourceFile {
+  std::string path;  // relative to the model file's folder, '/'-separated ("tex/a.png")
+  bool found = false;
+  std::uint64_t bytes = 0;
+  std::int64_t mtimeNs = 0;  // Unix ns at import: a cache sees "unchanged" without re-hashing
+  std::string sha256;        // of the bytes; empty when missing
+};
+
 struct SceneStats {
   std::string format;  // file extension, lower case ("obj", "glb", ...)
   std::size_t meshes = 0;
@@ -136,6 +145,11 @@ struct Scene {
   std::vector<std::string> warnings;  // one line each: missing textures, skipped data
   Bounds bounds;
   SceneStats stats;
+  // The model file first, then every companion the import opened or probed (buffers, .mtl,
+  // textures), and contentKeyOf(sources): the same bytes give the same key wherever the files
+  // live and whatever their dates (source_files.hpp).
+  std::vector<SourceFile> sources;
+  std::string contentKey;
 
   // Memory the scene holds (vertices, indices, decoded textures): what caches charge for it.
   std::size_t bytes() const;

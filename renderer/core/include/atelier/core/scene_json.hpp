@@ -9,8 +9,10 @@ namespace atelier {
 
 // {"format", "meshes", "instances", "triangles", "skipped_primitives", "materials": [one
 // describeMaterial each], "textures": {"found", "missing", "list": [{"reference",
-// "found"}]}, "bounds": {"min", "max", "center", "radius"}, "warnings"}. Names and references
-// are the file's bytes: dump with error_handler_t::replace. No paths of this machine.
+// "found"}]}, "bounds": {"min", "max", "center", "radius"}, "warnings", "files": [{"path",
+// "found", "bytes", "sha256"}] (what the import read, relative to the model), "content_key"}.
+// Names and references are the file's bytes: dump with error_handler_t::replace. No paths of
+// this machine.
 nlohmann::json describeScene(const Scene& scene);
 
 // {"name", "model" ("metallic-roughness", "specular-glossiness", "phong": what the file wrote),
