@@ -13,6 +13,8 @@
 #include "atelier/core/error.hpp"
 #include "atelier/core/render_job.hpp"
 #include "atelier/import/scene_import.hpp"
+#include "batch/batch_config.hpp"
+#include "batch/batch_outputs.hpp"
 #include "batch/batch_plan.hpp"
 #include "batch/batch_runner.hpp"
 #include "commands.hpp"
@@ -40,6 +42,9 @@ struct BatchOptions {
   JobFlags job;  // size, camera, light, background, samples, seed, parameters: every job's
   batch::RunOptions run;
   std::string shard;  // "K/N", K in [1, N]
+  bool dryRun = false;
+  std::string index, contactSheet;  // files written after the run
+  std::string config;
   int shardIndex = -1, shardCount = 0;
 };
 
@@ -88,6 +93,41 @@ std::pair<int, int> shardOf(const BatchOptions& o) {
   return {k, n};
 }
 
+// --dry-run: the jobs and whether each is made already, without a GL context or an import.
+int dryRun(const std::vector<batch::BatchJob>& jobs, const BatchOptions& o, int k, int n) {
+  const std::vector<bool> made = batch::madeAlready(jobs, o.run);
+  std::size_t already = 0;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const batch::BatchJob& b = jobs[i];
+    already += made[i];
+    if (o.run.json) {
+      const nlohmann::json e = {{"index", b.index},
+                                {"model", b.model.string()},
+                                {"style", b.job.style},
+                                {"view", b.view},
+                                {"output", b.output.string()},
+                                {"status", "planned"},
+                                {"up_to_date", static_cast<bool>(made[i])}};
+      std::puts(e.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+    } else if (!o.run.quiet) {
+      std::printf("%s%s <- %s (%s%s%s)\n", made[i] ? "[made] " : "", b.output.c_str(),
+                  b.model.c_str(), b.job.style.c_str(), b.view.empty() ? "" : ", ", b.view.c_str());
+    }
+  }
+  if (o.run.json) {
+    const nlohmann::json summary = {{"summary",
+                                     {{"planned", jobs.size()},
+                                      {"up_to_date", already},
+                                      {"to_render", jobs.size() - already},
+                                      {"shard", {{"index", k}, {"count", n}}}}}};
+    std::puts(summary.dump().c_str());
+  } else {
+    std::fprintf(stderr, "atelier: %zu job%s planned, %zu already made, %zu to render (dry run)\n",
+                 jobs.size(), jobs.size() == 1 ? "" : "s", already, jobs.size() - already);
+  }
+  return kExitOk;
+}
+
 int run(BatchOptions& o) {
   std::vector<batch::BatchJob> jobs;
   if (!o.manifest.empty()) {
@@ -115,10 +155,18 @@ int run(BatchOptions& o) {
   for (batch::BatchJob& b : jobs)
     if (batch::inShard(b, k, n)) mine.push_back(std::move(b));
 
+  if (o.dryRun) return dryRun(mine, o, k, n);
+
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   o.run.stop = &gStop;
   const batch::Summary s = batch::runBatch(mine, o.run);
+  if (!o.index.empty()) batch::writeIndexPage(o.index, mine, s);
+  if (!o.contactSheet.empty())
+    if (const std::size_t unreadable = batch::writeContactSheet(o.contactSheet, mine, s))
+      std::fprintf(stderr,
+                   "atelier: warning: %zu output%s could not be read for the contact sheet\n",
+                   unreadable, unreadable == 1 ? "" : "s");
   if (o.run.json) {
     const nlohmann::json summary = {{"summary",
                                      {{"total", s.total},
@@ -181,7 +229,24 @@ Run addBatchCommand(CLI::App& app) {
   cmd->add_option("--import-timeout", o->run.importTimeoutMs,
                   "Milliseconds an isolated import may take")
       ->capture_default_str();
-  return [o] { return run(*o); };
+  cmd->add_flag("--dry-run", o->dryRun,
+                "Print the jobs (with --json: events of status \"planned\") and how many are made "
+                "already; render nothing");
+  cmd->add_flag("--sidecar", o->run.sidecar,
+                "Write NAME.json beside each output: the job, the model (format, triangles, "
+                "bounds, materials, textures, warnings, files, content key), timings, version");
+  cmd->add_option("--index", o->index,
+                  "Write a static HTML page of every output, grouped by model, with failures "
+                  "and warnings");
+  cmd->add_option("--contact-sheet", o->contactSheet,
+                  "Write one image (.png, .webp, .jpg) of every output, labelled");
+  cmd->add_option("--config", o->config,
+                  "TOML or JSON file of this command's flags (their long names as keys); flags "
+                  "on the command line win");
+  return [o, cmd] {
+    if (!o->config.empty()) applyConfigFile(*cmd, o->config);
+    return run(*o);
+  };
 }
 
 }  // namespace atelier::cli

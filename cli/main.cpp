@@ -6,6 +6,7 @@
 #include <exception>
 #include <string>
 
+#include "atelier/core/version.hpp"
 #include "atelier/importers/import_worker.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
@@ -31,7 +32,7 @@ static int runCommand(int argc, char** argv) {
   CLI::App app{"Atelier: renders 3D models into PNG images in artistic styles."};
   app.name("atelier");
   app.require_subcommand(1, 1);
-  app.set_version_flag("--version", "atelier 0.1.0");
+  app.set_version_flag("--version", std::string("atelier ") + atelier::kVersion);
   const Run render = addRenderCommand(app);
   const Run info = addInfoCommand(app);
   const Run styles = addStylesCommand(app);
@@ -47,7 +48,7 @@ static int runCommand(int argc, char** argv) {
     std::fputs(app.help("", CLI::AppFormatMode::All).c_str(), stdout);
     return kExitOk;
   } catch (const CLI::CallForVersion&) {
-    std::puts("atelier 0.1.0");
+    std::printf("atelier %s\n", atelier::kVersion);
     return kExitOk;
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "atelier: error: %s (see atelier --help)\n", e.what());

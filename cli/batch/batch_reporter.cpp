@@ -45,6 +45,7 @@ double rounded(double ms) {
 void Reporter::event(const BatchJob& b, const char* status, const JobTimes& t,
                      const std::string& error, const std::vector<std::string>& warnings) {
   std::lock_guard lock(mutex_);
+  s_.jobs[b.index] = JobOutcome{status, error, warnings};
   if (!warnings.empty()) ++s_.warned;
   if (std::string(status) == "done") ++s_.done;
   if (std::string(status) == "skipped") ++s_.skipped;

@@ -20,6 +20,7 @@
 #include "atelier/importers/importer_pool.hpp"
 #include "atelier/media/png.hpp"
 #include "atelier/pool/render_pool.hpp"
+#include "batch_outputs.hpp"
 #include "batch_reporter.hpp"
 
 #include <nlohmann/json.hpp>
@@ -73,34 +74,50 @@ std::optional<Sidecar> readSidecar(const fs::path& output) {
   }
 }
 
-// The jobs to do: an output made by the same job from a model of the same content is skipped
-// (unless --force). Fills `hashes` (one per job, by index) on the way. A model's files are
-// stat'ed (and re-hashed where their size or date changed) once per list of files.
+// The jobs to do: those not up to date (madeAlready) are; the others are reported skipped.
+// Fills `hashes` (one per job, by index) on the way.
 std::vector<const BatchJob*> pendingJobs(const std::vector<BatchJob>& jobs, const RunOptions& o,
                                          Reporter& report, std::vector<std::string>& hashes) {
   std::vector<const BatchJob*> todo;
-  std::map<std::string, std::string> contentNow;  // model + its recorded files -> key now
-  const auto upToDate = [&](const BatchJob& b, const std::string& hash) {
-    std::error_code ec;
-    if (!fs::is_regular_file(b.output, ec)) return false;
-    const std::optional<Sidecar> made = readSidecar(b.output);
-    if (!made || made->job != hash) return false;
-    std::string files = b.model.string();
-    for (const SourceFile& f : made->files) files += '\n' + f.path + '\t' + f.sha256;
-    auto it = contentNow.find(files);
-    if (it == contentNow.end())
-      it = contentNow.emplace(files, contentKeyOf(currentSources(b.model, made->files))).first;
-    return it->second == made->model;
-  };
+  const std::vector<bool> made = madeAlready(jobs, o, &hashes);
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    hashes[i] = jobHash(jobs[i]);
-    if (!o.force && upToDate(jobs[i], hashes[i]))
+    if (made[i])
       report.event(jobs[i], "skipped");
     else
       todo.push_back(&jobs[i]);
   }
   return todo;
 }
+
+}  // namespace
+
+std::vector<bool> madeAlready(const std::vector<BatchJob>& jobs, const RunOptions& o,
+                              std::vector<std::string>* hashes) {
+  std::vector<bool> made(jobs.size(), false);
+  if (hashes) hashes->assign(jobs.size(), {});
+  std::map<std::string, std::string> contentNow;  // model + its recorded files -> key now
+  const auto upToDate = [&](const BatchJob& b, const std::string& hash) {
+    std::error_code ec;
+    if (!fs::is_regular_file(b.output, ec)) return false;
+    if (o.sidecar && !fs::is_regular_file(sidecarJsonOf(b.output), ec)) return false;
+    const std::optional<Sidecar> recorded = readSidecar(b.output);
+    if (!recorded || recorded->job != hash) return false;
+    std::string files = b.model.string();
+    for (const SourceFile& f : recorded->files) files += '\n' + f.path + '\t' + f.sha256;
+    auto it = contentNow.find(files);
+    if (it == contentNow.end())
+      it = contentNow.emplace(files, contentKeyOf(currentSources(b.model, recorded->files))).first;
+    return it->second == recorded->model;
+  };
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const std::string hash = jobHash(jobs[i]);
+    made[i] = !o.force && upToDate(jobs[i], hash);
+    if (hashes) (*hashes)[i] = hash;
+  }
+  return made;
+}
+
+namespace {
 
 struct ModelJobs {
   fs::path model;
@@ -174,14 +191,20 @@ class BatchRun {
     return (o_.stop && o_.stop->load()) || (o_.failFast && failedOnce_);
   }
 
-  // Imports `file` (in a sandboxed worker with --isolate). Throws Error as loadScene does.
-  std::shared_ptr<const Scene> import(const fs::path& file) const {
+  // Imports `file` (in a sandboxed worker with --isolate), noting how long it took (for
+  // sidecars). Throws Error as loadScene does.
+  std::shared_ptr<const Scene> import(const fs::path& file) {
     ImportOptions options;
     options.maxTriangles = o_.maxTriangles;
     options.displayName = file.string();
-    if (importer_)
-      return importer_->import(fs::absolute(file), fs::absolute(file).parent_path(), options);
-    return loadScene(file, options);
+    const auto start = Clock::now();
+    auto scene =
+        importer_ ? importer_->import(fs::absolute(file), fs::absolute(file).parent_path(), options)
+                  : loadScene(file, options);
+    std::lock_guard lock(mutex_);
+    importMs_[scene.get()] =
+        std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    return scene;
   }
 
   // Queues every job of one model once its import is done (each fails with the import's
@@ -250,11 +273,10 @@ class BatchRun {
     task.encoding = b.encoding;
     task.deadline = Clock::time_point::max();
     const bool queued = pool_.submit(std::move(task), [this, &b, scene](engine::RenderOutcome out) {
+      const JobTimes times{out.queueMs, out.renderMs, out.readbackMs, out.encodeMs};
       const std::string error =
-          out.error ? std::string(out.error->what()) : write(b, *scene, out.encoded);
-      report_.event(b, error.empty() ? "done" : "failed",
-                    {out.queueMs, out.renderMs, out.readbackMs, out.encodeMs}, error,
-                    scene->warnings);
+          out.error ? std::string(out.error->what()) : write(b, *scene, times, out.encoded);
+      report_.event(b, error.empty() ? "done" : "failed", times, error, scene->warnings);
       std::lock_guard lock(mutex_);
       if (!error.empty()) failedOnce_ = true;
       --inFlight_;
@@ -269,9 +291,10 @@ class BatchRun {
     }
   }
 
-  // Writes the image and, beside it, its sidecar (what resume compares). The error, or "".
-  std::string write(const BatchJob& b, const Scene& scene,
-                    const std::vector<std::uint8_t>& encoded) const {
+  // Writes the image and, beside it, its sidecar (what resume compares) and with --sidecar
+  // NAME.json. The error, or "".
+  std::string write(const BatchJob& b, const Scene& scene, const JobTimes& times,
+                    const std::vector<std::uint8_t>& encoded) {
     try {
       fs::create_directories(b.output.parent_path().empty() ? fs::path(".")
                                                             : b.output.parent_path());
@@ -281,6 +304,19 @@ class BatchRun {
       writeFileAtomic(sidecarOf(b.output),
                       std::span<const std::uint8_t>(
                           reinterpret_cast<const std::uint8_t*>(line.data()), line.size()));
+      if (o_.sidecar) {
+        double importMs = 0;
+        {
+          std::lock_guard lock(mutex_);
+          importMs = importMs_[&scene];
+        }
+        const std::string doc = sidecarDocument(b, scene, times, importMs, encoded.size())
+                                    .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                                "\n";
+        writeFileAtomic(sidecarJsonOf(b.output),
+                        std::span<const std::uint8_t>(
+                            reinterpret_cast<const std::uint8_t*>(doc.data()), doc.size()));
+      }
       return {};
     } catch (const std::exception& e) {
       return e.what();
@@ -304,6 +340,7 @@ class BatchRun {
   std::condition_variable changed_;
   std::size_t inFlight_ = 0;
   bool failedOnce_ = false;
+  std::map<const Scene*, double> importMs_;  // each model's import, for sidecars
 };
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "atelier/media/png.hpp"
 #include "cli_fixture.hpp"
 #include "hdr_writer.hpp"
+#include "image_compare.hpp"
 
 namespace atelier::test {
 namespace {
@@ -190,6 +191,120 @@ TEST_F(Batch, ResumeKeysModelsByTheContentOfEveryFileTheyRead) {
     if (e.is_regular_file())
       fs::last_write_time(e.path(), fs::file_time_type::clock::now() + std::chrono::hours(1));
   EXPECT_EQ(run(clone), std::make_pair(0, 2));
+}
+
+// --dry-run plans without rendering: every job as a "planned" event with whether it is made
+// already, and the counts; no output, no sidecar.
+TEST_F(Batch, DryRunPlansWithoutRendering) {
+  std::vector<std::string> args = cartesian("out");
+  args.push_back("--dry-run");
+  json summary;
+  const ProcessResult plan = atelier(args);
+  ASSERT_EQ(plan.exitCode, 0) << plan.err;
+  const std::vector<json> planned = events(plan.out, &summary);
+  ASSERT_EQ(planned.size(), 12u);
+  for (const json& e : planned) {
+    EXPECT_EQ(e["status"], "planned");
+    EXPECT_FALSE(e["up_to_date"].get<bool>());
+  }
+  EXPECT_EQ(summary["planned"], 12);
+  EXPECT_EQ(summary["to_render"], 12);
+  EXPECT_FALSE(fs::exists(dir / "out")) << "a dry run wrote something";
+  ASSERT_EQ(atelier(cartesian("out")).exitCode, 0);
+  events(atelier(args).out, &summary);
+  EXPECT_EQ(summary["up_to_date"], 12);
+  EXPECT_EQ(summary["to_render"], 0);
+}
+
+// --sidecar writes NAME.json beside each output (job, model, files, timings, version), and an
+// output without one is redone; --index writes a page of every output grouped by model with
+// the failures; --contact-sheet one labelled image of them all.
+TEST_F(Batch, SidecarsIndexPageAndContactSheet) {
+  std::ofstream(dir / "broken.obj") << "this is not an obj\n";
+  std::vector<std::string> args = cartesian("out");
+  args.insert(args.end(), {"--models", (dir / "broken.obj").string(), "--sidecar", "--index",
+                           (dir / "out/index.html").string(), "--contact-sheet",
+                           (dir / "out/sheet.png").string()});
+  const ProcessResult r = atelier(args);
+  EXPECT_EQ(r.exitCode, 7) << r.err;  // the broken model's jobs failed, the others are made
+  const json side = json::parse(std::ifstream(dir / "out/crate/cel-iso.png.json"), nullptr, false);
+  ASSERT_TRUE(side.is_object());
+  EXPECT_FALSE(side["atelier"].get<std::string>().empty());
+  EXPECT_EQ(side["output"]["format"], "png");
+  EXPECT_EQ(side["output"]["bytes"], fs::file_size(dir / "out/crate/cel-iso.png"));
+  EXPECT_EQ(side["job"]["style"], "cel");
+  EXPECT_EQ(side["model"]["format"], "gltf");
+  EXPECT_EQ(side["model"]["triangles"], 12);
+  EXPECT_EQ(side["model"]["textures"]["found"], 1);
+  EXPECT_EQ(side["model"]["files"].size(), 3u);  // .gltf, .bin, .png
+  EXPECT_EQ(side["model"]["content_key"].get<std::string>().size(), 64u);
+  EXPECT_GT(side["timings"]["render_ms"].get<double>(), 0.0);
+  EXPECT_GT(side["timings"]["import_ms"].get<double>(), 0.0);
+
+  std::ifstream pageIn(dir / "out/index.html");
+  const std::string page((std::istreambuf_iterator<char>(pageIn)), {});
+  EXPECT_EQ(page.find("<script"), std::string::npos) << "the page runs nothing";
+  EXPECT_EQ(page.find("http"), std::string::npos) << "the page fetches nothing from elsewhere";
+  for (const char* img :
+       {"src=\"knot/cel-iso.png\"", "src=\"crate/phong-front.png\"", "src=\"gear/phong-iso.png\""})
+    EXPECT_NE(page.find(img), std::string::npos) << img;
+  EXPECT_NE(page.find("<h2>broken</h2>"), std::string::npos);
+  EXPECT_NE(page.find("<h2>Failures</h2>"), std::string::npos);
+  EXPECT_NE(page.find("could not be read as OBJ"), std::string::npos);
+
+  // 12 cells of 96 px (the outputs' size) with their labels: 4 x 3.
+  const Image sheet = readPng(dir / "out/sheet.png");
+  EXPECT_GT(sheet.width, 4 * 96);
+  EXPECT_LT(sheet.width, 4 * 96 + 40);
+  EXPECT_GT(sheet.height, 3 * 96);
+
+  // A sidecar removed: that output is redone, the others skipped.
+  fs::remove(dir / "out/knot/phong-front.png.json");
+  json s2;
+  std::vector<std::string> again = cartesian("out");
+  again.push_back("--sidecar");
+  events(atelier(again).out, &s2);
+  EXPECT_EQ(s2["done"], 1);
+  EXPECT_EQ(s2["skipped"], 11);
+  EXPECT_TRUE(fs::exists(dir / "out/knot/phong-front.png.json"));
+}
+
+// --config holds the flags (TOML or JSON, by the first character); the command line wins.
+TEST_F(Batch, ConfigFilesHoldTheFlagsAndTheCommandLineWins) {
+  const std::string samples = (sourceDir() / "samples").string();
+  std::ofstream(dir / "atelier.toml")
+      << "# a catalogue\nmodels = [\"" << samples << "/knot.obj\", \"" << samples
+      << "/gear.obj\"]\n"
+      << "styles = \"gooch\"\nsize = \"64x48\"\njson = true\n"
+      << "output = \"" << (dir / "toml").string() << "/{model}.png\"\n";
+  json summary;
+  const ProcessResult toml =
+      atelier({"batch", "--config", (dir / "atelier.toml").string(), "--size", "80x60"});
+  ASSERT_EQ(toml.exitCode, 0) << toml.err;
+  events(toml.out, &summary);
+  EXPECT_EQ(summary["done"], 2);
+  const Image knot = readPng(dir / "toml/knot.png");
+  EXPECT_EQ(knot.width, 80) << "the command line's --size wins";
+  EXPECT_EQ(knot.height, 60);
+
+  std::ofstream(dir / "atelier.json") << json{
+      {"models", {samples + "/knot.obj"}},
+      {"styles", "phong,cel"},
+      {"size", "32x32"},
+      {"json", true},
+      {"output", (dir / "json").string() +
+                     "/{style}.png"}}.dump();
+  const ProcessResult js = atelier({"batch", "--config", (dir / "atelier.json").string()});
+  ASSERT_EQ(js.exitCode, 0) << js.err;
+  events(js.out, &summary);
+  EXPECT_EQ(summary["done"], 2);
+  EXPECT_EQ(readPng(dir / "json/cel.png").width, 32);
+
+  std::ofstream(dir / "typo.toml") << "stylez = \"cel\"\n";
+  const ProcessResult typo = atelier({"batch", "--config", (dir / "typo.toml").string()});
+  EXPECT_EQ(typo.exitCode, 2);
+  EXPECT_NE(typo.err.find("unknown flag 'stylez'"), std::string::npos) << typo.err;
+  EXPECT_EQ(std::count(typo.err.begin(), typo.err.end(), '\n'), 1) << typo.err;
 }
 
 TEST_F(Batch, AnInterruptLeavesNoPartialFileAndARerunFinishes) {

@@ -15,6 +15,20 @@ constexpr int kLabelHeight = 22;
 constexpr int kGap = 4;
 constexpr int kTextScale = 2;  // stb_easy_font glyphs are ~7 px high; doubled for legibility
 
+// `label`, shortened from the left with ".." until it fits `width` pixels (a contact sheet's
+// "models/vehicles/truck cel iso" keeps its end, which tells cells apart).
+std::string fitLabel(const std::string& label, int width) {
+  const auto widthOf = [](const std::string& t) {
+    return stb_easy_font_width(const_cast<char*>(t.c_str())) * kTextScale;
+  };
+  if (widthOf(label) <= width) return label;
+  for (std::size_t cut = 1; cut < label.size(); ++cut) {
+    std::string shorter = ".." + label.substr(cut);
+    if (widthOf(shorter) <= width) return shorter;
+  }
+  return "";
+}
+
 // Fills stb_easy_font's quads (scaled) into the image in `ink`.
 void drawText(Image& img, int x0, int y0, const std::string& text, const std::uint8_t ink[4]) {
   std::vector<char> buffer(text.size() * 270 + 64);
@@ -85,9 +99,9 @@ Image composeSheet(const std::vector<SheetCell>& cells, int columns, const Backg
     for (int y = 0; y < h; ++y)
       std::copy(img.pixel(0, y), img.pixel(0, y) + static_cast<std::ptrdiff_t>(w) * 4,
                 sheet.pixel(cx, cy + y));
-    const int textWidth =
-        stb_easy_font_width(const_cast<char*>(cells[i].label.c_str())) * kTextScale;
-    drawText(sheet, cx + std::max(0, (w - textWidth) / 2), cy + h + 4, cells[i].label, ink);
+    const std::string label = fitLabel(cells[i].label, w);
+    const int textWidth = stb_easy_font_width(const_cast<char*>(label.c_str())) * kTextScale;
+    drawText(sheet, cx + std::max(0, (w - textWidth) / 2), cy + h + 4, label, ink);
   }
   return sheet;
 }

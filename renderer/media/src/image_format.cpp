@@ -1,6 +1,7 @@
 #include "atelier/media/image_format.hpp"
 
 #include <jpeglib.h>
+#include <webp/decode.h>
 #include <webp/encode.h>
 
 #include <algorithm>
@@ -194,6 +195,28 @@ std::vector<std::uint8_t> encodeImage(const Image& image, const EncodeOptions& o
     case ImageFormat::kJpeg: return encodeJpeg(image, options.quality, options.matte);
     default: return encodePng(image, options.png);
   }
+}
+
+Image decodeStill(std::span<const std::uint8_t> bytes) {
+  int width = 0, height = 0;
+  const bool webp = bytes.size() >= 12 && std::equal(bytes.begin(), bytes.begin() + 4, "RIFF") &&
+                    std::equal(bytes.begin() + 8, bytes.begin() + 12, "WEBP");
+  if (!webp) {
+    Image img = decodeImage(bytes);
+    if (img.width > kMaxImageSide || img.height > kMaxImageSide)
+      throw Error(ErrorCode::kInvalidArgument,
+                  "the image is larger than " + std::to_string(kMaxImageSide) + " a side");
+    return img;
+  }
+  if (!WebPGetInfo(bytes.data(), bytes.size(), &width, &height))
+    throw Error(ErrorCode::kInvalidArgument, "not a readable WebP image");
+  if (width > kMaxImageSide || height > kMaxImageSide)
+    throw Error(ErrorCode::kInvalidArgument,
+                "the image is larger than " + std::to_string(kMaxImageSide) + " a side");
+  Image img(width, height);
+  if (!WebPDecodeRGBAInto(bytes.data(), bytes.size(), img.rgba.data(), img.rgba.size(), width * 4))
+    throw Error(ErrorCode::kInvalidArgument, "not a readable WebP image");
+  return img;
 }
 
 }  // namespace atelier

@@ -45,6 +45,11 @@ std::array<std::uint8_t, 3> matteOf(const Background& background);
 // Checks the quality for the format: Error(kInvalidArgument, "quality") when out of range.
 void validateEncodeOptions(const EncodeOptions& options);
 
+// Decodes a PNG, JPEG (stb_image) or WebP (libwebp) still into RGBA, as an output of ours is
+// read back (contact sheets). Throws Error(kInvalidArgument) for bytes that are none of them or
+// an image with a side over kMaxImageSide.
+Image decodeStill(std::span<const std::uint8_t> bytes);
+
 // Encodes an RGBA image. Throws Error(kInvalidArgument) for an empty image or bad options and
 // Error(kInternal) when the codec library fails.
 std::vector<std::uint8_t> encodeImage(const Image& image, const EncodeOptions& options);
