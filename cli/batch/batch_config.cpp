@@ -20,7 +20,7 @@ std::vector<CLI::ConfigItem> jsonItems(const std::string& file, const std::strin
   if (doc.is_discarded() || !doc.is_object()) bad(file, "not valid JSON (an object of flags)");
   std::vector<CLI::ConfigItem> items;
   for (const auto& entry : doc.items()) {
-    const std::string key = entry.key();
+    const std::string& key = entry.key();
     const nlohmann::json& value = entry.value();
     CLI::ConfigItem item;
     item.name = key;
