@@ -11,6 +11,8 @@ RUNTIME_PACKAGES=(
   libegl1 libopengl0 libgl1 libegl-mesa0 libgl1-mesa-dri libglew2.2
   # scene import, PNG/WebP/JPEG
   libassimp5 libpng16-16 libwebp7 libwebpmux3 libjpeg62-turbo
+  # the sRGB ICC profile in WebP and JPEG files
+  liblcms2-2
   # the importer sandbox; SHA-256 for upload ids; .zip uploads
   libseccomp2 libssl3 libarchive13
 )
@@ -30,6 +32,8 @@ PACKAGES=(
   libglm-dev libassimp-dev libpng-dev libstb-dev libcli11-dev nlohmann-json3-dev
   # still formats beside PNG: WebP (lossless and lossy), JPEG
   libwebp-dev libjpeg62-turbo-dev
+  # Little CMS: the sRGB ICC profile that WebP and JPEG outputs carry
+  liblcms2-dev
   # turntables as video: FFmpeg's libraries (H.264 through libx264, GIF with a palette)
   libavcodec-dev libavformat-dev libavfilter-dev libswscale-dev libavutil-dev
   # HTTP: the server on Boost.Beast/Asio (headers); cpp-httplib is the tests' client

@@ -38,7 +38,7 @@ add_executable(atelier_unit_tests
   unit/turntable_test.cpp
   unit/environment_test.cpp)
 target_include_directories(atelier_unit_tests PRIVATE ${ATELIER_IMPORT_SRC})
-target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_import atelier_media atelier_test_support GTest::gtest_main PkgConfig::WEBP)
+target_link_libraries(atelier_unit_tests PRIVATE atelier_core atelier_import atelier_media atelier_test_support GTest::gtest_main PkgConfig::WEBP PkgConfig::WEBPDEMUX PkgConfig::LCMS2 JPEG::JPEG)
 gtest_discover_tests(atelier_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 # The engine's policy as logic (queue, frame memory, GPU copies): threads of its own, no GL. Its

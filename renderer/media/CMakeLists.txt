@@ -6,10 +6,11 @@ add_library(atelier_media STATIC
   src/image_format.cpp
   src/animated_webp.cpp
   src/video_loader.cpp
-  src/environment_decode.cpp)
+  src/environment_decode.cpp
+  src/colour_profile.cpp)
 target_include_directories(atelier_media PUBLIC include PRIVATE src)
 target_link_libraries(atelier_media PUBLIC atelier_core
-  PRIVATE PNG::PNG JPEG::JPEG PkgConfig::STB PkgConfig::WEBP PkgConfig::WEBPMUX ${CMAKE_DL_LIBS})
+  PRIVATE PNG::PNG JPEG::JPEG PkgConfig::STB PkgConfig::WEBP PkgConfig::WEBPMUX PkgConfig::LCMS2 ${CMAKE_DL_LIBS})
 add_dependencies(atelier_media atelier_video_ffmpeg)
 
 # Built beside atelier-bin, where the loader looks first. Only FFmpeg and the core's error type.

@@ -2,9 +2,17 @@
 // decode close to the original, JPEG is composited on the matte, and names, extensions and
 // qualities are checked.
 #include <gtest/gtest.h>
+
+#include <cstdio>  // before jpeglib.h, which uses FILE
+
+#include <jpeglib.h>
+#include <lcms2.h>
 #include <webp/decode.h>
+#include <webp/demux.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <memory>
 
 #include "atelier/core/error.hpp"
 #include "atelier/media/image_format.hpp"
@@ -97,6 +105,76 @@ TEST(ImageFormat, JpegIsCompositedOnTheMatte) {
   }
   EXPECT_LT(meanAbsDifference(composited, back, 3), 6.0);  // q95 on gradients
   EXPECT_NEAR(back.pixel(2, 20)[2], 128, 8) << "transparent pixels show the matte";
+}
+
+// The profile a file carries, read the way viewers read it: WebP's ICCP chunk (libwebp's
+// demuxer), JPEG's APP2 ICC_PROFILE markers (libjpeg's reader).
+std::vector<std::uint8_t> webpProfile(const std::vector<std::uint8_t>& file) {
+  const WebPData data{file.data(), file.size()};
+  const std::unique_ptr<WebPDemuxer, void (*)(WebPDemuxer*)> demux(WebPDemux(&data),
+                                                                   &WebPDemuxDelete);
+  WebPChunkIterator chunk;
+  if (!demux || !WebPDemuxGetChunk(demux.get(), "ICCP", 1, &chunk)) return {};
+  std::vector<std::uint8_t> icc(chunk.chunk.bytes, chunk.chunk.bytes + chunk.chunk.size);
+  WebPDemuxReleaseChunkIterator(&chunk);
+  return icc;
+}
+
+std::vector<std::uint8_t> jpegProfile(const std::vector<std::uint8_t>& file) {
+  jpeg_decompress_struct info{};
+  jpeg_error_mgr err{};
+  info.err = jpeg_std_error(&err);
+  jpeg_create_decompress(&info);
+  jpeg_mem_src(&info, file.data(), static_cast<unsigned long>(file.size()));
+  jpeg_save_markers(&info, JPEG_APP0 + 2, 0xFFFF);
+  jpeg_read_header(&info, TRUE);
+  JOCTET* icc = nullptr;
+  unsigned int size = 0;
+  std::vector<std::uint8_t> out;
+  if (jpeg_read_icc_profile(&info, &icc, &size)) out.assign(icc, icc + size);
+  std::free(icc);
+  jpeg_destroy_decompress(&info);
+  return out;
+}
+
+// What Little CMS makes of a profile: an RGB display profile whose description names sRGB.
+std::string profileDescription(const std::vector<std::uint8_t>& icc) {
+  cmsHPROFILE p = cmsOpenProfileFromMem(icc.data(), static_cast<cmsUInt32Number>(icc.size()));
+  if (!p) return "not a profile";
+  char text[256] = {};
+  cmsGetProfileInfoASCII(p, cmsInfoDescription, "en", "US", text, sizeof text);
+  const bool rgb =
+      cmsGetColorSpace(p) == cmsSigRgbData && cmsGetDeviceClass(p) == cmsSigDisplayClass;
+  cmsCloseProfile(p);
+  return rgb ? text : "not an RGB display profile";
+}
+
+// WebP (still and lossless, still and lossy) and JPEG say their colour space: each carries an
+// sRGB ICC profile that Little CMS reads back as one, and the pixels are what they were.
+TEST(ImageFormat, WebpAndJpegCarryAnSrgbProfile) {
+  const Image img = testImage();
+  for (const int quality : {-1, 80}) {
+    EncodeOptions o;
+    o.format = ImageFormat::kWebp;
+    o.quality = quality;
+    const std::vector<std::uint8_t> webp = encodeImage(img, o);
+    const std::vector<std::uint8_t> icc = webpProfile(webp);
+    ASSERT_FALSE(icc.empty()) << "quality " << quality << ": no ICCP chunk";
+    EXPECT_NE(profileDescription(icc).find("sRGB"), std::string::npos) << profileDescription(icc);
+    if (quality < 0) {
+      int w = 0, h = 0;
+      std::uint8_t* back = WebPDecodeRGBA(webp.data(), webp.size(), &w, &h);
+      ASSERT_NE(back, nullptr);
+      EXPECT_EQ(std::vector<std::uint8_t>(back, back + img.rgba.size()), img.rgba)
+          << "the profile changed the pixels";
+      WebPFree(back);
+    }
+  }
+  EncodeOptions j;
+  j.format = ImageFormat::kJpeg;
+  const std::vector<std::uint8_t> icc = jpegProfile(encodeImage(img, j));
+  ASSERT_FALSE(icc.empty()) << "no APP2 ICC_PROFILE";
+  EXPECT_NE(profileDescription(icc).find("sRGB"), std::string::npos) << profileDescription(icc);
 }
 
 TEST(ImageFormat, NamesExtensionsAndQualities) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "atelier/core/error.hpp"
+#include "colour_profile.hpp"
 
 namespace atelier {
 
@@ -61,9 +62,11 @@ std::vector<std::uint8_t> encodeAnimatedWebp(const std::vector<Image>& frames,
   if (!WebPAnimEncoderAssemble(enc.get(), &data))
     throw Error(ErrorCode::kInternal, std::string("WebP animation assembly failed: ") +
                                           WebPAnimEncoderGetError(enc.get()));
-  std::vector<std::uint8_t> bytes(data.bytes, data.bytes + data.size);
-  WebPDataClear(&data);
-  return bytes;
+  struct Clear {
+    WebPData& d;
+    ~Clear() { WebPDataClear(&d); }
+  } clear{data};
+  return withSrgbProfile(data.bytes, data.size);
 }
 
 }  // namespace atelier

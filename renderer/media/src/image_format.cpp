@@ -12,6 +12,7 @@
 #include <cstdlib>
 
 #include "atelier/core/error.hpp"
+#include "colour_profile.hpp"
 
 namespace atelier {
 
@@ -56,7 +57,7 @@ std::vector<std::uint8_t> encodeWebp(const Image& image, int quality) {
       !WebPEncode(&config, &picture))
     throw Error(ErrorCode::kInternal,
                 "WebP encoding failed (libwebp error " + std::to_string(picture.error_code) + ")");
-  return std::vector<std::uint8_t>(writer.mem, writer.mem + writer.size);
+  return withSrgbProfile(writer.mem, writer.size);
 }
 
 struct JpegError {
@@ -102,6 +103,9 @@ std::vector<std::uint8_t> encodeJpeg(const Image& image, int quality,
   jpeg_set_defaults(&info);
   jpeg_set_quality(&info, quality < 0 ? 90 : quality, TRUE);
   jpeg_start_compress(&info, TRUE);
+  // JFIF says nothing of the primaries: an APP2 ICC profile says sRGB.
+  const std::vector<std::uint8_t>& icc = srgbIccProfile();
+  jpeg_write_icc_profile(&info, icc.data(), static_cast<unsigned>(icc.size()));
   while (info.next_scanline < info.image_height) {
     JSAMPROW row = &rgb[static_cast<std::size_t>(info.next_scanline) * image.width * 3];
     jpeg_write_scanlines(&info, &row, 1);
