@@ -25,8 +25,9 @@ struct SheetSize {
 SheetSize sheetSize(int cellWidth, int cellHeight, int count, int columns);
 
 // Lays the cells out in a grid of `columns` (0 = as square as possible) with a label strip
-// under each (a label wider than its cell is shortened from the left with ".."), over `background` (transparent: alpha 0 between cells). Throws
-// Error(kInvalidArgument) for no cells or cells of different sizes.
+// under each (a label wider than its cell is shortened from the left with ".."), over `background`
+// (transparent: alpha 0 between cells). Throws Error(kInvalidArgument) for no cells or cells of
+// different sizes.
 Image composeSheet(const std::vector<SheetCell>& cells, int columns, const Background& background);
 
 }  // namespace atelier
