@@ -8,6 +8,7 @@
 #include "atelier/core/camera.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/param_json.hpp"
+#include "atelier/core/render_passes.hpp"
 #include "atelier/media/environment_decode.hpp"
 
 namespace atelier::cli {
@@ -103,6 +104,9 @@ void addJobFlags(CLI::App* cmd, JobFlags& o, const std::string& fit, JobFlagScop
                   "The model's axis that points up: y, -y, z, -z, x, -x (STL and PLY files say "
                   "nothing; many are z). Turns the model, not the camera")
       ->capture_default_str();
+  cmd->add_option("--passes", o.passes,
+                  "Images beside the beauty, comma-separated: depth (16-bit), normal, mask, id, "
+                  "material (PNG each: NAME.PASS.png, or {pass} in a batch template)");
 }
 
 JobEnvironment loadEnvironmentFile(const std::string& file) {
@@ -129,6 +133,7 @@ RenderJob jobFromFlags(const JobFlags& o) {
   job.params = collectParams(o);
   if (!o.environment.empty()) job.environment = loadEnvironmentFile(o.environment);
   job.upAxis = upAxisNamed(o.upAxis, "up-axis");
+  job.passes = passesNamed(o.passes, "passes");
   validateJob(job);
   return job;
 }

@@ -21,6 +21,7 @@ struct JobFlags {
   std::string paramsFile;
   std::string environment;   // an environment image file for the pbr style
   std::string upAxis = "y";  // the model's axis that points up
+  std::string passes;        // comma list of passes beside the image (render_passes.hpp)
   RenderJob job;
 };
 

@@ -167,6 +167,11 @@ int run(const RenderOptions& o) {
     writeStdout(encoded);
   else
     writeFileAtomic(o.output, encoded);
+  // Passes beside the image: NAME.PASS.png.
+  const std::filesystem::path out(o.output);
+  for (const PassImage& p : result.passes)
+    writeFileAtomic(out.parent_path() / (out.stem().string() + "." + passName(p.pass) + ".png"),
+                    encodePassPng(p));
   if (o.timings)
     std::fprintf(stderr,
                  "timings: import %.1f ms, context %.1f ms, upload %.1f ms, draw %.1f ms, "

@@ -34,6 +34,7 @@ add_executable(atelier_unit_tests
   unit/styles_test.cpp
   unit/scene_blob_test.cpp
   unit/content_key_test.cpp
+  unit/passes_test.cpp
   unit/image_format_test.cpp
   unit/turntable_test.cpp
   unit/environment_test.cpp)
@@ -72,7 +73,7 @@ add_executable(atelier_gl_tests
   gl/white_model_test.cpp
   gl/line_ends_test.cpp gl/gl_resources_test.cpp
   gl/material_suite.cpp gl/material_suite_test.cpp gl/material_alpha_test.cpp gl/material_uv_test.cpp
-  gl/pbr_test.cpp)
+  gl/pbr_test.cpp gl/passes_test.cpp)
 target_include_directories(atelier_gl_tests PRIVATE ${ATELIER_GL_SRC})
 target_link_libraries(atelier_gl_tests PRIVATE atelier_gl atelier_import atelier_test_support GTest::gtest)
 gtest_discover_tests(atelier_gl_tests TEST_PREFIX "gl." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

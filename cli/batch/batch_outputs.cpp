@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <map>
@@ -83,10 +84,28 @@ fs::path sidecarJsonOf(const fs::path& output) {
 }
 
 nlohmann::json sidecarDocument(const BatchJob& b, const Scene& scene, const JobTimes& t,
-                               double importMs, std::size_t bytes) {
+                               double importMs, std::size_t bytes,
+                               const std::vector<engine::EncodedPass>& passes) {
   nlohmann::json model = describeScene(scene);
   model["path"] = b.model.string();
-  return {
+  nlohmann::json passList = nlohmann::json::array();
+  for (std::size_t i = 0; i < passes.size() && i < b.passOutputs.size(); ++i) {
+    nlohmann::json p = {{"pass", passName(passes[i].pass)},
+                        {"path", b.passOutputs[i].second.string()},
+                        {"bytes", passes[i].png.size()}};
+    for (const auto& [key, value] : passes[i].text) {
+      if (key.rfind("atelier:", 0) != 0 || key == "atelier:pass") continue;
+      const std::string name = key.substr(8);
+      if (name == "legend")
+        p[name] = nlohmann::json::parse(value, nullptr, false);
+      else if (name == "near" || name == "far")
+        p[name] = std::strtod(value.c_str(), nullptr);
+      else
+        p[name] = value;
+    }
+    passList.push_back(std::move(p));
+  }
+  nlohmann::json doc = {
       {"atelier", kVersion},
       {"output",
        {{"path", b.output.string()}, {"format", formatName(b.encoding.format)}, {"bytes", bytes}}},
@@ -99,6 +118,8 @@ nlohmann::json sidecarDocument(const BatchJob& b, const Scene& scene, const JobT
         {"readback_ms", rounded(t.readbackMs)},
         {"encode_ms", rounded(t.encodeMs)}}},
       {"time", utcNow()}};
+  if (!passList.empty()) doc["passes"] = passList;
+  return doc;
 }
 
 void writeIndexPage(const fs::path& file, const std::vector<BatchJob>& jobs,

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "atelier/core/scene.hpp"
+#include "atelier/service/render_service.hpp"
 #include "batch_plan.hpp"
 #include "batch_reporter.hpp"
 #include "batch_runner.hpp"
@@ -22,8 +23,11 @@ std::filesystem::path sidecarJsonOf(const std::filesystem::path& output);
 // "model": {path, and describeScene's format, triangles, bounds, materials, textures
 // found/missing, warnings, files, content_key}, "timings": {import_ms, queue_ms, render_ms,
 // readback_ms, encode_ms}, "time"}.
+// With passes, "passes": [{pass, path, bytes, and their text: near and far for depth, the
+// legend (value, colour, instances or materials) for id and material}].
 nlohmann::json sidecarDocument(const BatchJob& job, const Scene& scene, const JobTimes& times,
-                               double importMs, std::size_t bytes);
+                               double importMs, std::size_t bytes,
+                               const std::vector<engine::EncodedPass>& passes = {});
 
 // A static HTML page (no script, nothing fetched from elsewhere) at `file`: every output of
 // `jobs` that exists as a thumbnail, grouped by model, with each model's warnings and every

@@ -229,7 +229,8 @@ std::vector<BatchJob> planCartesian(const CartesianSpec& spec, PlanNotes* notes)
           const std::string ext = spec.format.empty()
                                       ? std::string("png")
                                       : fileExtension(imageFormatNamed(spec.format, "format"));
-          const std::map<std::string, std::string> values = {
+          std::map<std::string, std::string> values = {
+              {"pass", "beauty"},
               {"model", key},
               {"name", model.stem().string()},
               {"source_ext", lowerExtension(model)},
@@ -242,6 +243,13 @@ std::vector<BatchJob> planCartesian(const CartesianSpec& spec, PlanNotes* notes)
               {"ext", ext},
               {"index", std::to_string(b.index)}};
           b.output = expandTemplate(spec.outputTemplate, values);
+          const bool hasPass = spec.outputTemplate.find("{pass}") != std::string::npos;
+          b.passOutputs =
+              passOutputsOf(b, hasPass ? std::function([&](const std::string& pass) {
+                              values["pass"] = pass;
+                              return expandTemplate(spec.outputTemplate, values);
+                            })
+                                       : std::function<std::string(const std::string&)>());
           b.encoding.format = spec.format.empty() ? imageFormatOfPath(b.output)
                                                   : imageFormatNamed(spec.format, "format");
           b.encoding.quality = spec.quality;
@@ -307,6 +315,7 @@ std::vector<BatchJob> planManifest(std::istream& in, const fs::path& baseDir) {
         b.job.environment = env;
       }
       b.modelKey = fs::path(b.job.model).lexically_normal().generic_string();
+      b.passOutputs = passOutputsOf(b, {});
       b.encoding.format =
           format.empty() ? imageFormatOfPath(b.output) : imageFormatNamed(format, "format");
       b.encoding.matte = matteOf(b.job.background);
@@ -327,14 +336,34 @@ std::vector<BatchJob> planManifest(std::istream& in, const fs::path& baseDir) {
 void checkCollisions(const std::vector<BatchJob>& jobs) {
   std::map<std::string, std::size_t> owner;
   for (const BatchJob& b : jobs) {
-    const std::string key = fs::absolute(b.output).lexically_normal().string();
-    const auto [it, fresh] = owner.emplace(key, b.index);
-    if (!fresh)
-      invalid("jobs " + std::to_string(it->second) + " and " + std::to_string(b.index) +
-                  " would both write " + b.output.string() +
-                  " (add {style}, {view} or {model} to the output template)",
-              "output");
+    std::vector<fs::path> files = {b.output};
+    for (const auto& [pass, file] : b.passOutputs) files.push_back(file);
+    for (const fs::path& file : files) {
+      const std::string key = fs::absolute(file).lexically_normal().string();
+      const auto [it, fresh] = owner.emplace(key, b.index);
+      if (!fresh)
+        invalid(it->second == b.index
+                    ? "job " + std::to_string(b.index) + " would write " + file.string() +
+                          " twice (put {pass} in the output template, or leave it out)"
+                    : "jobs " + std::to_string(it->second) + " and " + std::to_string(b.index) +
+                          " would both write " + file.string() +
+                          " (add {style}, {view} or {model} to the output template)",
+                "output");
+    }
   }
+}
+
+std::vector<std::pair<RenderPass, fs::path>> passOutputsOf(
+    const BatchJob& b, const std::function<std::string(const std::string&)>& withPass) {
+  std::vector<std::pair<RenderPass, fs::path>> out;
+  for (const RenderPass pass : passesOf(b.job.passes)) {
+    fs::path file = withPass ? fs::path(withPass(passName(pass)))
+                             : b.output.parent_path() /
+                                   (b.output.stem().string() + "." + passName(pass) + ".png");
+    file.replace_extension(".png");  // a pass is PNG whatever the beauty's format
+    out.emplace_back(pass, std::move(file));
+  }
+  return out;
 }
 
 bool inShard(const BatchJob& job, int k, int n) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "atelier/core/render_job.hpp"
+#include "atelier/core/render_passes.hpp"
 #include "atelier/media/image_format.hpp"
 
 namespace atelier::batch {
@@ -23,7 +24,15 @@ struct BatchJob {
   RenderJob job;                // job.model is the file's path
   EncodeOptions encoding;
   std::filesystem::path output;
+  // One PNG per pass of job.passes, in passesOf order: the template with {pass} set to the
+  // pass's name (and the extension .png), or NAME.PASS.png beside the output.
+  std::vector<std::pair<RenderPass, std::filesystem::path>> passOutputs;
 };
+
+// The pass outputs of `job` (passOutputs above); `withPass` expands the output template for a
+// pass name, or is empty when the template has no {pass}.
+std::vector<std::pair<RenderPass, std::filesystem::path>> passOutputsOf(
+    const BatchJob& job, const std::function<std::string(const std::string&)>& withPass);
 
 struct CartesianSpec {
   std::vector<std::string> modelGlobs;  // "assets/**/*.glb": ** crosses directories
@@ -33,7 +42,7 @@ struct CartesianSpec {
   std::string format;                   // empty: from the template's extension ({ext}: png)
   int quality = -1;
   std::string outputTemplate;  // {model} {name} {source_ext} {style} {view} {azimuth} {width}
-                               // {height} {seed} {ext} {index}
+                               // {height} {seed} {ext} {index} {pass}
   // Which files are models (scene_import's isModelFile in the CLI); unset: every file.
   std::function<bool(const std::filesystem::path&)> isModel;
 };

@@ -100,6 +100,8 @@ std::vector<bool> madeAlready(const std::vector<BatchJob>& jobs, const RunOption
     std::error_code ec;
     if (!fs::is_regular_file(b.output, ec)) return false;
     if (o.sidecar && !fs::is_regular_file(sidecarJsonOf(b.output), ec)) return false;
+    for (const auto& [pass, file] : b.passOutputs)
+      if (!fs::is_regular_file(file, ec)) return false;
     const std::optional<Sidecar> recorded = readSidecar(b.output);
     if (!recorded || recorded->job != hash) return false;
     std::string files = b.model.string();
@@ -275,7 +277,7 @@ class BatchRun {
     const bool queued = pool_.submit(std::move(task), [this, &b, scene](engine::RenderOutcome out) {
       const JobTimes times{out.queueMs, out.renderMs, out.readbackMs, out.encodeMs};
       const std::string error =
-          out.error ? std::string(out.error->what()) : write(b, *scene, times, out.encoded);
+          out.error ? std::string(out.error->what()) : write(b, *scene, times, out);
       report_.event(b, error.empty() ? "done" : "failed", times, error, scene->warnings);
       std::lock_guard lock(mutex_);
       if (!error.empty()) failedOnce_ = true;
@@ -294,8 +296,15 @@ class BatchRun {
   // Writes the image and, beside it, its sidecar (what resume compares) and with --sidecar
   // NAME.json. The error, or "".
   std::string write(const BatchJob& b, const Scene& scene, const JobTimes& times,
-                    const std::vector<std::uint8_t>& encoded) {
+                    const engine::RenderOutcome& out) {
+    const std::vector<std::uint8_t>& encoded = out.encoded;
     try {
+      // The passes first: the sidecar that says "made" comes last.
+      for (std::size_t i = 0; i < out.passes.size() && i < b.passOutputs.size(); ++i) {
+        const fs::path& file = b.passOutputs[i].second;
+        if (file.has_parent_path()) fs::create_directories(file.parent_path());
+        writeFileAtomic(file, out.passes[i].png);
+      }
       fs::create_directories(b.output.parent_path().empty() ? fs::path(".")
                                                             : b.output.parent_path());
       writeFileAtomic(b.output, encoded);
@@ -310,9 +319,10 @@ class BatchRun {
           std::lock_guard lock(mutex_);
           importMs = importMs_[&scene];
         }
-        const std::string doc = sidecarDocument(b, scene, times, importMs, encoded.size())
-                                    .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
-                                "\n";
+        const std::string doc =
+            sidecarDocument(b, scene, times, importMs, encoded.size(), out.passes)
+                .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+            "\n";
         writeFileAtomic(sidecarJsonOf(b.output),
                         std::span<const std::uint8_t>(
                             reinterpret_cast<const std::uint8_t*>(doc.data()), doc.size()));

@@ -42,6 +42,8 @@ add_library(atelier_core STATIC
   src/source_files.cpp
   src/up_axis.cpp
   src/image_fit.cpp
+  src/render_passes.cpp
+  src/pass_images.cpp
   ${ATELIER_PRESETS_CPP})
 target_include_directories(atelier_core PUBLIC include PRIVATE src)
 target_link_libraries(atelier_core PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE PkgConfig::STB OpenSSL::Crypto)

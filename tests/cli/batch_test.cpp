@@ -307,6 +307,53 @@ TEST_F(Batch, ConfigFilesHoldTheFlagsAndTheCommandLineWins) {
   EXPECT_EQ(std::count(typo.err.begin(), typo.err.end(), '\n'), 1) << typo.err;
 }
 
+// --passes writes one PNG per pass beside each image ({pass} in the template names them, else
+// NAME.PASS.png), lists them with their near, far and legend in the sidecar, and a rerun
+// redoes a job whose pass file is gone.
+TEST_F(Batch, PassesAreWrittenBesideEachImage) {
+  const std::string samples = (sourceDir() / "samples").string();
+  json summary;
+  const ProcessResult r =
+      atelier({"batch", "--models", samples + "/knot.obj", "--styles", "cel", "--size", "64x64",
+               "--passes", "depth,normal,mask,id,material", "--sidecar", "--json", "-o",
+               (dir / "t").string() + "/{model}-{pass}.webp"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  for (const char* f : {"knot-beauty.webp", "knot-depth.png", "knot-normal.png", "knot-mask.png",
+                        "knot-id.png", "knot-material.png"})
+    EXPECT_TRUE(fs::exists(dir / "t" / f)) << f;
+  // 16-bit grey depth: the PNG header's bit depth and colour type.
+  const std::vector<std::uint8_t> depth = fileBytes(dir / "t/knot-depth.png");
+  ASSERT_GT(depth.size(), 26u);
+  EXPECT_EQ(depth[24], 16);
+  EXPECT_EQ(depth[25], 0);
+  const json side = json::parse(std::ifstream(dir / "t/knot-beauty.webp.json"), nullptr, false);
+  ASSERT_TRUE(side.contains("passes")) << side.dump();
+  ASSERT_EQ(side["passes"].size(), 5u);
+  EXPECT_EQ(side["passes"][0]["pass"], "depth");
+  EXPECT_LT(side["passes"][0]["near"].get<double>(), side["passes"][0]["far"].get<double>());
+  EXPECT_EQ(side["passes"][3]["pass"], "id");
+  EXPECT_EQ(side["passes"][3]["legend"][0]["value"], 1);
+
+  // Without {pass}: NAME.PASS.png beside the image.
+  const ProcessResult beside =
+      atelier({"batch", "--models", samples + "/gear.obj", "--size", "48x48", "--passes", "depth",
+               "-o", (dir / "b").string() + "/{model}.jpg"});
+  ASSERT_EQ(beside.exitCode, 0) << beside.err;
+  EXPECT_TRUE(fs::exists(dir / "b/gear.jpg"));
+  EXPECT_TRUE(fs::exists(dir / "b/gear.depth.png"));
+  fs::remove(dir / "b/gear.depth.png");
+  const ProcessResult again =
+      atelier({"batch", "--models", samples + "/gear.obj", "--size", "48x48", "--passes", "depth",
+               "-o", (dir / "b").string() + "/{model}.jpg", "--json"});
+  events(again.out, &summary);
+  EXPECT_EQ(summary["done"], 1) << "a missing pass file redoes its job";
+  EXPECT_TRUE(fs::exists(dir / "b/gear.depth.png"));
+  const ProcessResult bad = atelier({"batch", "--models", samples + "/gear.obj", "--passes",
+                                     "depht", "-o", (dir / "x").string() + "/{model}.png"});
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.err.find("unknown pass 'depht'"), std::string::npos) << bad.err;
+}
+
 TEST_F(Batch, AnInterruptLeavesNoPartialFileAndARerunFinishes) {
   // Many jobs, SIGINT once a few are done: the images in flight finish, the rest wait.
   const std::string cmd =

@@ -213,6 +213,39 @@ TEST_F(Http, UpAxisTurnsTheModelAndIsPartOfTheKey) {
   EXPECT_EQ(e["field"], "up_axis");
 }
 
+// pass= answers one pass instead of the beauty: a PNG (16-bit grey for depth), its own ETag;
+// a format other than PNG, an unknown pass, a list, a sheet or a turntable are 400s naming it.
+TEST_F(Http, PassesAreAnsweredAsPngs) {
+  auto c = client();
+  const std::string url = "/api/v1/render?model=knot.obj&width=64&height=48";
+  auto beauty = c.Get(url, {{"Accept", "image/webp"}});
+  auto depth = c.Get(url + "&pass=depth", {{"Accept", "image/webp"}});
+  ASSERT_TRUE(beauty && depth);
+  ASSERT_EQ(depth->status, 200) << depth->body;
+  EXPECT_EQ(depth->get_header_value("Content-Type"), "image/png");
+  ASSERT_GT(depth->body.size(), 26u);
+  EXPECT_EQ(static_cast<unsigned char>(depth->body[24]), 16) << "16-bit";
+  EXPECT_EQ(static_cast<unsigned char>(depth->body[25]), 0) << "grey";
+  EXPECT_NE(depth->get_header_value("ETag"), beauty->get_header_value("ETag"));
+  auto normal =
+      c.Post("/api/v1/render",
+             json{{"model", "knot.obj"}, {"width", 64}, {"height", 48}, {"pass", "normal"}}.dump(),
+             "application/json");
+  ASSERT_TRUE(normal);
+  EXPECT_EQ(normal->status, 200) << normal->body;
+  EXPECT_EQ(static_cast<unsigned char>(normal->body[25]), 2) << "RGB";
+  EXPECT_EQ(errorOf(c.Get(url + "&pass=depth&format=webp"), 400, "invalid_argument")["field"],
+            "format");
+  EXPECT_EQ(errorOf(c.Get(url + "&pass=deep"), 400, "invalid_argument")["field"], "pass");
+  EXPECT_EQ(errorOf(c.Get(url + "&pass=depth,normal"), 400, "invalid_argument")["field"], "pass");
+  EXPECT_EQ(
+      errorOf(c.Get("/api/v1/sheet?model=knot.obj&pass=depth"), 400, "invalid_argument")["field"],
+      "pass");
+  EXPECT_EQ(errorOf(c.Get("/api/v1/turntable?model=knot.obj&pass=depth"), 400,
+                    "invalid_argument")["field"],
+            "pass");
+}
+
 TEST_F(Http, SheetsInSeveralStyles) {
   auto c = client();
   const json job = {{"model", "knot.obj"},

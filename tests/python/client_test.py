@@ -374,6 +374,10 @@ def exercise(c, source):
     png = c.render("gear.obj", style="cel", width=96, height=64)
     check(png_size(png) == (96, 64) and png.content_type == "image/png" and png.etag,
           f"render png: {png_size(png)} {png.content_type} ETag {png.etag}")
+    for method in ("GET", "POST"):  # a pass instead of the beauty: 16-bit grey depth
+        depth = c.render("knot.obj", width=48, height=32, pass_="depth", method=method)
+        check(png_size(depth) == (48, 32) and bytes(depth)[24] == 16 and bytes(depth)[25] == 0,
+              f"{method} render pass_=depth: not a 16-bit grey PNG")
     webp = c.render("knot.obj", width=64, height=64, format="webp", method="GET")
     check(is_webp(webp) and webp.content_type == "image/webp", f"render webp: {bytes(webp[:12])!r}")
     jpeg = c.render("knot.obj", width=64, height=64, format="jpeg", quality=80)
@@ -405,7 +409,8 @@ def exercise(c, source):
         w, h = png_size(sheet)
         check(w >= 120 and h >= 40, f"{method} sheet of 3 columns of 40x40: {w}x{h}")
         spin = c.turntable("gear.obj", frames=4, fps=8, width=40, height=40, method=method)
-        check(is_webp(spin) and b"ANIM" in bytes(spin[:64]) and spin.etag,
+        # The ANIM chunk follows VP8X and the ICCP profile (588 bytes): look past them.
+        check(is_webp(spin) and b"ANIM" in bytes(spin[:1024]) and spin.etag,
               f"{method} turntable: not an animated WebP: {bytes(spin[:40])!r}")
     lossy = c.turntable("knot.obj", frames=3, width=32, height=32, format="webp", quality=60)
     check(is_webp(lossy), "lossy turntable")

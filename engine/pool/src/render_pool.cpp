@@ -62,6 +62,12 @@ MemoryNeed memoryNeed(Renderer& renderer, const RenderTask& task, Sizing sizing)
   if (task.sheetStyles.empty()) {
     need.frame = frameOf(task.job);
     need.images = 2 * imageBytes;
+    if (task.job.passes) {
+      // The passes' single-sample target (4 attachments and depth, resolved: 32 bytes a
+      // pixel) and their CPU side: four read backs (28), the passes (12) and their PNGs (12).
+      need.frame += 40 * imageBytes / 4;
+      need.images += 56 * imageBytes / 4;
+    }
     return need;
   }
   RenderJob cell = task.job;
@@ -410,6 +416,7 @@ Image RenderPool::draw(Worker& w, RenderTask& task, MemoryNeed& need, RenderOutc
                                                   task.sheetColumns, task.deadline);
       outcome.readbackMs = r.timings.readbackMs;
       outcome.samplesUsed = r.samplesUsed;
+      outcome.rawPasses = std::move(r.passes);
       image = std::move(r.image);
       outcome.error.reset();
     } catch (const Error& e) {
@@ -447,6 +454,11 @@ void RenderPool::encode(QueuedRender& item, const std::shared_ptr<RenderOutcome>
           outcome->image = std::move(*shared);
         else
           outcome->encoded = encodeImage(*shared, encoding);
+        for (PassImage& p : outcome->rawPasses) {
+          outcome->passes.push_back({p.pass, encodePassPng(p), std::move(p.text)});
+          p.data = {};
+        }
+        outcome->rawPasses.clear();
       } catch (const Error& e) {
         outcome->error = e;
       } catch (const std::bad_alloc&) {

@@ -8,6 +8,7 @@
 #include "atelier/core/camera.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/param_json.hpp"
+#include "atelier/core/render_passes.hpp"
 #include "atelier/core/styles.hpp"
 
 namespace atelier {
@@ -105,7 +106,7 @@ RenderJob jobFromJson(const json& d) {
   if (!d.is_object()) throw Error(ErrorCode::kInvalidArgument, "the job must be a JSON object");
   checkKeys(d, "",
             {"model", "style", "params", "camera", "light", "width", "height", "background",
-             "samples", "seed", "environment", "up_axis"});
+             "samples", "seed", "environment", "up_axis", "passes"});
   RenderJob job;
   if (!d.contains("model") || !d["model"].is_string() || d["model"].get<std::string>().empty())
     bad("model", "is required: a model id from GET /api/v1/models");
@@ -204,6 +205,22 @@ RenderJob jobFromJson(const json& d) {
     if (!d["up_axis"].is_string()) bad("up_axis", "must be one of y, -y, z, -z, x, -x");
     job.upAxis = upAxisNamed(d["up_axis"].get<std::string>(), "up_axis");
   }
+  if (d.contains("passes")) {
+    const json& p = d["passes"];
+    std::string list;
+    if (p.is_string()) {
+      list = p.get<std::string>();
+    } else if (p.is_array()) {
+      for (const json& name : p) {
+        if (!name.is_string())
+          bad("passes", "must be pass names (depth, normal, mask, id, material)");
+        list += (list.empty() ? "" : ",") + name.get<std::string>();
+      }
+    } else {
+      bad("passes", "must be a list of pass names (depth, normal, mask, id, material)");
+    }
+    job.passes = passesNamed(list, "passes");
+  }
   validateJob(job);  // its errors name the field
   return job;
 }
@@ -243,6 +260,11 @@ json canonicalJob(const RenderJob& job) {
   if (!job.environment.name.empty()) doc["environment"] = job.environment.name;
   // Only when turned: every Y-up job keeps the key (and ETag) it had before up_axis existed.
   if (job.upAxis != UpAxis::kY) doc["up_axis"] = upAxisName(job.upAxis);
+  if (job.passes) {
+    json names = json::array();
+    for (const RenderPass p : passesOf(job.passes)) names.push_back(passName(p));
+    doc["passes"] = names;
+  }
   return doc;
 }
 

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "atelier/core/error.hpp"
+#include "atelier/core/pass_images.hpp"
 #include "environment_textures.hpp"
 #include "gl_resources.hpp"
 #include "gpu_scene.hpp"
@@ -120,6 +121,23 @@ struct Renderer::Impl {
   std::list<std::pair<std::uint64_t, ProceduralSet>> procedural;  // most recent first
   gl::VertexArray emptyVao;
   gl::Framebuffer readFbo;
+  // The passes' draw (Frame::drawPassTargets): its framebuffer and depth texture, kept.
+  gl::Framebuffer passFbo = gl::makeFramebuffer();
+  gl::Texture passDepthTexture;
+  std::pair<int, int> passDepthSize{0, 0};
+  GLuint passDepth(int w, int h) {
+    if (!passDepthTexture || passDepthSize != std::pair{w, h}) {
+      passDepthTexture = gl::makeTexture();
+      glBindTexture(GL_TEXTURE_2D, passDepthTexture.id());
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, w, h, 0, GL_DEPTH_COMPONENT,
+                   GL_UNSIGNED_INT, nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      glBindTexture(GL_TEXTURE_2D, 0);
+      passDepthSize = {w, h};
+    }
+    return passDepthTexture.id();
+  }
   std::list<std::pair<std::uint64_t, EnvironmentTextures>> environments;  // most recent first
   gl::Texture brdfLut;
   double frameLimit = 0;  // bytes of targets + pass textures allowed (limitFrameBytes); 0 = none
@@ -369,6 +387,57 @@ class Frame final : public StyleContext {
 
   int samplesUsed() const { return samples_; }
   GLuint presented() const { return presented_; }
+  // The first scene draw's colour: its alpha is the beauty's coverage (the mask pass).
+  GLuint beautyCoverage() const { return firstColor_; }
+  double radius() const { return std::max(scene_.bounds.radius, 1e-300); }
+
+  // The passes' draw (render_passes.hpp): the scene once more at one sample, so that ids and
+  // depths are exact, never the mean of two surfaces at an edge, straight into two RGBA8
+  // textures that are read back as they are (no resolve pass, no float conversion).
+  // Returns them (valid until the frame ends): aov.frag's A and B.
+  std::pair<GLuint, GLuint> drawPassTargets() {
+    checkDeadline();
+    PassTimer timer(gl::ShaderSource("aov.frag", {}));
+    const int w = width(), h = height();
+    PooledTexture& a = r_.acquire(w, h, GL_RGBA8);
+    PooledTexture& b = r_.acquire(w, h, GL_RGBA8);
+    const GLuint depth = r_.passDepth(w, h);
+    glBindFramebuffer(GL_FRAMEBUFFER, r_.passFbo.id());
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, a.texture.id(), 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, b.texture.id(), 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth, 0);
+    const GLenum buffers[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glDrawBuffers(2, buffers);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw Error(ErrorCode::kInternal, "the passes' framebuffer is incomplete");
+    glViewport(0, 0, w, h);
+    glClearColor(0, 0, 0, 0);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    gl::ShaderSource shader("aov.frag", {});
+    shader.defines.emplace_back("MATERIAL_FEATURES", gpu_.features());
+    const gl::Program& program = r_.program("mesh.vert", shader);
+    glUseProgram(program.id());
+    program.set("uProjection", glm::mat4(view_.projection));
+    program.set("uOrthographic", job_.camera.orthographic);
+    program.setIfUsed("uModelScale", inverseRadius());
+    program.set("uDepthRange", glm::vec2(view_.nearPlane, view_.farPlane));
+    units_.reset();
+    for (int i = 0; i < GpuScene::kMaterialUnits; ++i) units_.take();  // GpuScene::draw's maps
+    gpu_.draw(program, view_.view * view_.model, scene_,
+              hasDeadline() ? std::function<void()>([this] { checkpoint(); }) : nullptr);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, 0, 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, 0, 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, 0, 0);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    gl::checkError("the passes' draw");
+    markPassEnd();
+    return {a.texture.id(), b.texture.id()};
+  }
 
   GBuffer drawScene(const gl::ShaderSource& fragmentShader, unsigned outputs,
                     const Uniforms& uniforms) override {
@@ -430,6 +499,7 @@ class Frame final : public StyleContext {
       return i < formats.size() && formats[i].resolvedFormat != GL_NONE ? target.texture(i) : 0u;
     };
     g.color = tex(0);
+    if (!firstColor_) firstColor_ = g.color;
     g.albedo = tex(1);
     g.normalDepth = tex(2);
     g.surface = tex(3);
@@ -527,6 +597,7 @@ class Frame final : public StyleContext {
   int samples_;
   TextureUnits units_;  // of the draw or pass in progress
   GLuint presented_ = 0;
+  GLuint firstColor_ = 0;
   std::chrono::steady_clock::time_point deadline_;
   GLsync fence_ = nullptr;  // after the last pass, while a deadline is set
 
@@ -570,6 +641,49 @@ class Frame final : public StyleContext {
 };
 
 }  // namespace
+
+// Reads texture `texture` (width x height, RGBA of `type`) through `fbo` into `out`, bottom
+// row first.
+static void readTexture(GLuint fbo, GLuint texture, int width, int height, GLenum type, void* out) {
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, type, out);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, 0, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+// The job's passes, after its beauty is read back: the beauty's coverage first (the passes'
+// draw may reuse its target), then one single-sample draw, read back and assembled.
+static std::vector<PassImage> renderPasses(GLuint fbo, Frame& frame, const RenderJob& job,
+                                           const View& view, const Scene& scene,
+                                           RenderTimings& timings) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t pixels = static_cast<std::size_t>(job.width) * job.height;
+  std::vector<std::uint8_t> beautyCover(pixels * 4), a, b;
+  readTexture(fbo, frame.beautyCoverage(), job.width, job.height, GL_UNSIGNED_BYTE,
+              beautyCover.data());
+  if (job.passes & ~unsigned{kPassMask}) {  // the mask alone needs no draw of its own
+    const auto [ta, tb] = frame.drawPassTargets();
+    a.resize(pixels * 4);
+    b.resize(pixels * 4);
+    readTexture(fbo, ta, job.width, job.height, GL_UNSIGNED_BYTE, a.data());
+    readTexture(fbo, tb, job.width, job.height, GL_UNSIGNED_BYTE, b.data());
+  }
+  gl::checkError("reading the passes back");
+  PassBuffers buffers;
+  buffers.width = job.width;
+  buffers.height = job.height;
+  buffers.normalCover = a.empty() ? nullptr : a.data();
+  buffers.depthIds = b.empty() ? nullptr : b.data();
+  buffers.beautyCover = beautyCover.data();
+  buffers.nearPlane = view.nearPlane;
+  buffers.farPlane = view.farPlane;
+  std::vector<PassImage> passes = assemblePasses(job.passes, buffers, scene);
+  timings.passesMs = msSince(start);
+  return passes;
+}
 
 void setNumbers(const gl::Program& program, const ParamSet& params,
                 std::initializer_list<std::pair<const char*, const char*>> uniformsToParams) {
@@ -689,6 +803,8 @@ RenderResult Renderer::render(const Scene& scene, const RenderJob& job,
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   gl::checkError("reading back");
   result.timings.readbackMs = msSince(readStart);
+  if (job.passes)
+    result.passes = renderPasses(impl_->readFbo.id(), frame, job, view, scene, result.timings);
   return result;
 }
 

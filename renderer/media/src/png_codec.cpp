@@ -1,5 +1,6 @@
 #include <png.h>
 #include <stb/stb_image.h>
+#include <zlib.h>
 
 #include <unistd.h>
 #include <cerrno>
@@ -60,6 +61,64 @@ std::vector<std::uint8_t> encodePng(const Image& image, const PngOptions& option
     png_write_row(png, const_cast<png_bytep>(image.rgba.data() + stride * y));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
+  return out;
+}
+
+namespace {
+
+// libpng's part of encodePassPng, apart so that nothing with a destructor lives in the frame
+// its longjmp returns to. False when libpng failed.
+bool writePassPng(std::vector<std::uint8_t>* out, const PassImage& pass, std::size_t rowBytes,
+                  png_text* texts, int textCount) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (!png) return false;
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    return false;
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, out, appendBytes, flushNothing);
+  png_set_IHDR(png, info, pass.width, pass.height, pass.bitDepth,
+               pass.channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  // Run-length zlib: flat id and mask regions shrink as well as with deflate's matches, at a
+  // fraction of the time (five passes beside every image).
+  png_set_compression_level(png, 1);
+  png_set_compression_strategy(png, Z_RLE);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  // Data, not colour: no sRGB chunk (a depth or an id is not to be colour managed).
+  if (textCount > 0) png_set_text(png, info, texts, textCount);
+  png_write_info(png, info);
+  for (int y = 0; y < pass.height; ++y)
+    png_write_row(png, const_cast<png_bytep>(pass.data.data() + rowBytes * y));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encodePassPng(const PassImage& pass) {
+  const std::size_t rowBytes =
+      static_cast<std::size_t>(pass.width) * pass.channels * (pass.bitDepth / 8);
+  if (pass.width <= 0 || pass.height <= 0 || (pass.channels != 1 && pass.channels != 3) ||
+      (pass.bitDepth != 8 && pass.bitDepth != 16) || pass.data.size() != rowBytes * pass.height)
+    throw Error(ErrorCode::kInvalidArgument, "cannot encode an empty or inconsistent pass");
+  std::vector<std::uint8_t> out;
+  out.reserve(pass.data.size() / 4 + 1024);
+  std::vector<png_text> texts(pass.text.size());
+  for (std::size_t i = 0; i < pass.text.size(); ++i) {
+    texts[i].compression = PNG_TEXT_COMPRESSION_NONE;
+    texts[i].key = const_cast<char*>(pass.text[i].first.c_str());
+    texts[i].text = const_cast<char*>(pass.text[i].second.c_str());
+    texts[i].text_length = pass.text[i].second.size();
+  }
+  if (!writePassPng(&out, pass, rowBytes, texts.data(), static_cast<int>(texts.size())))
+    throw Error(ErrorCode::kInternal, "libpng failed while encoding a pass");
   return out;
 }
 

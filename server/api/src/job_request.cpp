@@ -8,6 +8,7 @@
 #include "atelier/core/camera.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/job_json.hpp"
+#include "atelier/core/render_passes.hpp"
 #include "atelier/core/sheet.hpp"
 #include "atelier/core/styles.hpp"
 #include "atelier/core/turntable.hpp"
@@ -153,13 +154,15 @@ constexpr QueryField kQueryFields[] = {
     {"orbit", Kind::kText, "camera", "orbit"},
     {"environment", Kind::kText, "", "environment"},
     {"up_axis", Kind::kText, "", "up_axis"},
+    {"pass", Kind::kText, "", "pass"},
 };
 
 }  // namespace
 
 std::vector<std::string> renderQueryParameters(bool sheet) {
   std::vector<std::string> names;
-  for (const QueryField& f : kQueryFields) names.emplace_back(f.name);
+  for (const QueryField& f : kQueryFields)
+    if (!(sheet && std::string(f.name) == "pass")) names.emplace_back(f.name);  // stills only
   names.emplace_back("p.NAME");
   names.insert(names.end(), {"format", "quality"});
   if (sheet) names.insert(names.end(), {"styles", "columns"});
@@ -209,7 +212,26 @@ RenderRequest parseRenderRequest(const http::Request& req, bool sheet) {
   out.sheet = sheet;
   if (sheet) takeSheetFields(doc, req, out);
   takeOutputFields(doc, req, out);
+  // The API answers one image: pass= names it (a batch manifest's "passes" writes several).
+  if (doc.contains("passes"))
+    throw Error(ErrorCode::kInvalidArgument,
+                "passes is for batch manifests: a request answers one image, named by pass "
+                "(beauty, depth, normal, mask, id, material)",
+                "passes");
+  if (doc.contains("pass")) {
+    const json name = doc["pass"];
+    doc.erase("pass");
+    if (sheet) throw Error(ErrorCode::kInvalidArgument, "a sheet has no passes", "pass");
+    if (!name.is_string() || name.get<std::string>().find(',') != std::string::npos)
+      throw Error(ErrorCode::kInvalidArgument,
+                  "pass must be one of beauty, depth, normal, mask, id, material", "pass");
+    out.pass = passesNamed(name.get<std::string>(), "pass");
+    if (out.pass && out.formatNamed && out.encoding.format != ImageFormat::kPng)
+      throw Error(ErrorCode::kInvalidArgument,
+                  "a pass is a PNG (16-bit for depth): leave format out or give png", "format");
+  }
   out.job = jobFromJson(doc);
+  out.job.passes = out.pass;
   out.encoding.matte = matteOf(out.job.background);
   // The job's own style is resolved (and checked) by canonicalJob; a sheet's by resolveStyle,
   // its error pointed at the styles list.
@@ -256,6 +278,7 @@ TurntableRequest parseTurntableRequest(const http::Request& req) {
     }
   }
   out.still = parseRenderRequest(still, false);
+  if (out.still.pass) invalid("pass", "a turntable has no passes");
   if (turn.contains("frames")) {
     if (!turn["frames"].is_number_integer()) invalid("frames", "must be an integer");
     const long long f = turn["frames"].get<long long>();

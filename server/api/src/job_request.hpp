@@ -22,6 +22,7 @@ struct RenderRequest {
   // by Accept when formatNamed is false). The matte is the job's background.
   EncodeOptions encoding;
   bool formatNamed = false;
+  unsigned pass = 0;  // pass=: the answer is this pass (a PNG, render_passes.hpp), not the beauty
   nlohmann::json canonical;  // canonicalJob(job): its style resolved, every parameter checked
 };
 

@@ -131,7 +131,7 @@ void RenderHandler::handle(const http::Request& req, const http::Responder& resp
   EncodeOptions encoding = parsed.encoding;
   // Without format=, the client's Accept chooses: PNG on ties and by default, WebP (lossless:
   // the same pixels, smaller) or JPEG when the client ranks them higher.
-  if (!parsed.formatNamed) {
+  if (!parsed.formatNamed && !parsed.pass) {  // a pass is always PNG
     const std::string type =
         http::negotiateMediaType(req.header("accept"), {"image/png", "image/webp", "image/jpeg"});
     if (type == "image/webp") encoding.format = ImageFormat::kWebp;
@@ -288,8 +288,11 @@ void RenderHandler::submit(const std::shared_ptr<Pending>& p, std::shared_ptr<co
     metrics_.observeRender(p->style, (out.renderMs + out.readbackMs) / 1000.0,
                            out.encodeMs / 1000.0);
     auto entry = std::make_shared<CachedResponse>();
-    entry->bytes = std::make_shared<const std::string>(out.encoded.begin(), out.encoded.end());
-    entry->contentType = mimeType(p->task.encoding.format);
+    // pass=: the pass's PNG is the answer (the beauty was made beside it).
+    const std::vector<std::uint8_t>& body =
+        p->task.job.passes && !out.passes.empty() ? out.passes.front().png : out.encoded;
+    entry->bytes = std::make_shared<const std::string>(body.begin(), body.end());
+    entry->contentType = p->task.job.passes ? "image/png" : mimeType(p->task.encoding.format);
     entry->etag = p->etag;
     entry->serverTiming = timingHeader(out, importMs);
     entry->samples = out.samplesUsed;

@@ -37,12 +37,12 @@ QUERY_OF = {
     "light.elevation": "light_elevation", "light.intensity": "light_intensity",
     "light.ambient": "ambient", "camera.fit": "fit", "camera.margin": "margin",
     "camera.view": "view", "camera.orbit": "orbit", "environment": "environment",
-    "up_axis": "up_axis",
+    "up_axis": "up_axis", "pass": "pass",
     "format": "format", "quality": "quality",
     "styles": "styles", "columns": "columns", "frames": "frames", "fps": "fps",
 }
 RENDER_QUERY = tuple(v for k, v in QUERY_OF.items()
-                     if k not in ("styles", "columns", "frames", "fps")) + ("p.NAME",)
+                     if k not in ("styles", "columns", "frames", "fps", "pass")) + ("p.NAME",)
 
 
 @dataclass(frozen=True)
@@ -65,8 +65,10 @@ OPERATIONS: Tuple[Operation, ...] = (
     Operation("model", "GET", "/api/v1/models/{id}"),
     Operation("upload", "POST", "/api/v1/models", query=("filename", "main"), body=("file", "main"),
               content=("multipart/form-data", "application/octet-stream")),
-    Operation("render", "GET", "/api/v1/render", query=RENDER_QUERY),
-    Operation("render", "POST", "/api/v1/render", body=JOB_FIELDS, content=("application/json",)),
+    # Stills alone take pass= (one pass instead of the beauty: render_passes in the server).
+    Operation("render", "GET", "/api/v1/render", query=RENDER_QUERY + ("pass",)),
+    Operation("render", "POST", "/api/v1/render", body=JOB_FIELDS + ("pass",),
+              content=("application/json",)),
     Operation("sheet", "GET", "/api/v1/sheet", query=RENDER_QUERY + ("styles", "columns")),
     Operation("sheet", "POST", "/api/v1/sheet", body=JOB_FIELDS + ("styles", "columns"),
               content=("application/json",)),
@@ -267,7 +269,7 @@ class Atelier:
                params: Optional[Mapping[str, Any]] = None,
                background: Optional[str] = None, samples: Optional[int] = None,
                seed: Optional[int] = None, environment: Optional[str] = None,
-               up_axis: Optional[str] = None,
+               up_axis: Optional[str] = None, pass_: Optional[str] = None,
                format: Optional[str] = None, quality: Optional[int] = None, method: str = "POST",
                if_none_match: Optional[str] = None, stream: Optional[str] = None) -> Image:
         """Render one image of model.
@@ -280,12 +282,14 @@ class Atelier:
         ETag from before (a 304 gives an empty Image with not_modified). stream: an
         X-Atelier-Stream name (a newer request of the stream supersedes this one: 409).
         up_axis: the model's axis that points up (y, -y, z, -z, x, -x; default y).
+        pass_: one pass instead of the beauty, as a PNG (depth 16-bit, normal, mask, id,
+        material; the API's "pass").
 
         Returns the Image (bytes with content_type, etag, headers). Raises AtelierError
         (400 with field, 404 unknown model or style, 409, 413, 422, 429, 503, 504) and
         ValueError for a name the API does not have."""
         job = _job(model, style, width, height, camera, light, params, background, samples, seed,
-                   environment, format, quality, up_axis=up_axis)
+                   environment, format, quality, up_axis=up_axis, **{"pass": pass_})
         return self._image("render", method, job, if_none_match, stream)
 
     def sheet(self, model: str, *, styles: Optional[Sequence[str]] = None,

@@ -14,6 +14,7 @@
 #include "atelier/core/gl_info.hpp"
 #include "atelier/core/image.hpp"
 #include "atelier/core/render_job.hpp"
+#include "atelier/core/render_passes.hpp"
 #include "atelier/core/scene.hpp"
 #include "atelier/media/image_format.hpp"
 
@@ -45,8 +46,17 @@ struct FrameMemory {
   std::size_t budget = 0, used = 0, peak = 0;
 };
 
+// A pass (RenderJob::passes) as a PNG, with what its text chunks say (near, far, legend).
+struct EncodedPass {
+  RenderPass pass = kPassDepth;
+  std::vector<std::uint8_t> png;
+  std::vector<std::pair<std::string, std::string>> text;
+};
+
 struct RenderOutcome {
   std::vector<std::uint8_t> encoded;  // the image in the task's format
+  std::vector<EncodedPass> passes;    // the job's passes, in passesOf order
+  std::vector<PassImage> rawPasses;   // between the render and the encoder (then empty)
   Image image;                        // with RenderTask::rawImage, instead
   std::optional<Error> error;
   bool timedOut = false;      // still queued at its deadline: never rendered

@@ -42,6 +42,7 @@ struct RenderJob {
   std::uint64_t seed = 1;
   JobEnvironment environment;
   UpAxis upAxis = UpAxis::kY;  // the model's axis that points up (up_axis.hpp)
+  unsigned passes = 0;         // images made beside the beauty: RenderPass bits
 };
 
 // Hard limits a job must respect whatever the driver allows.

@@ -9,6 +9,7 @@
 
 #include "atelier/core/image.hpp"
 #include "atelier/core/render_job.hpp"
+#include "atelier/core/render_passes.hpp"
 #include "atelier/core/scene.hpp"
 #include "atelier/gl/gl_context.hpp"
 
@@ -18,11 +19,13 @@ struct RenderTimings {
   double uploadMs = 0;    // first use of a scene in this context: meshes and textures
   double drawMs = 0;      // all passes, GPU finished
   double readbackMs = 0;  // glReadPixels + un-premultiply/flip
+  double passesMs = 0;    // the passes' draw, read back and assembled (RenderJob::passes)
 };
 
 struct RenderResult {
   Image image;
-  int samplesUsed = 1;  // after clamping to the driver's GL_MAX_SAMPLES
+  std::vector<PassImage> passes;  // the job's passes (RenderJob::passes), in passesOf order
+  int samplesUsed = 1;            // after clamping to the driver's GL_MAX_SAMPLES
   RenderTimings timings;
 };
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "atelier/core/image.hpp"
+#include "atelier/core/render_passes.hpp"
 
 namespace atelier {
 
@@ -20,6 +21,11 @@ struct PngOptions {
 // Encodes an RGBA image as an 8-bit RGBA PNG. Throws Error(kInternal) if libpng fails and
 // Error(kInvalidArgument) for an empty image.
 std::vector<std::uint8_t> encodePng(const Image& image, const PngOptions& options = {});
+
+// Encodes a pass (render_passes.hpp) as a grey or RGB PNG of 8 or 16 bits with its text chunks
+// (no sRGB chunk: depths and ids are data, not colour). Throws Error(kInvalidArgument) for an
+// inconsistent pass and Error(kInternal) if libpng fails.
+std::vector<std::uint8_t> encodePassPng(const PassImage& pass);
 
 // Decodes PNG (or any format stb_image reads) bytes into RGBA.
 // Throws Error(kInvalidArgument) naming stb's reason when the bytes are not a readable image.
