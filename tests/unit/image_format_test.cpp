@@ -175,6 +175,12 @@ TEST(ImageFormat, WebpAndJpegCarryAnSrgbProfile) {
   const std::vector<std::uint8_t> icc = jpegProfile(encodeImage(img, j));
   ASSERT_FALSE(icc.empty()) << "no APP2 ICC_PROFILE";
   EXPECT_NE(profileDescription(icc).find("sRGB"), std::string::npos) << profileDescription(icc);
+  // The profile is the same in every process (Little CMS would date it now): its creation
+  // date is fixed.
+  EXPECT_EQ(icc[24], 0x07);
+  EXPECT_EQ(icc[25], 0xEA);
+  EXPECT_EQ(std::vector<std::uint8_t>(icc.begin() + 26, icc.begin() + 36),
+            (std::vector<std::uint8_t>{0, 1, 0, 1, 0, 0, 0, 0, 0, 0}));
 }
 
 TEST(ImageFormat, NamesExtensionsAndQualities) {
