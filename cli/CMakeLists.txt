@@ -7,7 +7,7 @@ target_link_libraries(atelier_batch_plan PUBLIC atelier_core atelier_media nlohm
 
 add_executable(atelier-bin main.cpp render_command.cpp info_command.cpp styles_command.cpp
                            serve_command.cpp batch_command.cpp batch/batch_runner.cpp batch/batch_reporter.cpp
-                           batch/batch_outputs.cpp batch/batch_config.cpp
+                           batch/batch_outputs.cpp batch/batch_config.cpp batch/batch_watch.cpp
                            job_flags.cpp turntable_command.cpp)
 # The import heap bound (ImportOptions::maxMemoryBytes) holds in this executable: it links the
 # replaced operator new (renderer/import/src/allocation_hooks.cpp).

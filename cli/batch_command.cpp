@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -17,6 +18,7 @@
 #include "batch/batch_outputs.hpp"
 #include "batch/batch_plan.hpp"
 #include "batch/batch_runner.hpp"
+#include "batch/batch_watch.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "job_flags.hpp"
@@ -45,6 +47,8 @@ struct BatchOptions {
   bool dryRun = false;
   std::string index, contactSheet;  // files written after the run
   std::string config;
+  bool watch = false;
+  int watchQuietMs = 300;
   int shardIndex = -1, shardCount = 0;
 };
 
@@ -128,7 +132,9 @@ int dryRun(const std::vector<batch::BatchJob>& jobs, const BatchOptions& o, int 
   return kExitOk;
 }
 
-int run(BatchOptions& o) {
+// The jobs of this shard, from the manifest or the globs (planned anew on every --watch run,
+// so that new model files are found).
+std::vector<batch::BatchJob> plan(BatchOptions& o, int k, int n) {
   std::vector<batch::BatchJob> jobs;
   if (!o.manifest.empty()) {
     if (!o.spec.modelGlobs.empty())
@@ -150,16 +156,14 @@ int run(BatchOptions& o) {
                    notes.notModels, notes.notModels == 1 ? "" : "s",
                    notes.notModels == 1 ? "is" : "are");
   }
-  const auto [k, n] = shardOf(o);
   std::vector<batch::BatchJob> mine;
   for (batch::BatchJob& b : jobs)
     if (batch::inShard(b, k, n)) mine.push_back(std::move(b));
+  return mine;
+}
 
-  if (o.dryRun) return dryRun(mine, o, k, n);
-
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-  o.run.stop = &gStop;
+// Renders the jobs, writes the index page and contact sheet, prints the summary.
+int execute(BatchOptions& o, const std::vector<batch::BatchJob>& mine, int k, int n) {
   const batch::Summary s = batch::runBatch(mine, o.run);
   if (!o.index.empty()) batch::writeIndexPage(o.index, mine, s);
   if (!o.contactSheet.empty())
@@ -178,9 +182,74 @@ int run(BatchOptions& o) {
                                       {"seconds", s.seconds},
                                       {"shard", {{"index", k}, {"count", n}}}}}};
     std::puts(summary.dump().c_str());
+    std::fflush(stdout);
   }
   if (s.interrupted) return kExitInterrupted;
   return s.failed > 0 ? kExitSomeFailed : kExitOk;
+}
+
+// The folders a --watch run watches: each model's, each glob's fixed part (where new models
+// appear) and the manifest's.
+std::vector<std::filesystem::path> watchedFolders(const BatchOptions& o,
+                                                  const std::vector<batch::BatchJob>& jobs) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> folders;
+  folders.reserve(jobs.size() + o.spec.modelGlobs.size() + 1);
+  std::error_code ec;
+  for (const batch::BatchJob& b : jobs)
+    folders.push_back(b.model.parent_path().empty() ? fs::path(".") : b.model.parent_path());
+  for (const std::string& glob : o.spec.modelGlobs) {
+    fs::path fixed;
+    for (const fs::path& part : fs::path(glob)) {
+      if (part.string().find_first_of("*?[{") != std::string::npos) break;
+      fixed /= part;
+    }
+    if (fixed.empty()) fixed = ".";
+    folders.push_back(fs::is_directory(fixed, ec) ? fixed : fixed.parent_path());
+  }
+  if (!o.manifest.empty())
+    folders.push_back(fs::path(o.manifest).parent_path().empty()
+                          ? fs::path(".")
+                          : fs::path(o.manifest).parent_path());
+  return folders;
+}
+
+// What a run writes, never a reason to run again.
+std::set<std::filesystem::path> ownFiles(const std::vector<batch::BatchJob>& jobs) {
+  std::set<std::filesystem::path> files;
+  std::error_code ec;
+  const auto add = [&](const std::filesystem::path& p) {
+    files.insert(std::filesystem::weakly_canonical(std::filesystem::absolute(p, ec), ec));
+  };
+  for (const batch::BatchJob& b : jobs) {
+    add(b.output);
+    add(batch::sidecarJsonOf(b.output));
+    for (const auto& [pass, file] : b.passOutputs) add(file);
+  }
+  return files;
+}
+
+int run(BatchOptions& o) {
+  const auto [k, n] = shardOf(o);
+  std::vector<batch::BatchJob> jobs = plan(o, k, n);
+  if (o.dryRun) return dryRun(jobs, o, k, n);
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  o.run.stop = &gStop;
+  if (!o.watch) return execute(o, jobs, k, n);
+  // --watch: run, wait for a change, run again (resume redoes what changed) until stopped;
+  // a stop while waiting ends it cleanly.
+  for (;;) {
+    batch::FolderWatch watch(watchedFolders(o, jobs));  // before the run: no change is missed
+    const int code = execute(o, jobs, k, n);
+    if (gStop) return code;
+    if (!o.run.quiet)
+      std::fprintf(stderr, "atelier: watching %zu folder%s for changes (Ctrl-C to stop)\n",
+                   watch.folders(), watch.folders() == 1 ? "" : "s");
+    if (!watch.waitForChange(o.watchQuietMs, &gStop, ownFiles(jobs))) return kExitOk;
+    if (!o.run.quiet) std::fprintf(stderr, "atelier: a file changed: running again\n");
+    jobs = plan(o, k, n);
+  }
 }
 
 }  // namespace
@@ -240,6 +309,13 @@ Run addBatchCommand(CLI::App& app) {
                   "and warnings");
   cmd->add_option("--contact-sheet", o->contactSheet,
                   "Write one image (.png, .webp, .jpg) of every output, labelled");
+  cmd->add_flag("--watch", o->watch,
+                "After the run, watch the models' folders (inotify) and run again when a file "
+                "changes: only the jobs whose model's content changed are redone");
+  cmd->add_option("--watch-quiet-ms", o->watchQuietMs,
+                  "With --watch: how long files must stay unchanged before the next run")
+      ->check(CLI::Range(0, 60000))
+      ->capture_default_str();
   cmd->add_option("--config", o->config,
                   "TOML or JSON file of this command's flags (their long names as keys); flags "
                   "on the command line win");

@@ -3,12 +3,18 @@
 // exactly, the JSON event stream, progress lines, and template collisions refused up front.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <thread>
 
 #include "atelier/media/png.hpp"
 #include "cli_fixture.hpp"
@@ -352,6 +358,79 @@ TEST_F(Batch, PassesAreWrittenBesideEachImage) {
                                      "depht", "-o", (dir / "x").string() + "/{model}.png"});
   EXPECT_EQ(bad.exitCode, 2);
   EXPECT_NE(bad.err.find("unknown pass 'depht'"), std::string::npos) << bad.err;
+}
+
+// `atelier ARGS` started in the background with stdout to `out` and stderr to `err`.
+pid_t spawnAtelier(std::vector<std::string> args, const fs::path& out, const fs::path& err) {
+  args.insert(args.begin(), atelierBinary().string());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &files, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&files);
+  return rc == 0 ? pid : -1;
+}
+
+// The summaries a --json run has printed so far.
+std::vector<json> summariesIn(const fs::path& events) {
+  std::vector<json> out;
+  std::ifstream in(events);
+  for (std::string line; std::getline(in, line);) {
+    const json j = json::parse(line, nullptr, false);
+    if (j.is_object() && j.contains("summary")) out.push_back(j["summary"]);
+  }
+  return out;
+}
+
+// --watch runs, waits for a change in the models' folders, and runs again: a replaced texture
+// redoes that model's job alone, a new model file is picked up, its own outputs never start a
+// run, and SIGINT while waiting ends it with status 0.
+TEST_F(Batch, WatchRunsAgainWhenAModelsFilesChange) {
+  fs::create_directories(dir / "assets");
+  for (const char* f : {"crate.gltf", "crate.bin", "crate.png", "knot.obj"})
+    fs::copy_file(samplePath(f), dir / "assets" / f);
+  const pid_t pid = spawnAtelier({"batch", "--models", (dir / "assets").string(), "--size", "48x48",
+                                  "-o", (dir / "assets/out").string() + "/{model}.png", "--sidecar",
+                                  "--watch", "--watch-quiet-ms", "200", "--json"},
+                                 dir / "events.jsonl", dir / "err.txt");
+  ASSERT_GT(pid, 0);
+  const auto waitFor = [&](std::size_t runs) {
+    for (int i = 0; i < 600 && summariesIn(dir / "events.jsonl").size() < runs; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    return summariesIn(dir / "events.jsonl");
+  };
+  ASSERT_EQ(waitFor(1).size(), 1u);
+  EXPECT_EQ(summariesIn(dir / "events.jsonl")[0]["done"], 2);
+  // Its outputs (inside the watched folder) did not start another run.
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  EXPECT_EQ(summariesIn(dir / "events.jsonl").size(), 1u) << "the batch's own files re-ran it";
+
+  Image red(32, 32);
+  for (std::size_t i = 0; i < red.rgba.size(); i += 4) red.rgba[i] = 230, red.rgba[i + 3] = 255;
+  writeFileAtomic(dir / "assets/crate.png", encodePng(red));
+  std::vector<json> runs = waitFor(2);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[1]["done"], 1) << "the crate alone";
+  EXPECT_EQ(runs[1]["skipped"], 1);
+
+  fs::copy_file(samplePath("gear.obj"), dir / "assets/gear.obj");
+  runs = waitFor(3);
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_EQ(runs[2]["total"], 3) << "the new model is planned";
+  EXPECT_EQ(runs[2]["done"], 1);
+  EXPECT_TRUE(fs::exists(dir / "assets/out/gear.png"));
+
+  kill(pid, SIGINT);
+  int status = 0;
+  for (int i = 0; i < 100 && waitpid(pid, &status, WNOHANG) == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(WIFEXITED(status)) << "still running or killed";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
 TEST_F(Batch, AnInterruptLeavesNoPartialFileAndARerunFinishes) {
