@@ -4,7 +4,8 @@
 # distinct paths cycling over the assimp-testmodels catalogue (OBJ, glTF2, FBX, PLY, Collada):
 # each is a folder of hard links to the files of the model's own folder, so its .mtl, .bin and
 # textures resolve, and the batch (which folds paths to one file) imports every one anew. One style and view at SIZE (256x256) so the run
-# measures the import-render-release cycle; RSS is sampled five times a second.
+# measures the import-render-release cycle; RSS (the batch's and its import workers', summed) is
+# sampled five times a second.
 #   bench/batch_rss_curve.sh [BUILD_DIR]        KV=FILE appends "name value" lines for report.py
 set -euo pipefail
 build=${1:-build}
@@ -34,7 +35,11 @@ done
 pid=$!
 : > "$out/samples"
 while kill -0 $pid 2>/dev/null; do
-  rss=$(awk '/^VmRSS/ {print int($2 / 1024)}' /proc/$pid/status 2>/dev/null || true)
+  # The batch and its sandboxed import workers (children, and theirs): every byte it holds.
+  children=$(pgrep -P $pid 2>/dev/null || true)
+  procs="$pid $children"
+  for c in $children; do procs="$procs $(pgrep -P $c 2>/dev/null || true)"; done
+  rss=$(for q in $procs; do awk '/^VmRSS/ {print $2}' /proc/$q/status 2>/dev/null || true; done | awk '{s += $1} END {if (NR) print int(s / 1024)}')
   [ -n "$rss" ] && echo "$(grep -c '"index"' "$out/events" 2>/dev/null || true) $rss" >> "$out/samples"
   sleep 0.2
 done
