@@ -164,8 +164,14 @@ Run addServeCommand(CLI::App& app) {
   cmd->add_option("--max-upload-mb", s.maxUploadMb, "Largest upload")
       ->envname("ATELIER_MAX_UPLOAD_MB")
       ->capture_default_str();
-  cmd->add_option("--token", s.token, "Bearer token required for every request")
+  cmd->add_option("--token", s.token,
+                  "Bearer token required for every request but the liveness and readiness "
+                  "probes")
       ->envname("ATELIER_TOKEN");
+  cmd->add_flag("--metrics-without-token", s.metricsWithoutToken,
+                "Serve /metrics without the token, for a scraper that sends none (keep the "
+                "port where only it reaches)")
+      ->envname("ATELIER_METRICS_WITHOUT_TOKEN");
   cmd->add_option("--max-side", s.maxSide, "Largest width or height")
       ->envname("ATELIER_MAX_SIDE")
       ->capture_default_str();

@@ -139,6 +139,11 @@ def main():
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     run_env = {k: v for k, v in env.items() if v is not None}
+    # A Secret the Deployment reads (the token) is given a value: the probes must still answer
+    # without one, as kubelet sends none.
+    secrets = [e["name"] for e in c.get("env", []) if "secretKeyRef" in e.get("valueFrom", {})]
+    for name in secrets:
+        run_env[name] = "manifest-test-secret"
     run_env.update(ATELIER_HOST="127.0.0.1", ATELIER_PORT=str(port), ATELIER_MODELS=os.path.join(SOURCE, "samples"),
                    ATELIER_DATA_DIR=os.path.join(work, "data"), ATELIER_INSTANCE="manifest-test",
                    XDG_CACHE_HOME=os.path.join(work, "cache"), ATELIER_QUIET="true")
@@ -168,7 +173,10 @@ def main():
             for p in probes:
                 check(p["port"] in ports, f"probe port {p['port']} is not a container port")
                 check(get(p["path"])[0] == 200, f"probe {p['path']} does not answer 200")
-            metrics = get("/metrics")[1]
+            if "ATELIER_TOKEN" in secrets:
+                check(get("/api/v1/health")[0] == 401, "the token is not in force for the detailed health")
+            status, metrics = get("/metrics")
+            check(status == 200, f"/metrics answers {status} to a scraper without the token")
             for m in hpa_metrics + adapter_metrics:
                 check(re.search(rf"^{m} ", metrics, re.M) is not None, f"/metrics has no {m}")
             print(f"serve with the Deployment's environment: probes {[p['path'] for p in probes]} answer 200; "

@@ -410,6 +410,30 @@ TEST(HttpServer, TokenGuardsEverything) {
                   {{"Authorization", "Bearer s3cret"}})
                 ->status,
             200);
+  // Kubelet probes, HAProxy's check and the image's HEALTHCHECK send no token: liveness and
+  // readiness answer without one (they tell nothing but up and ready), HEAD too; the detailed
+  // health, renders and /metrics stay behind it (before, every probe got 401 and no pod
+  // became ready).
+  EXPECT_EQ(c.Get("/api/v1/health/live")->status, 200);
+  EXPECT_EQ(c.Get("/api/v1/health/ready")->status, 200);
+  EXPECT_EQ(c.Head("/api/v1/health/ready")->status, 200);
+  EXPECT_EQ(c.Get("/metrics")->status, 401);
+  EXPECT_EQ(c.Get("/api/v1/render?model=knot.obj&width=32&height=32")->status, 401);
+  EXPECT_EQ(c.Post("/api/v1/health/ready", "", "text/plain")->status, 401)
+      << "only the probes' own GET and HEAD are open";
+}
+
+// --metrics-without-token: a Prometheus that sends no token can scrape; nothing else opens.
+TEST(HttpServer, MetricsCanBeScrapedWithoutTheToken) {
+  ServerProcess s(
+      {"--models", modelsDir().string(), "--token", "s3cret", "--metrics-without-token", "-q"});
+  httplib::Client c("127.0.0.1", s.port());
+  auto metrics = c.Get("/metrics");
+  ASSERT_TRUE(metrics);
+  EXPECT_EQ(metrics->status, 200);
+  EXPECT_NE(metrics->body.find("atelier_http_requests_total"), std::string::npos);
+  EXPECT_EQ(c.Get("/api/v1/health")->status, 401);
+  EXPECT_EQ(c.Get("/api/v1/models")->status, 401);
 }
 
 TEST(HttpServer, QueueFullGives429AndTimeoutsGive504) {

@@ -61,6 +61,16 @@ spec:
                   fieldPath: metadata.name
             - name: ATELIER_QUIET
               value: "false"
+            # The API's bearer token, from a Secret when one exists (kubectl create secret
+            # generic atelier-token --from-literal=token=...): the probes answer without it,
+            # so pods become ready either way; needed for uploads on a non-loopback host.
+            - name: ATELIER_TOKEN
+              valueFrom:
+                secretKeyRef: {name: atelier-token, key: token, optional: true}
+            # Prometheus (the annotations' scraper) sends no token: /metrics stays open to it.
+            # The port must be reachable by the scraper and the balancer only.
+            - name: ATELIER_METRICS_WITHOUT_TOKEN
+              value: "true"
             - name: XDG_CACHE_HOME  # Mesa's shader cache, on the writable /tmp
               value: /tmp/cache
           # Warm-up (each worker renders every style) before any traffic: up to 60 s.

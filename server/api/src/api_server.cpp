@@ -69,6 +69,15 @@ bool authorized(const std::optional<std::string>& header, const std::string& tok
   return differ == 0 && a.size() == b.size();
 }
 
+// What answers without the token: the probes' GET and HEAD of liveness and readiness (kubelet,
+// HAProxy's check and the image's HEALTHCHECK send none, and they tell nothing but "up" and
+// "ready"), and /metrics when --metrics-without-token says so.
+bool openWithoutToken(const http::Request& req, const ServerOptions& o) {
+  if (req.method != "GET" && req.method != "HEAD") return false;
+  return req.path == "/api/v1/health/live" || req.path == "/api/v1/health/ready" ||
+         (o.metricsWithoutToken && req.path == "/metrics");
+}
+
 http::ServerLimits limitsFrom(const ServerOptions& o, const std::string& instance) {
   http::ServerLimits l;
   l.maxConnections = o.maxConnections;
@@ -191,7 +200,8 @@ std::optional<http::Response> ApiServer::admit(http::Request& req) {
     r.close = true;
     return r;
   }
-  if (!options_.token.empty() && !authorized(req.header("authorization"), options_.token)) {
+  if (!options_.token.empty() && !openWithoutToken(req, options_) &&
+      !authorized(req.header("authorization"), options_.token)) {
     http::Response r = http::errorResponse(
         401, "unauthorized", "a valid 'Authorization: Bearer <token>' header is required");
     r.set("WWW-Authenticate", "Bearer");

@@ -22,7 +22,9 @@ struct ServerOptions {
   std::size_t recycleRssMb = 1024;    // a worker restarts its GL context above this RSS (0 = never)
   bool allowUpload = false;
   std::size_t maxUploadMb = 64;
-  std::string token;                          // bearer token; empty = none
+  std::string token;  // bearer token; empty = none
+  // Serve /metrics without the token (a scraper that sends none); probes never need it.
+  bool metricsWithoutToken = false;
   int maxSide = 4096;                         // largest width or height a request may ask for
   long long maxPixels = 16LL << 20;           // largest width x height
   long long maxTurntablePixels = 16LL << 20;  // largest frames x width x height of a turntable
