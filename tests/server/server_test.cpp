@@ -273,7 +273,10 @@ TEST(Readiness, NamesWhyAnInstanceShouldGetNoTraffic) {
   };
   EXPECT_EQ(reasonWhen([&] { pool.warm = 0; }, [&] { pool.warm = 1; }), "warming_up");
   EXPECT_EQ(reasonWhen([&] { pool.failures = 1; }, [&] { pool.failures = 0; }), "warmup_failed");
-  EXPECT_EQ(reasonWhen([&] { pool.queued = 8; }, [&] { pool.queued = 0; }), "queue_full");
+  // A full queue keeps the instance ready: the render is a 429, cache hits still answer.
+  pool.queued = 8;
+  EXPECT_EQ(ready().first, 200);
+  pool.queued = 0;
   EXPECT_EQ(ready().first, 200);
   server.beginDrain();
   EXPECT_EQ(ready().second["reason"], "draining");

@@ -61,7 +61,8 @@ std::string notReadyReason(const ApiContext& api) {
   if (api.draining) return "draining";
   if (r.warmupFailures() > 0) return "warmup_failed";
   if (r.warmWorkers() < r.workers()) return "warming_up";
-  if (r.queueDepth() >= r.capacity()) return "queue_full";  // a render now would be a 429
+  // Not a full queue: that is a 429 for the request, and a burst would take every instance out
+  // of the balancer at once, cache hits and all (readiness flapped within 0.23 s of one).
   return "";
 }
 
