@@ -172,6 +172,12 @@ Run addServeCommand(CLI::App& app) {
                 "Serve /metrics without the token, for a scraper that sends none (keep the "
                 "port where only it reaches)")
       ->envname("ATELIER_METRICS_WITHOUT_TOKEN");
+  cmd->add_option("--cache-max-age", s.cacheMaxAge,
+                  "Seconds clients and CDNs may keep an image (Cache-Control max-age); 0: "
+                  "no-cache, revalidated by ETag every time")
+      ->envname("ATELIER_CACHE_MAX_AGE")
+      ->check(CLI::Range(0, 31536000))
+      ->capture_default_str();
   cmd->add_option("--max-side", s.maxSide, "Largest width or height")
       ->envname("ATELIER_MAX_SIDE")
       ->capture_default_str();

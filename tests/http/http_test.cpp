@@ -423,6 +423,24 @@ TEST(HttpServer, TokenGuardsEverything) {
       << "only the probes' own GET and HEAD are open";
 }
 
+// --cache-max-age sets how long clients and CDNs keep an image (300 s before, fixed); 0 makes
+// them revalidate by ETag every time.
+TEST(HttpServer, CacheMaxAgeIsConfigurable) {
+  for (const auto& [age, expected] :
+       {std::pair{"60", "public, max-age=60"}, std::pair{"0", "no-cache"}}) {
+    ServerProcess s({"--models", modelsDir().string(), "--cache-max-age", age, "-q"});
+    httplib::Client c("127.0.0.1", s.port());
+    const std::string url = "/api/v1/render?model=knot.obj&width=32&height=32";
+    auto first = c.Get(url);
+    ASSERT_TRUE(first);
+    EXPECT_EQ(first->get_header_value("Cache-Control"), expected);
+    EXPECT_EQ(c.Get(url)->get_header_value("Cache-Control"), expected) << "a cache hit too";
+    auto spin = c.Get("/api/v1/turntable?model=knot.obj&width=32&height=32&frames=2");
+    ASSERT_TRUE(spin);
+    EXPECT_EQ(spin->get_header_value("Cache-Control"), expected);
+  }
+}
+
 // --metrics-without-token: a Prometheus that sends no token can scrape; nothing else opens.
 TEST(HttpServer, MetricsCanBeScrapedWithoutTheToken) {
   ServerProcess s(

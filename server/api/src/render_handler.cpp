@@ -58,13 +58,14 @@ void annotate(http::Response& r, const std::string& style, const char* cache,
 
 // Whether an Accept header names image/webp with a quality above 0 ("*/*" does not: PNG stays
 // the default for clients that did not say).
-http::Response image(const CachedResponse& c, const std::string& serverTiming) {
+http::Response image(const CachedResponse& c, const std::string& serverTiming,
+                     const std::string& cacheControl) {
   http::Response r;
   r.contentType = c.contentType;
   r.sharedBody = c.bytes;   // slow readers of one image share one copy
   r.set("Vary", "Accept");  // without format=, the Accept header picks WebP or PNG
   r.set("ETag", c.etag);
-  r.set("Cache-Control", "public, max-age=300");
+  r.set("Cache-Control", cacheControl);
   r.set("Server-Timing", serverTiming);
   r.set("Accept-Ranges", "none");  // generated images are sent whole: no multipart bombs
   // Fewer than asked when the driver or the frame memory budget allowed no more.
@@ -80,6 +81,10 @@ struct Race {
 };
 
 }  // namespace
+
+std::string imageCacheControl(int maxAgeSeconds) {
+  return maxAgeSeconds > 0 ? "public, max-age=" + std::to_string(maxAgeSeconds) : "no-cache";
+}
 
 std::string responseKey(const nlohmann::json& canonical, const std::string& modelContent,
                         const std::optional<EnvironmentRef>& environment) {
@@ -228,7 +233,7 @@ bool RenderHandler::answerFromCache(Pending& p) {
     http::Response r;
     r.status = 304;
     r.set("ETag", p.etag);
-    r.set("Cache-Control", "public, max-age=300");
+    r.set("Cache-Control", imageCacheControl(options_.cacheMaxAge));
     r.set("Vary", "Accept");
     annotate(r, p.logStyle, "revalidated", p.start);
     p.race->respond(std::move(r));
@@ -237,7 +242,8 @@ bool RenderHandler::answerFromCache(Pending& p) {
   if (auto cached = responses_.get(p.key)) {
     if (!p.race->claim()) return true;
     metrics_.countCache(true);
-    http::Response r = image(**cached, (*cached)->serverTiming + ", cache;desc=hit");
+    http::Response r = image(**cached, (*cached)->serverTiming + ", cache;desc=hit",
+                             imageCacheControl(options_.cacheMaxAge));
     annotate(r, p.logStyle, "hit", p.start);
     p.race->respond(std::move(r));
     return true;
@@ -298,7 +304,7 @@ void RenderHandler::submit(const std::shared_ptr<Pending>& p, std::shared_ptr<co
     entry->samples = out.samplesUsed;
     responses_.put(p->key, entry, entry->bytes->size());
     produced_.put(p->key, true, 64);
-    http::Response r = image(*entry, entry->serverTiming);
+    http::Response r = image(*entry, entry->serverTiming, imageCacheControl(options_.cacheMaxAge));
     annotate(r, p->logStyle, "miss", p->start);
     race->respond(std::move(r));
   });

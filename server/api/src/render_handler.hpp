@@ -41,6 +41,10 @@ struct CachedResponse {
 // Runs work that may block (waiting for a model's import) away from the caller's thread.
 using Offload = std::function<void(std::function<void()>)>;
 
+// Cache-Control of an image: "public, max-age=N" (--cache-max-age), or with 0 "no-cache"
+// (clients keep it but revalidate by ETag every time).
+std::string imageCacheControl(int maxAgeSeconds);
+
 // The key of a response: the canonical job (with its output, sheet or turn), the model's
 // content key (every file it reads: Scene::contentKey) and the version of the environment it
 // names, if any.

@@ -51,12 +51,13 @@ int windowOf(int frames, int workers) {
   return std::min(frames, std::max(2, 2 * workers));
 }
 
-http::Response animation(std::shared_ptr<const std::string> bytes, const std::string& etag) {
+http::Response animation(std::shared_ptr<const std::string> bytes, const std::string& etag,
+                         const std::string& cacheControl) {
   http::Response r;
   r.contentType = "image/webp";
   r.sharedBody = std::move(bytes);
   r.set("ETag", etag);
-  r.set("Cache-Control", "public, max-age=300");
+  r.set("Cache-Control", cacheControl);
   r.set("Accept-Ranges", "none");
   return r;
 }
@@ -183,7 +184,7 @@ std::optional<http::Response> TurntableHandler::answerFromCache(
     r.set("ETag", etag);
     return r;
   }
-  return animation((*hit)->bytes, etag);
+  return animation((*hit)->bytes, etag, imageCacheControl(options_.cacheMaxAge));
 }
 
 void TurntableHandler::feed(const std::shared_ptr<TurntableGather>& gather,
@@ -248,7 +249,8 @@ void TurntableHandler::submitFrame(const std::shared_ptr<TurntableGather>& gathe
               Cached{std::make_shared<const std::string>(webp.begin(), webp.end()), gather->etag});
           cache_.put(gather->key, cached, cached->bytes->size());
           gather->frames.clear();
-          gather->respond(animation(cached->bytes, gather->etag));
+          gather->respond(
+              animation(cached->bytes, gather->etag, imageCacheControl(options_.cacheMaxAge)));
         } catch (const Error& e) {
           gather->respond(errorResponseFor(e));
         }

@@ -25,8 +25,9 @@ struct ServerOptions {
   std::string token;  // bearer token; empty = none
   // Serve /metrics without the token (a scraper that sends none); probes never need it.
   bool metricsWithoutToken = false;
-  int maxSide = 4096;                         // largest width or height a request may ask for
-  long long maxPixels = 16LL << 20;           // largest width x height
+  int cacheMaxAge = 300;             // Cache-Control max-age of images, seconds; 0 = no-cache
+  int maxSide = 4096;                // largest width or height a request may ask for
+  long long maxPixels = 16LL << 20;  // largest width x height
   long long maxTurntablePixels = 16LL << 20;  // largest frames x width x height of a turntable
   int maxSamples = 8;
   std::size_t maxBodyKb = 256;        // JSON request bodies
