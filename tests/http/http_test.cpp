@@ -132,6 +132,11 @@ TEST_F(Http, HealthStylesModelsOpenapiMetrics) {
                            "atelier_encode_duration_seconds", "atelier_queue_depth",
                            "atelier_response_cache_hits_total", "atelier_models_loaded"})
     EXPECT_NE(metrics->body.find(name), std::string::npos) << name;
+  // Which build on which GL: one series, value 1, the renderer's name as the health says it.
+  const std::string renderer = health["gl"]["renderer"].get<std::string>();
+  EXPECT_NE(metrics->body.find("atelier_build_info{version=\""), std::string::npos);
+  EXPECT_NE(metrics->body.find("gl_renderer=\"" + renderer.substr(0, 8)), std::string::npos)
+      << renderer;
 }
 
 TEST_F(Http, PostRenderIsByteIdenticalToTheCli) {

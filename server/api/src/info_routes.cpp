@@ -4,6 +4,7 @@
 #include "atelier/api/metrics.hpp"
 #include "atelier/core/resident_memory.hpp"
 #include "atelier/core/styles.hpp"
+#include "atelier/core/version.hpp"
 #include "atelier/importers/importer_pool.hpp"
 #include "atelier/service/render_service.hpp"
 #include "json_response.hpp"
@@ -139,7 +140,15 @@ void addInfoRoutes(http::Router& router, ApiContext& api) {
   router.add(
       "GET", "/metrics",
       [&api](http::Request&, const http::Responder& respond) {
-        respond(text(api.metrics.render(), "text/plain; version=0.0.4"));
+        // Which build, on which GL, each instance runs: join it to any other series by instance.
+        const GlInfo& gl = api.renderer.glInfo();
+        const std::string buildInfo =
+            "# HELP atelier_build_info The version and the GL renderer this instance draws "
+            "with.\n# TYPE atelier_build_info gauge\natelier_build_info{version=\"" +
+            Metrics::escapeLabel(kVersion) + "\",gl_renderer=\"" +
+            Metrics::escapeLabel(gl.renderer) + "\",gl_vendor=\"" +
+            Metrics::escapeLabel(gl.vendor) + "\"} 1\n";
+        respond(text(api.metrics.render() + buildInfo, "text/plain; version=0.0.4"));
       },
       cheap);
   // The web client (web/, embedded at build time).
