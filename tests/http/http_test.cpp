@@ -446,6 +446,42 @@ TEST(HttpServer, CacheMaxAgeIsConfigurable) {
   }
 }
 
+// Every answer carries X-Request-Id: the client's when well-formed, else a new one, and the
+// request's log line names it (with the W3C traceparent when sent).
+TEST(HttpServer, RequestIdsAreEchoedOrMadeAndLogged) {
+  ServerProcess s({"--models", modelsDir().string()});
+  httplib::Client c("127.0.0.1", s.port());
+  auto given = c.Get("/api/v1/health/live",
+                     {{"X-Request-Id", "lb-7f3a.2:x_9"},
+                      {"traceparent", "00-4bf92f3577b34da6a3ce929d0e0e4736-00f067aa0ba902b7-01"}});
+  ASSERT_TRUE(given);
+  EXPECT_EQ(given->get_header_value("X-Request-Id"), "lb-7f3a.2:x_9");
+  auto made = c.Get("/api/v1/health/live");
+  auto again = c.Get("/no/such/route");
+  ASSERT_TRUE(made && again);
+  const std::string id = made->get_header_value("X-Request-Id");
+  EXPECT_EQ(id.size(), 32u);
+  EXPECT_EQ(id.find_first_not_of("0123456789abcdef"), std::string::npos) << id;
+  EXPECT_NE(again->get_header_value("X-Request-Id"), id);
+  EXPECT_EQ(again->status, 404);
+  // A forged one (a line break, a quote, too long) is replaced, never echoed.
+  auto forged = c.Get("/api/v1/health/live", {{"X-Request-Id", "a\"b c"}});
+  ASSERT_TRUE(forged);
+  EXPECT_EQ(forged->get_header_value("X-Request-Id").size(), 32u);
+  EXPECT_EQ(c.Get("/api/v1/health/live", {{"X-Request-Id", std::string(129, 'a')}})
+                ->get_header_value("X-Request-Id")
+                .size(),
+            32u);
+  std::string log;
+  for (int i = 0; i < 50 && log.find(id) == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    log = s.log();
+  }
+  EXPECT_NE(log.find("\"request_id\":\"lb-7f3a.2:x_9\""), std::string::npos) << log;
+  EXPECT_NE(log.find("\"traceparent\":\"00-4bf92f3577b34da6"), std::string::npos) << log;
+  EXPECT_NE(log.find("\"request_id\":\"" + id + "\""), std::string::npos) << log;
+}
+
 // --metrics-without-token: a Prometheus that sends no token can scrape; nothing else opens.
 TEST(HttpServer, MetricsCanBeScrapedWithoutTheToken) {
   ServerProcess s(

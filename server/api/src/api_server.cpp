@@ -249,15 +249,19 @@ void ApiServer::completed(const http::Request& req, const http::Response& res, s
   metrics_->countRequest(req.route, res.status);
   if (options_.quiet) return;
   const auto header = [&](const char* name) { return res.header(name).value_or(""); };
-  const json line = {{"ts", nowIso()},
-                     {"method", req.headOnly ? std::string("HEAD") : req.method},
-                     {"path", req.path.empty() ? req.target : req.path},
-                     {"route", req.route},
-                     {"status", res.status},
-                     {"bytes", bytes},
-                     {"ms", ms},
-                     {"style", header("X-Atelier-Style")},
-                     {"cache", header("X-Atelier-Cache")}};
+  json line = {{"ts", nowIso()},
+               {"method", req.headOnly ? std::string("HEAD") : req.method},
+               {"path", req.path.empty() ? req.target : req.path},
+               {"route", req.route},
+               {"status", res.status},
+               {"bytes", bytes},
+               {"ms", ms},
+               {"style", header("X-Atelier-Style")},
+               {"cache", header("X-Atelier-Cache")},
+               {"request_id", req.requestId}};
+  // W3C trace context, as sent (a tracer joins the line to its span); bounded like every field.
+  if (auto trace = req.header("traceparent"); trace && trace->size() <= 128)
+    line["traceparent"] = *trace;
   // Every string came from a client: ill-formed bytes become U+FFFD, never an exception.
   const std::string text = line.dump(-1, ' ', false, json::error_handler_t::replace);
   std::fprintf(stderr, "%s\n", text.c_str());

@@ -1,5 +1,7 @@
 #include "beast_request.hpp"
 
+#include "request_id.hpp"
+
 #include <boost/asio/error.hpp>
 #include <boost/beast/core/error.hpp>
 
@@ -67,6 +69,7 @@ Request requestFromHead(const BeastParser& parser, const ServerLimits& limits) {
                       "header." + name);
     r.headers.emplace_back(std::move(name), std::move(value));
   }
+  r.requestId = requestIdFor(r.header("x-request-id"));
   return r;
 }
 

@@ -22,6 +22,7 @@
 #include "atelier/core/error.hpp"
 #include "atelier/http/error_response.hpp"
 #include "beast_request.hpp"
+#include "request_id.hpp"
 
 namespace atelier::http {
 
@@ -368,6 +369,8 @@ class Connection : public std::enable_shared_from_this<Connection> {
     state_ = State::kBusy;
     const bool keep = keepAlive_ && !r.close && !server_.draining_;
     addResponseHeaders(r, server_.limits_);
+    if (request_.requestId.empty()) request_.requestId = newRequestId();  // before its head
+    r.set("X-Request-Id", request_.requestId);
     sent_ = Response{};  // what the log needs, without the body
     sent_.status = r.status;
     sent_.headers = r.headers;
@@ -380,6 +383,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     if (!server_.takeResponse(out->body.get())) {
       Response busy = overloaded("responses are being sent");
       addResponseHeaders(busy, server_.limits_);
+      busy.set("X-Request-Id", request_.requestId);
       sent_.status = busy.status;
       out = std::make_shared<OutgoingResponse>(toBeast(std::move(busy), keep));
       server_.takeResponse(out->body.get());  // small: always fits

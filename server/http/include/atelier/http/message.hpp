@@ -29,6 +29,9 @@ struct Request {
   // GET's headers, Content-Length included, and no body.
   bool headOnly = false;
   std::string peer;  // the client's address (set by the transport)
+  // X-Request-Id: the client's when well-formed, else generated (request_id.hpp); every
+  // response of the transport carries it back.
+  std::string requestId;
   // When the request was complete (set by the transport): deadlines count from here, so the
   // time it waited for a thread counts too. Unset (epoch) outside the transport.
   std::chrono::steady_clock::time_point received;
