@@ -203,7 +203,7 @@ TEST_F(Batch, ResumeKeysModelsByTheContentOfEveryFileTheyRead) {
 // already, and the counts; no output, no sidecar.
 TEST_F(Batch, DryRunPlansWithoutRendering) {
   std::vector<std::string> args = cartesian("out");
-  args.push_back("--dry-run");
+  args.emplace_back("--dry-run");
   json summary;
   const ProcessResult plan = atelier(args);
   ASSERT_EQ(plan.exitCode, 0) << plan.err;
@@ -268,7 +268,7 @@ TEST_F(Batch, SidecarsIndexPageAndContactSheet) {
   fs::remove(dir / "out/knot/phong-front.png.json");
   json s2;
   std::vector<std::string> again = cartesian("out");
-  again.push_back("--sidecar");
+  again.emplace_back("--sidecar");
   events(atelier(again).out, &s2);
   EXPECT_EQ(s2["done"], 1);
   EXPECT_EQ(s2["skipped"], 11);

@@ -123,8 +123,8 @@ TEST_F(Cli, UpAxisStandsAZUpModelUp) {
     const int band = std::max(1, (bottom - top) / 10);
     double topWidth = 0, bottomWidth = 0;
     for (int i = 0; i < band; ++i) {
-      topWidth += rowWidth[static_cast<std::size_t>(top + i)];
-      bottomWidth += rowWidth[static_cast<std::size_t>(bottom - i)];
+      topWidth += rowWidth[static_cast<std::size_t>(top) + static_cast<std::size_t>(i)];
+      bottomWidth += rowWidth[static_cast<std::size_t>(bottom) - static_cast<std::size_t>(i)];
     }
     return Shape{double(bottom - top + 1) / (right - left + 1), topWidth / bottomWidth};
   };

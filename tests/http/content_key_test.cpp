@@ -16,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path crateFolder(const std::string& name) {
-  const fs::path dir = processOutputDir("content-key-http") / name;
+  fs::path dir = processOutputDir("content-key-http") / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   for (const char* f : {"crate.gltf", "crate.bin", "crate.png"})

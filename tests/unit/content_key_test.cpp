@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 // A copy of samples/crate.gltf (with its .bin and .png) in a folder of its own.
 fs::path copyCrate(const std::string& folder) {
-  const fs::path dir = test::processOutputDir("content-key") / folder;
+  fs::path dir = test::processOutputDir("content-key") / folder;
   fs::remove_all(dir);
   fs::create_directories(dir);
   for (const char* name : {"crate.gltf", "crate.bin", "crate.png"})
