@@ -13,6 +13,7 @@
 #include "atelier/core/job_json.hpp"
 #include "atelier/core/scene_json.hpp"
 #include "atelier/core/sheet.hpp"
+#include "atelier/core/utc_time.hpp"
 #include "atelier/core/version.hpp"
 #include "atelier/media/image_format.hpp"
 
@@ -24,15 +25,6 @@ namespace {
 
 double rounded(double ms) {
   return std::round(ms * 100) / 100;
-}
-
-std::string utcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm parts{};
-  gmtime_r(&t, &parts);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &parts);
-  return buf;
 }
 
 std::string html(const std::string& text) {
@@ -117,7 +109,7 @@ nlohmann::json sidecarDocument(const BatchJob& b, const Scene& scene, const JobT
         {"render_ms", rounded(t.renderMs)},
         {"readback_ms", rounded(t.readbackMs)},
         {"encode_ms", rounded(t.encodeMs)}}},
-      {"time", utcNow()}};
+      {"time", utcNowIso()}};
   if (!passList.empty()) doc["passes"] = passList;
   return doc;
 }
@@ -149,7 +141,7 @@ void writeIndexPage(const fs::path& file, const std::vector<BatchJob>& jobs,
   page << "<h1>Atelier batch</h1>\n<p>" << summary.total << " jobs: " << summary.done
        << " rendered, " << summary.skipped << " already made, " << summary.failed << " failed"
        << (summary.warned ? ", " + std::to_string(summary.warned) + " with import warnings" : "")
-       << (summary.interrupted ? " (interrupted)" : "") << ". Written " << utcNow()
+       << (summary.interrupted ? " (interrupted)" : "") << ". Written " << utcNowIso()
        << " by atelier " << kVersion << ".</p>\n";
   std::vector<const BatchJob*> failures;
   for (const std::string& model : order) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "atelier/core/clock.hpp"
+#include "atelier/core/utc_time.hpp"
 
 namespace atelier::batch {
 
@@ -21,20 +22,6 @@ Reporter::Reporter(const RunOptions& o, std::size_t total) : o_(o), start_(Clock
 }
 
 namespace {
-
-// Now as 2026-12-20T00:21:07.123Z.
-std::string utcNow() {
-  const auto now = std::chrono::system_clock::now();
-  const std::time_t t = std::chrono::system_clock::to_time_t(now);
-  const auto ms =
-      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()) % 1000;
-  std::tm parts{};
-  gmtime_r(&t, &parts);
-  char buf[40];
-  const std::size_t n = std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &parts);
-  std::snprintf(buf + n, sizeof buf - n, ".%03dZ", static_cast<int>(ms.count()));
-  return buf;
-}
 
 double rounded(double ms) {
   return std::round(ms * 100) / 100;
@@ -68,7 +55,7 @@ void Reporter::event(const BatchJob& b, const char* status, const JobTimes& t,
                       {"readback_ms", rounded(t.readbackMs)},
                       {"encode_ms", rounded(t.encodeMs)},
                       {"queue_ms", rounded(t.queueMs)},
-                      {"time", utcNow()},
+                      {"time", utcNowIso(true)},
                       {"status", status}};
   if (!error.empty()) e["error"] = error;
   if (!warnings.empty()) e["warnings"] = warnings;

@@ -15,6 +15,7 @@
 #include "atelier/core/error.hpp"
 #include "atelier/core/resident_memory.hpp"
 #include "atelier/core/sha256.hpp"
+#include "atelier/core/utc_time.hpp"
 #include "atelier/http/error_response.hpp"
 #include "atelier/http/http_error.hpp"
 #include "atelier/http/http_server.hpp"
@@ -36,15 +37,6 @@ namespace {
 
 // Decoded environments are at most 1024 x 512 linear RGB floats (6 MiB): five are kept.
 constexpr std::size_t kEnvironmentCacheBytes = std::size_t{30} << 20;
-
-std::string nowIso() {
-  const std::time_t t = std::time(nullptr);
-  std::tm parts{};
-  gmtime_r(&t, &parts);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &parts);
-  return buf;
-}
 
 // --instance, else the host name (a pod's name in Kubernetes), else "atelier".
 std::string instanceName(const ServerOptions& o) {
@@ -249,7 +241,7 @@ void ApiServer::completed(const http::Request& req, const http::Response& res, s
   metrics_->countRequest(req.route, res.status);
   if (options_.quiet) return;
   const auto header = [&](const char* name) { return res.header(name).value_or(""); };
-  json line = {{"ts", nowIso()},
+  json line = {{"ts", utcNowIso()},
                {"method", req.headOnly ? std::string("HEAD") : req.method},
                {"path", req.path.empty() ? req.target : req.path},
                {"route", req.route},
