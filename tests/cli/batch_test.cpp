@@ -179,12 +179,7 @@ TEST_F(Batch, ResumeKeysModelsByTheContentOfEveryFileTheyRead) {
   const std::vector<std::uint8_t> before = fileBytes(tree / "out/crate.png");
 
   // The crate's texture replaced (the .gltf untouched): its job alone is redone, and shows it.
-  Image red(64, 64);
-  for (int y = 0; y < 64; ++y)
-    for (int x = 0; x < 64; ++x) {
-      std::uint8_t* p = red.pixel(x, y);
-      p[0] = 230, p[1] = 20, p[2] = 20, p[3] = 255;
-    }
+  const Image red = solidImage(64, 64, {230, 20, 20, 255});
   writeFileAtomic(tree / "assets/crate/crate.png", encodePng(red));
   EXPECT_EQ(run(tree), std::make_pair(1, 1));
   EXPECT_NE(fileBytes(tree / "out/crate.png"), before);
@@ -410,8 +405,7 @@ TEST_F(Batch, WatchRunsAgainWhenAModelsFilesChange) {
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   EXPECT_EQ(summariesIn(dir / "events.jsonl").size(), 1u) << "the batch's own files re-ran it";
 
-  Image red(32, 32);
-  for (std::size_t i = 0; i < red.rgba.size(); i += 4) red.rgba[i] = 230, red.rgba[i + 3] = 255;
+  const Image red = solidImage(32, 32, {230, 0, 0, 255});
   writeFileAtomic(dir / "assets/crate.png", encodePng(red));
   std::vector<json> runs = waitFor(2);
   ASSERT_EQ(runs.size(), 2u);

@@ -7,6 +7,7 @@
 #include <chrono>
 
 #include "atelier/media/png.hpp"
+#include "image_compare.hpp"
 #include "server_process.hpp"
 #include "test_paths.hpp"
 
@@ -52,12 +53,7 @@ TEST(HttpContentKey, AReplacedTextureChangesTheImageAndTheEtag) {
   ASSERT_EQ(turn.status, 200);
 
   // A flat red texture in place of the crate's planks: the .gltf itself is untouched.
-  Image red(64, 64);
-  for (int y = 0; y < 64; ++y)
-    for (int x = 0; x < 64; ++x) {
-      std::uint8_t* p = red.pixel(x, y);
-      p[0] = 230, p[1] = 20, p[2] = 20, p[3] = 255;
-    }
+  const Image red = solidImage(64, 64, {230, 20, 20, 255});
   writeFileAtomic(dir / "crate.png", encodePng(red));
 
   const Answer revalidate = get(server, kRender, first.etag);

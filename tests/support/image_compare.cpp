@@ -109,4 +109,11 @@ glm::dvec2 sobelAt(const Image& image, int x, int y) {
           (l(-1, 1) + 2 * l(0, 1) + l(1, 1)) - (l(-1, -1) + 2 * l(0, -1) + l(1, -1))};
 }
 
+Image solidImage(int width, int height, std::array<std::uint8_t, 4> rgba) {
+  Image img(width, height);
+  for (std::size_t i = 0; i < img.rgba.size(); i += 4)
+    std::copy(rgba.begin(), rgba.end(), img.rgba.begin() + static_cast<std::ptrdiff_t>(i));
+  return img;
+}
+
 }  // namespace atelier::test

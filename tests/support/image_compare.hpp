@@ -1,5 +1,6 @@
 #pragma once
 // Golden-image comparison with a tolerance, and small image statistics for property tests.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -33,6 +34,8 @@ double luminanceAt(const Image& image, int x, int y);
 glm::dvec2 sobelAt(const Image& image, int x, int y);
 
 Image readPng(const std::filesystem::path& file);
+// A width x height image of one RGBA colour (a texture to swap in, a flat reference).
+Image solidImage(int width, int height, std::array<std::uint8_t, 4> rgba);
 void writePng(const Image& image, const std::filesystem::path& file);
 
 }  // namespace atelier::test
