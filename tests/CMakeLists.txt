@@ -10,7 +10,8 @@ set(ATELIER_TEST_DEFINES
 
 find_package(PkgConfig REQUIRED)
 add_library(atelier_test_support STATIC support/image_compare.cpp support/test_paths.cpp support/run_process.cpp
-  support/server_process.cpp support/raw_http.cpp support/zip_archive.cpp support/gltf_writer.cpp)
+  support/server_process.cpp support/raw_http.cpp support/zip_archive.cpp support/gltf_writer.cpp
+  support/slow_import.cpp)
 target_include_directories(atelier_test_support PUBLIC support)
 target_compile_definitions(atelier_test_support PUBLIC ${ATELIER_TEST_DEFINES})
 target_link_libraries(atelier_test_support PUBLIC atelier_core atelier_media GTest::gtest PRIVATE PkgConfig::LIBARCHIVE)

@@ -20,6 +20,7 @@
 #include "cli_fixture.hpp"
 #include "hdr_writer.hpp"
 #include "image_compare.hpp"
+#include "slow_import.hpp"
 
 namespace atelier::test {
 namespace {
@@ -626,17 +627,13 @@ TEST_F(Batch, ImportWarningsAreReportedAndStrictFailsThem) {
 }
 
 // Batch imports in sandboxed processes by default: a file whose import would take far longer
-// than --import-timeout (20,000 copies of one face: quadratic in Assimp's OBJ reader) fails its
+// than --import-timeout (writeSlowImportObj: seconds in Assimp's vertex joining) fails its
 // job at the timeout and the batch goes on (before, in-process, it waited the import out).
 TEST_F(Batch, AnImportPastTheTimeoutFailsItsJobAndTheBatchGoesOn) {
-  {
-    std::ofstream q(dir / "quadratic.obj");
-    q << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-    for (int i = 0; i < 20000; ++i) q << "f 1 2 3\n";
-  }
+  writeSlowImportObj(dir / "slow.obj");
   const auto start = std::chrono::steady_clock::now();
   const ProcessResult r =
-      atelier({"batch", "--models", (dir / "quadratic.obj").string(), "--models",
+      atelier({"batch", "--models", (dir / "slow.obj").string(), "--models",
                samplePath("knot.obj").string(), "--size", "32x32", "--import-timeout", "500", "-o",
                (dir / "out").string() + "/{name}.png", "--json"});
   const double seconds =
@@ -644,10 +641,10 @@ TEST_F(Batch, AnImportPastTheTimeoutFailsItsJobAndTheBatchGoesOn) {
   EXPECT_EQ(r.exitCode, 7) << r.err;
   std::map<std::string, json> byName;
   for (const json& j : events(r.out)) byName[fs::path(j["model"].get<std::string>()).stem()] = j;
-  EXPECT_EQ(byName["quadratic"]["status"], "failed");
-  EXPECT_NE(byName["quadratic"]["error"].get<std::string>().find("took longer than 0.5 s"),
+  EXPECT_EQ(byName["slow"]["status"], "failed");
+  EXPECT_NE(byName["slow"]["error"].get<std::string>().find("took longer than 0.5 s"),
             std::string::npos)
-      << byName["quadratic"];
+      << byName["slow"];
   EXPECT_EQ(byName["knot"]["status"], "done");
   EXPECT_LT(seconds, 30) << "the import was waited out";
 }

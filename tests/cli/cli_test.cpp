@@ -7,6 +7,7 @@
 #include "cli_fixture.hpp"
 #include "image_compare.hpp"
 #include "run_process.hpp"
+#include "slow_import.hpp"
 #include "test_paths.hpp"
 
 namespace atelier::test {
@@ -249,13 +250,9 @@ TEST_F(Cli, IsolatedImportsRenderTheSameAndTimeOut) {
   EXPECT_TRUE(std::string((std::istreambuf_iterator<char>(a)), {}) ==
               std::string((std::istreambuf_iterator<char>(b)), {}))
       << "the isolated import rendered another image";
-  const fs::path quadratic = dir / "quadratic.obj";
-  {
-    std::ofstream q(quadratic);
-    q << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-    for (int i = 0; i < 20000; ++i) q << "f 1 2 3\n";
-  }
-  const ProcessResult t = atelier({"render", quadratic.string(), "-o", (dir / "q.png").string(),
+  const fs::path slow = dir / "slow.obj";
+  writeSlowImportObj(slow);
+  const ProcessResult t = atelier({"render", slow.string(), "-o", (dir / "q.png").string(),
                                    "--isolate", "--import-timeout", "500"});
   EXPECT_EQ(t.exitCode, 3) << t.err;
   EXPECT_NE(t.err.find("import took longer than 0.5 s"), std::string::npos) << t.err;

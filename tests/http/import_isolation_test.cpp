@@ -12,6 +12,7 @@
 
 #include "raw_http.hpp"
 #include "server_process.hpp"
+#include "slow_import.hpp"
 #include "test_paths.hpp"
 
 namespace atelier::test {
@@ -25,17 +26,15 @@ std::string get(const std::string& target) {
   return "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
 }
 
-// knot.obj, and an OBJ whose 20,000 faces all reuse three vertices: Assimp imports it in
-// quadratic time (about 5 s here), long enough to time out or to be killed mid-import.
+// knot.obj, and slow.obj, which takes seconds to import (writeSlowImportObj): long enough to
+// time out or to be killed mid-import.
 fs::path isolationModels() {
   static fs::path dir = [] {
     fs::path d = processOutputDir("isolation-models");
     fs::remove_all(d);
     fs::create_directories(d);
     fs::copy_file(samplePath("knot.obj"), d / "knot.obj");
-    std::ofstream quad(d / "quadratic.obj");
-    quad << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-    for (int i = 0; i < 20000; ++i) quad << "f 1 2 3\n";
+    writeSlowImportObj(d / "slow.obj");
     return d;
   }();
   return dir;
@@ -84,11 +83,11 @@ pid_t importerOf(pid_t server) {
 TEST(ImportIsolation, AnImportPastTheTimeoutIsKilled) {
   ServerProcess s({"--models", isolationModels().string(), "-q", "--import-timeout", "1000"});
   const auto start = std::chrono::steady_clock::now();
-  const RawResponse r = rawRequest(s.port(), get("/api/v1/render?model=quadratic.obj"), 30s);
+  const RawResponse r = rawRequest(s.port(), get("/api/v1/render?model=slow.obj"), 30s);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(r.status, 422);
-  EXPECT_EQ(messageOf(r), "quadratic.obj: import took longer than 1 s (--import-timeout)");
+  EXPECT_EQ(messageOf(r), "slow.obj: import took longer than 1 s (--import-timeout)");
   EXPECT_LT(seconds, 4.0) << "the import was not stopped at its timeout";
   expectHealthy(s.port());
 }
@@ -100,7 +99,7 @@ TEST(ImportIsolation, TheRequestDeadlineCoversTheImport) {
   const auto start = std::chrono::steady_clock::now();
   const auto ask = [&] {
     return std::async(std::launch::async, [&] {
-      return rawRequest(s.port(), get("/api/v1/render?model=quadratic.obj"), 30s);
+      return rawRequest(s.port(), get("/api/v1/render?model=slow.obj"), 30s);
     });
   };
   auto first = ask();  // starts the import
@@ -118,8 +117,8 @@ TEST(ImportIsolation, TheRequestDeadlineCoversTheImport) {
   int status = 0;
   for (int i = 0; i < 40 && status != 200; ++i) {
     std::this_thread::sleep_for(500ms);
-    status = rawRequest(s.port(), get("/api/v1/render?model=quadratic.obj&width=64&height=48"), 30s)
-                 .status;
+    status =
+        rawRequest(s.port(), get("/api/v1/render?model=slow.obj&width=64&height=48"), 30s).status;
   }
   EXPECT_EQ(status, 200);
 }
@@ -128,15 +127,14 @@ TEST(ImportIsolation, AnImporterThatCrashesOrIsKilledIsA422) {
   ServerProcess s({"--models", isolationModels().string(), "-q"});
   for (const int signal : {SIGSEGV, SIGKILL}) {
     auto answer = std::async(std::launch::async, [&] {
-      return rawRequest(s.port(), get("/api/v1/models/quadratic.obj"), 30s);
+      return rawRequest(s.port(), get("/api/v1/models/slow.obj"), 30s);
     });
     const pid_t importer = importerOf(s.pid());
     ASSERT_GT(importer, 0) << "no importer process under the server";
     kill(importer, signal);
     const RawResponse r = answer.get();
     EXPECT_EQ(r.status, 422) << r.body;
-    EXPECT_NE(messageOf(r).find("quadratic.obj: the importer crashed on this file ("),
-              std::string::npos)
+    EXPECT_NE(messageOf(r).find("slow.obj: the importer crashed on this file ("), std::string::npos)
         << messageOf(r);
     expectHealthy(s.port());
   }
@@ -148,7 +146,7 @@ TEST(ImportIsolation, AnImporterThatCrashesOrIsKilledIsA422) {
 TEST(ImportIsolation, ShutdownDuringAStuckImportKeepsToTheGrace) {
   ServerProcess s({"--models", isolationModels().string(), "-q", "--grace", "1"});
   auto answer = std::async(std::launch::async, [&] {
-    return rawRequest(s.port(), get("/api/v1/models/quadratic.obj"), 30s);
+    return rawRequest(s.port(), get("/api/v1/models/slow.obj"), 30s);
   });
   ASSERT_GT(importerOf(s.pid()), 0);
   const auto start = std::chrono::steady_clock::now();
@@ -190,7 +188,7 @@ TEST(ImportIsolation, TheImportWorkerInheritsNoneOfTheServersEnvironment) {
 TEST(ImportIsolation, AKilledWorkerIsReportedWhenItDies) {
   ServerProcess s({"--models", isolationModels().string(), "-q", "--import-timeout", "20000"});
   auto answer = std::async(std::launch::async, [&] {
-    return rawRequest(s.port(), get("/api/v1/models/quadratic.obj"), 30s);
+    return rawRequest(s.port(), get("/api/v1/models/slow.obj"), 30s);
   });
   const pid_t importer = importerOf(s.pid());
   ASSERT_GT(importer, 0) << "no importer process under the server";

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cmath>
 #include <fstream>
 
 #include "atelier/core/error.hpp"
@@ -8,6 +10,7 @@
 #include "atelier/media/png.hpp"
 #include "import_reasons.hpp"
 #include "material_libraries.hpp"
+#include "normal_generation.hpp"
 #include "test_paths.hpp"
 
 namespace atelier {
@@ -105,6 +108,49 @@ TEST(SceneImport, SharedVerticesAreSplitAtCreases) {
           << "triangle " << t << " corner " << k;
   }
   EXPECT_EQ(m.vertices.size(), 24u) << "each corner of the cube once per face";
+}
+
+// Every triangle of a hostile file at one point: a fan of `n` triangles around vertex 0 whose
+// rim wobbles, so that no two share a normal, and as many copies of one face, none with normals.
+Mesh fanAndCopies(std::size_t n) {
+  Mesh m;
+  m.vertices.push_back({});
+  for (std::size_t i = 0; i <= n; ++i) {
+    const float a = 6.2831853f * static_cast<float>(i) / static_cast<float>(n);
+    Vertex v;
+    v.position = {std::cos(a), std::sin(a), 0.3f * std::sin(37.0f * a)};
+    m.vertices.push_back(v);
+  }
+  for (std::uint32_t i = 1; i <= n; ++i) m.indices.insert(m.indices.end(), {0, i, i + 1});
+  for (std::size_t i = 0; i < n; ++i) m.indices.insert(m.indices.end(), {0, 1, 2});
+  return m;
+}
+
+double normalSeconds(std::size_t n) {
+  double best = 1e9;
+  for (int run = 0; run < 3; ++run) {  // the least of three: one slow run is the machine's
+    Mesh m = fanAndCopies(n);
+    const std::vector<bool> missing(m.vertices.size(), true);
+    const auto start = std::chrono::steady_clock::now();
+    generateMissingNormals(m, missing, 80.0f);
+    best = std::min(
+        best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    const auto unit = [](const Vertex& v) {
+      return std::abs(glm::length(v.normal) - 1.0f) < 1e-4f;
+    };
+    EXPECT_TRUE(std::all_of(m.vertices.begin(), m.vertices.end(), unit)) << "a normal not unit";
+  }
+  return best;
+}
+
+// Many triangles at one point cost linear time: each corner was compared with every
+// triangle around its point, and each new normal with every one its vertex had been given,
+// so 4x the triangles took 16x as long (20,000 copies of one OBJ face took 1 s to import; a
+// file of 200,000 would take 100 s). A ratio of two sizes measured here, not a time: linear
+// work gives about 4, quadratic 16; 8 leaves room for a noisy machine and n log n sorting.
+TEST(SceneImport, NormalsOfManyTrianglesAtOnePointTakeLinearTime) {
+  const double small = normalSeconds(10000), large = normalSeconds(40000);
+  EXPECT_LT(large / small, 8.0) << small << " s for 10,000, " << large << " s for 40,000";
 }
 
 TEST(SceneImport, ReadRootKeepsCompanionFilesInsideIt) {

@@ -26,6 +26,46 @@ PositionKey keyOf(const glm::vec3& p) {
   return k;
 }
 
+// The most face normals one corner is compared with, and the most normals one vertex keeps
+// looking through for a copy to share. Real meshes meet a handful of triangles at a point;
+// a hostile file can put every triangle at one point, where comparing each corner with all of
+// them was quadratic (20,000 copies of one face took 1 s, 200,000 would take 100 s). Past
+// these, work per corner stays bounded: equal normals are counted once, and a point with
+// more distinct normals than this is shaded flat.
+constexpr std::size_t kMaxComparedNormals = 64;
+constexpr std::size_t kMaxSharedCopies = 64;
+
+struct Corner {
+  PositionKey key;
+  std::uint32_t corner;  // 3 * triangle + k
+};
+
+// A face normal around one point and how many of the point's triangles have it.
+struct CountedNormal {
+  glm::vec3 normal;
+  float count;
+};
+
+bool bitwiseLess(const glm::vec3& a, const glm::vec3& b) {
+  return std::memcmp(&a, &b, sizeof a) < 0;
+}
+
+// The distinct normals among `normals` with their counts, or nothing when there are more
+// than kMaxComparedNormals of them.
+std::vector<CountedNormal> distinctNormals(std::vector<glm::vec3>& normals) {
+  std::sort(normals.begin(), normals.end(), bitwiseLess);
+  std::vector<CountedNormal> out;
+  for (const glm::vec3& n : normals) {
+    if (!out.empty() && out.back().normal == n) {
+      out.back().count += 1.0f;
+      continue;
+    }
+    if (out.size() == kMaxComparedNormals) return {};
+    out.push_back({n, 1.0f});
+  }
+  return out;
+}
+
 }  // namespace
 
 void generateMissingNormals(Mesh& mesh, const std::vector<bool>& missing, float creaseDegrees) {
@@ -34,10 +74,6 @@ void generateMissingNormals(Mesh& mesh, const std::vector<bool>& missing, float 
   std::vector<glm::vec3> faceNormal(triangles, glm::vec3(0.0f));
   // The corners that need a normal, sorted by position: each run of equal positions is the
   // triangles around one point (16 bytes a corner, about what Assimp's SpatialSort takes).
-  struct Corner {
-    PositionKey key;
-    std::uint32_t triangle;
-  };
   std::vector<Corner> corners;
   for (std::size_t t = 0; t < triangles; ++t) {
     const glm::vec3& a = mesh.vertices[mesh.indices[3 * t]].position;
@@ -49,40 +85,49 @@ void generateMissingNormals(Mesh& mesh, const std::vector<bool>& missing, float 
     for (std::size_t k = 0; k < 3; ++k) {
       const std::uint32_t v = mesh.indices[3 * t + k];
       if (missing[v])
-        corners.push_back({keyOf(mesh.vertices[v].position), static_cast<std::uint32_t>(t)});
+        corners.push_back(
+            {keyOf(mesh.vertices[v].position), static_cast<std::uint32_t>(3 * t + k)});
     }
   }
-  std::sort(corners.begin(), corners.end(),
-            [](const Corner& l, const Corner& r) { return l.key < r.key; });
-  const auto trianglesAt = [&](const glm::vec3& p) {
-    const PositionKey key = keyOf(p);
-    const auto range =
-        std::equal_range(corners.begin(), corners.end(), Corner{key, 0},
-                         [](const Corner& l, const Corner& r) { return l.key < r.key; });
-    return range;
-  };
+  // Stable: within one point, corners keep their order in the file, so which corner keeps the
+  // original vertex and which get copies does not depend on the sort.
+  std::stable_sort(corners.begin(), corners.end(),
+                   [](const Corner& l, const Corner& r) { return l.key < r.key; });
   const float cosCrease = std::cos(creaseDegrees * 3.14159265f / 180.0f);
   // Per original vertex, the normals given to its corners so far and the vertex holding each.
   std::vector<std::vector<std::pair<glm::vec3, std::uint32_t>>> given(mesh.vertices.size());
-  const std::size_t original = mesh.vertices.size();
-  for (std::size_t t = 0; t < triangles; ++t)
-    for (std::size_t k = 0; k < 3; ++k) {
-      std::uint32_t& index = mesh.indices[3 * t + k];
+  std::vector<glm::vec3> around;
+  for (std::size_t from = 0; from < corners.size();) {
+    std::size_t to = from + 1;
+    while (to < corners.size() && corners[to].key == corners[from].key) ++to;
+    // The face normals around this point, each with its weight.
+    around.clear();
+    for (std::size_t i = from; i < to; ++i) around.push_back(faceNormal[corners[i].corner / 3]);
+    std::vector<CountedNormal> normals;
+    bool flat = false;
+    if (around.size() <= kMaxComparedNormals) {
+      for (const glm::vec3& n : around) normals.push_back({n, 1.0f});
+    } else {
+      normals = distinctNormals(around);
+      flat = normals.empty();
+    }
+    for (std::size_t i = from; i < to; ++i) {
+      std::uint32_t& index = mesh.indices[corners[i].corner];
       const std::uint32_t v = index;
-      if (v >= original || !missing[v]) continue;
-      glm::vec3 sum(0.0f);
-      const auto [from, to] = trianglesAt(mesh.vertices[v].position);
-      for (auto it = from; it != to; ++it) {
-        const glm::vec3& g = faceNormal[it->triangle];
-        if (glm::dot(faceNormal[t], g) >= cosCrease || faceNormal[t] == glm::vec3(0.0f)) sum += g;
-      }
+      const glm::vec3& own = faceNormal[corners[i].corner / 3];
+      glm::vec3 sum = flat ? own : glm::vec3(0.0f);
+      for (const CountedNormal& g : normals)
+        if (glm::dot(own, g.normal) >= cosCrease || own == glm::vec3(0.0f))
+          sum += g.count * g.normal;
       const float length = glm::length(sum);
       const glm::vec3 n =
           length > 1e-12f && std::isfinite(length) ? sum / length : glm::vec3(0.0f, 1.0f, 0.0f);
       auto& list = given[v];
-      const auto same = std::find_if(list.begin(), list.end(),
+      const auto searched =
+          list.begin() + static_cast<std::ptrdiff_t>(std::min(list.size(), kMaxSharedCopies));
+      const auto same = std::find_if(list.begin(), searched,
                                      [&](const auto& e) { return glm::dot(e.first, n) > 0.9999f; });
-      if (same != list.end()) {
+      if (same != searched) {
         index = same->second;
         continue;
       }
@@ -96,6 +141,8 @@ void generateMissingNormals(Mesh& mesh, const std::vector<bool>& missing, float 
       list.emplace_back(n, target);
       index = target;
     }
+    from = to;
+  }
 }
 
 }  // namespace atelier

@@ -13,7 +13,9 @@ namespace atelier {
 // vertex where its triangles meet at a crease: an 8-vertex cube gets six flat faces, not a
 // smeared ball). A vertex whose corners agree stays one vertex; one that lies on a crease is
 // copied once per side. Vertices with normals are left as they are. Triangles of zero area
-// take their neighbours' normal.
+// take their neighbours' normal. Work is linear in the corners however many triangles meet at
+// one point (equal normals there are counted once; past 64 distinct ones, that point's corners
+// are shaded flat).
 void generateMissingNormals(Mesh& mesh, const std::vector<bool>& missing, float creaseDegrees);
 
 }  // namespace atelier
