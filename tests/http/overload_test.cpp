@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <future>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -31,6 +33,32 @@ TEST(Deadlines, AHugePassStopsWithinAStripe) {
   // Asked right after the 504, with its own 1.5 s: served (a whole pass would still be running).
   const RawResponse small =
       rawRequest(s.port(), get("/api/v1/render?model=knot.obj&width=64&height=48"), 30s);
+  EXPECT_EQ(small.status, 200) << small.body;
+}
+
+// A hostile model of 20,000 copies of one face, framed to fill the image: each batch of
+// triangles draws thousands of layers of the whole frame. Batches are sized by the area their
+// triangles cover, not only by their count, so the deadline stops it within a batch. Before,
+// one batch held all 20,000 triangles (16 s of drawing here, the 504 long sent) and the next
+// client's render waited behind it.
+TEST(Deadlines, StackedTrianglesStopWithinABatch) {
+  const std::filesystem::path dir = processOutputDir("stacked-models");
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream stacked(dir / "stacked.obj");
+    stacked << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    for (int i = 0; i < 20000; ++i) stacked << "f 1 2 3\n";
+  }
+  std::filesystem::copy_file(samplePath("knot.obj"), dir / "knot.obj",
+                             std::filesystem::copy_options::overwrite_existing);
+  ServerProcess s({"--models", dir.string(), "-q", "--workers", "1", "--timeout-ms", "1500"});
+  ASSERT_EQ(rawRequest(s.port(), get("/api/v1/render?model=knot.obj&width=64&height=48")).status,
+            200);  // GL warmed up, knot imported
+  const RawResponse heavy =
+      rawRequest(s.port(), get("/api/v1/render?model=stacked.obj&width=512&height=512"), 60s);
+  EXPECT_EQ(heavy.status, 504);
+  const RawResponse small =
+      rawRequest(s.port(), get("/api/v1/render?model=knot.obj&width=64&height=48&azimuth=10"), 30s);
   EXPECT_EQ(small.status, 200) << small.body;
 }
 

@@ -116,6 +116,15 @@ GpuScene::GpuScene(const Scene& scene, int maxTextureSize) {
       hi = glm::max(hi, glm::dvec3(v.position));
     }
     if (!mesh.vertices.empty()) gpu.center = (lo + hi) * 0.5;
+    gpu.areaPrefix.reserve(mesh.indices.size() / 3 / GpuMesh::kAreaStep + 1);
+    for (std::size_t t = 0; 3 * t + 2 < mesh.indices.size(); ++t) {
+      if (t % GpuMesh::kAreaStep == 0) gpu.areaPrefix.push_back(gpu.area);
+      const glm::dvec3 a(mesh.vertices[mesh.indices[3 * t]].position);
+      const glm::dvec3 b(mesh.vertices[mesh.indices[3 * t + 1]].position);
+      const glm::dvec3 c(mesh.vertices[mesh.indices[3 * t + 2]].position);
+      gpu.area += 0.5 * glm::length(glm::cross(b - a, c - a));
+    }
+    if (gpu.areaPrefix.empty()) gpu.areaPrefix.push_back(0.0);
     meshes_.push_back(std::move(gpu));
   }
   glBindVertexArray(0);
@@ -148,12 +157,17 @@ GpuScene::GpuScene(const Scene& scene, int maxTextureSize) {
     }
 }
 
+double GpuMesh::areaBefore(GLsizei triangles) const {
+  if (triangles >= indexCount / 3) return area;
+  return areaPrefix[static_cast<std::size_t>(triangles / kAreaStep)];
+}
+
 const gl::Sampler& GpuScene::sampler(WrapMode u, WrapMode v) const {
   return samplers_[static_cast<int>(u)][static_cast<int>(v)];
 }
 
 void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Scene& scene,
-                    const std::function<void()>& checkpoint) const {
+                    const std::function<void()>& checkpoint, double framesPerBatch) const {
   // A checkpoint may throw: leave no vertex array, sampler or state behind for the next pass.
   struct Restore {
     ~Restore() {
@@ -237,6 +251,11 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Sc
 
   int boundMaterial = -1;
   GLsizei sinceCheckpoint = 0;  // triangles drawn since the last checkpoint
+  double framesSince = 0;       // and the frames of pixels they cover
+  // Frames covered per unit of view-space area: the framed camera fits the bounding sphere.
+  const double viewRadius =
+      scene.bounds.radius * std::cbrt(std::abs(glm::determinant(glm::dmat3(view))));
+  const double framesPerArea = 1.0 / (3.14159265358979 * std::max(viewRadius * viewRadius, 1e-300));
   const auto drawInstance = [&](std::size_t index) {
     const Instance& inst = scene.instances[index];
     glUniform1f(objectId, static_cast<float>(index % 255 + 1) / 255.0f);
@@ -262,19 +281,35 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Sc
       glDrawElements(GL_TRIANGLES, gpu.indexCount, GL_UNSIGNED_INT, nullptr);
       return;
     }
-    // Batches across instances too: many small instances add up like one large mesh.
-    for (GLsizei first = 0; first < gpu.indexCount;) {
-      const GLsizei count =
-          std::min<GLsizei>(gpu.indexCount - first, 3 * (kTrianglesPerBatch - sinceCheckpoint));
-      glDrawElements(GL_TRIANGLES, count, GL_UNSIGNED_INT,
+    // Batches across instances too: many small instances add up like one large mesh. Each
+    // ends at kTrianglesPerBatch or at framesPerBatch, whichever comes first (at least one
+    // step of kAreaStep triangles a batch, so that every batch draws something).
+    const double framesPerMeshArea = framesPerArea * std::pow(std::abs(det), 2.0 / 3.0);
+    const GLsizei triangles = gpu.indexCount / 3;
+    for (GLsizei first = 0; first < triangles;) {
+      GLsizei last = std::min(triangles, first + (kTrianglesPerBatch - sinceCheckpoint));
+      const double room = (framesPerBatch - framesSince) / framesPerMeshArea;
+      if (std::isfinite(room)) {
+        // The last step whose prefix stays within the room left.
+        const double limit = gpu.areaBefore(first) + room;
+        const auto step = std::upper_bound(gpu.areaPrefix.begin(), gpu.areaPrefix.end(), limit);
+        const auto steps = static_cast<GLsizei>(step - gpu.areaPrefix.begin()) - 1;
+        const GLsizei byArea = gpu.area <= limit ? triangles
+                                                 : std::max(steps, first / GpuMesh::kAreaStep + 1) *
+                                                       GpuMesh::kAreaStep;
+        last = std::min(last, byArea);
+      }
+      glDrawElements(GL_TRIANGLES, 3 * (last - first), GL_UNSIGNED_INT,
                      // GL's API: an index buffer offset passed as a pointer.
                      reinterpret_cast<const void*>(  // NOLINT(performance-no-int-to-ptr)
-                         static_cast<std::uintptr_t>(first) * sizeof(GLuint)));
-      first += count;
-      sinceCheckpoint += count / 3;
-      if (sinceCheckpoint >= kTrianglesPerBatch) {
+                         static_cast<std::uintptr_t>(3 * first) * sizeof(GLuint)));
+      sinceCheckpoint += last - first;
+      framesSince += (gpu.areaBefore(last) - gpu.areaBefore(first)) * framesPerMeshArea;
+      first = last;
+      if (sinceCheckpoint >= kTrianglesPerBatch || framesSince >= framesPerBatch) {
         checkpoint();
         sinceCheckpoint = 0;
+        framesSince = 0;
       }
     }
   };

@@ -46,6 +46,11 @@ constexpr int kMaxPassTextures = 8;
 // deadline check between them: one 2048x2048 watercolor pass takes most of a second here.
 constexpr double kStripePixels = 1 << 20;
 
+// With a deadline, scene draws are cut into batches of about this many samples' worth of
+// triangles (GpuScene::draw's estimate), with a deadline check between them: llvmpipe shades
+// some 150 million a second here, so a batch takes a fraction of a second.
+constexpr double kSamplesPerBatch = 32.0 * (1 << 20);
+
 // Bytes per pixel of a frame: the scene target's per sample and resolved, and the passes'.
 struct Footprint {
   double perSample = 0, resolved = 0, passes = 0;
@@ -384,6 +389,10 @@ class Frame final : public StyleContext {
     waitThenCheck(previous);
   }
   bool hasDeadline() const { return deadline_ != std::chrono::steady_clock::time_point::max(); }
+  // The frames of `samples` samples a pixel that one batch of a scene draw may cover.
+  double framesPerBatch(int samples) const {
+    return kSamplesPerBatch / (static_cast<double>(width()) * height() * samples);
+  }
 
   int samplesUsed() const { return samples_; }
   GLuint presented() const { return presented_; }
@@ -429,7 +438,8 @@ class Frame final : public StyleContext {
     units_.reset();
     for (int i = 0; i < GpuScene::kMaterialUnits; ++i) units_.take();  // GpuScene::draw's maps
     gpu_.draw(program, view_.view * view_.model, scene_,
-              hasDeadline() ? std::function<void()>([this] { checkpoint(); }) : nullptr);
+              hasDeadline() ? std::function<void()>([this] { checkpoint(); }) : nullptr,
+              framesPerBatch(1));
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, 0, 0);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, 0, 0);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, 0, 0);
@@ -482,7 +492,8 @@ class Frame final : public StyleContext {
     for (int i = 0; i < GpuScene::kMaterialUnits; ++i) units_.take();  // GpuScene::draw's maps
     if (uniforms) uniforms(program);
     gpu_.draw(program, view_.view * view_.model, scene_,
-              hasDeadline() ? std::function<void()>([this] { checkpoint(); }) : nullptr);
+              hasDeadline() ? std::function<void()>([this] { checkpoint(); }) : nullptr,
+              framesPerBatch(samples_));
     const gl::Program& resolver = r_.program(
         "fullscreen.vert", gl::ShaderSource("resolve.frag", {{"RESOLVE_MASK", sampleMask(formats)},
                                                              {"RESOLVE_SAMPLES", samples_}}));

@@ -46,14 +46,15 @@ struct CountedNormal {
   float count;
 };
 
-bool bitwiseLess(const glm::vec3& a, const glm::vec3& b) {
-  return std::memcmp(&a, &b, sizeof a) < 0;
+// Any strict order in which equal normals are neighbours (face normals are finite or zero).
+bool normalLess(const glm::vec3& a, const glm::vec3& b) {
+  return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
 }
 
 // The distinct normals among `normals` with their counts, or nothing when there are more
 // than kMaxComparedNormals of them.
 std::vector<CountedNormal> distinctNormals(std::vector<glm::vec3>& normals) {
-  std::sort(normals.begin(), normals.end(), bitwiseLess);
+  std::sort(normals.begin(), normals.end(), normalLess);
   std::vector<CountedNormal> out;
   for (const glm::vec3& n : normals) {
     if (!out.empty() && out.back().normal == n) {
