@@ -162,6 +162,41 @@ TEST(JobRequest, ASheetTooLargeToComposeIsRefusedBeforeRendering) {
       "accepted");
 }
 
+// A POST may name its model in the query as well (HAProxy hashes POSTs by ?model= like GETs):
+// the body may leave it out, must agree when it has one, and nothing else may be in the query.
+TEST(JobRequest, APostNamesItsModelInTheQueryForTheBalancer) {
+  const auto post = [](const std::string& query, const std::string& body) {
+    http::Request req;
+    req.method = "POST";
+    req.query = http::parseTarget("/x?" + query).query;
+    req.body = body;
+    return req;
+  };
+  EXPECT_EQ(server::parseRenderRequest(post("model=k.obj", R"({"style":"cel"})"), false).job.model,
+            "k.obj");
+  EXPECT_EQ(
+      server::parseRenderRequest(post("model=k.obj", R"({"model":"k.obj"})"), false).job.model,
+      "k.obj");
+  const auto refused = [&](const std::string& query, const std::string& body) {
+    try {
+      server::parseRenderRequest(post(query, body), false);
+    } catch (const Error& e) {
+      return std::string(e.field()) + ": " + e.what();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refused("model=k.obj", R"({"model":"other.obj"})"),
+            "model: model in the query differs from the body's");
+  EXPECT_EQ(refused("model=k.obj&model=k.obj", R"({})"),
+            "model: model is named more than once in the query");
+  EXPECT_EQ(refused("model=k.obj&width=64", R"({})")
+                .rfind("width: width is not taken from a POST's query", 0),
+            0u);
+  // A turntable's POST takes the same query.
+  http::Request t = post("model=k.obj", R"({"frames":4})");
+  EXPECT_EQ(server::parseTurntableRequest(t).still.job.model, "k.obj");
+}
+
 // X-Atelier-Stream's bookkeeping: a request supersedes only the previous one of its own key,
 // an answered request's stream is forgotten unless a newer one took it, and the number of
 // streams remembered is bounded.

@@ -111,6 +111,26 @@ void takeOutputFields(json& doc, const http::Request& req, RenderRequest& out) {
   doc.erase("quality");
 }
 
+// A POST's job is its body; its query may name the model too, so that a balancer can hash
+// POSTs by ?model= as it hashes GETs. Anything else there would be silently ignored: refused.
+void takeQueryModel(const http::Request& req, json& doc) {
+  int models = 0;
+  for (const auto& [key, value] : req.query) {
+    if (key != "model")
+      invalid(key,
+              "is not taken from a POST's query: the job is its body (the query may name "
+              "only the model, for a balancer's hash)");
+    ++models;
+  }
+  if (models > 1) invalid("model", "is named more than once in the query");
+  const auto model = req.param("model");
+  if (!model || !doc.is_object()) return;
+  if (!doc.contains("model"))
+    doc["model"] = *model;
+  else if (!(doc["model"].is_string() && doc["model"].get<std::string>() == *model))
+    invalid("model", "in the query differs from the body's");
+}
+
 }  // namespace
 
 bool parseBoolean(const std::string& field, const std::string& text) {
@@ -203,6 +223,7 @@ RenderRequest parseRenderRequest(const http::Request& req, bool sheet) {
                             "the body is not valid JSON (RFC 8259, UTF-8): a job document "
                             "{\"model\": ...} is expected",
                             "body");
+    takeQueryModel(req, doc);
   } else {
     doc = jobDocumentFromQuery(req.query, sheet);
   }

@@ -67,13 +67,13 @@ OPERATIONS: Tuple[Operation, ...] = (
               content=("multipart/form-data", "application/octet-stream")),
     # Stills alone take pass= (one pass instead of the beauty: render_passes in the server).
     Operation("render", "GET", "/api/v1/render", query=RENDER_QUERY + ("pass",)),
-    Operation("render", "POST", "/api/v1/render", body=JOB_FIELDS + ("pass",),
+    Operation("render", "POST", "/api/v1/render", query=("model",), body=JOB_FIELDS + ("pass",),
               content=("application/json",)),
     Operation("sheet", "GET", "/api/v1/sheet", query=RENDER_QUERY + ("styles", "columns")),
-    Operation("sheet", "POST", "/api/v1/sheet", body=JOB_FIELDS + ("styles", "columns"),
+    Operation("sheet", "POST", "/api/v1/sheet", query=("model",), body=JOB_FIELDS + ("styles", "columns"),
               content=("application/json",)),
     Operation("turntable", "GET", "/api/v1/turntable", query=RENDER_QUERY + ("frames", "fps")),
-    Operation("turntable", "POST", "/api/v1/turntable", body=JOB_FIELDS + ("frames", "fps"),
+    Operation("turntable", "POST", "/api/v1/turntable", query=("model",), body=JOB_FIELDS + ("frames", "fps"),
               content=("application/json",)),
     Operation("openapi", "GET", "/api/v1/openapi.json"),
     Operation("metrics", "GET", "/metrics"),
@@ -342,7 +342,9 @@ class Atelier:
         if method == "GET":
             status, h, body = self._call(name, "GET", query=_query(job), headers=headers)
         elif method == "POST":
-            status, h, body = self._call(name, "POST", body=json.dumps(job).encode(),
+            # The model in the query too: a balancer hashes POSTs by ?model= as it does GETs.
+            status, h, body = self._call(name, "POST", query=(("model", job["model"]),),
+                                         body=json.dumps(job).encode(),
                                          content_type="application/json", headers=headers,
                                          body_names=_dotted(job))
         else:
