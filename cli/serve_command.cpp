@@ -11,6 +11,7 @@
 
 #include "atelier/api/api_server.hpp"
 #include "atelier/core/error.hpp"
+#include "atelier/core/log_event.hpp"
 #include "atelier/pool/render_pool.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
@@ -75,18 +76,24 @@ int run(ServeOptions& o) {
   std::printf("atelier: serving %s on http://%s:%d/ (%d worker%s, GL ready)\n", o.s.models.c_str(),
               o.s.host.c_str(), port, o.s.workers, o.s.workers == 1 ? "" : "s");
   std::fflush(stdout);
+  logEvent("info", "serving", "serving on http://" + o.s.host + ":" + std::to_string(port) + "/",
+           {{"host", o.s.host},
+            {"port", port},
+            {"models", o.s.models.string()},
+            {"workers", o.s.workers},
+            {"instance", api.instance()}});
 
   int sig = 0;
   for (;;) {
     sigwait(&blocked, &sig);
     if (sig != SIGHUP) break;
-    std::fprintf(stderr, "atelier: SIGHUP ignored (the log is stderr; SIGTERM stops)\n");
+    logEvent("info", "sighup_ignored", "SIGHUP ignored (the log is stderr; SIGTERM stops)");
   }
   // A second signal ends the process at once, whatever is still running.
   std::thread second([signals]() mutable {
     int again = 0;
     if (sigwait(&signals, &again) == 0 && again != 0) {
-      std::fprintf(stderr, "atelier: signal %d again, exiting now\n", again);
+      logEvent("warning", "exit_now", "a second signal: exiting now", {{"signal", again}});
       std::_Exit(kExitInternal);
     }
   });
@@ -95,17 +102,19 @@ int run(ServeOptions& o) {
   // serving, so that balancers probing /api/v1/health/ready stop sending; then close. SIGINT
   // (Ctrl-C) closes at once.
   if (sig == SIGTERM && o.s.drainDelaySeconds > 0) {
-    std::fprintf(stderr, "atelier: SIGTERM, not ready for %d s while serving, then closing\n",
-                 o.s.drainDelaySeconds);
+    logEvent("info", "draining",
+             "SIGTERM: not ready for " + std::to_string(o.s.drainDelaySeconds) +
+                 " s while serving, then closing",
+             {{"signal", sig}, {"drain_delay_s", o.s.drainDelaySeconds}});
     api.beginDrain();
     std::this_thread::sleep_for(std::chrono::seconds(o.s.drainDelaySeconds));
   }
-  std::fprintf(stderr,
-               "atelier: signal %d, finishing in-flight requests (up to %d s; a second "
-               "signal exits at once)\n",
-               sig, o.s.graceSeconds);
+  logEvent("info", "closing",
+           "finishing in-flight requests (up to " + std::to_string(o.s.graceSeconds) +
+               " s; a second signal exits at once)",
+           {{"signal", sig}, {"grace_s", o.s.graceSeconds}});
   api.stop();
-  std::fprintf(stderr, "atelier: stopped\n");
+  logEvent("info", "stopped", "stopped");
   return kExitOk;
 }
 
@@ -168,6 +177,12 @@ Run addServeCommand(CLI::App& app) {
                   "Bearer token required for every request but the liveness and readiness "
                   "probes")
       ->envname("ATELIER_TOKEN");
+  cmd->add_option("--trusted-proxy", s.trustedProxies,
+                  "A balancer's address or network (repeatable; e.g. 10.0.0.0/8): from these "
+                  "peers the client is the one X-Forwarded-For or Forwarded names (fairness, "
+                  "X-Atelier-Stream, logs); from others those headers are ignored")
+      ->envname("ATELIER_TRUSTED_PROXIES")
+      ->delimiter(',');
   cmd->add_flag("--metrics-without-token", s.metricsWithoutToken,
                 "Serve /metrics without the token, for a scraper that sends none (keep the "
                 "port where only it reaches)")
@@ -288,6 +303,10 @@ Run addServeCommand(CLI::App& app) {
   cmd->add_option("--gpu", o->gpu,
                   "EGL device index (default: ATELIER_EGL_DEVICE, else the first GPU)");
   cmd->add_flag("-q,--quiet", s.quiet, "No per-request log lines")->envname("ATELIER_QUIET");
+  cmd->add_flag("--log-probes", s.logProbes,
+                "Log liveness and readiness probes too (omitted by default: kubelets and "
+                "balancers poll them every few seconds)")
+      ->envname("ATELIER_LOG_PROBES");
   cmd->add_flag("--warmup,!--no-warmup", s.warmup,
                 "Workers render every style once at start (default on; the first request of a "
                 "style is then as fast as the next)")

@@ -43,6 +43,7 @@ add_library(atelier_core STATIC
   src/up_axis.cpp
   src/image_fit.cpp
   src/utc_time.cpp
+  src/log_event.cpp
   src/render_passes.cpp
   src/pass_images.cpp
   ${ATELIER_PRESETS_CPP})

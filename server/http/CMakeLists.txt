@@ -10,7 +10,8 @@ add_library(atelier_http STATIC
   src/beast_request.cpp
   src/exchange.cpp
   src/http_server.cpp
-  src/request_id.cpp)
+  src/request_id.cpp
+  src/client_address.cpp)
 target_include_directories(atelier_http PUBLIC include PRIVATE src)
 target_link_libraries(atelier_http PUBLIC Boost::headers Threads::Threads nlohmann_json::nlohmann_json PRIVATE atelier_core)
 target_compile_definitions(atelier_http PUBLIC BOOST_ASIO_NO_DEPRECATED)

@@ -126,11 +126,10 @@ TEST(HostileServer, LogLinesAreValidJsonWhateverWasSent) {
   std::this_thread::sleep_for(200ms);
   int lines = 0;
   std::istringstream log(s.log());
-  for (std::string line; std::getline(log, line);) {
-    if (line.empty() || line[0] != '{') continue;
+  for (std::string line; std::getline(log, line);) {  // every line, lifecycle ones too
     const json entry = json::parse(line, nullptr, false);
     EXPECT_FALSE(entry.is_discarded()) << "not JSON: " << line;
-    ++lines;
+    lines += !entry.is_discarded() && !entry.contains("event");  // a request's
   }
   EXPECT_EQ(lines, 4);
 }

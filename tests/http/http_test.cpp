@@ -12,6 +12,7 @@
 #include <fstream>
 #include <future>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "atelier/media/png.hpp"
@@ -451,12 +452,12 @@ TEST(HttpServer, CacheMaxAgeIsConfigurable) {
 TEST(HttpServer, RequestIdsAreEchoedOrMadeAndLogged) {
   ServerProcess s({"--models", modelsDir().string()});
   httplib::Client c("127.0.0.1", s.port());
-  auto given = c.Get("/api/v1/health/live",
+  auto given = c.Get("/api/v1/health",
                      {{"X-Request-Id", "lb-7f3a.2:x_9"},
                       {"traceparent", "00-4bf92f3577b34da6a3ce929d0e0e4736-00f067aa0ba902b7-01"}});
   ASSERT_TRUE(given);
   EXPECT_EQ(given->get_header_value("X-Request-Id"), "lb-7f3a.2:x_9");
-  auto made = c.Get("/api/v1/health/live");
+  auto made = c.Get("/api/v1/health");
   auto again = c.Get("/no/such/route");
   ASSERT_TRUE(made && again);
   const std::string id = made->get_header_value("X-Request-Id");
@@ -480,6 +481,71 @@ TEST(HttpServer, RequestIdsAreEchoedOrMadeAndLogged) {
   EXPECT_NE(log.find("\"request_id\":\"lb-7f3a.2:x_9\""), std::string::npos) << log;
   EXPECT_NE(log.find("\"traceparent\":\"00-4bf92f3577b34da6"), std::string::npos) << log;
   EXPECT_NE(log.find("\"request_id\":\"" + id + "\""), std::string::npos) << log;
+}
+
+// The log an operator reads: one JSON line a request, with the time to the millisecond, the
+// client (the one a trusted balancer names in X-Forwarded-For, never one an untrusted peer
+// claims), the instance, a render's model, style and where its time went; probes left out
+// unless --log-probes; and the lifecycle as JSON lines on the same stream.
+std::vector<json> logLines(ServerProcess& s, std::size_t atLeast) {
+  std::vector<json> lines;
+  for (int i = 0; i < 100; ++i) {
+    lines.clear();
+    std::istringstream in(s.log());
+    for (std::string line; std::getline(in, line);) {
+      const json j = json::parse(line, nullptr, false);
+      EXPECT_TRUE(j.is_object()) << "not a JSON line: " << line;
+      if (j.is_object()) lines.push_back(j);
+    }
+    if (lines.size() >= atLeast) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return lines;
+}
+
+TEST(HttpServer, LogLinesNameTheClientTheModelAndWhereTheTimeWent) {
+  for (const bool trusted : {true, false}) {
+    std::vector<std::string> args = {"--models", modelsDir().string(), "--instance", "pod-7"};
+    if (trusted) args.insert(args.end(), {"--trusted-proxy", "127.0.0.0/8"});
+    ServerProcess s(args);
+    httplib::Client c("127.0.0.1", s.port());
+    const httplib::Headers via = {{"X-Forwarded-For", "6.6.6.6, 198.51.100.7"}};
+    ASSERT_EQ(c.Get("/api/v1/render?model=knot.obj&width=40&height=30&style=cel", via)->status,
+              200);
+    ASSERT_EQ(c.Get("/api/v1/health/ready", via)->status, 200);
+    ASSERT_EQ(c.Get("/api/v1/health/live", via)->status, 200);
+    ASSERT_EQ(c.Get("/api/v1/styles", via)->status, 200);
+    std::vector<json> lines = logLines(s, 3);
+    ASSERT_EQ(s.terminate(), 0);
+    lines = logLines(s, 5);
+    std::vector<json> requests, events;
+    for (const json& j : lines) (j.contains("event") ? events : requests).push_back(j);
+    ASSERT_EQ(requests.size(), 2u) << "the render and the styles, no probes: " << s.log();
+    const json& render = requests[0];
+    EXPECT_EQ(render["client"], trusted ? "198.51.100.7" : "127.0.0.1") << render;
+    EXPECT_EQ(render["instance"], "pod-7");
+    EXPECT_EQ(render["model"], "knot.obj");
+    EXPECT_EQ(render["style"], "cel");
+    EXPECT_EQ(render["cache"], "miss");
+    for (const char* t : {"queue_ms", "render_ms", "encode_ms"})
+      EXPECT_TRUE(render.contains(t) && render[t].is_number()) << t << " in " << render;
+    // 2026-12-20T05:41:07.123Z
+    EXPECT_EQ(render["ts"].get<std::string>().size(), 24u) << render["ts"];
+    EXPECT_FALSE(requests[1].contains("model")) << "a route without one";
+    std::vector<std::string> names;
+    for (const json& e : events) {
+      names.push_back(e["event"]);
+      EXPECT_TRUE(e.contains("ts") && e.contains("level") && e.contains("message")) << e;
+    }
+    EXPECT_EQ(names, (std::vector<std::string>{"serving", "closing", "stopped"}));
+  }
+  // --log-probes: the kubelet's polls are in the log too.
+  ServerProcess s({"--models", modelsDir().string(), "--log-probes"});
+  httplib::Client c("127.0.0.1", s.port());
+  ASSERT_EQ(c.Get("/api/v1/health/live")->status, 200);
+  const std::vector<json> lines = logLines(s, 2);
+  ASSERT_EQ(lines.size(), 2u) << s.log();
+  EXPECT_EQ(lines[1]["route"], "/api/v1/health/live");
 }
 
 // --metrics-without-token: a Prometheus that sends no token can scrape; nothing else opens.

@@ -14,6 +14,7 @@
 
 #include "atelier/api/api_server.hpp"
 #include "atelier/api/metrics.hpp"
+#include "atelier/http/client_address.hpp"
 #include "atelier/http/http_error.hpp"
 #include "atelier/http/multipart.hpp"
 #include "atelier/http/router.hpp"
@@ -195,6 +196,52 @@ TEST(JobRequest, APostNamesItsModelInTheQueryForTheBalancer) {
   // A turntable's POST takes the same query.
   http::Request t = post("model=k.obj", R"({"frames":4})");
   EXPECT_EQ(server::parseTurntableRequest(t).still.job.model, "k.obj");
+}
+
+// Behind a balancer the client is the one the balancer names, and only a trusted balancer:
+// from any other peer X-Forwarded-For is the client's own claim and ignored.
+TEST(ClientAddress, OnlyTrustedProxiesNameTheClient) {
+  const http::TrustedProxies trusted({"10.0.0.0/8", "fd00::/8", "127.0.0.1"});
+  const auto from = [&](const std::string& peer, const http::Fields& headers) {
+    return http::clientAddress(peer, headers, trusted);
+  };
+  EXPECT_EQ(from("203.0.113.9", {{"x-forwarded-for", "198.51.100.1"}}), "203.0.113.9");
+  EXPECT_EQ(from("10.1.2.3", {{"x-forwarded-for", "198.51.100.1"}}), "198.51.100.1");
+  EXPECT_EQ(from("10.1.2.3", {}), "10.1.2.3") << "a trusted peer that names nobody";
+  // Walked from the nearest hop: trusted hops are skipped, a forged leftmost entry is not
+  // reached, several headers are one list in order.
+  EXPECT_EQ(from("10.1.2.3", {{"x-forwarded-for", "6.6.6.6, 198.51.100.1, 10.9.9.9"}}),
+            "198.51.100.1");
+  EXPECT_EQ(from("10.1.2.3", {{"x-forwarded-for", "6.6.6.6"}, {"x-forwarded-for", "10.0.0.7"}}),
+            "6.6.6.6");
+  // A hop that is no address ends the walk at the hop before it.
+  EXPECT_EQ(from("10.1.2.3", {{"x-forwarded-for", "198.51.100.1, evil\"name"}}), "10.1.2.3");
+  EXPECT_EQ(from("10.1.2.3", {{"x-forwarded-for", "198.51.100.1, unknown, 10.0.0.1"}}), "10.0.0.1");
+  // IPv6, mapped IPv4 and RFC 7239's Forwarded (quoted, bracketed, with ports).
+  EXPECT_EQ(from("::ffff:127.0.0.1", {{"x-forwarded-for", "2001:DB8::0:1"}}), "2001:db8::1");
+  EXPECT_EQ(from("fd00::5",
+                 {{"forwarded", "for=192.0.2.60;proto=http, For=\"[2001:db8:cafe::17]:4711\""}}),
+            "2001:db8:cafe::17");
+  EXPECT_EQ(from("127.0.0.1", {{"forwarded", "for=192.0.2.60:8080;by=10.0.0.1"}}), "192.0.2.60");
+  EXPECT_EQ(from("127.0.0.1", {{"forwarded", "for=_hidden"}}), "127.0.0.1");
+  // X-Forwarded-For wins over Forwarded when both are there (HAProxy sends the former).
+  EXPECT_EQ(from("127.0.0.1", {{"forwarded", "for=192.0.2.1"}, {"x-forwarded-for", "192.0.2.2"}}),
+            "192.0.2.2");
+  // Nothing trusted: the peer, whatever the headers say.
+  EXPECT_EQ(http::clientAddress("127.0.0.1", {{"x-forwarded-for", "1.2.3.4"}}, {}), "127.0.0.1");
+  for (const char* bad :
+       {"10.0.0.0/33", "fd00::/129", "example.com", "10.0.0.0/", "1.2.3.4/8x", ""}) {
+    try {
+      http::TrustedProxies t({bad});
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), "trusted-proxy");
+    }
+  }
+  EXPECT_TRUE(http::TrustedProxies({"10.0.0.0/8"}).contains("::ffff:10.255.0.1"));
+  EXPECT_FALSE(http::TrustedProxies({"10.0.0.0/8"}).contains("11.0.0.1"));
+  EXPECT_TRUE(http::TrustedProxies({"0.0.0.0/0"}).contains("8.8.8.8"));
+  EXPECT_FALSE(http::TrustedProxies({"0.0.0.0/0"}).contains("2001:db8::1")) << "IPv4's /0 only";
 }
 
 // X-Atelier-Stream's bookkeeping: a request supersedes only the previous one of its own key,

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <map>
 
+#include "atelier/core/log_event.hpp"
 #include "atelier/core/resident_memory.hpp"
 #include "atelier/core/styles.hpp"
 #include "atelier/gl/renderer.hpp"
@@ -32,9 +33,9 @@ void deliver(const RenderCallback& done, RenderOutcome outcome) {
   try {
     done(std::move(outcome));
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "atelier: render callback failed: %s\n", e.what());
+    logEvent("error", "callback_failed", std::string("render callback failed: ") + e.what());
   } catch (...) {
-    std::fprintf(stderr, "atelier: render callback failed\n");
+    logEvent("error", "callback_failed", "render callback failed");
   }
 }
 
@@ -216,8 +217,10 @@ void RenderPool::warmUp(Renderer& renderer) {
     } catch (const std::exception& e) {
       // The style may fail for real requests too: say so, and health reports the count.
       ++warmupFailures_;
-      std::fprintf(stderr, "atelier: warm-up of %s at %dx%d failed: %s\n", job.style.c_str(),
-                   job.width, job.height, e.what());
+      logEvent("error", "warmup_failed",
+               "warm-up of " + job.style + " at " + std::to_string(job.width) + "x" +
+                   std::to_string(job.height) + " failed: " + e.what(),
+               {{"style", job.style}});
     }
   }
   renderer.forget(sphere->id);
@@ -312,7 +315,8 @@ void RenderPool::maybeRestartContext(Worker& w, std::size_t rss, bool idle) {
     try {
       w.context = GlContext::create(w.gl);
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "atelier: a worker could not restart its GL context: %s\n", e.what());
+      logEvent("error", "context_restart_failed",
+               std::string("a worker could not restart its GL context: ") + e.what());
       std::this_thread::sleep_for(std::chrono::seconds(1));
     }
   }

@@ -13,6 +13,7 @@
 #include "api_context.hpp"
 #include "atelier/api/metrics.hpp"
 #include "atelier/core/error.hpp"
+#include "atelier/core/log_event.hpp"
 #include "atelier/core/resident_memory.hpp"
 #include "atelier/core/sha256.hpp"
 #include "atelier/core/utc_time.hpp"
@@ -83,6 +84,7 @@ http::ServerLimits limitsFrom(const ServerOptions& o, const std::string& instanc
   l.maxResponseMemory = o.maxResponseMemoryMb << 20;
   l.writeStall = std::chrono::milliseconds(o.writeStallMs);
   l.responseHeaders = {{"X-Atelier-Instance", instance}};
+  l.trustedProxies = http::TrustedProxies(o.trustedProxies);
   return l;
 }
 
@@ -177,8 +179,10 @@ void ApiServer::stop() {
       std::chrono::steady_clock::now() + std::chrono::seconds(options_.graceSeconds);
   const std::size_t forced = http_->drain(deadline);
   if (forced > 0)
-    std::fprintf(stderr, "atelier: %zu connection(s) still open after the %d s grace, closed\n",
-                 forced, options_.graceSeconds);
+    logEvent("warning", "connections_closed",
+             std::to_string(forced) + " connection(s) still open after the " +
+                 std::to_string(options_.graceSeconds) + " s grace, closed",
+             {{"connections", forced}});
   if (importers_) importers_->killAll();  // an import still running now fails at once
   renderer_->shutdown(deadline);          // queued renders not started by then are answered 503
   importWaits_->pool.join();              // renders that waited for an import are answered
@@ -236,27 +240,62 @@ void ApiServer::handle(http::Request& req, http::Responder respond) {
   }
 }
 
+namespace {
+
+// Liveness and readiness: polled every few seconds by each kubelet and balancer, they would
+// drown the log (--log-probes keeps them).
+bool isProbe(const http::Request& req) {
+  return req.path == "/api/v1/health/live" || req.path == "/api/v1/health/ready";
+}
+
+// Server-Timing's "queue;dur=1.50, render;dur=20.1, ..." as {"queue_ms": 1.5, ...}.
+void addTimings(json& line, const std::string& timing) {
+  for (std::size_t start = 0; start < timing.size();) {
+    const std::size_t comma = std::min(timing.find(',', start), timing.size());
+    const std::string item = timing.substr(start, comma - start);
+    const std::size_t semi = item.find(";dur=");
+    if (semi != std::string::npos) {
+      const std::string name =
+          item.substr(item.find_first_not_of(' '), semi - item.find_first_not_of(' '));
+      try {
+        line[name + "_ms"] = std::stod(item.substr(semi + 5));
+      } catch (const std::exception&) {  // our own header: never, but a log must not throw
+      }
+    }
+    start = comma + 1;
+  }
+}
+
+}  // namespace
+
 void ApiServer::completed(const http::Request& req, const http::Response& res, std::size_t bytes,
                           double ms) {
   metrics_->countRequest(req.route, res.status);
-  if (options_.quiet) return;
+  if (options_.quiet || (isProbe(req) && !options_.logProbes)) return;
   const auto header = [&](const char* name) { return res.header(name).value_or(""); };
-  json line = {{"ts", utcNowIso()},
+  json line = {{"ts", utcNowIso(true)},
                {"method", req.headOnly ? std::string("HEAD") : req.method},
                {"path", req.path.empty() ? req.target : req.path},
                {"route", req.route},
                {"status", res.status},
                {"bytes", bytes},
                {"ms", ms},
-               {"style", header("X-Atelier-Style")},
-               {"cache", header("X-Atelier-Cache")},
+               {"client", req.peer},
+               {"instance", instance_},
                {"request_id", req.requestId}};
+  // A render's: its model (from the query, which POSTs may carry too), style, cache outcome
+  // and, when it was made now, where its time went.
+  if (auto model = req.param("model"); model && model->size() <= 1024) line["model"] = *model;
+  if (auto style = res.header("X-Atelier-Style")) line["style"] = *style;
+  if (auto cache = res.header("X-Atelier-Cache")) {
+    line["cache"] = *cache;
+    if (*cache == "miss") addTimings(line, header("Server-Timing"));
+  }
   // W3C trace context, as sent (a tracer joins the line to its span); bounded like every field.
   if (auto trace = req.header("traceparent"); trace && trace->size() <= 128)
     line["traceparent"] = *trace;
   // Every string came from a client: ill-formed bytes become U+FFFD, never an exception.
-  const std::string text = line.dump(-1, ' ', false, json::error_handler_t::replace);
-  std::fprintf(stderr, "%s\n", text.c_str());
+  logLine(line);
 }
 
 }  // namespace atelier::server

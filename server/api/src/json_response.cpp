@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <new>
 
+#include "atelier/core/log_event.hpp"
 #include "atelier/http/error_response.hpp"
 #include "atelier/http/http_error.hpp"
 
@@ -48,7 +49,7 @@ http::Response responseForCurrentException(const std::string& where) {
     return http::errorResponse(503, "out_of_memory",
                                "the server ran out of memory for this request");
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "atelier: %s: internal error: %s\n", where.c_str(), e.what());
+    logEvent("error", "internal_error", where + ": " + e.what());
     return http::errorResponse(500, "internal", "internal error (logged on the server)");
   } catch (...) {
     return http::errorResponse(500, "internal", "internal error");

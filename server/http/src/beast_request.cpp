@@ -5,6 +5,7 @@
 #include <boost/asio/error.hpp>
 #include <boost/beast/core/error.hpp>
 
+#include "atelier/http/client_address.hpp"
 #include "atelier/http/error_response.hpp"
 #include "atelier/http/http_error.hpp"
 #include "atelier/http/utf8.hpp"
@@ -74,13 +75,15 @@ Request requestFromHead(const BeastParser& parser, const ServerLimits& limits) {
 }
 
 std::optional<Response> admitHead(BeastParser& parser, Application& app, const ServerLimits& limits,
-                                  Request& request) {
+                                  const std::string& peer, Request& request) {
   try {
     request = requestFromHead(parser, limits);
     request.route = "unmatched";
+    request.peer = clientAddress(peer, request.headers, limits.trustedProxies);
   } catch (const HttpError& e) {
     request.method = std::string(parser.get().method_string());  // for the log line
     request.target = std::string(parser.get().target());
+    request.peer = peer;
     Response r = errorResponse(e);
     r.close = true;  // a head this wrong says nothing trustworthy about what follows it
     return r;

@@ -21,9 +21,10 @@ Request requestFromHead(const BeastParser& parser, const ServerLimits& limits);
 
 // Everything between a complete head and its body: requestFromHead, the application's
 // admit, the declared body length against the route's limit (413 before reading it), then the
-// parser's body limit for chunked bodies. Fills `request`; returns a response to send instead.
+// parser's body limit for chunked bodies. Fills `request`, its client from `peer` (the TCP
+// peer's address) by limits.trustedProxies; returns a response to send instead.
 std::optional<Response> admitHead(BeastParser& parser, Application& app, const ServerLimits& limits,
-                                  Request& request);
+                                  const std::string& peer, Request& request);
 
 // The status and JSON error for a Beast read error (431 head too large, 413 body too large,
 // 408 timeout, 400 malformed), or nullopt when the peer simply went away.

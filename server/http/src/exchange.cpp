@@ -54,7 +54,7 @@ std::string exchange(std::string_view bytes, Application& app, const ServerLimit
     } else if (!parser.is_header_done()) {
       return out;  // an incomplete head: a client that has not finished sending
     } else {
-      early = admitHead(parser, app, limits, request);
+      early = admitHead(parser, app, limits, "", request);
     }
     if (early) {
       // As the transport does: the connection goes on only when no body is left unread.

@@ -20,6 +20,7 @@
 #include <unordered_map>
 
 #include "atelier/core/error.hpp"
+#include "atelier/core/log_event.hpp"
 #include "atelier/http/error_response.hpp"
 #include "beast_request.hpp"
 #include "request_id.hpp"
@@ -216,7 +217,7 @@ class Connection : public std::enable_shared_from_this<Connection> {
     keepAlive_ = parser_->keep_alive();
     http11_ = parser_->get().version() >= 11;
     if (std::optional<Response> early =
-            admitHead(*parser_, server_.app_, server_.limits_, request_))
+            admitHead(*parser_, server_.app_, server_.limits_, peer_, request_))
       return finishEarly(std::move(*early));
     if (parser_->is_done()) return dispatch();
     // A body larger than all the body memory can never be held.
@@ -295,7 +296,6 @@ class Connection : public std::enable_shared_from_this<Connection> {
     request_.body = std::move(parser_->get().body());
     parser_.reset();
     request_.clientGone = std::make_shared<std::atomic<bool>>(false);
-    request_.peer = peer_;
     request_.received = Clock::now();
     watchForDisconnect(request_.clientGone);
     auto once = std::make_shared<std::atomic<bool>>(false);
@@ -601,9 +601,9 @@ void HttpServer::start() {
           impl_->io_.run();
           return;
         } catch (const std::exception& e) {
-          std::fprintf(stderr, "atelier: I/O thread: %s\n", e.what());
+          logEvent("error", "io_thread", std::string("I/O thread: ") + e.what());
         } catch (...) {
-          std::fprintf(stderr, "atelier: I/O thread: unknown exception\n");
+          logEvent("error", "io_thread", "I/O thread: unknown exception");
         }
       }
     });

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace atelier::server {
 
@@ -51,8 +52,13 @@ struct ServerOptions {
   int graceSeconds = 20;        // SIGTERM: time given to in-flight requests before closing
   int drainDelaySeconds = 5;    // SIGTERM: not ready (still serving) this long before closing
   std::string instance;         // X-Atelier-Instance on every response (empty: the host name)
+  // Balancers (CIDRs or addresses) whose X-Forwarded-For / Forwarded name the client: clients
+  // are keyed by that for fairness, X-Atelier-Stream and the logs; from any other peer the
+  // headers are ignored.
+  std::vector<std::string> trustedProxies;
   std::optional<int> gpu;       // EGL device
   bool quiet = false;           // no per-request log lines
+  bool logProbes = false;       // log liveness and readiness probes too (omitted: they drown it)
   bool warmup = true;           // workers render every style once before taking requests
 };
 

@@ -28,7 +28,9 @@ struct Request {
   // A HEAD request, handled as the GET it names (method says "GET"): the transport sends the
   // GET's headers, Content-Length included, and no body.
   bool headOnly = false;
-  std::string peer;  // the client's address (set by the transport)
+  // The client's address (set by the transport): the TCP peer's, or from a trusted proxy the
+  // client it names (client_address.hpp). Canonical form.
+  std::string peer;
   // X-Request-Id: the client's when well-formed, else generated (request_id.hpp); every
   // response of the transport carries it back.
   std::string requestId;

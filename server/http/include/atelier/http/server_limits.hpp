@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include "atelier/http/client_address.hpp"
+
 namespace atelier::http {
 
 struct ServerLimits {
@@ -28,6 +30,8 @@ struct ServerLimits {
   // Set on every response (X-Atelier-Instance) but the fixed 503 written to a connection over
   // maxConnections.
   std::vector<std::pair<std::string, std::string>> responseHeaders;
+  // Peers whose X-Forwarded-For / Forwarded name the client (Request::peer): the balancers.
+  TrustedProxies trustedProxies;
 };
 
 }  // namespace atelier::http
