@@ -55,6 +55,8 @@ void printGl(const GlInfo& g) {
       g.platform.c_str(), g.eglVersion.c_str(), g.vendor.c_str(), g.renderer.c_str(),
       g.version.c_str(), g.glslVersion.c_str(), g.maxSamples, g.maxTextureSize,
       g.maxRenderbufferSize, g.maxViewportWidth, g.maxViewportHeight);
+  std::printf("software:  %s\n",
+              g.software ? "yes (a CPU rasteriser: serve --require-gpu refuses it)" : "no (a GPU)");
 }
 
 void printScene(const Scene& s) {

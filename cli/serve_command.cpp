@@ -70,7 +70,14 @@ int run(ServeOptions& o) {
   sigaddset(&blocked, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &blocked, nullptr);
 
-  server::ApiServer api(o.s, makeRenderPool(o.s));
+  std::unique_ptr<engine::RenderPool> pool = makeRenderPool(o.s);
+  if (o.s.requireGpu && pool->glInfo().software)
+    throw Error(ErrorCode::kGlUnavailable,
+                "--require-gpu: OpenGL renders on the CPU here (" + pool->glInfo().renderer + ", " +
+                    pool->glInfo().platform +
+                    "): no GPU driver's EGL was found (with NVIDIA's container runtime, "
+                    "NVIDIA_DRIVER_CAPABILITIES must include graphics)");
+  server::ApiServer api(o.s, std::move(pool));
   const int port = api.bind();
   api.start();
   std::printf("atelier: serving %s on http://%s:%d/ (%d worker%s, GL ready)\n", o.s.models.c_str(),
@@ -303,6 +310,10 @@ Run addServeCommand(CLI::App& app) {
   cmd->add_option("--gpu", o->gpu,
                   "EGL device index (default: ATELIER_EGL_DEVICE, else the first GPU)");
   cmd->add_flag("-q,--quiet", s.quiet, "No per-request log lines")->envname("ATELIER_QUIET");
+  cmd->add_flag("--require-gpu", s.requireGpu,
+                "Refuse to serve on a CPU rasteriser (llvmpipe): start-up fails, readiness "
+                "says no_gpu")
+      ->envname("ATELIER_REQUIRE_GPU");
   cmd->add_flag("--log-probes", s.logProbes,
                 "Log liveness and readiness probes too (omitted by default: kubelets and "
                 "balancers poll them every few seconds)")

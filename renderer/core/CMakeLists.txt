@@ -44,6 +44,7 @@ add_library(atelier_core STATIC
   src/image_fit.cpp
   src/utc_time.cpp
   src/log_event.cpp
+  src/gl_info.cpp
   src/render_passes.cpp
   src/pass_images.cpp
   ${ATELIER_PRESETS_CPP})

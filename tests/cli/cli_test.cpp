@@ -1,6 +1,8 @@
 // The `atelier` executable as a user runs it: exit codes, one-line errors, no partial output.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <fstream>
 
@@ -228,6 +230,21 @@ TEST_F(Cli, InfoDescribesModelAndDriver) {
 }
 
 // spider.obj (assimp-testmodels) names its textures ".\\SpiderTex.jpg": all must resolve.
+// --require-gpu refuses a CPU rasteriser at start-up with one line saying why (a GPU node
+// without its driver's EGL would otherwise serve from llvmpipe, Ready and slow).
+TEST_F(Cli, RequireGpuRefusesASoftwareRenderer) {
+  const ProcessResult gl = atelier({"info", "--gl"});
+  ASSERT_EQ(gl.exitCode, 0) << gl.err;
+  if (gl.out.find("software:  yes") == std::string::npos)
+    GTEST_SKIP() << "a GPU renders here: --require-gpu serves (the device check covers it)";
+  const ProcessResult r = atelier({"serve", "--require-gpu", "--port", "0", "--no-warmup"});
+  EXPECT_EQ(r.exitCode, 4) << r.err;
+  EXPECT_NE(r.err.find("--require-gpu: OpenGL renders on the CPU here (llvmpipe"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
 TEST_F(Cli, BackslashTexturePathsResolve) {
   const fs::path spider = "/usr/share/assimp/models/OBJ/spider.obj";
   if (!fs::exists(spider))

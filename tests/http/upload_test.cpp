@@ -51,11 +51,12 @@ class Uploads : public ::testing::Test {
     c.set_read_timeout(60, 0);
     return c;
   }
-  // Every file under the uploads folder: none may be a leftover of a refused upload.
+  // Hidden entries under the data folder: none may be left by a refused upload (.tmp-) or by
+  // the start-up check that the filesystem can publish uploads (.probe-).
   static std::size_t temporaries() {
     std::size_t n = 0;
     for (const auto& e : fs::recursive_directory_iterator(*data_))
-      n += e.path().filename().string().rfind(".tmp-", 0) == 0;
+      n += e.path().filename().string().rfind('.', 0) == 0;
     return n;
   }
   static fs::path* data_;

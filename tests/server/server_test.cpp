@@ -371,6 +371,30 @@ TEST(Readiness, NamesWhyAnInstanceShouldGetNoTraffic) {
   EXPECT_NE(health.find("\"status\": \"draining\""), std::string::npos) << health;
 }
 
+// --require-gpu: an instance whose renderer is a CPU rasteriser is never ready (no_gpu).
+TEST(Readiness, RequireGpuMakesASoftwareRendererNotReady) {
+  EXPECT_TRUE(isSoftwareRenderer("llvmpipe (LLVM 15.0.6, 256 bits)"));
+  EXPECT_TRUE(isSoftwareRenderer("softpipe"));
+  EXPECT_TRUE(isSoftwareRenderer("Google SwiftShader"));
+  EXPECT_FALSE(isSoftwareRenderer("NVIDIA H100 80GB HBM3/PCIe/SSE2"));
+  EXPECT_FALSE(isSoftwareRenderer("AMD Radeon RX 7900 XTX (radeonsi, navi31, LLVM 15.0.7)"));
+  for (const bool software : {true, false}) {
+    server::ServerOptions o;
+    o.models = sourceDir() / "samples";
+    o.quiet = true;
+    o.isolateImports = false;
+    o.requireGpu = true;
+    auto renders = std::make_unique<InstantRenders>();
+    renders->info.renderer = software ? "llvmpipe (LLVM 15.0.6, 256 bits)" : "NVIDIA H100";
+    renders->info.software = isSoftwareRenderer(renders->info.renderer);
+    server::ApiServer server(o, std::move(renders));
+    const std::string out = http::exchange("GET /api/v1/health/ready HTTP/1.1\r\nHost: x\r\n\r\n",
+                                           server, http::ServerLimits{});
+    EXPECT_EQ(statusesOf(out), std::vector<int>{software ? 503 : 200}) << out;
+    EXPECT_EQ(out.find("\"no_gpu\"") != std::string::npos, software) << out;
+  }
+}
+
 TEST(Exchange, AnswersPipelinedRequestsInOrderAndClosesOnlyWhenItMust) {
   const http::ServerLimits limits;
   const std::string out = http::exchange(

@@ -35,7 +35,7 @@ class InstantRenders final : public engine::RenderService {
   int workers() const override { return 1; }
   int warmWorkers() const override { return warm; }
   int warmupFailures() const override { return failures; }
-  const GlInfo& glInfo() const override { return info_; }
+  const GlInfo& glInfo() const override { return info; }
 
   std::atomic<int> submitted{0};
   // environmentKey of the last task's environment image; 0 when it had none.
@@ -43,9 +43,7 @@ class InstantRenders final : public engine::RenderService {
   // What the pool reports, set by readiness tests.
   std::atomic<std::size_t> queued{0};
   std::atomic<int> warm{1}, failures{0};
-
- private:
-  GlInfo info_;
+  GlInfo info;  // set before the server is built (read without a lock)
 };
 
 }  // namespace atelier::test

@@ -209,6 +209,7 @@ std::unique_ptr<GlContext> GlContext::create(const GlContextOptions& options) {
          " is older than the 3.3 required");
   info.vendor = glString(GL_VENDOR);
   info.renderer = glString(GL_RENDERER);
+  info.software = isSoftwareRenderer(info.renderer);
   info.version = glString(GL_VERSION);
   info.glslVersion = glString(GL_SHADING_LANGUAGE_VERSION);
   info.maxSamples = glInt(GL_MAX_SAMPLES);

@@ -60,6 +60,7 @@ std::string notReadyReason(const ApiContext& api) {
   const engine::RenderService& r = api.renderer;
   if (api.stopping) return "shutting_down";
   if (api.draining) return "draining";
+  if (api.options.requireGpu && r.glInfo().software) return "no_gpu";
   if (r.warmupFailures() > 0) return "warmup_failed";
   if (r.warmWorkers() < r.workers()) return "warming_up";
   // Not a full queue: that is a 429 for the request, and a burst would take every instance out

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <fstream>
 #include <set>
 
 #include <cerrno>
@@ -56,6 +57,40 @@ int writeAll(int fd, std::string_view bytes) {
   return 0;
 }
 
+// Whether `dir`'s filesystem does what publishing an upload needs: a folder renamed into place
+// whole, and a rename onto a published folder refused (EEXIST or ENOTEMPTY), never replacing
+// it. Some shared filesystems (object-store FUSE mounts) cannot rename folders, or do it file
+// by file; serving uploads there would fail on the first upload, or expose half a bundle.
+// Throws Error(kIo) naming what failed; leaves nothing behind.
+void checkPublishable(const fs::path& dir) {
+  std::string first = (dir / ".probe-XXXXXX").string(), second = first;
+  if (!::mkdtemp(first.data()) || !::mkdtemp(second.data()))
+    throw Error(ErrorCode::kIo, "cannot create folders in the upload directory " + dir.string() +
+                                    ": " + std::strerror(errno));
+  const fs::path published = first + "-published";
+  std::error_code ignored;
+  const auto cleanUp = [&] {
+    fs::remove_all(first, ignored);
+    fs::remove_all(second, ignored);
+    fs::remove_all(published, ignored);
+  };
+  // Both hold a file: rename may replace an empty folder, and a bundle is never empty.
+  std::ofstream(fs::path(first) / "f") << "probe";
+  std::ofstream(fs::path(second) / "f") << "probe";
+  int err = 0;
+  if (::rename(first.c_str(), published.c_str()) != 0) err = errno;
+  const bool replaced = !err && ::rename(second.c_str(), published.c_str()) == 0;
+  if (!err && !replaced && errno != EEXIST && errno != ENOTEMPTY) err = errno;
+  cleanUp();
+  if (err || replaced)
+    throw Error(
+        ErrorCode::kIo,
+        "the upload directory " + dir.string() + " cannot publish uploads: its filesystem " +
+            (replaced ? std::string("lets a folder replace another by rename")
+                      : "cannot rename a folder (" + std::string(std::strerror(err)) + ")") +
+            "; give --data-dir a filesystem with POSIX rename (ext4, XFS, NFS, CephFS)");
+}
+
 }  // namespace
 
 std::string displayName(const std::string& id) {
@@ -77,6 +112,7 @@ ModelStore::ModelStore(const fs::path& modelsDir, const fs::path& uploadsDir,
     fs::create_directories(uploadsDir, ec);
     uploadsDir_ = fs::canonical(uploadsDir, ec);
     if (ec) throw Error(ErrorCode::kIo, "cannot create upload directory " + uploadsDir.string());
+    checkPublishable(uploadsDir_);
   }
 }
 

@@ -17,6 +17,12 @@ struct GlInfo {
   int maxRenderbufferSize = 0;
   int maxViewportWidth = 0;
   int maxViewportHeight = 0;
+  // A CPU rasteriser (Mesa's llvmpipe or softpipe, SwiftShader): isSoftwareRenderer(renderer).
+  bool software = false;
 };
+
+// Whether a GL_RENDERER string names a CPU rasteriser: what a GPU node gets when its driver's
+// EGL library is missing (the NVIDIA runtime without the graphics capability) and Mesa steps in.
+bool isSoftwareRenderer(const std::string& renderer);
 
 }  // namespace atelier
