@@ -44,6 +44,8 @@ PACKAGES=(
   libarchive-dev
   # tests and benchmarks; the fleet test puts Debian's HAProxy in front of three servers
   libgtest-dev libgmock-dev libbenchmark-dev haproxy python3 python3-yaml
+  # /metrics parsed by Prometheus's own client library's parser (tests/metrics)
+  python3-prometheus-client
   # real-world model corpus for the corpus test
   assimp-testmodels
   # browser tests: Debian's Chromium, driven by npm's playwright-core

@@ -120,6 +120,11 @@ find_program(PYTHON3 python3 REQUIRED)
 add_test(NAME clients.python
   COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/client_test.py $<TARGET_FILE:atelier> ${PROJECT_SOURCE_DIR} ${ATELIER_TEST_OUTPUT}/python-client)
 set_tests_properties(clients.python PROPERTIES TIMEOUT 180)
+# /metrics parsed by Prometheus's own client library (Debian's python3-prometheus-client) and
+# held to its naming conventions and to the series an operator alerts on.
+add_test(NAME metrics.exposition
+  COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/metrics/exposition_test.py $<TARGET_FILE:atelier> ${PROJECT_SOURCE_DIR})
+set_tests_properties(metrics.exposition PROPERTIES TIMEOUT 120)
 find_program(HAPROXY haproxy PATHS /usr/sbin REQUIRED)
 add_test(NAME fleet.load_balancer
   COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/fleet/fleet_test.py $<TARGET_FILE:atelier> ${PROJECT_SOURCE_DIR} ${ATELIER_TEST_OUTPUT}/fleet)

@@ -19,6 +19,7 @@ add_library(atelier_api STATIC
   src/folder_paths.cpp
   src/upload_bundle.cpp
   src/metrics.cpp
+  src/process_metrics.cpp
   ${ATELIER_WEB_CPP})
 target_include_directories(atelier_api PUBLIC include PRIVATE src)
 target_link_libraries(atelier_api PUBLIC atelier_core atelier_http atelier_service atelier_importers

@@ -267,7 +267,9 @@ void RenderPool::workerLoop(std::promise<GlInfo> ready, GlContextOptions gl) {
     }
     w.forgetScenes(w.scenes.use(item.task.scene));
     const bool heavy = !isCheap(item.task);
+    ++busy_;
     renderItem(w, item, start);
+    --busy_;
     if (heavy) maybeRestartContext(w, residentBytes(), queueDepth() == 0);
   }
   // Contexts die on their own thread, before the thread ends (never inside exit()).

@@ -140,14 +140,37 @@ ApiServer::ApiServer(ServerOptions options, std::unique_ptr<engine::RenderServic
   metrics_->addGauge("atelier_render_memory_bytes",
                      "Frame memory the render workers hold (of --render-memory-mb).",
                      [this] { return static_cast<double>(renderer_->frameMemory().used); });
-  metrics_->addGauge("atelier_process_resident_bytes", "Resident memory of this process.",
-                     [] { return static_cast<double>(residentBytes()); });
+  metrics_->addGauge("atelier_render_workers", "Render workers (GL contexts).",
+                     [this] { return static_cast<double>(renderer_->workers()); });
+  metrics_->addGauge("atelier_render_workers_busy", "Render workers drawing a job now.",
+                     [this] { return static_cast<double>(renderer_->busyWorkers()); });
+  metrics_->addGauge("atelier_renders_in_flight", "Renders queued or being drawn.", [this] {
+    return static_cast<double>(renderer_->queueDepth()) + renderer_->busyWorkers();
+  });
+  metrics_->addCounter("atelier_context_restarts_total",
+                       "GL contexts a worker restarted (llvmpipe memory past --recycle-rss-mb).",
+                       [this] { return static_cast<double>(renderer_->contextRestarts()); });
   if (importers_) {
-    metrics_->addGauge("atelier_import_crashes", "Imports whose sandboxed importer died.",
-                       [this] { return static_cast<double>(importers_->crashes()); });
-    metrics_->addGauge("atelier_import_timeouts", "Imports killed at --import-timeout.",
-                       [this] { return static_cast<double>(importers_->timeouts()); });
+    metrics_->addCounter("atelier_import_crashes_total", "Imports whose sandboxed importer died.",
+                         [this] { return static_cast<double>(importers_->crashes()); });
+    metrics_->addCounter("atelier_import_timeouts_total", "Imports killed at --import-timeout.",
+                         [this] { return static_cast<double>(importers_->timeouts()); });
   }
+  models_->setObserver([m = metrics_.get()](bool hit) { m->countModelCache(hit); },
+                       [m = metrics_.get()](double seconds) { m->observeImport(seconds); });
+  // Readiness as a series: 1 when ready, and which reason holds when not (an alert names it).
+  metrics_->addGauge("atelier_ready", "1 when /api/v1/health/ready answers 200, else 0.",
+                     [this] { return notReadyReason(*context_).empty() ? 1.0 : 0.0; });
+  metrics_->addLabelledGauge(
+      "atelier_not_ready", "1 for the reason readiness fails now, 0 for the others.", "reason",
+      [this] {
+        const std::string now = notReadyReason(*context_);
+        Metrics::LabelledValues out;
+        for (const char* reason :
+             {"shutting_down", "draining", "no_gpu", "warmup_failed", "warming_up"})
+          out.emplace_back(reason, now == reason ? 1.0 : 0.0);
+        return out;
+      });
   metrics_->addGauge("atelier_http_open_connections", "Open client connections.",
                      [this] { return http_ ? static_cast<double>(http_->openConnections()) : 0; });
   addInfoRoutes(router_, *context_);
@@ -270,7 +293,7 @@ void addTimings(json& line, const std::string& timing) {
 
 void ApiServer::completed(const http::Request& req, const http::Response& res, std::size_t bytes,
                           double ms) {
-  metrics_->countRequest(req.route, res.status);
+  metrics_->countRequest(req.route, res.status, ms / 1000.0);
   if (options_.quiet || (isProbe(req) && !options_.logProbes)) return;
   const auto header = [&](const char* name) { return res.header(name).value_or(""); };
   json line = {{"ts", utcNowIso(true)},

@@ -1,9 +1,9 @@
 #include "atelier/api/metrics.hpp"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <sstream>
+
+#include "process_metrics.hpp"
 
 namespace atelier::server {
 
@@ -15,10 +15,16 @@ std::string bucketText(double le) {
   return buf;
 }
 
+// "2xx" for 204: a bounded label (a status per series would multiply every route by dozens).
+std::string statusClass(int status) {
+  return std::to_string(status / 100) + "xx";
+}
+
 }  // namespace
 
 const std::vector<double>& Metrics::buckets() {
-  static const std::vector<double> b = {0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1, 2.5, 5, 10};
+  static const std::vector<double> b = {0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5,
+                                        1,     2.5,  5,     10,   30,  60};
   return b;
 }
 
@@ -45,20 +51,39 @@ std::string Metrics::escapeLabel(const std::string& value) {
   return out;
 }
 
-void Metrics::countRequest(const std::string& route, int status) {
+void Metrics::countRequest(const std::string& route, int status, double seconds) {
   std::lock_guard lock(mutex_);
   ++requests_[{route, status}];
+  observe(requestDurations_["route=\"" + escapeLabel(route) + "\",status_class=\"" +
+                            statusClass(status) + "\""],
+          seconds);
 }
 
 void Metrics::observeRender(const std::string& style, double renderSeconds, double encodeSeconds) {
   std::lock_guard lock(mutex_);
-  observe(render_[style], renderSeconds);
-  observe(encode_[style], encodeSeconds);
+  const std::string labels = "style=\"" + escapeLabel(style) + "\"";
+  observe(render_[labels], renderSeconds);
+  observe(encode_[labels], encodeSeconds);
+}
+
+void Metrics::observeQueueWait(double seconds) {
+  std::lock_guard lock(mutex_);
+  observe(queueWait_[""], seconds);
+}
+
+void Metrics::observeImport(double seconds) {
+  std::lock_guard lock(mutex_);
+  observe(imports_[""], seconds);
 }
 
 void Metrics::countCache(bool hit) {
   std::lock_guard lock(mutex_);
   (hit ? hits_ : misses_) += 1;
+}
+
+void Metrics::countModelCache(bool hit) {
+  std::lock_guard lock(mutex_);
+  (hit ? modelHits_ : modelMisses_) += 1;
 }
 
 void Metrics::countDropped(const std::string& reason) {
@@ -69,51 +94,87 @@ void Metrics::countDropped(const std::string& reason) {
 void Metrics::addGauge(const std::string& name, const std::string& help,
                        std::function<double()> value) {
   std::lock_guard lock(mutex_);
-  gauges_.emplace_back(name, help, std::move(value));
+  computed_.push_back({name, help, "gauge", "", [value = std::move(value)] {
+                         return LabelledValues{{"", value()}};
+                       }});
+}
+
+void Metrics::addCounter(const std::string& name, const std::string& help,
+                         std::function<double()> value) {
+  std::lock_guard lock(mutex_);
+  computed_.push_back({name, help, "counter", "", [value = std::move(value)] {
+                         return LabelledValues{{"", value()}};
+                       }});
+}
+
+void Metrics::addLabelledGauge(const std::string& name, const std::string& help,
+                               const std::string& label, std::function<LabelledValues()> values) {
+  std::lock_guard lock(mutex_);
+  computed_.push_back({name, help, "gauge", label, std::move(values)});
 }
 
 std::string Metrics::render() const {
   std::lock_guard lock(mutex_);
   std::ostringstream o;
   o.precision(17);  // sums and gauges exactly as held; counters are integers
-  o << "# HELP atelier_http_requests_total HTTP requests by route and status.\n"
-       "# TYPE atelier_http_requests_total counter\n";
+  const auto head = [&](const char* name, const char* help, const char* type) {
+    o << "# HELP " << name << " " << help << "\n# TYPE " << name << " " << type << "\n";
+  };
+  head("atelier_http_requests_total", "HTTP requests by route and status.", "counter");
   for (const auto& [key, n] : requests_)
     o << "atelier_http_requests_total{route=\"" << escapeLabel(key.first) << "\",status=\""
       << key.second << "\"} " << n << "\n";
   const auto histograms = [&](const char* name, const char* help,
                               const std::map<std::string, Histogram>& hs) {
-    o << "# HELP " << name << " " << help << "\n# TYPE " << name << " histogram\n";
-    for (const auto& [label, h] : hs) {
-      const std::string style = escapeLabel(label);
+    head(name, help, "histogram");
+    for (const auto& [labels, h] : hs) {
+      const std::string before = labels.empty() ? "" : labels + ",";
+      const std::string only = labels.empty() ? "" : "{" + labels + "}";
       for (size_t i = 0; i < buckets().size(); ++i)
-        o << name << "_bucket{style=\"" << style << "\",le=\"" << bucketText(buckets()[i]) << "\"} "
+        o << name << "_bucket{" << before << "le=\"" << bucketText(buckets()[i]) << "\"} "
           << h.counts[i] << "\n";
-      o << name << "_bucket{style=\"" << style << "\",le=\"+Inf\"} " << h.count << "\n";
-      o << name << "_sum{style=\"" << style << "\"} " << h.sum << "\n";
-      o << name << "_count{style=\"" << style << "\"} " << h.count << "\n";
+      o << name << "_bucket{" << before << "le=\"+Inf\"} " << h.count << "\n";
+      o << name << "_sum" << only << " " << h.sum << "\n";
+      o << name << "_count" << only << " " << h.count << "\n";
     }
   };
+  histograms("atelier_http_request_duration_seconds",
+             "From a request's arrival to its answer, by route template and status class.",
+             requestDurations_);
   histograms("atelier_render_duration_seconds", "Time on the GL thread per render, by style.",
              render_);
-  histograms("atelier_encode_duration_seconds", "PNG encoding time per render, by style.", encode_);
-  o << "# HELP atelier_response_cache_hits_total Renders answered from the response cache.\n"
-       "# TYPE atelier_response_cache_hits_total counter\natelier_response_cache_hits_total "
-    << hits_ << "\n";
-  o << "# HELP atelier_response_cache_misses_total Renders not in the response cache.\n"
-       "# TYPE atelier_response_cache_misses_total counter\natelier_response_cache_misses_total "
-    << misses_ << "\n";
-  o << "# HELP atelier_renders_dropped_total Renders not finished: client gone while queued, "
-       "superseded on their X-Atelier-Stream while queued, or stopped at their deadline.\n"
-       "# TYPE atelier_renders_dropped_total counter\n";
-  for (const char* reason : {"client_gone", "superseded", "deadline"}) {
+  histograms("atelier_encode_duration_seconds", "Image encoding time per render, by style.",
+             encode_);
+  histograms("atelier_queue_wait_seconds", "Time a render waited in the queue for a worker.",
+             queueWait_);
+  histograms("atelier_import_duration_seconds", "Time to import a model (sandboxed or not).",
+             imports_);
+  head("atelier_response_cache_hits_total", "Renders answered from the response cache.", "counter");
+  o << "atelier_response_cache_hits_total " << hits_ << "\n";
+  head("atelier_response_cache_misses_total", "Renders not in the response cache.", "counter");
+  o << "atelier_response_cache_misses_total " << misses_ << "\n";
+  head("atelier_model_cache_hits_total", "Requests whose model was already imported.", "counter");
+  o << "atelier_model_cache_hits_total " << modelHits_ << "\n";
+  head("atelier_model_cache_misses_total", "Requests whose model had to be imported.", "counter");
+  o << "atelier_model_cache_misses_total " << modelMisses_ << "\n";
+  head("atelier_renders_dropped_total",
+       "Renders not finished: client gone or superseded on their X-Atelier-Stream while queued, "
+       "stopped at their deadline, or not started because their deadline left too little.",
+       "counter");
+  for (const char* reason : {"client_gone", "superseded", "deadline", "too_late"}) {
     const auto it = dropped_.find(reason);
     o << "atelier_renders_dropped_total{reason=\"" << reason << "\"} "
       << (it == dropped_.end() ? 0 : it->second) << "\n";
   }
-  for (const auto& [name, help, value] : gauges_)
-    o << "# HELP " << name << " " << help << "\n# TYPE " << name << " gauge\n"
-      << name << " " << value() << "\n";
+  for (const Computed& c : computed_) {
+    head(c.name.c_str(), c.help.c_str(), c.type.c_str());
+    for (const auto& [value, number] : c.values()) {
+      o << c.name;
+      if (!c.label.empty()) o << "{" << c.label << "=\"" << escapeLabel(value) << "\"}";
+      o << " " << number << "\n";
+    }
+  }
+  o << processMetrics();
   return o.str();
 }
 

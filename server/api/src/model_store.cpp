@@ -177,10 +177,18 @@ std::shared_ptr<const Scene> ModelStore::loadedScene(const ModelRef& ref) {
   return hit ? *hit : nullptr;
 }
 
+std::shared_ptr<const Scene> ModelStore::lookUp(const ModelRef& ref) {
+  auto hit = loadedScene(ref);
+  if (hit && lookups_) lookups_(true);
+  return hit;
+}
+
 std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* importMs,
                                                std::chrono::steady_clock::time_point deadline) {
   if (importMs) *importMs = 0;
-  if (auto hit = loadedScene(ref)) return hit;
+  auto hit = loadedScene(ref);
+  if (lookups_) lookups_(hit != nullptr);
+  if (hit) return hit;
   // Concurrent importers of one model version share one import.
   const std::string key = ref.id + "@" + ref.version;
   std::shared_ptr<Pending> pending;
@@ -216,10 +224,10 @@ std::shared_ptr<const Scene> ModelStore::scene(const ModelRef& ref, double* impo
     } catch (...) {
       pending->error = std::current_exception();
     }
-    if (importMs)
-      *importMs =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-              .count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (importMs) *importMs = ms;
+    if (imports_) imports_(ms / 1000.0);
     {
       std::lock_guard lock(pending->mutex);
       pending->finished = true;

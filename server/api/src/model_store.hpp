@@ -4,6 +4,7 @@
 // changes on disk.
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -74,6 +75,16 @@ class ModelStore {
   // The scene if it is imported already and none of the files it read changed since (a stat
   // each; never imports, never waits), else null.
   std::shared_ptr<const Scene> loadedScene(const ModelRef& ref);
+  // loadedScene, counted as a model cache hit when found (a miss is counted by the scene()
+  // call that follows it).
+  std::shared_ptr<const Scene> lookUp(const ModelRef& ref);
+
+  // Told of every scene() lookup (hit: the scene was loaded) and every import's duration in
+  // seconds (failed ones too), on the caller's thread. Set before serving.
+  void setObserver(std::function<void(bool hit)> lookups, std::function<void(double)> imports) {
+    lookups_ = std::move(lookups);
+    imports_ = std::move(imports);
+  }
 
   // The model's content key (Scene::contentKey: every file its import read) when an import of
   // it is remembered and none of those files changed since (a stat each, nothing read; the
@@ -106,6 +117,8 @@ class ModelStore {
   LruCache<std::string, std::shared_ptr<const KnownContent>> contents_{std::size_t{4} << 20};
   std::mutex pendingMutex_;
   std::map<std::string, std::shared_ptr<Pending>> pending_;
+  std::function<void(bool)> lookups_;
+  std::function<void(double)> imports_;
 };
 
 }  // namespace atelier::server

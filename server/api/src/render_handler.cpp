@@ -198,7 +198,7 @@ void RenderHandler::handle(const http::Request& req, const http::Responder& resp
       p->environment = environment;
   }
   if (!p->environment && !p->key.empty())
-    if (auto scene = models_.loadedScene(model)) return submit(p, std::move(scene), 0);
+    if (auto scene = models_.lookUp(model)) return submit(p, std::move(scene), 0);
   // The model is to be imported or the environment decoded: waited for on a thread that may
   // block, never this one.
   const auto waitForImport = [this, p] {
@@ -264,6 +264,7 @@ void RenderHandler::submit(const std::shared_ptr<Pending>& p, std::shared_ptr<co
   const bool queued = renderer_.submit(std::move(task), [this, p, race, fail, importMs,
                                                          superseded](engine::RenderOutcome out) {
     if (!p->stream.empty()) streams_.done(p->stream, superseded);
+    metrics_.observeQueueWait(out.queueMs / 1000.0);  // every job taken from the queue, or not
     if (out.superseded)
       metrics_.countDropped("superseded");
     else if (out.abandoned)

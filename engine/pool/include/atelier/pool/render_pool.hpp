@@ -68,6 +68,7 @@ class RenderPool final : public RenderService {
   int warmWorkers() const override { return warm_.load(); }
   int warmupFailures() const override { return warmupFailures_.load(); }
   int contextRestarts() const override { return recycles_.load(); }
+  int busyWorkers() const override { return busy_.load(); }
   const GlInfo& glInfo() const override { return glInfo_; }
   FrameMemory frameMemory() const override {
     return {memory_.capacity(), memory_.used(), memory_.peak()};
@@ -118,6 +119,7 @@ class RenderPool final : public RenderService {
   std::atomic<int> warm_{0};
   std::atomic<int> warmupFailures_{0};
   std::atomic<int> recycles_{0};
+  std::atomic<int> busy_{0};  // workers between taking a job and handing it to the encoder
   std::vector<std::thread> workers_;
   std::vector<std::thread> encoders_;
 };

@@ -91,6 +91,7 @@ class RenderService {
   virtual const GlInfo& glInfo() const = 0;
   virtual FrameMemory frameMemory() const { return {}; }
   virtual int contextRestarts() const { return 0; }  // workers that restarted their GL context
+  virtual int busyWorkers() const { return 0; }      // workers drawing a job now
 };
 
 }  // namespace atelier::engine
