@@ -9,6 +9,9 @@
 #   (3) one `atelier render` process per image;
 #   (4) one f3d process per image under a running Xvfb (when f3d and Xvfb are installed; f3d's
 #       own default view of each model): target: batch phong >= 20x f3d.
+# And (5) the first style's batch again with all five passes beside every image (PASSES=0 skips
+# it), right after one more beauty-only batch, so the pair is measured side by side: target:
+# the passes cost at most 30%.
 #   bench/batch_catalogue.sh [BUILD_DIR]        KV=FILE appends "name value" lines for report.py
 set -euo pipefail
 build=${1:-build}
@@ -117,6 +120,22 @@ if command -v f3d >/dev/null && command -v Xvfb >/dev/null; then
   f3d_rate=$(rate "$ok" "$start" "$end")
   printf "one f3d process per image (running Xvfb): %d of %d images = %.2f images/s\n" "$ok" "${#jobs[@]}" "$f3d_rate"
   kv catalogue.f3d_per_s "$f3d_rate"
+fi
+if [ "${PASSES:-1}" != 0 ]; then
+  timedBatch() {  # extra batch flags... -> seconds of one batch of the first style
+    local s e
+    rm -rf "$out/pb"
+    s=$(now)
+    "$atelier" batch "${models[@]}" --styles "$first" --views front,iso,left,top --size "$size" \
+      -o "$out/pb/{index}-{name}/{style}-{view}.png" -q "$@" > /dev/null || true
+    e=$(now)
+    echo "$e - $s" | bc -l
+  }
+  beauty_s=$(timedBatch)
+  passes_s=$(timedBatch --passes depth,normal,mask,id,material)
+  printf "batch %s with all five passes: %.2f s against %.2f s for the beauty alone = %+.0f%%\n" \
+    "$first" "$passes_s" "$beauty_s" "$(echo "100 * ($passes_s / $beauty_s - 1)" | bc -l)"
+  kv catalogue.passes_cost_pct "$(echo "100 * ($passes_s / $beauty_s - 1)" | bc -l)"
 fi
 printf "batch %s / one process per image = %.1fx\n" "$first" "$(echo "${batch_rates[$first]} / $proc_rate" | bc -l)"
 [ -n "${f3d_rate:-}" ] && printf "batch %s / f3d = %.1fx\n" "$first" "$(echo "${batch_rates[$first]} / $f3d_rate" | bc -l)"
