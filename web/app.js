@@ -192,10 +192,71 @@ function job(preview) {
   return j;
 }
 
+// The names of the GET query for each field of a job document (docs/openapi.json; the server's
+// kQueryFields): the camera's by their own names, the light's prefixed, each style parameter
+// as p.NAME; a turntable's frames, fps and quality.
+const kTopQuery = ['model', 'style', 'width', 'height', 'background', 'samples', 'seed', 'environment', 'up_axis',
+  'frames', 'fps', 'quality'];
+const kCameraQuery = ['azimuth', 'elevation', 'distance', 'fov', 'ortho', 'fit', 'margin', 'view', 'orbit'];
+const kLightQuery = { azimuth: 'light_azimuth', elevation: 'light_elevation', intensity: 'light_intensity', ambient: 'ambient' };
+// The longest URL sent as a GET: 8 KiB, what common proxies and CDNs take, and with this
+// page's other headers well inside the server's --max-head-kb (16). Only text typed into a
+// list parameter can make a longer one (the server's message then names it, by POST).
+const kMaxGetUrl = 8192;
+
+// A job document (as POST /api/v1/render and /api/v1/turntable take it) as the query of the
+// GET of the same route, or null where the query cannot say it: a number JSON would send as
+// null, a field the query has no name for. Defaults stay out where the job leaves them out (parameters equal
+// to the style's, ortho false), so a job is one URL: the browser, a CDN and a load balancer
+// hashing ?model= all see the same one for the same image.
+function jobQuery(j) {
+  const q = new URLSearchParams();
+  const text = (v) => (typeof v === 'string' ? v : typeof v === 'boolean' ? String(v)
+    : typeof v === 'number' && Number.isFinite(v) ? String(v) : null);
+  const put = (name, v) => { const t = text(v); if (t !== null) q.set(name, t); return t !== null; };
+  for (const [k, v] of Object.entries(j)) {
+    if (k === 'camera') {
+      for (const [ck, cv] of Object.entries(v))
+        if (!(kCameraQuery.includes(ck) && (cv === false && ck === 'ortho' || put(ck, cv)))) return null;
+    } else if (k === 'light') {
+      for (const [lk, lv] of Object.entries(v)) if (!(kLightQuery[lk] && put(kLightQuery[lk], lv))) return null;
+    } else if (k === 'params') {
+      for (const [pk, pv] of Object.entries(v)) {
+        // A list as "0.2,0.5"; the empty list as "" (the server reads p.NAME= as []).
+        const list = Array.isArray(pv) && pv.every((x) => typeof x === 'number' && Number.isFinite(x));
+        if (!(list ? put(`p.${pk}`, pv.join(',')) : put(`p.${pk}`, pv))) return null;
+      }
+    } else if (!(kTopQuery.includes(k) && put(k, v))) {
+      return null;
+    }
+  }
+  return q;
+}
+
+// How a job goes to `route`: a GET with the whole job in the query (cacheable by its URL: the
+// server sends ETag and Cache-Control), or the POST of the same document where the query
+// cannot carry it or would be too long (see jobQuery and kMaxGetUrl).
+function requestOf(route, j) {
+  const q = jobQuery(j);
+  const url = q && `${route}?${q}`;
+  if (url && url.length <= kMaxGetUrl) return { method: 'GET', url };
+  return { method: 'POST', url: route, body: JSON.stringify(j) };
+}
+
+// fetch() of a job; `init` adds the signal and headers. No Referer: it would repeat the
+// page's own query (the view) in every request's head.
+function fetchJob(route, j, init = {}) {
+  const r = requestOf(route, j);
+  const headers = { ...init.headers, ...(r.body ? { 'Content-Type': 'application/json' } : {}) };
+  return fetch(r.url, { ...init, method: r.method, headers, body: r.body, referrerPolicy: 'no-referrer' });
+}
+
 function showRequest(j) {
-  const body = JSON.stringify(j);
   $('json').textContent = JSON.stringify(j, null, 2);
-  $('curl').textContent = `curl -s -X POST ${location.origin}/api/v1/render -H 'Content-Type: application/json' -d '${body}' -o atelier.png`;
+  const r = requestOf('/api/v1/render', j);
+  $('curl').textContent = r.body
+    ? `curl -s -X POST ${location.origin}${r.url} -H 'Content-Type: application/json' -d '${r.body.replaceAll("'", "'\\''")}' -o atelier.png`
+    : `curl -s '${location.origin}${r.url}' -o atelier.png`;
 }
 
 async function errorMessage(response) {
@@ -250,7 +311,7 @@ function applyQuery(q) {
     if (raw === null) continue;
     overrides[p.name] = p.type === 'number' || p.type === 'integer' ? Number(raw)
       : p.type === 'boolean' ? raw === 'true' || raw === '1'
-      : p.type === 'number_list' ? raw.split(',').map(Number) : raw;
+      : p.type === 'number_list' ? (raw.trim() === '' ? [] : raw.split(',').map(Number)) : raw;
   }
   buildParamControls(overrides);
 }
@@ -302,10 +363,8 @@ async function send(preview) {
   }
   $('spinner').hidden = false;
   try {
-    const response = await fetch('/api/v1/render', {
-      method: 'POST',
-      headers: { 'Content-Type': 'application/json', 'X-Atelier-Stream': state.stream },
-      body: JSON.stringify(j),
+    const response = await fetchJob('/api/v1/render', j, {
+      headers: { 'X-Atelier-Stream': state.stream },
       signal: controller.signal,
     });
     if (generation !== state.generation) return;  // a newer request owns the view
@@ -334,9 +393,11 @@ async function send(preview) {
     const total = [...timing.matchAll(/dur=([0-9.]+)/g)].reduce((a, m) => a + Number(m[1]), 0);
     const used = Number(response.headers.get('X-Atelier-Samples') || j.samples);
     const elapsed = performance.now() - sent;
+    // The server's cache says so; the browser's (or a CDN's) keeps the headers of the render
+    // it stored, but answers sooner than that render took.
+    const cached = ['hit', 'revalidated'].includes(response.headers.get('X-Atelier-Cache')) || (total > 0 && elapsed < total);
     $('timing').textContent = `${preview ? 'preview' : `${j.width}x${j.height}`} ` +
-      (response.headers.get('X-Atelier-Cache') === 'hit' ? `from the cache in ${elapsed.toFixed(0)} ms`
-        : `in ${total.toFixed(0)} ms`) +
+      (cached ? `from the cache in ${elapsed.toFixed(0)} ms` : `in ${total.toFixed(0)} ms`) +
       (!preview && used < j.samples ? ` (${used} of ${j.samples} samples: the server's memory budget)` : '');
   } catch (e) {
     if (e.name !== 'AbortError' && generation === state.generation) {
@@ -493,10 +554,8 @@ async function renderCompare() {
     const controller = new AbortController();
     state.compareControllers.push(controller);
     try {
-      const r = await fetch('/api/v1/render', {
-        method: 'POST', signal: controller.signal,
-        headers: { 'Content-Type': 'application/json', 'X-Atelier-Stream': `${state.stream}-${name}` },
-        body: JSON.stringify(body),
+      const r = await fetchJob('/api/v1/render', body, {
+        signal: controller.signal, headers: { 'X-Atelier-Stream': `${state.stream}-${name}` },
       });
       const img = fig.querySelector('img'), cap = fig.querySelector('figcaption');
       if (r.ok) {
@@ -526,7 +585,7 @@ async function turntable() {
   body.height = Math.round(body.height / 2);
   body.samples = 1;
   const started = performance.now();
-  const r = await fetch('/api/v1/turntable', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ ...body, frames: 24, fps: 12, quality: 80 }) });
+  const r = await fetchJob('/api/v1/turntable', { ...body, frames: 24, fps: 12, quality: 80 });
   if (!r.ok) {
     img.removeAttribute('src');
     cap.textContent = `Turntable: ${await errorMessage(r)}`;

@@ -2,9 +2,16 @@
 // chromium driven by playwright-core. Screenshots go to OUTPUT_DIR.
 //
 //   node client.test.mjs ATELIER_BINARY MODELS_DIR OUTPUT_DIR
-import { spawn, execFileSync } from 'node:child_process';
+//
+// The page is the client embedded in the binary. ATELIER_TEST_WEB_DIR=DIR (the source tree's
+// web/, say) serves DIR's index.html, app.js and style.css instead, through a small proxy in
+// front of the server (not page.route, which turns the browser's HTTP cache off): for trying
+// a client change without rebuilding the binary.
+import { spawn, execFile } from 'node:child_process';
 import { mkdirSync, readFileSync, rmSync } from 'node:fs';
-import { join } from 'node:path';
+import { createServer, request as httpRequest, Agent } from 'node:http';
+import { dirname, extname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
 
@@ -35,6 +42,28 @@ function startServer() {
   });
 }
 
+// Serves webDir's static files and passes everything else to the server (aborts included).
+function startWebProxy(webDir, upstream) {
+  const target = new URL(upstream);
+  const agent = new Agent({ keepAlive: true });
+  const types = { '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.css': 'text/css; charset=utf-8' };
+  const proxy = createServer((req, res) => {
+    const path = new URL(req.url, upstream).pathname;
+    if (req.method === 'GET' && ['/', '/index.html', '/app.js', '/style.css'].includes(path)) {
+      const name = path === '/' ? 'index.html' : path.slice(1);
+      res.writeHead(200, { 'Content-Type': types[extname(name)], 'Cache-Control': 'no-cache' });
+      res.end(readFileSync(join(webDir, name)));
+      return;
+    }
+    const up = httpRequest({ host: target.hostname, port: target.port, method: req.method, path: req.url, headers: req.headers, agent },
+      (answer) => { res.writeHead(answer.statusCode, answer.headers); answer.pipe(res); });
+    up.on('error', () => res.destroy());
+    res.on('close', () => { if (!res.writableFinished) up.destroy(); });
+    req.pipe(up);
+  });
+  return new Promise((resolve) => proxy.listen(0, '127.0.0.1', () => resolve({ proxy, url: `http://127.0.0.1:${proxy.address().port}` })));
+}
+
 const results = [];
 async function test(name, fn) {
   const start = Date.now();
@@ -48,18 +77,62 @@ async function test(name, fn) {
   }
 }
 
+const pathOf = (r) => new URL(r.url()).pathname;
+
+// The job of a render or turntable request: its POST body, or its GET query read back into a
+// job document (numbers as numbers, p.NAME typed by the published schema).
+function jobOf(request) {
+  if (request.method() === 'POST') return JSON.parse(request.postData());
+  return jobFromQuery(new URL(request.url()).searchParams);
+}
+
+const paramTypes = new Map();  // style or preset name -> Map(parameter -> type), from GET /api/v1/styles
+function jobFromQuery(query) {
+  const job = {}, camera = {}, light = {}, params = {};
+  for (const [k, v] of query) {
+    if (k.startsWith('p.')) params[k.slice(2)] = v;
+    else if (['azimuth', 'elevation', 'distance', 'fov', 'margin'].includes(k)) camera[k] = Number(v);
+    else if (k === 'ortho') camera.ortho = v === 'true' || v === '1';
+    else if (['fit', 'view', 'orbit'].includes(k)) camera[k] = v;
+    else if (k.startsWith('light_')) light[k.slice('light_'.length)] = Number(v);
+    else if (k === 'ambient') light.ambient = Number(v);
+    else if (['width', 'height', 'samples', 'seed', 'frames', 'fps', 'quality'].includes(k)) job[k] = Number(v);
+    else job[k] = v;
+  }
+  if (Object.keys(camera).length) job.camera = camera;
+  if (Object.keys(light).length) job.light = light;
+  if (Object.keys(params).length) {
+    const types = paramTypes.get(job.style) || new Map();
+    job.params = {};
+    for (const [k, v] of Object.entries(params)) {
+      const type = types.get(k);
+      job.params[k] = type === 'number' || type === 'integer' ? Number(v)
+        : type === 'boolean' ? v === 'true' || v === '1'
+        : type === 'number_list' ? (v === '' ? [] : v.split(',').map(Number)) : v;
+    }
+  }
+  return job;
+}
+
 // Waits for the next full-size render request (samples > 1 or not a preview) and its response.
 async function nextRender(page, trigger, predicate = () => true) {
   const response = page.waitForResponse((r) => {
-    if (!r.url().endsWith('/api/v1/render') || r.request().method() !== 'POST') return false;
+    if (pathOf(r) !== '/api/v1/render') return false;
     // The view's own stream ("view-<id>"); compare tiles are on "view-<id>-<style>".
     if (!/^view-[a-z0-9]+$/.test(r.request().headers()['x-atelier-stream'] || '')) return false;
-    const body = JSON.parse(r.request().postData());
+    const body = jobOf(r.request());
     return body.samples !== 1 && predicate(body);
   }, { timeout: 60000 });
   await trigger();
   const r = await response;
-  return { job: JSON.parse(r.request().postData()), response: r };
+  return { job: jobOf(r.request()), response: r };
+}
+
+// The server's count of the render requests it answered (GET /metrics).
+async function serverRenders() {
+  const text = await (await fetch(serverUrl + '/metrics')).text();
+  return [...text.matchAll(/^atelier_http_requests_total\{route="\/api\/v1\/render",[^}]*\} (\d+)/gm)]
+    .reduce((a, m) => a + Number(m[1]), 0);
 }
 
 // Decodes the displayed image in the page and reports colour statistics.
@@ -83,19 +156,47 @@ async function imageStats(page) {
   });
 }
 
-const { child: server, url } = await startServer();
+const { child: server, url: serverUrl } = await startServer();
+const webDir = process.env.ATELIER_TEST_WEB_DIR;
+const web = webDir ? await startWebProxy(webDir, serverUrl) : null;
+if (web) console.log(`      the page's files come from ${webDir}`);
+const url = web ? web.url : serverUrl;
+{
+  const schema = await (await fetch(serverUrl + '/api/v1/styles')).json();
+  for (const s of schema.styles) paramTypes.set(s.name, new Map(s.params.map((p) => [p.name, p.type])));
+  for (const p of schema.presets) paramTypes.set(p.name, paramTypes.get(p.style));
+}
 const browser = await chromium.launch({
   executablePath: '/usr/bin/chromium',
   args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
          '--disable-component-update', '--disable-sync'],
 });
-const context = await browser.newContext({ viewport: { width: 1280, height: 900 } });
+// Every render, sheet and turntable request a page of these tests makes, however it was made.
+const renderRequests = [];
+async function newContext(options) {
+  const ctx = await browser.newContext(options);
+  ctx.on('request', (r) => {
+    if (['/api/v1/render', '/api/v1/sheet', '/api/v1/turntable'].includes(pathOf(r)))
+      renderRequests.push({ method: r.method(), url: r.url(), stream: r.headers()['x-atelier-stream'] });
+  });
+  return ctx;
+}
+const context = await newContext({ viewport: { width: 1280, height: 900 } });
 const page = await context.newPage();
 const consoleErrors = [];
 page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
 page.on('pageerror', (e) => consoleErrors.push(e.message));
 
 try {
+  await test('the page is the client in web/ (a stale binary would test an older one)', async () => {
+    const source = webDir || join(dirname(fileURLToPath(import.meta.url)), '..', '..', 'web');
+    for (const name of ['app.js', 'index.html', 'style.css']) {
+      const served = Buffer.from(await (await fetch(`${url}/${name}`)).arrayBuffer());
+      assert.ok(served.equals(readFileSync(join(source, name))),
+        `the server's ${name} is not ${join(source, name)}: rebuild, or set ATELIER_TEST_WEB_DIR to test the source's`);
+    }
+  });
+
   let first;
   await test('page loads, lists styles and models, renders, no console errors', async () => {
     first = await nextRender(page, () => page.goto(url + '/'));
@@ -131,7 +232,7 @@ try {
     const before = JSON.parse(await page.textContent('#json')).camera;
     const box = await page.locator('#viewport').boundingBox();
     const previews = [];
-    const listener = (r) => { if (r.url().endsWith('/api/v1/render')) previews.push(JSON.parse(r.postData())); };
+    const listener = (r) => { if (pathOf(r) === '/api/v1/render') previews.push(jobOf(r)); };
     page.on('request', listener);
     const sizes = [];
     const measure = async () => { const b = await page.locator('#viewport').boundingBox(); sizes.push([b.width, b.height]); };
@@ -162,7 +263,7 @@ try {
     const box = await page.locator('#viewport').boundingBox();
     const open = new Set();  // the requests this drag sent, until they end
     let most = 0, sent = 0;
-    const isRender = (r) => r.url().endsWith('/api/v1/render') && r.method() === 'POST';
+    const isRender = (r) => pathOf(r) === '/api/v1/render';
     const started = (r) => { if (isRender(r)) { ++sent; open.add(r); most = Math.max(most, open.size); } };
     const ended = (r) => { open.delete(r); };
     page.on('request', started);
@@ -195,6 +296,69 @@ try {
     await page.mouse.move(box.x + 20, box.y + 20);
     const zoomed = await nextRender(page, () => page.mouse.wheel(0, 200));
     assert.ok(zoomed.job.camera.distance > job.camera.distance, 'wheel did not zoom out');
+  });
+
+  await test('a view seen before is shown from the browser cache: the same URL, nothing reaches the server', async () => {
+    await page.focus('#viewport');
+    const a = await nextRender(page, () => page.keyboard.press('ArrowRight'));
+    assert.equal(a.response.request().method(), 'GET');
+    assert.match(a.response.headers()['cache-control'] || '', /max-age=[1-9]/);
+    assert.ok(a.response.headers().etag, 'no ETag on the GET render');
+    await nextRender(page, () => page.keyboard.press('ArrowLeft'));
+    await page.waitForSelector('#spinner[hidden]', { state: 'attached' });
+    await page.evaluate(() => performance.clearResourceTimings());
+    // The server's count once nothing is in flight (it counts a request as it answers it).
+    let before = -1;
+    for (let now = await serverRenders(); now !== before; now = await serverRenders()) {
+      before = now;
+      await page.waitForTimeout(200);
+    }
+    const again = await nextRender(page, () => page.keyboard.press('ArrowRight'));
+    assert.equal(again.response.url(), a.response.url(), 'the same view is not the same URL');
+    assert.equal(again.response.status(), 200);
+    // Served by the HTTP cache: no bytes over the network (a 304 would count its headers).
+    const entry = await page.waitForFunction((u) => {
+      const e = performance.getEntriesByName(u).at(-1);
+      return e && e.responseEnd > 0 && { transferSize: e.transferSize, deliveryType: e.deliveryType };
+    }, again.response.url());
+    const { transferSize, deliveryType } = await entry.jsonValue();
+    assert.equal(transferSize, 0, `the repeated view was fetched (${transferSize} bytes, delivery "${deliveryType}")`);
+    await page.waitForTimeout(300);
+    assert.equal(await serverRenders(), before, 'the repeated view reached the server');
+    await page.waitForFunction(() => document.getElementById('render').complete && document.getElementById('render').naturalWidth > 0);
+  });
+
+  await test('GET renders are the images POST gives for the same job: parameters of every kind in the query', async () => {
+    await nextRender(page, () => page.selectOption('#style', 'cel'), (b) => b.style === 'cel');
+    await nextRender(page, async () => { await page.fill('#param-bands', '0.2, 0.6, 1'); await page.dispatchEvent('#param-bands', 'change'); },
+      (b) => b.params && String(b.params.bands) === '0.2,0.6,1');
+    await nextRender(page, async () => { await page.fill('#param-line_width', '3.5'); await page.dispatchEvent('#param-line_width', 'change'); },
+      (b) => b.params && b.params.line_width === 3.5);
+    await nextRender(page, () => page.selectOption('#param-outline', 'none'), (b) => b.params && b.params.outline === 'none');
+    const { response } = await nextRender(page, async () => { await page.fill('#param-shade_color', '#aa2200'); },
+      (b) => b.params && b.params.shade_color === '#aa2200');
+    assert.equal(response.status(), 200);
+    await page.waitForSelector('#spinner[hidden]', { state: 'attached' });
+    const get = response.request();
+    assert.equal(get.method(), 'GET');
+    const query = new URL(get.url()).searchParams;
+    assert.equal(query.get('p.bands'), '0.2,0.6,1');
+    assert.equal(query.get('p.line_width'), '3.5');
+    assert.equal(query.get('p.outline'), 'none');
+    assert.equal(query.get('p.shade_color'), '#aa2200');
+    assert.equal(query.get('fit'), 'sphere');
+    for (const k of ['model', 'style', 'width', 'height', 'azimuth', 'elevation', 'distance', 'fov', 'light_azimuth',
+      'light_elevation', 'light_intensity', 'ambient', 'background', 'samples', 'seed'])
+      assert.ok(query.has(k), `${k} is not in the query: ${get.url()}`);
+    // The image shown, byte for byte, is what POST answers for the job the query says.
+    const shown = Buffer.from(await page.evaluate(async () => [...new Uint8Array(await (await fetch(document.getElementById('download').href)).arrayBuffer())]));
+    const post = await fetch(serverUrl + '/api/v1/render', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(jobOf(get)) });
+    assert.equal(post.status, 200);
+    assert.ok(Buffer.from(await post.arrayBuffer()).equals(shown), 'the POST render of the same job differs from the GET one shown');
+    assert.equal(post.headers.get('etag'), response.headers().etag, 'GET and POST are not the same job to the server');
+    // The JSON shown is that job; the curl is the GET.
+    assert.deepEqual(JSON.parse(await page.textContent('#json')).params, jobOf(get).params);
+    await nextRender(page, () => page.click('#reset'), (b) => !b.params);
   });
 
   await test('stale responses never overwrite newer ones', async () => {
@@ -240,10 +404,12 @@ try {
       return [...new Uint8Array(await blob.arrayBuffer())];
     }));
     const curl = await page.textContent('#curl');
-    assert.match(curl, /^curl -s -X POST http:\/\/127\.0\.0\.1:\d+\/api\/v1\/render/);
+    assert.match(curl, /^curl -s 'http:\/\/127\.0\.0\.1:\d+\/api\/v1\/render\?model=/);
     const file = join(outputDir, 'curl.png');
     rmSync(file, { force: true });
-    execFileSync('bash', ['-c', curl.replace('-o atelier.png', `-o ${file}`)]);
+    // Not execFileSync: with ATELIER_TEST_WEB_DIR the proxy that answers it runs in this process.
+    await new Promise((resolve, reject) => execFile('bash', ['-c', curl.replace('-o atelier.png', `-o ${file}`)],
+      { timeout: 60000 }, (e) => (e ? reject(e) : resolve())));
     assert.ok(readFileSync(file).equals(shown), `curl output (${readFileSync(file).length} bytes) differs from the image in the page (${shown.length} bytes): ${curl}`);
     const json = JSON.parse(await page.textContent('#json'));
     assert.equal(json.seed, 7);
@@ -269,9 +435,9 @@ try {
   });
 
   await test('the turntable button shows an animated WebP of the current view', async () => {
-    const request = page.waitForRequest((r) => r.url().endsWith('/api/v1/turntable') && r.method() === 'POST');
+    const request = page.waitForRequest((r) => pathOf(r) === '/api/v1/turntable');
     await page.click('#spin');
-    const sent = JSON.parse((await request).postData());
+    const sent = jobOf(await request);
     assert.equal(sent.frames, 24);
     assert.equal(sent.model, await page.inputValue('#model'));
     await page.waitForFunction(() => {
@@ -281,6 +447,12 @@ try {
     const width = await page.$eval('#turntable-image', (i) => i.naturalWidth);
     assert.equal(width, Math.round(Number(await page.inputValue('#width')) / 2));
     assert.match(await page.textContent('#turntable-caption'), /^24 frames, \d+ KB/);
+    // A GET with the whole job in the query, the same animation POST answers for that job.
+    assert.equal(new URL((await request).url()).searchParams.get('frames'), '24');
+    const shown = Buffer.from(await page.evaluate(async () => [...new Uint8Array(await (await fetch(document.getElementById('turntable-image').src)).arrayBuffer())]));
+    const post = await fetch(serverUrl + '/api/v1/turntable', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(sent) });
+    assert.equal(post.status, 200);
+    assert.ok(Buffer.from(await post.arrayBuffer()).equals(shown), 'the POST turntable of the same job differs from the GET one shown');
     await page.$eval('#turntable', (f) => f.scrollIntoView());
     await page.screenshot({ path: join(outputDir, 'turntable.png') });
   });
@@ -340,11 +512,11 @@ try {
     // message naming the width.
     const five = await nextRender(page, async () => { await page.fill('#width', '5'); await page.dispatchEvent('#width', 'change'); });
     assert.equal(five.job.width, 5);
-    const failed = page.waitForResponse((r) => r.url().endsWith('/api/v1/render') && r.status() === 400);
+    const failed = page.waitForResponse((r) => pathOf(r) === '/api/v1/render' && r.status() === 400);
     await page.fill('#width', '0');
     await page.dispatchEvent('#width', 'change');
     const r = await failed;
-    assert.equal(JSON.parse(r.request().postData()).width, 0);
+    assert.equal(jobOf(r.request()).width, 0);
     await page.waitForSelector('#error:not([hidden])');
     assert.match(await page.textContent('#error'), /width must be/);
     await nextRender(page, async () => { await page.fill('#width', '640'); await page.dispatchEvent('#width', 'change'); });
@@ -359,7 +531,7 @@ try {
   await test('the render size is the image box times the device pixel ratio, within the server limits', async () => {
     for (const { viewport, deviceScaleFactor } of [{ viewport: { width: 1400, height: 900 }, deviceScaleFactor: 1 },
       { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3 }]) {
-      const ctx = await browser.newContext({ viewport, deviceScaleFactor });
+      const ctx = await newContext({ viewport, deviceScaleFactor });
       const p = await ctx.newPage();
       const { job } = await nextRender(p, () => p.goto(url + '/'));
       const box = await p.locator('#viewport').boundingBox();
@@ -452,7 +624,7 @@ try {
     assert.deepEqual(before.filter((t) => t.current === 'true').map((t) => t.style), ['cel']);
     // Orbit: every tile is rendered again from the new view.
     const sent = [];
-    const listen = (r) => { if (r.url().endsWith('/api/v1/render')) sent.push(JSON.parse(r.postData())); };
+    const listen = (r) => { if (pathOf(r) === '/api/v1/render') sent.push(jobOf(r)); };
     page.on('request', listen);
     await page.focus('#viewport');
     await nextRender(page, () => page.keyboard.press('ArrowRight'));
@@ -486,6 +658,79 @@ try {
     await phone.close();
   });
 
+  await test('the longest query the client makes fits the server\'s request head (--max-head-kb 16)', async () => {
+    const p = await context.newPage();
+    await nextRender(p, () => p.goto(url + '/?model=knot.obj&width=64&height=48'));
+    const sent = await p.evaluate(async () => {
+      const long = Number('-2.2250738585072014e-308');  // a double as long as JavaScript prints one
+      const model = `uploads/${'f'.repeat(32)}/${'\u00e9'.repeat(489)}.gltf`;  // a model id's 1024 bytes
+      const worst = (name) => {
+        const params = {};
+        for (const q of styleInfo(name).style.params) {
+          params[q.name] = { number: long, integer: long, number_list: Array(q.max_items).fill(long), boolean: false,
+            color: '#ffffff', enum: (q.choices || []).reduce((a, c) => (c.length > a.length ? c : a), '') }[q.type];
+          if (params[q.name] === undefined) throw new Error(`no longest value for a ${q.type}`);
+        }
+        return { model, style: name, camera: { azimuth: long, elevation: long, distance: long, fit: 'sphere', fov: long, ortho: true },
+          light: { azimuth: long, elevation: long, intensity: long, ambient: long },
+          width: long, height: long, background: 'transparent', samples: 8, seed: long, params };
+      };
+      const names = [...state.schema.styles, ...state.schema.presets].map((x) => x.name);
+      const longest = (route, extra) => names.map((n) => ({ ...worst(n), ...extra }))
+        .reduce((a, j) => (requestOf(route, j).url.length > requestOf(route, a).url.length ? j : a));
+      const out = [];
+      for (const [route, extra] of [['/api/v1/render', {}], ['/api/v1/turntable', { frames: 360, fps: 60, quality: 100 }]]) {
+        const j = longest(route, extra);
+        const r = requestOf(route, j);
+        const answer = await fetchJob(route, j, { headers: { 'X-Atelier-Stream': state.stream } });
+        out.push({ route, method: r.method, length: r.url.length, bytes: new TextEncoder().encode(j.model).length,
+          status: answer.status, field: (await answer.json()).error.field });
+      }
+      // What the check would see beyond the limit: the server's 431.
+      const tooLong = await fetch(`/api/v1/render?model=${'x'.repeat(17 << 10)}`, { headers: { 'X-Atelier-Stream': state.stream } });
+      out.push({ route: 'too long', status: tooLong.status });
+      // An empty list is p.NAME= (the server reads it as []); a URL over 8 KiB goes by POST.
+      out.push({ route: 'empty list', method: requestOf('/api/v1/render', { ...job(false), params: { band_edges: [] } }).method });
+      out.push({ route: 'typed text', method: requestOf('/api/v1/render', { ...job(false), params: { bands: '1,'.repeat(5000) } }).method });
+      return out;
+    });
+    await p.close();
+    console.log(`      the longest GETs: ${sent.slice(0, 2).map((x) => `${x.route} ${x.length} characters`).join(', ')}`);
+    for (const x of sent.slice(0, 2)) {
+      assert.equal(x.bytes, 1024);
+      assert.equal(x.method, 'GET', `${x.route}: the longest job goes by ${x.method}`);
+      // The whole head was read and the query parsed as a job: the route's own 400 or 404
+      // names a field of it (no value is in range, and the model does not exist).
+      assert.ok([400, 404].includes(x.status) && x.field && !/header/.test(x.field), `${x.route}: ${JSON.stringify(x)}`);
+    }
+    assert.equal(sent[2].status, 431);
+    assert.deepEqual(sent.slice(3).map((x) => x.method), ['GET', 'POST']);
+  });
+
+  await test('an empty list (p.band_edges=) renders by GET, and as the same job', async () => {
+    const ctx = await browser.newContext({ viewport: { width: 1000, height: 800 } });  // not in renderRequests
+    const p = await ctx.newPage();
+    const { job, response } = await nextRender(p, () => p.goto(url + '/?model=knot.obj&style=cel&width=160&height=120&p.bands=0.6&p.band_edges='));
+    assert.equal(response.request().method(), 'GET');
+    assert.match(response.url(), /[?&]p\.band_edges=(&|$)/);
+    assert.deepEqual(job.params, { bands: [0.6], band_edges: [] });
+    assert.equal(response.status(), 200);
+    assert.doesNotMatch(await p.textContent('#curl'), /-X POST/);
+    await ctx.close();
+  });
+
+  await test('every render, sheet and turntable request of the pages was a GET with the job in its query', async () => {
+    const count = (re) => renderRequests.filter((r) => re.test(new URL(r.url).pathname)).length;
+    assert.ok(count(/\/render$/) > 20 && count(/\/turntable$/) >= 1, `only ${renderRequests.length} requests seen`);
+    assert.ok(renderRequests.some((r) => /^view-[a-z0-9]+-./.test(r.stream || '')), 'no compare tile seen');
+    const short = (list) => list.slice(0, 5).map((r) => `${r.method} ${r.url.slice(0, 160)}`);
+    const posted = renderRequests.filter((r) => r.method !== 'GET' || !new URL(r.url).searchParams.get('model'));
+    assert.deepEqual(short(posted), [], `${posted.length} of ${renderRequests.length} were not a GET with ?model=`);
+    // The view's and the tiles' renders name their stream (the server drops superseded ones).
+    const unnamed = renderRequests.filter((r) => new URL(r.url).pathname === '/api/v1/render' && !/^view-/.test(r.stream || ''));
+    assert.deepEqual(short(unnamed), [], 'renders without their X-Atelier-Stream');
+  });
+
   await test('no console errors during the whole session', async () => {
     // The deliberate invalid parameter and width (400) and the glTF uploaded without its .bin (422).
     const real = consoleErrors.filter((e) => !/status of (400|422)/.test(e));
@@ -493,6 +738,7 @@ try {
   });
 } finally {
   await browser.close();
+  if (web) web.proxy.closeAllConnections(), web.proxy.close();
   server.kill('SIGTERM');
 }
 

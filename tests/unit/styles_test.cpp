@@ -132,6 +132,11 @@ TEST(StyleSchema, TextInputsAreParsedByType) {
   EXPECT_EQ(r.params.list("bands"), (std::vector<double>{0.2, 0.6, 1.0}));
   EXPECT_FLOAT_EQ(r.params.color("rim_color").r, 1.0f);
   EXPECT_EQ(r.params.choice("outline"), "depth");
+  // An empty text is the empty list (a query's p.band_edges= is how [] is written there).
+  EXPECT_TRUE(
+      resolveStyle("cel", {{"band_edges", std::string("")}}).params.list("band_edges").empty());
+  EXPECT_NE(errorOf("cel", {{"band_edges", std::string(",")}}).find("list of numbers"),
+            std::string::npos);
   // "off" overrides a default that is on.
   EXPECT_TRUE(resolveStyle("phong", {}).params.boolean("texture"));
   EXPECT_FALSE(resolveStyle("phong", {{"texture", std::string("off")}}).params.boolean("texture"));

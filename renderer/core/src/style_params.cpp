@@ -74,8 +74,9 @@ ParamValue convert(const std::string& style, const ParamSpec& spec, const ParamI
       if (const auto* v = std::get_if<std::vector<double>>(&in)) {
         values = *v;
       } else if (const std::string* s = std::get_if<std::string>(&in)) {
+        // "" is the empty list: how a query (p.band_edges=) or a link writes [].
         size_t pos = 0;
-        while (pos <= s->size()) {
+        while (!s->empty() && pos <= s->size()) {
           const size_t comma = s->find(',', pos);
           const std::string item =
               s->substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
