@@ -10,6 +10,7 @@ spec:
       maxSurge: 1
   selector:
     matchLabels:
+      app.kubernetes.io/name: atelier
       app.kubernetes.io/component: server
   template:
     metadata:
@@ -24,6 +25,39 @@ spec:
       # preStop (5 s) + --drain-delay (5 s) + --grace (30 s, the longest render is
       # --timeout-ms 30 s) + 10 s to spare. docs/DEPLOY.md explains each step.
       terminationGracePeriodSeconds: 50
+      # The server never calls the Kubernetes API: no token in the pod, no service links.
+      automountServiceAccountToken: false
+      enableServiceLinks: false
+      # One pod a node and a zone as far as they go (the balancer's hash then loses one node's
+      # share at most); soft, so that more pods than nodes still schedule. matchLabelKeys
+      # (1.27+) counts the pods of one ReplicaSet, so a rolling update spreads the new ones.
+      topologySpreadConstraints:
+        - maxSkew: 1
+          topologyKey: kubernetes.io/hostname
+          whenUnsatisfiable: ScheduleAnyway
+          labelSelector:
+            matchLabels:
+              app.kubernetes.io/name: atelier
+              app.kubernetes.io/component: server
+          matchLabelKeys: [pod-template-hash]
+        - maxSkew: 1
+          topologyKey: topology.kubernetes.io/zone
+          whenUnsatisfiable: ScheduleAnyway
+          labelSelector:
+            matchLabels:
+              app.kubernetes.io/name: atelier
+              app.kubernetes.io/component: server
+          matchLabelKeys: [pod-template-hash]
+      affinity:
+        podAntiAffinity:
+          preferredDuringSchedulingIgnoredDuringExecution:
+            - weight: 100
+              podAffinityTerm:
+                topologyKey: kubernetes.io/hostname
+                labelSelector:
+                  matchLabels:
+                    app.kubernetes.io/name: atelier
+                    app.kubernetes.io/component: server
       securityContext:
         runAsNonRoot: true
         runAsUser: 10001
@@ -33,7 +67,7 @@ spec:
           type: RuntimeDefault
       containers:
         - name: atelier
-          image: atelier:latest  # docker/Dockerfile; set your registry's name in an overlay
+          image: atelier  # docker/Dockerfile; the overlays pin it by digest (images:)
           args: ["serve"]
           ports:
             - name: http
@@ -61,6 +95,13 @@ spec:
                   fieldPath: metadata.name
             - name: ATELIER_QUIET
               value: "false"
+            # Idle connections from the balancer outlive HAProxy's pool of them (it closes half
+            # every pool-purge-delay, 5 s): with the default 5 s both close at once, and a
+            # request sent on a connection the server has just closed fails there (the fleet
+            # test saw GETs retried on another instance, off their model's; a POST is not
+            # retried).
+            - name: ATELIER_KEEP_ALIVE
+              value: "60"
             # The API's bearer token, from a Secret when one exists (kubectl create secret
             # generic atelier-token --from-literal=token=...): the probes answer without it,
             # so pods become ready either way; needed for uploads on a non-loopback host.
@@ -71,6 +112,11 @@ spec:
             # The port must be reachable by the scraper and the balancer only.
             - name: ATELIER_METRICS_WITHOUT_TOKEN
               value: "true"
+            # The balancer's X-Forwarded-For names the client (logs, per-client fairness),
+            # believed from the private ranges, where the pods are: the network policy lets in
+            # only the balancer and the scraper. Narrow it to your cluster's pod CIDR.
+            - name: ATELIER_TRUSTED_PROXIES
+              value: "10.0.0.0/8,172.16.0.0/12,192.168.0.0/16,fd00::/8"
             - name: XDG_CACHE_HOME  # Mesa's shader cache, on the writable /tmp
               value: /tmp/cache
           # Warm-up (each worker renders every style) before any traffic: up to 60 s.
@@ -78,10 +124,15 @@ spec:
             httpGet: {path: /api/v1/health/ready, port: http}
             periodSeconds: 2
             failureThreshold: 30
+          # Readiness fails only for warming_up, draining (Kubernetes has already taken a
+          # terminating pod out of the endpoints), shutting_down, warmup_failed, no_gpu; a full
+          # queue is a 429 to the request, never unready. 3 failures 5 s apart, each allowed
+          # 3 s: a burst that slows the answers of every pod at once cannot empty the fleet.
           readinessProbe:
             httpGet: {path: /api/v1/health/ready, port: http}
-            periodSeconds: 2
-            failureThreshold: 1
+            periodSeconds: 5
+            timeoutSeconds: 3
+            failureThreshold: 3
             successThreshold: 1
           livenessProbe:
             httpGet: {path: /api/v1/health/live, port: http}
@@ -98,9 +149,12 @@ spec:
             requests:
               cpu: "2"
               memory: 1Gi
+              ephemeral-storage: 1Gi
             limits:
               # The server's bound with default flags is 2 GB (docs/RELIABILITY.md).
               memory: 2560Mi
+              # /tmp (its 1Gi: Mesa's shader cache) and the container's log.
+              ephemeral-storage: 2Gi
           securityContext:
             readOnlyRootFilesystem: true
             allowPrivilegeEscalation: false

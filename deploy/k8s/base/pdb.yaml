@@ -7,4 +7,5 @@ spec:
   maxUnavailable: 1
   selector:
     matchLabels:
+      app.kubernetes.io/name: atelier
       app.kubernetes.io/component: server

@@ -19,6 +19,10 @@ spec:
               value: "4"
             - name: ATELIER_EGL_DEVICE
               value: "0"
+            # A pod that got no usable GPU fails at start-up (exit 4, naming the CPU
+            # rasteriser) instead of serving slowly on llvmpipe.
+            - name: ATELIER_REQUIRE_GPU
+              value: "true"
             # The driver's EGL/GL libraries are mounted only with the graphics capability.
             - name: NVIDIA_DRIVER_CAPABILITIES
               value: graphics,utility

@@ -4,9 +4,15 @@ apiVersion: kustomize.config.k8s.io/v1beta1
 kind: Kustomization
 resources:
   - ../../base
+components:
+  - ../../components/prometheus-operator
+# By digest, as in overlays/cpu.
 images:
   - name: atelier
     newName: registry.example.com/atelier
-    newTag: "0.1.0"
+    digest: sha256:0000000000000000000000000000000000000000000000000000000000000000
+  - name: haproxy
+    newName: docker.io/library/haproxy
+    digest: sha256:0000000000000000000000000000000000000000000000000000000000000000
 patches:
   - path: gpu-patch.yaml
