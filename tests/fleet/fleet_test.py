@@ -11,8 +11,9 @@ Scenarios:
      load (hash-balance-factor) the requests too; the request id a client sends, or the one
      HAProxy makes, is the server's and in HAProxy's log; the server logs the client that
      X-Forwarded-For names (it trusts the balancer's address);
-  2. failover: kill -9 of an instance during a load run (16 connections): no failed GET beyond
-     those in flight at that moment (counted and reported); its models move to the others, the
+  2. failover: kill -9 of an instance during a load run (16 connections, GET and POST renders
+     mixed): no failed request, those in flight at that moment retried on another instance
+     (counted and reported); its models move to the others, the
      others' stay; restarted at its address (a container restarted in its pod), it gets its
      own models back;
   3. rolling restart: SIGTERM each instance in turn during load (its record withdrawn; it
@@ -149,7 +150,9 @@ class Balancer:
 
 
 class Load:
-    """CONNECTIONS keep-alive clients sending GET renders (cache misses) of random models until stopped."""
+    """CONNECTIONS keep-alive clients sending renders (cache misses) of random models until
+    stopped: every third one a POST (the job as JSON, ?model= for the balancer's hash), the
+    others GETs, as the web client's and pipelines' requests mix."""
 
     def __init__(self, port, connections=16):
         self.port, self.records, self.lock = port, [], threading.Lock()
@@ -161,22 +164,29 @@ class Load:
         conn = None
         while not self.stopping:
             model = rnd.choice(MODELS)
-            path = f"/api/v1/render?model={model}&style=phong&width=64&height=64&seed={rnd.randrange(10**9)}"  # every one a render
+            seed = rnd.randrange(10**9)  # every one a render
+            post = rnd.randrange(3) == 0
+            path = (f"/api/v1/render?model={model}" if post else
+                    f"/api/v1/render?model={model}&style=phong&width=64&height=64&seed={seed}")
             start = time.monotonic()
             self.in_flight[i] = True
             try:
                 if conn is None:
                     conn = http.client.HTTPConnection("127.0.0.1", self.port, timeout=60)
-                conn.request("GET", path)
+                if post:
+                    body = json.dumps({"model": model, "style": "phong", "width": 64, "height": 64, "seed": seed})
+                    conn.request("POST", path, body, {"Content-Type": "application/json"})
+                else:
+                    conn.request("GET", path)
                 r = conn.getresponse()
                 body = r.read()
                 rec = (start, time.monotonic(), r.status, r.getheader("X-Atelier-Instance"), model,
-                       "" if r.status == 200 else body[:200].decode(errors="replace"))
+                       "" if r.status == 200 else body[:200].decode(errors="replace"), post)
                 if r.getheader("Connection", "").lower() == "close":
                     conn.close()
                     conn = None
             except (OSError, http.client.HTTPException) as e:
-                rec = (start, time.monotonic(), 0, None, model, f"{type(e).__name__}: {e}")
+                rec = (start, time.monotonic(), 0, None, model, f"{type(e).__name__}: {e}", post)
                 if conn:
                     conn.close()
                 conn = None
@@ -388,10 +398,12 @@ def main():
             time.sleep(4)
         records = load.records
         failed = [r for r in records if r[2] != 200]
-        row = summary("failover", records, {"killed": victim.name, "in_flight_at_kill": busy})
+        row = summary("failover", records, {"killed": victim.name, "in_flight_at_kill": busy,
+                                            "posts": sum(1 for r in records if r[6])})
         results.append(row)
-        if len(failed) > busy:
-            fail(f"failover: {len(failed)} failed requests, more than the {busy} in flight at the kill")
+        # Every request in flight at the kill, GET or POST, is retried on another instance.
+        if failed:
+            fail(f"failover: {len(failed)} failed requests ({busy} were in flight at the kill)")
         late = [r for r in records if r[0] > killed_at + 1.5 and r[3] == victim.name]
         if late:
             fail(f"failover: {victim.name} still named after its death")
