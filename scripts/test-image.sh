@@ -8,9 +8,12 @@
 # liveness, readiness and a render. Prints the sizes of the root and of the package set.
 #   scripts/test-image.sh [BUILD_DIR]     WITH_VIDEO=1: FFmpeg's libraries too (MP4/GIF)
 #   IMAGE_ROOT (default BUILD_DIR/image-root), DEBIAN_MIRROR (default: this machine's)
+# Everything it writes is under IMAGE_ROOT and IMAGE_ROOT.logs (its logs and the size): the
+# build folder is only read, so a root elsewhere leaves it as it was.
 set -euo pipefail
 build=$(realpath "${1:-build}")
-root=${IMAGE_ROOT:-$build/image-root}
+root=$(realpath -m "${IMAGE_ROOT:-$build/image-root}")
+logs="$root.logs"
 video=${WITH_VIDEO:-0}
 here=$(cd "$(dirname "$0")/.." && pwd)
 mirror=${DEBIAN_MIRROR:-$(awk '/^URIs:/ {print $2; exit}' /etc/apt/sources.list.d/debian.sources 2>/dev/null || true)}
@@ -30,8 +33,8 @@ trap cleanup EXIT
 mb() { du -xsm "$1" | cut -f1; }
 
 cleanup
-rm -rf "$root"
-mkdir -p "$root/etc/dpkg/dpkg.cfg.d"
+rm -rf "$root" "$logs"
+mkdir -p "$root/etc/dpkg/dpkg.cfg.d" "$logs"
 # debian:12-slim's exclusions (its /etc/dpkg/dpkg.cfg.d/docker), in place before any package.
 cat > "$root/etc/dpkg/dpkg.cfg.d/slim" <<'EOF'
 path-exclude /usr/share/doc/*
@@ -44,8 +47,8 @@ path-exclude /usr/share/linda/*
 path-exclude /usr/share/locale/*
 EOF
 echo "test-image: debootstrap bookworm from $mirror into $root"
-debootstrap --variant=minbase bookworm "$root" "$mirror" > "$build/test-image.log" 2>&1 ||
-  { tail -20 "$build/test-image.log"; exit 1; }
+debootstrap --variant=minbase bookworm "$root" "$mirror" > "$logs/test-image.log" 2>&1 ||
+  { tail -20 "$logs/test-image.log"; exit 1; }
 if [ -f /etc/apt/sources.list.d/debian.sources ]; then  # the same suites as this machine
   cp /etc/apt/sources.list.d/debian.sources "$root/etc/apt/sources.list.d/"
   rm -f "$root/etc/apt/sources.list"
@@ -62,8 +65,8 @@ base_mb=$(mb "$root")
 cp "$here/scripts/install-deps.sh" "$root/tmp/install-deps.sh"
 mode=(runtime)
 [ "$video" = 1 ] && mode+=(video)
-chroot "$root" /bin/bash /tmp/install-deps.sh "${mode[@]}" >> "$build/test-image.log" 2>&1 ||
-  { tail -20 "$build/test-image.log"; exit 1; }
+chroot "$root" /bin/bash /tmp/install-deps.sh "${mode[@]}" >> "$logs/test-image.log" 2>&1 ||
+  { tail -20 "$logs/test-image.log"; exit 1; }
 chroot "$root" apt-get clean
 rm -rf "$root"/var/lib/apt/lists/* "$root/tmp/install-deps.sh"
 # What docker/Dockerfile copies from its build stage: the binaries without their debug info
@@ -99,14 +102,14 @@ fi
 
 port=$((20000 + RANDOM % 20000))
 "${as_user[@]}" /usr/local/bin/atelier serve --models /models --data-dir /tmp/atelier-data \
-  --host 127.0.0.1 --port "$port" --quiet > "$build/test-image-serve.log" 2>&1 &
+  --host 127.0.0.1 --port "$port" --quiet > "$logs/serve.log" 2>&1 &
 server=$!
 ok=
 for _ in $(seq 200); do
   curl -sf "http://127.0.0.1:$port/api/v1/health/ready" > /dev/null && { ok=1; break; }
   sleep 0.1
 done
-[ -n "$ok" ] || { echo "test-image: serve in the root never became ready" >&2; cat "$build/test-image-serve.log"; exit 1; }
+[ -n "$ok" ] || { echo "test-image: serve in the root never became ready" >&2; cat "$logs/serve.log"; exit 1; }
 curl -sf "http://127.0.0.1:$port/api/v1/health/live" | grep -q '"live"'
 type=$(curl -sf -o /dev/null -w '%{content_type}' "http://127.0.0.1:$port/api/v1/render?model=knot.obj&style=pencil&width=128&height=96")
 [ "$type" = image/png ] || { echo "test-image: render through serve gave '$type'" >&2; exit 1; }
@@ -117,4 +120,4 @@ printf "  root %d MB = base system %d MB + runtime packages %d MB (%s) + atelier
   "$total_mb" "$base_mb" "$packages_mb" "${mode[*]}" "$binary_mb"
 chroot "$root" dpkg-query -W -f '${Installed-Size} ${Package}\n' | sort -rn | head -8 |
   awk '{printf "    %-16s %5.0f MB\n", $2, $1 / 1024}'
-echo "$total_mb" > "$build/test-image.size-mb"
+echo "$total_mb" > "$logs/size-mb"
