@@ -22,7 +22,9 @@ Scenarios:
   4. an upload through the balancer is renderable through the balancer at once, and the same
      file uploaded to two instances at the same moment gives one model;
   5. scale out and in by DNS alone: a fourth instance published is found and checked up, only
-     models that move to it move; withdrawn, it leaves and every model is back where it was.
+     models that move to it move; withdrawn, it leaves and every model is back where it was;
+  6. a burst of 300 renders at once, past every queue: 429s for the requests beyond them, and
+     no instance unready (its /ready) or down in HAProxy at any moment.
 
 Prints each scenario's requests, failures and p50/p99 and writes them to OUT/fleet.json.
   fleet_test.py ATELIER_BINARY SOURCE_DIR OUT_DIR
@@ -506,6 +508,46 @@ def main():
                         "moved_between_others": 0})
         print(f"scale out/in     a4 published in DNS: found, {len(to_new)} of {len(MODELS)} models moved to it and "
               f"none between the others; withdrawn: every model back", flush=True)
+        # 6. A burst past every queue: a full queue is a 429 for the request, never an unready
+        # instance (a burst would otherwise take the whole fleet out of the balancer at once).
+        codes, states, stop, lock = [], [], threading.Event(), threading.Lock()
+
+        def poll():
+            while not stop.is_set():
+                ready = [get(i.port, "/api/v1/health/ready")[0] for i in instances if i.name != "a4"]
+                states.append((lb.all_up({"a1", "a2", "a3"}), ready))
+                time.sleep(0.1)
+
+        def one(n):
+            model = MODELS[n % len(MODELS)]
+            status, _, _ = Client(lb.port).request(
+                "GET", f"/api/v1/render?model={model}&style=cel&width=384&height=384&seed={n}")
+            with lock:
+                codes.append(status)
+
+        poller = threading.Thread(target=poll)
+        poller.start()
+        burst = [threading.Thread(target=one, args=(n,)) for n in range(300)]
+        for t in burst:
+            t.start()
+        for t in burst:
+            t.join()
+        time.sleep(0.5)
+        stop.set()
+        poller.join()
+        refused = codes.count(429)
+        others = sorted({c for c in codes if c not in (200, 429)})
+        unready = [st for st in states if not st[0] or any(r != 200 for r in st[1])]
+        results.append({"scenario": "burst", "requests": len(codes), "ok": codes.count(200),
+                        "refused_429": refused, "probes": len(states), "unready": len(unready)})
+        print(f"burst            {len(codes)} renders at once: {codes.count(200)} served, {refused} refused 429 "
+              f"(queues full); {len(states)} probes of HAProxy and /ready: {len(unready)} unready", flush=True)
+        if not refused:
+            fail("burst: no 429, so no queue was full and the burst tested nothing")
+        if others:
+            fail(f"burst: answers other than 200 and 429: {others}")
+        if unready:
+            fail(f"burst: an instance went unready or down in HAProxy on a full queue: {unready[:3]}")
     finally:
         for inst in instances:
             if inst.proc and inst.proc.poll() is None:
@@ -516,7 +558,7 @@ def main():
         dns.close()
         with open(os.path.join(OUT, "fleet.json"), "w") as f:
             json.dump(results, f, indent=2)
-    print("fleet: all five scenarios passed", flush=True)
+    print("fleet: all six scenarios passed", flush=True)
 
 
 if __name__ == "__main__":
