@@ -111,7 +111,8 @@ if command -v f3d >/dev/null && command -v Xvfb >/dev/null; then
     read -r model view <<< "$j"
     rm -f "$out/f.png"
     # f3d 1.3.1 segfaults on a few corpus models: counted as images it did not make.
-    (DISPLAY=:98 f3d --output "$out/f.png" --resolution "$w,$h" "$model" >/dev/null 2>&1; true) 2>/dev/null
+    # `|| true`: under set -e a subshell would stop at f3d's failure, before a `; true`.
+    (DISPLAY=:98 f3d --output "$out/f.png" --resolution "$w,$h" "$model" >/dev/null 2>&1 || true) 2>/dev/null
     [ -s "$out/f.png" ] && ok=$((ok + 1))
   done
   end=$(now)
@@ -127,7 +128,7 @@ if [ "${PASSES:-1}" != 0 ]; then
     rm -rf "$out/pb"
     s=$(now)
     "$atelier" batch "${models[@]}" --styles "$first" --views front,iso,left,top --size "$size" \
-      -o "$out/pb/{index}-{name}/{style}-{view}.png" -q "$@" > /dev/null || true
+      -o "$out/pb/{index}-{name}/{style}-{view}.png" -q "$@" > /dev/null 2>&1 || true
     e=$(now)
     echo "$e - $s" | bc -l
   }
