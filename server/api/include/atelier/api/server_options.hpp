@@ -56,13 +56,13 @@ struct ServerOptions {
   // are keyed by that for fairness, X-Atelier-Stream and the logs; from any other peer the
   // headers are ignored.
   std::vector<std::string> trustedProxies;
-  std::optional<int> gpu;       // EGL device
+  std::optional<int> gpu;  // EGL device
   // Refuse to serve on a CPU rasteriser: start-up fails, readiness says no_gpu (a GPU node
   // whose driver's EGL is missing would otherwise render on llvmpipe, Ready and slow).
   bool requireGpu = false;
-  bool quiet = false;           // no per-request log lines
-  bool logProbes = false;       // log liveness and readiness probes too (omitted: they drown it)
-  bool warmup = true;           // workers render every style once before taking requests
+  bool quiet = false;      // no per-request log lines
+  bool logProbes = false;  // log liveness and readiness probes too (omitted: they drown it)
+  bool warmup = true;      // workers render every style once before taking requests
 };
 
 }  // namespace atelier::server
