@@ -38,7 +38,8 @@ TEST(Deadlines, AHugePassStopsWithinAStripe) {
 
 // A hostile model of 20,000 copies of one face, framed to fill the image: each batch of
 // triangles draws thousands of layers of the whole frame. Batches are sized by the area their
-// triangles cover, not only by their count, so the deadline stops it within a batch. Before,
+// triangles cover as the camera sees them, not only by their count, so the deadline stops it
+// within a batch however it is framed. Before,
 // one batch held all 20,000 triangles (16 s of drawing here, the 504 long sent) and the next
 // client's render waited behind it.
 TEST(Deadlines, StackedTrianglesStopWithinABatch) {
@@ -48,18 +49,32 @@ TEST(Deadlines, StackedTrianglesStopWithinABatch) {
     std::ofstream stacked(dir / "stacked.obj");
     stacked << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
     for (int i = 0; i < 20000; ++i) stacked << "f 1 2 3\n";
+    // The same with one tiny face far behind: the bounding sphere is 500 wide, but the box
+    // fit of a front view frames the stack. An estimate from the sphere alone was 10^5 low.
+    std::ofstream far(dir / "stacked-far.obj");
+    far << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 -1000\nv 0.001 0 -1000\nv 0 0.001 -1000\n";
+    for (int i = 0; i < 20000; ++i) far << "f 1 2 3\n";
+    far << "f 4 5 6\n";
   }
   std::filesystem::copy_file(samplePath("knot.obj"), dir / "knot.obj",
                              std::filesystem::copy_options::overwrite_existing);
   ServerProcess s({"--models", dir.string(), "-q", "--workers", "1", "--timeout-ms", "1500"});
   ASSERT_EQ(rawRequest(s.port(), get("/api/v1/render?model=knot.obj&width=64&height=48")).status,
             200);  // GL warmed up, knot imported
-  const RawResponse heavy =
-      rawRequest(s.port(), get("/api/v1/render?model=stacked.obj&width=512&height=512"), 60s);
-  EXPECT_EQ(heavy.status, 504);
-  const RawResponse small =
-      rawRequest(s.port(), get("/api/v1/render?model=knot.obj&width=64&height=48&azimuth=10"), 30s);
-  EXPECT_EQ(small.status, 200) << small.body;
+  // Framed on the sphere, zoomed in (distance), and framed on the box of a far-flung model.
+  int azimuth = 10;
+  for (const char* heavy : {"model=stacked.obj&width=512&height=512",
+                            "model=stacked.obj&width=512&height=512&distance=0.02",
+                            "model=stacked-far.obj&width=512&height=512&view=front"}) {
+    EXPECT_EQ(rawRequest(s.port(), get(std::string("/api/v1/render?") + heavy), 60s).status, 504)
+        << heavy;
+    const RawResponse small =
+        rawRequest(s.port(),
+                   get("/api/v1/render?model=knot.obj&width=64&height=48&azimuth=" +
+                       std::to_string(azimuth++)),
+                   30s);
+    EXPECT_EQ(small.status, 200) << "after " << heavy << ": " << small.body;
+  }
 }
 
 // A worker that is idle gives back the targets it keeps when another worker waits for frame

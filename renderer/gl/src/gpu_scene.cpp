@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -116,6 +117,8 @@ GpuScene::GpuScene(const Scene& scene, int maxTextureSize) {
       hi = glm::max(hi, glm::dvec3(v.position));
     }
     if (!mesh.vertices.empty()) gpu.center = (lo + hi) * 0.5;
+    for (const Vertex& v : mesh.vertices)
+      gpu.radius = std::max(gpu.radius, glm::length(glm::dvec3(v.position) - gpu.center));
     gpu.areaPrefix.reserve(mesh.indices.size() / 3 / GpuMesh::kAreaStep + 1);
     for (std::size_t t = 0; 3 * t + 2 < mesh.indices.size(); ++t) {
       if (t % GpuMesh::kAreaStep == 0) gpu.areaPrefix.push_back(gpu.area);
@@ -157,6 +160,17 @@ GpuScene::GpuScene(const Scene& scene, int maxTextureSize) {
     }
 }
 
+namespace {
+
+double frobeniusSquared(const glm::dmat3& m) {
+  double sum = 0;
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) sum += m[c][r] * m[c][r];
+  return sum;
+}
+
+}  // namespace
+
 double GpuMesh::areaBefore(GLsizei triangles) const {
   if (triangles >= indexCount / 3) return area;
   return areaPrefix[static_cast<std::size_t>(triangles / kAreaStep)];
@@ -166,7 +180,8 @@ const gl::Sampler& GpuScene::sampler(WrapMode u, WrapMode v) const {
   return samplers_[static_cast<int>(u)][static_cast<int>(v)];
 }
 
-void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Scene& scene,
+void GpuScene::draw(const gl::Program& program, const glm::dmat4& view,
+                    const glm::dmat4& projection, const Scene& scene,
                     const std::function<void()>& checkpoint, double framesPerBatch) const {
   // A checkpoint may throw: leave no vertex array, sampler or state behind for the next pass.
   struct Restore {
@@ -252,10 +267,37 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Sc
   int boundMaterial = -1;
   GLsizei sinceCheckpoint = 0;  // triangles drawn since the last checkpoint
   double framesSince = 0;       // and the frames of pixels they cover
-  // Frames covered per unit of view-space area: the framed camera fits the bounding sphere.
-  const double viewRadius =
-      scene.bounds.radius * std::cbrt(std::abs(glm::determinant(glm::dmat3(view))));
-  const double framesPerArea = 1.0 / (3.14159265358979 * std::max(viewRadius * viewRadius, 1e-300));
+  // Frames of pixels per unit of view-space area facing the camera at depth 1 (perspective) or
+  // anywhere (orthographic): the NDC square is 2 x 2.
+  const bool orthographic = projection[3][3] == 1.0;
+  const double framesPerUnit = std::abs(projection[0][0] * projection[1][1]) / 4.0;
+  // The near plane, where a perspective triangle is largest: P[3][2] = -2fn/(f-n), P[2][2] =
+  // -(f+n)/(f-n).
+  const double nearPlane =
+      orthographic ? 1.0 : std::max(std::abs(projection[3][2] / (projection[2][2] - 1.0)), 1e-9);
+  // A triangle clipped to the frame covers at most one frame: a batch may always hold this many.
+  const auto minBatch = static_cast<GLsizei>(
+      std::clamp(std::floor(framesPerBatch), 1.0, static_cast<double>(kTrianglesPerBatch)));
+  // The estimate is an upper bound, loose where the camera is inside a mesh's sphere (a room, a
+  // close-up): there every batch would be minBatch triangles, thousands of checkpoints. So the
+  // budget adapts to what batches really take: doubled while a batch takes under 10 ms,
+  // halved (to the estimate at least) when one takes over 40 ms. A batch that truly covers
+  // many frames stays small; one whose estimate was pessimistic grows in a few steps. The
+  // growth is capped: a model whose cheap triangles come first and whose costly ones follow
+  // gets at most kMaxBudgetScale times the estimate in one batch.
+  constexpr double kMaxBudgetScale = 64;
+  double budgetScale = 1;
+  auto lastCheckpoint = std::chrono::steady_clock::now();
+  const auto adaptingCheckpoint = [&] {
+    checkpoint();
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - lastCheckpoint).count();
+    lastCheckpoint = now;
+    if (ms < 10)
+      budgetScale = std::min(budgetScale * 2, kMaxBudgetScale);
+    else if (ms > 40)
+      budgetScale = std::max(budgetScale / 2, 1.0);
+  };
   const auto drawInstance = [&](std::size_t index) {
     const Instance& inst = scene.instances[index];
     glUniform1f(objectId, static_cast<float>(index % 255 + 1) / 255.0f);
@@ -283,20 +325,34 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Sc
     }
     // Batches across instances too: many small instances add up like one large mesh. Each
     // ends at kTrianglesPerBatch or at framesPerBatch, whichever comes first (at least one
-    // step of kAreaStep triangles a batch, so that every batch draws something).
-    const double framesPerMeshArea = framesPerArea * std::pow(std::abs(det), 2.0 / 3.0);
+    // step of kAreaStep triangles, and minBatch, so that every batch draws something).
+    // The mesh's area in view space grows by at most |det| * |inverse|_F (the cofactor
+    // matrix's norm, which bounds the product of the two largest singular values: uneven
+    // scales count fully); a perspective one is largest at the mesh's nearest depth.
+    const double areaScale = std::abs(det) * std::sqrt(frobeniusSquared(glm::inverse(linear)));
+    double depth = 1.0;
+    if (!orthographic) {
+      const glm::dvec3 c(mv * glm::dvec4(gpu.center, 1.0));
+      const double reach = gpu.radius * std::sqrt(frobeniusSquared(linear));
+      depth = std::max(-c.z - reach, nearPlane);
+    }
+    const double framesPerMeshArea = framesPerUnit * areaScale / (depth * depth);
     const GLsizei triangles = gpu.indexCount / 3;
     for (GLsizei first = 0; first < triangles;) {
       GLsizei last = std::min(triangles, first + (kTrianglesPerBatch - sinceCheckpoint));
-      const double room = (framesPerBatch - framesSince) / framesPerMeshArea;
+      const double room = (framesPerBatch * budgetScale - framesSince) / framesPerMeshArea;
       if (std::isfinite(room)) {
         // The last step whose prefix stays within the room left.
         const double limit = gpu.areaBefore(first) + room;
         const auto step = std::upper_bound(gpu.areaPrefix.begin(), gpu.areaPrefix.end(), limit);
         const auto steps = static_cast<GLsizei>(step - gpu.areaPrefix.begin()) - 1;
-        const GLsizei byArea = gpu.area <= limit ? triangles
-                                                 : std::max(steps, first / GpuMesh::kAreaStep + 1) *
-                                                       GpuMesh::kAreaStep;
+        const GLsizei byArea =
+            gpu.area <= limit ? triangles
+                              : std::max({steps * GpuMesh::kAreaStep,
+                                          (first / GpuMesh::kAreaStep + 1) * GpuMesh::kAreaStep,
+                                          first + static_cast<GLsizei>(std::min(
+                                                      minBatch * budgetScale,
+                                                      static_cast<double>(kTrianglesPerBatch)))});
         last = std::min(last, byArea);
       }
       glDrawElements(GL_TRIANGLES, 3 * (last - first), GL_UNSIGNED_INT,
@@ -306,8 +362,8 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view, const Sc
       sinceCheckpoint += last - first;
       framesSince += (gpu.areaBefore(last) - gpu.areaBefore(first)) * framesPerMeshArea;
       first = last;
-      if (sinceCheckpoint >= kTrianglesPerBatch || framesSince >= framesPerBatch) {
-        checkpoint();
+      if (sinceCheckpoint >= kTrianglesPerBatch || framesSince >= framesPerBatch * budgetScale) {
+        adaptingCheckpoint();
         sinceCheckpoint = 0;
         framesSince = 0;
       }

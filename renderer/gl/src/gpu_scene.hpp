@@ -15,6 +15,7 @@ struct GpuMesh {
   gl::Buffer indices;
   GLsizei indexCount = 0;
   glm::dvec3 center{0.0};  // of its vertices' box: BLEND draws sort by its depth
+  double radius = 0;       // of the sphere about center holding every vertex
   // The area of its first kAreaStep * j triangles (mesh units), for j = 0, 1, ...; and of all.
   // Batches are cut by the area they cover, since a triangle's cost is its pixels.
   static constexpr GLsizei kAreaStep = 16;
@@ -52,15 +53,16 @@ class GpuScene {
   // to front, blended over them in outputs 0 and 1 (colour, albedo) without writing depth,
   // normals or ids; single-sided materials cull their back faces. `scene` must be the Scene
   // this was built from. When `checkpoint` is set, draws in batches of at most
-  // kTrianglesPerBatch triangles that cover at most about `framesPerBatch` frames of pixels
-  // (a triangle's area over the area of the scene's bounding disc, as the framed camera sees
-  // it; no triangle inside the sphere covers more than one), and calls it between them (it may
-  // throw to stop the draw: a deadline): 20,000 copies of one face that fills the frame are
-  // many batches, not one that runs for seconds. The vertex array, samplers and GL state are
-  // restored either way.
+  // kTrianglesPerBatch triangles that cover at most about `framesPerBatch` frames of pixels,
+  // and calls it between them (it may throw to stop the draw: a deadline): 20,000 copies of
+  // one face that fills the frame are many batches, not one that runs for seconds. Coverage
+  // is bounded from above through `projection`: a triangle's area scaled by its instance's
+  // transform (uneven scales fully) and seen face-on at its mesh's nearest depth; since a
+  // clipped triangle covers at most one frame, a batch may always hold framesPerBatch
+  // triangles. The vertex array, samplers and GL state are restored either way.
   static constexpr GLsizei kTrianglesPerBatch = 256 * 1024;
-  void draw(const gl::Program& program, const glm::dmat4& view, const Scene& scene,
-            const std::function<void()>& checkpoint = {},
+  void draw(const gl::Program& program, const glm::dmat4& view, const glm::dmat4& projection,
+            const Scene& scene, const std::function<void()>& checkpoint = {},
             double framesPerBatch = std::numeric_limits<double>::infinity()) const;
 
   int features() const { return features_; }

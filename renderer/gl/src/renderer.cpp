@@ -437,7 +437,7 @@ class Frame final : public StyleContext {
     program.set("uDepthRange", glm::vec2(view_.nearPlane, view_.farPlane));
     units_.reset();
     for (int i = 0; i < GpuScene::kMaterialUnits; ++i) units_.take();  // GpuScene::draw's maps
-    gpu_.draw(program, view_.view * view_.model, scene_,
+    gpu_.draw(program, view_.view * view_.model, view_.projection, scene_,
               hasDeadline() ? std::function<void()>([this] { checkpoint(); }) : nullptr,
               framesPerBatch(1));
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, 0, 0);
@@ -491,7 +491,7 @@ class Frame final : public StyleContext {
     units_.reset();
     for (int i = 0; i < GpuScene::kMaterialUnits; ++i) units_.take();  // GpuScene::draw's maps
     if (uniforms) uniforms(program);
-    gpu_.draw(program, view_.view * view_.model, scene_,
+    gpu_.draw(program, view_.view * view_.model, view_.projection, scene_,
               hasDeadline() ? std::function<void()>([this] { checkpoint(); }) : nullptr,
               framesPerBatch(samples_));
     const gl::Program& resolver = r_.program(
