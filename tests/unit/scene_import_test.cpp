@@ -153,6 +153,30 @@ TEST(SceneImport, NormalsOfManyTrianglesAtOnePointTakeLinearTime) {
   EXPECT_LT(large / small, 8.0) << small << " s for 10,000, " << large << " s for 40,000";
 }
 
+// A UV sphere's pole with 100 segments: more distinct normals at one point than are compared
+// one by one, all within the crease of each other. The pole stays smooth (its normal the axis),
+// as comparing every pair gives; shaded flat it was a star of facets tilted by 11 degrees.
+TEST(SceneImport, AManySidedPoleStaysSmooth) {
+  Mesh m;
+  Vertex apex;
+  apex.position = {0.0f, 1.0f, 0.0f};
+  m.vertices.push_back(apex);
+  constexpr std::uint32_t kSegments = 100;
+  for (std::uint32_t i = 0; i < kSegments; ++i) {
+    const float a = 6.2831853f * static_cast<float>(i) / kSegments;
+    Vertex v;
+    v.position = {0.4f * std::cos(a), 0.92f, 0.4f * std::sin(a)};
+    m.vertices.push_back(v);
+  }
+  for (std::uint32_t i = 0; i < kSegments; ++i)
+    m.indices.insert(m.indices.end(), {0, 1 + (i + 1) % kSegments, 1 + i});
+  generateMissingNormals(m, std::vector<bool>(m.vertices.size(), true), 80.0f);
+  for (std::size_t c = 0; c < m.indices.size(); c += 3) {
+    const glm::vec3 n = m.vertices[m.indices[c]].normal;  // the apex corner
+    EXPECT_GT(n.y, 0.9999f) << "corner " << c << ": (" << n.x << ", " << n.y << ", " << n.z << ")";
+  }
+}
+
 TEST(SceneImport, ReadRootKeepsCompanionFilesInsideIt) {
   const fs::path dir = test::processOutputDir("scene-import-root");
   fs::create_directories(dir / "inner");

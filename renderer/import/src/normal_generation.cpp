@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 
 namespace atelier {
 
@@ -31,7 +32,8 @@ PositionKey keyOf(const glm::vec3& p) {
 // a hostile file can put every triangle at one point, where comparing each corner with all of
 // them was quadratic (20,000 copies of one face took 1 s, 200,000 would take 100 s). Past
 // these, work per corner stays bounded: equal normals are counted once, and a point with
-// more distinct normals than this is shaded flat.
+// more distinct normals than this is smooth when they all lie within half the crease of their
+// mean (a sphere's pole), else flat.
 constexpr std::size_t kMaxComparedNormals = 64;
 constexpr std::size_t kMaxSharedCopies = 64;
 
@@ -95,6 +97,7 @@ void generateMissingNormals(Mesh& mesh, const std::vector<bool>& missing, float 
   std::stable_sort(corners.begin(), corners.end(),
                    [](const Corner& l, const Corner& r) { return l.key < r.key; });
   const float cosCrease = std::cos(creaseDegrees * 3.14159265f / 180.0f);
+  const float cosHalfCrease = std::cos(creaseDegrees * 3.14159265f / 360.0f);
   // Per original vertex, the normals given to its corners so far and the vertex holding each.
   std::vector<std::vector<std::pair<glm::vec3, std::uint32_t>>> given(mesh.vertices.size());
   std::vector<glm::vec3> around;
@@ -106,17 +109,35 @@ void generateMissingNormals(Mesh& mesh, const std::vector<bool>& missing, float 
     for (std::size_t i = from; i < to; ++i) around.push_back(faceNormal[corners[i].corner / 3]);
     std::vector<CountedNormal> normals;
     bool flat = false;
+    std::optional<glm::vec3> everyOne;  // the sum every corner of this point gets
     if (around.size() <= kMaxComparedNormals) {
       for (const glm::vec3& n : around) normals.push_back({n, 1.0f});
     } else {
       normals = distinctNormals(around);
-      flat = normals.empty();
+      if (normals.empty()) {
+        // Many distinct normals: a UV sphere's pole, a cone's apex, a CAD fan. When every one
+        // is within half the crease angle of their mean, any two are within the crease of
+        // each other, so every corner gets the sum of all (what comparing them all would
+        // give), in one pass. Otherwise, the point is shaded flat.
+        glm::vec3 sum(0.0f);
+        for (const glm::vec3& n : around) sum += n;
+        const float length = glm::length(sum);
+        const glm::vec3 mean = length > 1e-12f ? sum / length : glm::vec3(0.0f);
+        const bool smooth =
+            length > 1e-12f && std::all_of(around.begin(), around.end(), [&](const glm::vec3& n) {
+              return n == glm::vec3(0.0f) || glm::dot(n, mean) >= cosHalfCrease;
+            });
+        if (smooth)
+          everyOne = sum;
+        else
+          flat = true;
+      }
     }
     for (std::size_t i = from; i < to; ++i) {
       std::uint32_t& index = mesh.indices[corners[i].corner];
       const std::uint32_t v = index;
       const glm::vec3& own = faceNormal[corners[i].corner / 3];
-      glm::vec3 sum = flat ? own : glm::vec3(0.0f);
+      glm::vec3 sum = flat ? own : everyOne.value_or(glm::vec3(0.0f));
       for (const CountedNormal& g : normals)
         if (glm::dot(own, g.normal) >= cosCrease || own == glm::vec3(0.0f))
           sum += g.count * g.normal;

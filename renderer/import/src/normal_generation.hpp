@@ -14,8 +14,8 @@ namespace atelier {
 // smeared ball). A vertex whose corners agree stays one vertex; one that lies on a crease is
 // copied once per side. Vertices with normals are left as they are. Triangles of zero area
 // take their neighbours' normal. Work is linear in the corners however many triangles meet at
-// one point (equal normals there are counted once; past 64 distinct ones, that point's corners
-// are shaded flat).
+// one point (equal normals there are counted once; past 64 distinct ones, that point is smooth
+// when they all lie within half the crease of their mean, as at a sphere's pole, else flat).
 void generateMissingNormals(Mesh& mesh, const std::vector<bool>& missing, float creaseDegrees);
 
 }  // namespace atelier
