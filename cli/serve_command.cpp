@@ -190,6 +190,12 @@ Run addServeCommand(CLI::App& app) {
                   "X-Atelier-Stream, logs); from others those headers are ignored")
       ->envname("ATELIER_TRUSTED_PROXIES")
       ->delimiter(',');
+  cmd->add_option("--forwarded-header", s.forwardedHeader,
+                  "The header the trusted proxies write, the only one read: x-forwarded-for "
+                  "(HAProxy's option forwardfor) or forwarded (RFC 7239)")
+      ->envname("ATELIER_FORWARDED_HEADER")
+      ->check(CLI::IsMember({"x-forwarded-for", "forwarded"}))
+      ->capture_default_str();
   cmd->add_flag("--metrics-without-token", s.metricsWithoutToken,
                 "Serve /metrics without the token, for a scraper that sends none (keep the "
                 "port where only it reaches)")

@@ -535,6 +535,8 @@ def main():
         time.sleep(0.5)
         stop.set()
         poller.join()
+        if len(codes) != len(burst):
+            fail(f"burst: {len(burst) - len(codes)} of the {len(burst)} requests got no answer at all")
         refused = codes.count(429)
         others = sorted({c for c in codes if c not in (200, 429)})
         unready = [st for st in states if not st[0] or any(r != 200 for r in st[1])]

@@ -217,20 +217,30 @@ TEST(ClientAddress, OnlyTrustedProxiesNameTheClient) {
   // A hop that is no address ends the walk at the hop before it.
   EXPECT_EQ(from("10.1.2.3", {{"x-forwarded-for", "198.51.100.1, evil\"name"}}), "10.1.2.3");
   EXPECT_EQ(from("10.1.2.3", {{"x-forwarded-for", "198.51.100.1, unknown, 10.0.0.1"}}), "10.0.0.1");
-  // IPv6, mapped IPv4 and RFC 7239's Forwarded (quoted, bracketed, with ports).
+  // IPv6, mapped IPv4, hops with ports, and RFC 7239's Forwarded (quoted, bracketed, with
+  // ports) where the proxies are said to write it.
   EXPECT_EQ(from("::ffff:127.0.0.1", {{"x-forwarded-for", "2001:DB8::0:1"}}), "2001:db8::1");
-  EXPECT_EQ(from("fd00::5",
-                 {{"forwarded", "for=192.0.2.60;proto=http, For=\"[2001:db8:cafe::17]:4711\""}}),
+  EXPECT_EQ(from("10.1.2.3", {{"x-forwarded-for", "198.51.100.1:4711"}}), "198.51.100.1");
+  const auto rfc = [&](const std::string& peer, const http::Fields& headers) {
+    return http::clientAddress(peer, headers, trusted, http::ForwardedHeader::kForwarded);
+  };
+  EXPECT_EQ(rfc("fd00::5",
+                {{"forwarded", "for=192.0.2.60;proto=http, For=\"[2001:db8:cafe::17]:4711\""}}),
             "2001:db8:cafe::17");
-  EXPECT_EQ(from("127.0.0.1", {{"forwarded", "for=192.0.2.60:8080;by=10.0.0.1"}}), "192.0.2.60");
-  EXPECT_EQ(from("127.0.0.1", {{"forwarded", "for=_hidden"}}), "127.0.0.1");
-  // X-Forwarded-For wins over Forwarded when both are there (HAProxy sends the former).
-  EXPECT_EQ(from("127.0.0.1", {{"forwarded", "for=192.0.2.1"}, {"x-forwarded-for", "192.0.2.2"}}),
+  EXPECT_EQ(rfc("127.0.0.1", {{"forwarded", "for=192.0.2.60:8080;by=10.0.0.1"}}), "192.0.2.60");
+  EXPECT_EQ(rfc("127.0.0.1", {{"forwarded", "for=_hidden"}}), "127.0.0.1");
+  // Only the header the proxies write is read: behind one that writes Forwarded, a client's
+  // own X-Forwarded-For names nobody (and the other way round).
+  EXPECT_EQ(rfc("127.0.0.1", {{"forwarded", "for=192.0.2.1"}, {"x-forwarded-for", "6.6.6.6"}}),
+            "192.0.2.1");
+  EXPECT_EQ(rfc("127.0.0.1", {{"x-forwarded-for", "6.6.6.6"}}), "127.0.0.1");
+  EXPECT_EQ(from("127.0.0.1", {{"forwarded", "for=6.6.6.6"}, {"x-forwarded-for", "192.0.2.2"}}),
             "192.0.2.2");
+  EXPECT_EQ(from("127.0.0.1", {{"forwarded", "for=6.6.6.6"}}), "127.0.0.1");
   // Nothing trusted: the peer, whatever the headers say.
   EXPECT_EQ(http::clientAddress("127.0.0.1", {{"x-forwarded-for", "1.2.3.4"}}, {}), "127.0.0.1");
-  for (const char* bad :
-       {"10.0.0.0/33", "fd00::/129", "example.com", "10.0.0.0/", "1.2.3.4/8x", ""}) {
+  for (const char* bad : {"10.0.0.0/33", "fd00::/129", "example.com", "10.0.0.0/", "1.2.3.4/8x", "",
+                          "::ffff:10.0.0.0/8"}) {
     try {
       http::TrustedProxies t({bad});
       ADD_FAILURE() << bad << " accepted";
@@ -240,6 +250,9 @@ TEST(ClientAddress, OnlyTrustedProxiesNameTheClient) {
   }
   EXPECT_TRUE(http::TrustedProxies({"10.0.0.0/8"}).contains("::ffff:10.255.0.1"));
   EXPECT_FALSE(http::TrustedProxies({"10.0.0.0/8"}).contains("11.0.0.1"));
+  EXPECT_TRUE(http::TrustedProxies({" 10.0.0.0/8", "fd00::/8 "}).contains("fd00::1"))
+      << "entries from ATELIER_TRUSTED_PROXIES=\"a, b\" are trimmed";
+  EXPECT_TRUE(http::TrustedProxies({"::ffff:10.0.0.0/104"}).contains("10.9.9.9"));
   EXPECT_TRUE(http::TrustedProxies({"0.0.0.0/0"}).contains("8.8.8.8"));
   EXPECT_FALSE(http::TrustedProxies({"0.0.0.0/0"}).contains("2001:db8::1")) << "IPv4's /0 only";
 }

@@ -85,6 +85,8 @@ http::ServerLimits limitsFrom(const ServerOptions& o, const std::string& instanc
   l.writeStall = std::chrono::milliseconds(o.writeStallMs);
   l.responseHeaders = {{"X-Atelier-Instance", instance}};
   l.trustedProxies = http::TrustedProxies(o.trustedProxies);
+  l.forwardedHeader = o.forwardedHeader == "forwarded" ? http::ForwardedHeader::kForwarded
+                                                       : http::ForwardedHeader::kXForwardedFor;
   return l;
 }
 

@@ -64,19 +64,29 @@ int writeAll(int fd, std::string_view bytes) {
 // Throws Error(kIo) naming what failed; leaves nothing behind.
 void checkPublishable(const fs::path& dir) {
   std::string first = (dir / ".probe-XXXXXX").string(), second = first;
-  if (!::mkdtemp(first.data()) || !::mkdtemp(second.data()))
-    throw Error(ErrorCode::kIo, "cannot create folders in the upload directory " + dir.string() +
-                                    ": " + std::strerror(errno));
+  const bool madeFirst = ::mkdtemp(first.data()) != nullptr;
+  const bool madeSecond = madeFirst && ::mkdtemp(second.data()) != nullptr;
+  const int made = errno;
   const fs::path published = first + "-published";
   std::error_code ignored;
   const auto cleanUp = [&] {
-    fs::remove_all(first, ignored);
-    fs::remove_all(second, ignored);
-    fs::remove_all(published, ignored);
+    if (madeFirst) fs::remove_all(first, ignored);
+    if (madeSecond) fs::remove_all(second, ignored);
+    if (madeFirst) fs::remove_all(published, ignored);
   };
+  const auto cannotWrite = [&](int err) {
+    cleanUp();
+    throw Error(ErrorCode::kIo,
+                "cannot write in the upload directory " + dir.string() + ": " + std::strerror(err));
+  };
+  if (!madeSecond) cannotWrite(made);
   // Both hold a file: rename may replace an empty folder, and a bundle is never empty.
-  std::ofstream(fs::path(first) / "f") << "probe";
-  std::ofstream(fs::path(second) / "f") << "probe";
+  for (const std::string& folder : {first, second}) {
+    std::ofstream probe(fs::path(folder) / "f");
+    probe << "probe";
+    probe.flush();
+    if (!probe) cannotWrite(errno ? errno : EIO);  // a full disk: not the filesystem's fault
+  }
   int err = 0;
   if (::rename(first.c_str(), published.c_str()) != 0) err = errno;
   const bool replaced = !err && ::rename(second.c_str(), published.c_str()) == 0;

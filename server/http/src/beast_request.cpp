@@ -79,7 +79,8 @@ std::optional<Response> admitHead(BeastParser& parser, Application& app, const S
   try {
     request = requestFromHead(parser, limits);
     request.route = "unmatched";
-    request.peer = clientAddress(peer, request.headers, limits.trustedProxies);
+    request.peer =
+        clientAddress(peer, request.headers, limits.trustedProxies, limits.forwardedHeader);
   } catch (const HttpError& e) {
     request.method = std::string(parser.get().method_string());  // for the log line
     request.target = std::string(parser.get().target());

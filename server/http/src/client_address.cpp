@@ -50,8 +50,8 @@ std::string_view nodeAddress(std::string_view node) {
   return node;
 }
 
-// The hops, farthest first.
-std::vector<std::string_view> hops(const Fields& headers) {
+// The hops `header` lists, farthest first (every such header, in order).
+std::vector<std::string_view> hops(const Fields& headers, ForwardedHeader header) {
   std::vector<std::string_view> out;
   const auto split = [&](std::string_view list, auto&& take) {
     for (std::size_t start = 0; start <= list.size();) {
@@ -60,9 +60,13 @@ std::vector<std::string_view> hops(const Fields& headers) {
       start = comma + 1;
     }
   };
-  for (const auto& [name, value] : headers)
-    if (name == "x-forwarded-for") split(value, [&](std::string_view hop) { out.push_back(hop); });
-  if (!out.empty()) return out;
+  if (header == ForwardedHeader::kXForwardedFor) {
+    // Hops as addresses, or with a port as some proxies write them ("192.0.2.1:4711").
+    for (const auto& [name, value] : headers)
+      if (name == "x-forwarded-for")
+        split(value, [&](std::string_view hop) { out.push_back(nodeAddress(hop)); });
+    return out;
+  }
   for (const auto& [name, value] : headers) {
     if (name != "forwarded") continue;
     split(value, [&](std::string_view element) {
@@ -94,11 +98,12 @@ TrustedProxies::TrustedProxies(const std::vector<std::string>& cidrs) {
                       "' is not an address or network (e.g. 10.0.0.0/8, fd00::/8, 127.0.0.1)",
                   "trusted-proxy");
     };
-    const std::string_view text(entry);
+    const std::string_view text = trim(entry);  // "10.0.0.0/8, fd00::/8" from the environment
     const auto slash = text.find('/');
     const auto bytes = bytesOf(text.substr(0, slash));
     if (!bytes) fail();
     const bool v4 = text.substr(0, slash).find(':') == std::string_view::npos;
+
     Network n{*bytes, 128};
     if (slash != std::string_view::npos) {
       int bits = -1;
@@ -108,6 +113,9 @@ TrustedProxies::TrustedProxies(const std::vector<std::string>& cidrs) {
           bits > (v4 ? 32 : 128))
         fail();
       n.prefix = v4 ? 96 + bits : bits;
+      // An IPv4-mapped network shorter than the mapping itself (::ffff:10.0.0.0/8) would
+      // trust every IPv4 peer: refused; the IPv4 form says what is meant.
+      if (!v4 && ip::address_v6(*bytes).is_v4_mapped() && bits < 96) fail();
     }
     networks_.push_back(n);
   }
@@ -130,10 +138,10 @@ bool TrustedProxies::contains(std::string_view address) const {
 }
 
 std::string clientAddress(const std::string& peer, const Fields& headers,
-                          const TrustedProxies& trusted) {
+                          const TrustedProxies& trusted, ForwardedHeader header) {
   std::string client = canonical(peer).value_or(peer);  // the nearest hop vouched for so far
   if (trusted.empty() || !trusted.contains(peer)) return client;
-  std::vector<std::string_view> list = hops(headers);
+  std::vector<std::string_view> list = hops(headers, header);
   std::reverse(list.begin(), list.end());  // the nearest first
   for (const std::string_view hop : list) {
     const auto address = canonical(hop);

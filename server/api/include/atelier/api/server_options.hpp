@@ -56,6 +56,9 @@ struct ServerOptions {
   // are keyed by that for fairness, X-Atelier-Stream and the logs; from any other peer the
   // headers are ignored.
   std::vector<std::string> trustedProxies;
+  // The header those balancers write: "x-forwarded-for" (HAProxy's option forwardfor) or
+  // "forwarded" (RFC 7239); only that one is read.
+  std::string forwardedHeader = "x-forwarded-for";
   std::optional<int> gpu;  // EGL device
   // Refuse to serve on a CPU rasteriser: start-up fails, readiness says no_gpu (a GPU node
   // whose driver's EGL is missing would otherwise render on llvmpipe, Ready and slow).

@@ -33,12 +33,19 @@ class TrustedProxies {
   std::vector<Network> networks_;
 };
 
+// Which header the trusted proxies write. Only that one is read: a proxy that writes one
+// passes the other through as the client sent it, so reading both would let a client name
+// itself.
+enum class ForwardedHeader { kXForwardedFor, kForwarded };
+
 // The client's address: `peer` itself unless `peer` is trusted. From a trusted peer, the hops
-// X-Forwarded-For lists (every such header, in order; else Forwarded's for= values) are walked
-// from the nearest: trusted ones are skipped and the first other is the client. A hop that is
-// not an address (a name, "unknown", garbage) ends the walk at the hop before it, which the
-// trusted proxy vouched for. Every address returned is in canonical form, never a client's text.
+// `header` lists (every such header, in order: X-Forwarded-For's addresses, with or without a
+// port, or Forwarded's for= nodes) are walked from the nearest: trusted ones are skipped and
+// the first other is the client. A hop that is not an address (a name, "unknown", garbage)
+// ends the walk at the hop before it, which the trusted proxy vouched for. Every address
+// returned is in canonical form, never a client's text.
 std::string clientAddress(const std::string& peer, const Fields& headers,
-                          const TrustedProxies& trusted);
+                          const TrustedProxies& trusted,
+                          ForwardedHeader header = ForwardedHeader::kXForwardedFor);
 
 }  // namespace atelier::http

@@ -32,6 +32,7 @@ struct ServerLimits {
   std::vector<std::pair<std::string, std::string>> responseHeaders;
   // Peers whose X-Forwarded-For / Forwarded name the client (Request::peer): the balancers.
   TrustedProxies trustedProxies;
+  ForwardedHeader forwardedHeader = ForwardedHeader::kXForwardedFor;  // the one they write
 };
 
 }  // namespace atelier::http
