@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "atelier/core/error.hpp"
+#include "field_text.hpp"
 
 namespace atelier::http {
 
@@ -31,12 +32,6 @@ std::optional<std::string> canonical(std::string_view text) {
   return v6.to_string();
 }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
 // Forwarded's node: "192.0.2.1", "192.0.2.1:80", "[2001:db8::1]", "[2001:db8::1]:80" (RFC
 // 7239 section 6), quotes already removed; X-Forwarded-For's is a bare address.
 std::string_view nodeAddress(std::string_view node) {
@@ -56,7 +51,7 @@ std::vector<std::string_view> hops(const Fields& headers, ForwardedHeader header
   const auto split = [&](std::string_view list, auto&& take) {
     for (std::size_t start = 0; start <= list.size();) {
       const std::size_t comma = std::min(list.find(',', start), list.size());
-      take(trim(list.substr(start, comma - start)));
+      take(trimOws(list.substr(start, comma - start)));
       start = comma + 1;
     }
   };
@@ -73,7 +68,7 @@ std::vector<std::string_view> hops(const Fields& headers, ForwardedHeader header
       std::string_view node;  // an element without for= is a hop we cannot name
       for (std::size_t start = 0; start <= element.size();) {
         const std::size_t semi = std::min(element.find(';', start), element.size());
-        const std::string_view pair = trim(element.substr(start, semi - start));
+        const std::string_view pair = trimOws(element.substr(start, semi - start));
         if (pair.size() > 4 && (pair[0] | 0x20) == 'f' && (pair[1] | 0x20) == 'o' &&
             (pair[2] | 0x20) == 'r' && pair[3] == '=') {
           node = pair.substr(4);
@@ -98,7 +93,7 @@ TrustedProxies::TrustedProxies(const std::vector<std::string>& cidrs) {
                       "' is not an address or network (e.g. 10.0.0.0/8, fd00::/8, 127.0.0.1)",
                   "trusted-proxy");
     };
-    const std::string_view text = trim(entry);  // "10.0.0.0/8, fd00::/8" from the environment
+    const std::string_view text = trimOws(entry);  // "10.0.0.0/8, fd00::/8" from the environment
     const auto slash = text.find('/');
     const auto bytes = bytesOf(text.substr(0, slash));
     if (!bytes) fail();

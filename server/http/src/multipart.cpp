@@ -3,6 +3,7 @@
 #include "atelier/http/http_error.hpp"
 #include "atelier/http/message.hpp"
 #include "atelier/http/utf8.hpp"
+#include "field_text.hpp"
 
 namespace atelier::http {
 
@@ -12,21 +13,15 @@ namespace {
   throw HttpError(400, "bad_request", "malformed multipart body: " + why, field);
 }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
 // The value of `key` in a header's "; key=value" list (quoted or not), nullopt when absent.
 std::optional<std::string> attribute(std::string_view header, std::string_view key) {
   std::size_t pos = header.find(';');
   while (pos != std::string_view::npos) {
-    std::string_view rest = trim(header.substr(pos + 1));
+    std::string_view rest = trimOws(header.substr(pos + 1));
     const std::size_t eq = rest.find('=');
     if (eq == std::string_view::npos) return std::nullopt;
-    const std::string name = lowerAscii(trim(rest.substr(0, eq)));
-    rest = trim(rest.substr(eq + 1));
+    const std::string name = lowerAscii(trimOws(rest.substr(0, eq)));
+    rest = trimOws(rest.substr(eq + 1));
     std::string value;
     std::size_t consumed = 0;
     if (!rest.empty() && rest[0] == '"') {
@@ -39,7 +34,7 @@ std::optional<std::string> attribute(std::string_view header, std::string_view k
       consumed = i + 1;
     } else {
       consumed = std::min(rest.find(';'), rest.size());
-      value = std::string(trim(rest.substr(0, consumed)));
+      value = std::string(trimOws(rest.substr(0, consumed)));
     }
     if (name == key) return value;
     const std::size_t next = rest.find(';', consumed);
@@ -52,7 +47,7 @@ std::optional<std::string> attribute(std::string_view header, std::string_view k
 }  // namespace
 
 std::optional<std::string> multipartBoundary(std::string_view contentType) {
-  const std::string type = lowerAscii(trim(contentType.substr(0, contentType.find(';'))));
+  const std::string type = lowerAscii(trimOws(contentType.substr(0, contentType.find(';'))));
   if (type != "multipart/form-data") return std::nullopt;
   auto boundary = attribute(contentType, "boundary");
   if (!boundary || boundary->empty() || boundary->size() > 70)
@@ -83,8 +78,8 @@ std::vector<FormPart> parseMultipart(std::string_view body, const std::string& b
       head = eol == std::string_view::npos ? "" : head.substr(eol + 2);
       const std::size_t colon = line.find(':');
       if (colon == std::string_view::npos) malformed("a part header has no ':'");
-      const std::string name = lowerAscii(trim(line.substr(0, colon)));
-      const std::string_view value = trim(line.substr(colon + 1));
+      const std::string name = lowerAscii(trimOws(line.substr(0, colon)));
+      const std::string_view value = trimOws(line.substr(colon + 1));
       if (name == "content-disposition") {
         disposition = true;
         part.name = attribute(value, "name").value_or("");

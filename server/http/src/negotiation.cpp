@@ -2,15 +2,11 @@
 
 #include <cstdlib>
 
+#include "field_text.hpp"
+
 namespace atelier::http {
 
 namespace {
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
 
 // Splits on commas outside quoted strings.
 std::vector<std::string_view> listItems(std::string_view field) {
@@ -20,7 +16,7 @@ std::vector<std::string_view> listItems(std::string_view field) {
   for (std::size_t i = 0; i <= field.size(); ++i) {
     if (i < field.size() && field[i] == '"') quoted = !quoted;
     if (i == field.size() || (field[i] == ',' && !quoted)) {
-      const std::string_view item = trim(field.substr(start, i - start));
+      const std::string_view item = trimOws(field.substr(start, i - start));
       if (!item.empty()) items.push_back(item);
       start = i + 1;
     }
@@ -32,10 +28,10 @@ std::vector<std::string_view> listItems(std::string_view field) {
 double qualityOf(std::string_view params) {
   std::size_t at = 0;
   while ((at = params.find(';', at)) != std::string_view::npos) {
-    std::string_view param = trim(params.substr(at + 1, params.find(';', at + 1) - at - 1));
+    std::string_view param = trimOws(params.substr(at + 1, params.find(';', at + 1) - at - 1));
     ++at;
     if (param.size() >= 2 && (param[0] == 'q' || param[0] == 'Q') && param[1] == '=') {
-      const std::string value(trim(param.substr(2)));
+      const std::string value(trimOws(param.substr(2)));
       char* end = nullptr;
       const double q = std::strtod(value.c_str(), &end);
       if (end == value.c_str() || *end != '\0' || !(q >= 0 && q <= 1)) return 0;
@@ -49,7 +45,7 @@ double qualityOf(std::string_view params) {
 
 bool ifNoneMatch(const std::optional<std::string>& field, const std::string& etag) {
   if (!field) return false;
-  const std::string_view value = trim(*field);
+  const std::string_view value = trimOws(*field);
   if (value == "*") return true;
   for (std::string_view tag : listItems(value)) {
     if (tag.size() > 2 && tag[0] == 'W' && tag[1] == '/') tag.remove_prefix(2);
@@ -60,7 +56,7 @@ bool ifNoneMatch(const std::optional<std::string>& field, const std::string& eta
 
 std::string negotiateMediaType(const std::optional<std::string>& accept,
                                const std::vector<std::string>& offered) {
-  if (!accept || trim(*accept).empty()) return offered.front();
+  if (!accept || trimOws(*accept).empty()) return offered.front();
   std::string best = offered.front();
   double bestQ = 0;
   int bestSpecificity = -1;
@@ -71,7 +67,7 @@ std::string negotiateMediaType(const std::optional<std::string>& accept,
     int specificity = -1;
     for (const std::string_view item : listItems(*accept)) {
       const std::size_t semicolon = item.find(';');
-      const std::string_view range = trim(item.substr(0, semicolon));
+      const std::string_view range = trimOws(item.substr(0, semicolon));
       int s = -1;
       if (range == type)
         s = 2;

@@ -1,0 +1,14 @@
+#pragma once
+// Small pieces of HTTP field syntax (RFC 9110 section 5.6) the parsers share.
+#include <string_view>
+
+namespace atelier::http {
+
+// `s` without the optional whitespace (spaces and tabs) around it.
+inline std::string_view trimOws(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+}  // namespace atelier::http
