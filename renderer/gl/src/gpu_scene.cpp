@@ -308,7 +308,8 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view,
     if (std::abs(det) < 1e-300) return;     // collapsed instance
     glFrontFace(det < 0 ? GL_CW : GL_CCW);  // a mirroring transform turns the winding round
     const glm::mat4 mvf(mv);
-    const glm::mat3 nf(glm::transpose(glm::inverse(linear)));
+    const glm::dmat3 inverse = glm::inverse(linear);
+    const glm::mat3 nf(glm::transpose(inverse));
     glUniformMatrix4fv(modelView, 1, GL_FALSE, glm::value_ptr(mvf));
     glUniformMatrix3fv(normalMatrix, 1, GL_FALSE, glm::value_ptr(nf));
 
@@ -329,7 +330,7 @@ void GpuScene::draw(const gl::Program& program, const glm::dmat4& view,
     // The mesh's area in view space grows by at most |det| * |inverse|_F (the cofactor
     // matrix's norm, which bounds the product of the two largest singular values: uneven
     // scales count fully); a perspective one is largest at the mesh's nearest depth.
-    const double areaScale = std::abs(det) * std::sqrt(frobeniusSquared(glm::inverse(linear)));
+    const double areaScale = std::abs(det) * std::sqrt(frobeniusSquared(inverse));
     double depth = 1.0;
     if (!orthographic) {
       const glm::dvec3 c(mv * glm::dvec4(gpu.center, 1.0));

@@ -20,6 +20,11 @@ std::string statusClass(int status) {
   return std::to_string(status / 100) + "xx";
 }
 
+// One series without labels, in the labelled form every computed series shares.
+std::function<Metrics::LabelledValues()> unlabelled(std::function<double()> value) {
+  return [value = std::move(value)] { return Metrics::LabelledValues{{"", value()}}; };
+}
+
 }  // namespace
 
 const std::vector<double>& Metrics::buckets() {
@@ -91,26 +96,24 @@ void Metrics::countDropped(const std::string& reason) {
   ++dropped_[reason];
 }
 
+void Metrics::addComputed(Computed c) {
+  std::lock_guard lock(mutex_);
+  computed_.push_back(std::move(c));
+}
+
 void Metrics::addGauge(const std::string& name, const std::string& help,
                        std::function<double()> value) {
-  std::lock_guard lock(mutex_);
-  computed_.push_back({name, help, "gauge", "", [value = std::move(value)] {
-                         return LabelledValues{{"", value()}};
-                       }});
+  addComputed({name, help, "gauge", "", unlabelled(std::move(value))});
 }
 
 void Metrics::addCounter(const std::string& name, const std::string& help,
                          std::function<double()> value) {
-  std::lock_guard lock(mutex_);
-  computed_.push_back({name, help, "counter", "", [value = std::move(value)] {
-                         return LabelledValues{{"", value()}};
-                       }});
+  addComputed({name, help, "counter", "", unlabelled(std::move(value))});
 }
 
 void Metrics::addLabelledGauge(const std::string& name, const std::string& help,
                                const std::string& label, std::function<LabelledValues()> values) {
-  std::lock_guard lock(mutex_);
-  computed_.push_back({name, help, "gauge", label, std::move(values)});
+  addComputed({name, help, "gauge", label, std::move(values)});
 }
 
 std::string Metrics::render() const {

@@ -54,6 +54,7 @@ class Metrics {
     std::function<LabelledValues()> values;
   };
   static void observe(Histogram& h, double v);
+  void addComputed(Computed c);
 
   mutable std::mutex mutex_;
   std::map<std::pair<std::string, int>, std::uint64_t> requests_;
