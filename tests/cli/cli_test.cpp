@@ -92,6 +92,19 @@ TEST_F(Cli, RendersAPngOfTheRequestedSize) {
   EXPECT_EQ(img.pixel(0, 0)[3], 255);
 }
 
+// ATELIER_PROFILE=1 times every pass, the passes' own draw included (its timer once held a
+// reference to a temporary name and aborted the process).
+TEST_F(Cli, ProfilingTimesEveryPassWithThePasses) {
+  const fs::path out = dir / "knot.png";
+  const ProcessResult r = atelier({"render", samplePath("knot.obj").string(), "-o", out.string(),
+                                   "--size", "64x64", "--passes", "depth,normal,mask,id,material"},
+                                  {"ATELIER_PROFILE=1"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("pass phong.frag"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pass aov.frag"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "knot.id.png"));
+}
+
 // --up-axis turns a model whose file has no up axis (STL, PLY, many OBJ): a pyramid standing on
 // its base along +Z lies on its side by default (seen from the front: its square base), stands
 // with --up-axis z (apex up) and hangs with -z (apex down). Rows of the silhouette near the

@@ -94,18 +94,23 @@ TEST(Passes, IdsTellInstancesApart) {
   RenderJob j = sphereJob(kPassId | kPassMaterial);
   j.width = 160;
   const RenderResult r = sharedRenderer().render(*scene, j);
-  std::set<std::array<std::uint8_t, 3>> ids, materials;
+  std::set<int> ids, materials;
   const PassImage& id = passOf(r, kPassId);
   const PassImage& material = passOf(r, kPassMaterial);
-  for (std::size_t i = 0; i < id.data.size(); i += 3) {
-    ids.insert({id.data[i], id.data[i + 1], id.data[i + 2]});
-    materials.insert({material.data[i], material.data[i + 1], material.data[i + 2]});
+  // Palette images: the index is the value, the palette its colour.
+  ASSERT_EQ(id.channels, 1);
+  ASSERT_EQ(id.palette.size(), 256u);
+  EXPECT_EQ(id.palette[2], idColour(2));
+  ASSERT_EQ(id.data.size(), material.data.size());
+  for (std::size_t i = 0; i < id.data.size(); ++i) {
+    ids.insert(id.data[i]);
+    materials.insert(material.data[i]);
   }
-  EXPECT_EQ(ids, (std::set<std::array<std::uint8_t, 3>>{{0, 0, 0}, idColour(1), idColour(2)}));
-  EXPECT_EQ(materials, (std::set<std::array<std::uint8_t, 3>>{{0, 0, 0}, idColour(1)}));
-  // The left half is instance 0's colour, the right instance 1's.
-  const std::uint8_t* l = &id.data[(static_cast<std::size_t>(kSize / 2) * 160 + 40) * 3];
-  EXPECT_EQ((std::array<std::uint8_t, 3>{l[0], l[1], l[2]}), idColour(1));
+  EXPECT_EQ(ids, (std::set<int>{0, 1, 2}));
+  EXPECT_EQ(materials, (std::set<int>{0, 1}));
+  // The left half is instance 0's value, the right instance 1's.
+  EXPECT_EQ(id.data[static_cast<std::size_t>(kSize / 2) * 160 + 40], 1);
+  EXPECT_EQ(id.data[static_cast<std::size_t>(kSize / 2) * 160 + 120], 2);
   std::string legend;
   for (const auto& [key, value] : id.text)
     if (key == "atelier:legend") legend = value;

@@ -66,5 +66,46 @@ TEST(PassPng, SixteenBitGreyAndRgbRoundTripWithTheirText) {
   EXPECT_THROW(encodePassPng(bad), Error);
 }
 
+// The id maps are palette PNGs: a reader gets the value as the index (PNG colour type 3) and
+// the legend's colour when it expands the palette.
+TEST(PassPng, IdMapsArePaletteImagesWhoseIndexIsTheValue) {
+  const int w = 4, h = 2;
+  std::vector<std::uint8_t> depthIds(static_cast<std::size_t>(w) * h * 4, 0);
+  for (int i = 0; i < w * h; ++i) {
+    depthIds[static_cast<std::size_t>(i) * 4 + 2] = static_cast<std::uint8_t>(i % 3);  // object
+    depthIds[static_cast<std::size_t>(i) * 4 + 3] = static_cast<std::uint8_t>(200 + i);
+  }
+  PassBuffers b;
+  b.width = w;
+  b.height = h;
+  b.depthIds = depthIds.data();
+  Scene scene;
+  const std::vector<PassImage> passes = assemblePasses(kPassId | kPassMaterial, b, scene);
+  ASSERT_EQ(passes.size(), 2u);
+  const PassImage& id = passes[0];
+  ASSERT_EQ(id.channels, 1);
+  ASSERT_EQ(id.palette.size(), 256u);
+  // Row 0 of the image is GL's top row (y = h - 1): pixels 4..7.
+  EXPECT_EQ(std::vector<std::uint8_t>(id.data.begin(), id.data.begin() + 4),
+            (std::vector<std::uint8_t>{1, 2, 0, 1}));
+  EXPECT_EQ(passes[1].data[0], 204);
+
+  const std::vector<std::uint8_t> png = encodePassPng(id);
+  ASSERT_GT(png.size(), 26u);
+  EXPECT_EQ(png[25], 3) << "IHDR colour type: palette";
+  EXPECT_NE(std::string(png.begin(), png.end()).find("PLTE"), std::string::npos);
+  int rw = 0, rh = 0, n = 0;
+  stbi_uc* rgb = stbi_load_from_memory(png.data(), static_cast<int>(png.size()), &rw, &rh, &n, 3);
+  ASSERT_NE(rgb, nullptr);
+  EXPECT_EQ((std::array<std::uint8_t, 3>{rgb[3], rgb[4], rgb[5]}), idColour(2));
+  EXPECT_EQ((std::array<std::uint8_t, 3>{rgb[6], rgb[7], rgb[8]}), idColour(0));
+  stbi_image_free(rgb);
+
+  PassImage bad = id;
+  bad.channels = 3;
+  bad.data.resize(bad.data.size() * 3);
+  EXPECT_THROW(encodePassPng(bad), Error) << "a palette is for one 8-bit channel";
+}
+
 }  // namespace
 }  // namespace atelier

@@ -65,9 +65,10 @@ MemoryNeed memoryNeed(Renderer& renderer, const RenderTask& task, Sizing sizing)
     need.images = 2 * imageBytes;
     if (task.job.passes) {
       // The passes' single-sample target (4 attachments and depth, resolved: 32 bytes a
-      // pixel) and their CPU side: four read backs (28), the passes (12) and their PNGs (12).
+      // pixel) and their CPU side: four read backs (28), the passes (8: depth 2, normal 3,
+      // mask and the two palette id maps 1 each) and at most as much again in their PNGs.
       need.frame += 40 * imageBytes / 4;
-      need.images += 56 * imageBytes / 4;
+      need.images += 44 * imageBytes / 4;
     }
     return need;
   }

@@ -82,20 +82,18 @@ PassImage maskPass(const PassBuffers& b) {
   return p;
 }
 
-// An id map: channel 0 (objects) or 1 (materials) of the ids, each value its colour, with
-// `legend` (value -> what it stands for) in the text.
+// An id map: channel 0 (objects) or 1 (materials) of the ids as palette indices (the value is
+// the index, its colour the palette's entry), with `legend` (value -> what it stands for) in
+// the text. One byte a pixel: a third of an RGB map's to assemble and to deflate.
 PassImage idPass(RenderPass pass, const PassBuffers& b, int channel,
                  const std::map<int, nlohmann::json>& legend) {
-  PassImage p = blank(pass, b, 3, 8);
-  std::array<std::array<std::uint8_t, 3>, 256> colours;
-  for (int v = 0; v < 256; ++v) colours[static_cast<std::size_t>(v)] = idColour(v);
+  PassImage p = blank(pass, b, 1, 8);
+  p.palette.resize(256);
+  for (int v = 0; v < 256; ++v) p.palette[static_cast<std::size_t>(v)] = idColour(v);
   for (int y = 0; y < b.height; ++y) {
-    std::uint8_t* out = &p.data[static_cast<std::size_t>(y) * b.width * 3];
-    const std::uint8_t* in = &b.depthIds[glIndex(b, 0, y)];
-    for (int x = 0; x < b.width; ++x, in += 4, out += 3) {
-      const auto& c = colours[in[2 + channel]];  // 0 where no surface: black
-      out[0] = c[0], out[1] = c[1], out[2] = c[2];
-    }
+    std::uint8_t* out = &p.data[static_cast<std::size_t>(y) * b.width];
+    const std::uint8_t* in = &b.depthIds[glIndex(b, 0, y)] + 2 + channel;
+    for (int x = 0; x < b.width; ++x, in += 4) out[x] = *in;  // 0 where no surface: black
   }
   nlohmann::json entries = nlohmann::json::array();
   for (const auto& [value, what] : legend) {

@@ -406,7 +406,8 @@ class Frame final : public StyleContext {
   // Returns them (valid until the frame ends): aov.frag's A and B.
   std::pair<GLuint, GLuint> drawPassTargets() {
     checkDeadline();
-    PassTimer timer(gl::ShaderSource("aov.frag", {}));
+    static const gl::ShaderSource kTimerName("aov.frag", {});  // outlives the timer
+    PassTimer timer(kTimerName);
     const int w = width(), h = height();
     PooledTexture& a = r_.acquire(w, h, GL_RGBA8);
     PooledTexture& b = r_.acquire(w, h, GL_RGBA8);
@@ -672,23 +673,31 @@ static std::vector<PassImage> renderPasses(GLuint fbo, Frame& frame, const Rende
                                            RenderTimings& timings) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t pixels = static_cast<std::size_t>(job.width) * job.height;
-  std::vector<std::uint8_t> beautyCover(pixels * 4), a, b;
-  readTexture(fbo, frame.beautyCoverage(), job.width, job.height, GL_UNSIGNED_BYTE,
-              beautyCover.data());
+  // Left uninitialised (new[] without ()): glReadPixels writes every byte, and zeroing three
+  // read backs first is a measurable part of cheap renders' passes.
+  const auto readBuffer = [&] {
+    return std::unique_ptr<std::uint8_t[]>(new std::uint8_t[pixels * 4]);
+  };
+  std::unique_ptr<std::uint8_t[]> beautyCover, a, b;
+  if (job.passes & kPassMask) {
+    beautyCover = readBuffer();
+    readTexture(fbo, frame.beautyCoverage(), job.width, job.height, GL_UNSIGNED_BYTE,
+                beautyCover.get());
+  }
   if (job.passes & ~unsigned{kPassMask}) {  // the mask alone needs no draw of its own
     const auto [ta, tb] = frame.drawPassTargets();
-    a.resize(pixels * 4);
-    b.resize(pixels * 4);
-    readTexture(fbo, ta, job.width, job.height, GL_UNSIGNED_BYTE, a.data());
-    readTexture(fbo, tb, job.width, job.height, GL_UNSIGNED_BYTE, b.data());
+    a = readBuffer();
+    b = readBuffer();
+    readTexture(fbo, ta, job.width, job.height, GL_UNSIGNED_BYTE, a.get());
+    readTexture(fbo, tb, job.width, job.height, GL_UNSIGNED_BYTE, b.get());
   }
   gl::checkError("reading the passes back");
   PassBuffers buffers;
   buffers.width = job.width;
   buffers.height = job.height;
-  buffers.normalCover = a.empty() ? nullptr : a.data();
-  buffers.depthIds = b.empty() ? nullptr : b.data();
-  buffers.beautyCover = beautyCover.data();
+  buffers.normalCover = a.get();
+  buffers.depthIds = b.get();
+  buffers.beautyCover = beautyCover.get();
   buffers.nearPlane = view.nearPlane;
   buffers.farPlane = view.farPlane;
   std::vector<PassImage> passes = assemblePasses(job.passes, buffers, scene);

@@ -66,6 +66,8 @@ std::vector<std::uint8_t> encodePng(const Image& image, const PngOptions& option
 
 namespace {
 
+static_assert(sizeof(png_color) == 3, "PassImage::palette is passed to libpng as png_color");
+
 // libpng's part of encodePassPng, apart so that nothing with a destructor lives in the frame
 // its longjmp returns to. False when libpng failed.
 bool writePassPng(std::vector<std::uint8_t>* out, const PassImage& pass, std::size_t rowBytes,
@@ -82,14 +84,21 @@ bool writePassPng(std::vector<std::uint8_t>* out, const PassImage& pass, std::si
     return false;
   }
   png_set_write_fn(png, out, appendBytes, flushNothing);
+  const bool indexed = !pass.palette.empty();
   png_set_IHDR(png, info, pass.width, pass.height, pass.bitDepth,
-               pass.channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+               indexed              ? PNG_COLOR_TYPE_PALETTE
+               : pass.channels == 1 ? PNG_COLOR_TYPE_GRAY
+                                    : PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (indexed)
+    png_set_PLTE(png, info, reinterpret_cast<png_const_colorp>(pass.palette.data()),
+                 static_cast<int>(pass.palette.size()));
   // Run-length zlib: flat id and mask regions shrink as well as with deflate's matches, at a
   // fraction of the time (five passes beside every image).
   png_set_compression_level(png, 1);
   png_set_compression_strategy(png, Z_RLE);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  // Indices are not magnitudes: a difference filter only scatters an id map's runs.
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, indexed ? PNG_FILTER_NONE : PNG_FILTER_SUB);
   // Data, not colour: no sRGB chunk (a depth or an id is not to be colour managed).
   if (textCount > 0) png_set_text(png, info, texts, textCount);
   png_write_info(png, info);
@@ -106,7 +115,9 @@ std::vector<std::uint8_t> encodePassPng(const PassImage& pass) {
   const std::size_t rowBytes =
       static_cast<std::size_t>(pass.width) * pass.channels * (pass.bitDepth / 8);
   if (pass.width <= 0 || pass.height <= 0 || (pass.channels != 1 && pass.channels != 3) ||
-      (pass.bitDepth != 8 && pass.bitDepth != 16) || pass.data.size() != rowBytes * pass.height)
+      (pass.bitDepth != 8 && pass.bitDepth != 16) || pass.data.size() != rowBytes * pass.height ||
+      (!pass.palette.empty() &&
+       (pass.channels != 1 || pass.bitDepth != 8 || pass.palette.size() > 256)))
     throw Error(ErrorCode::kInvalidArgument, "cannot encode an empty or inconsistent pass");
   std::vector<std::uint8_t> out;
   out.reserve(pass.data.size() / 4 + 1024);
