@@ -13,7 +13,7 @@
 #include "gbuffer.glsl"
 
 uniform sampler2D uIrradiance;       // equirectangular, (1/pi) cosine-convolved radiance
-uniform sampler2DArray uSpecularEnv; // layer i: GGX-prefiltered for roughness i / (layers - 1)
+uniform sampler3D uSpecularEnv;      // slice i: GGX-prefiltered for roughness i / (layers - 1)
 uniform sampler2D uBrdfLut;          // (A, B) by (N.V, roughness)
 uniform float uSpecularLayers;
 uniform mat3 uViewToWorld;           // view-space directions to the environment's world space
@@ -26,13 +26,11 @@ vec2 equirectUv(vec3 d) {
   return vec2(atan(d.x, -d.z) / (2.0 * kPi) + 0.5, acos(clamp(d.y, -1.0, 1.0)) / kPi);
 }
 
+// Slice centres are at (i + 0.5) / layers: the 3D texture's linear filter across slices is the
+// mix of the two levels around roughness * (layers - 1), in one fetch.
 vec3 specularEnvironment(vec3 worldDir, float roughness) {
   float layer = roughness * (uSpecularLayers - 1.0);
-  float lo = floor(layer);
-  vec2 uv = equirectUv(worldDir);
-  vec3 a = texture(uSpecularEnv, vec3(uv, lo)).rgb;
-  vec3 b = texture(uSpecularEnv, vec3(uv, min(lo + 1.0, uSpecularLayers - 1.0))).rgb;
-  return mix(a, b, layer - lo);
+  return texture(uSpecularEnv, vec3(equirectUv(worldDir), (layer + 0.5) / uSpecularLayers)).rgb;
 }
 
 float distributionGgx(float nh, float a2) {
@@ -46,7 +44,13 @@ float visibilitySmithGgx(float nl, float nv, float a2) {
   return 0.5 / max(gv + gl, 1e-6);
 }
 
-vec3 fresnelSchlick(vec3 f0, float vh) { return f0 + (1.0 - f0) * pow(1.0 - vh, 5.0); }
+// x^5 by multiplication: llvmpipe's pow is an exp2(log2) polynomial, several times dearer.
+float pow5(float x) {
+  float x2 = x * x;
+  return x2 * x2 * x;
+}
+
+vec3 fresnelSchlick(vec3 f0, float vh) { return f0 + (1.0 - f0) * pow5(1.0 - vh); }
 
 vec3 toneMap(vec3 c) {
 #if PBR_TONEMAP == 1
@@ -98,7 +102,7 @@ void main() {
   vec3 worldR = normalize(uViewToWorld * reflect(-v, n));
   vec2 ab = texture(uBrdfLut, vec2(nv, s.roughness)).rg;
   vec3 fr = max(vec3(1.0 - s.roughness), s.f0) - s.f0;
-  vec3 ks = s.f0 + fr * pow(1.0 - nv, 5.0);
+  vec3 ks = s.f0 + fr * pow5(1.0 - nv);
   vec3 fssEss = ks * ab.x + ab.y;
   float ems = 1.0 - (ab.x + ab.y);
   vec3 fAvg = s.f0 + (1.0 - s.f0) / 21.0;

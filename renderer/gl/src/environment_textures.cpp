@@ -16,6 +16,7 @@ void setFiltering(GLenum target) {
   glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_REPEAT);  // u wraps round the sphere
   glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  if (target == GL_TEXTURE_3D) glTexParameteri(target, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
 }
 
 }  // namespace
@@ -52,16 +53,18 @@ EnvironmentTextures uploadEnvironment(const PrefilteredEnvironment& maps) {
   const EnvironmentImage& top = maps.specular.front();
   t.layers = static_cast<int>(maps.specular.size());
   t.specular = gl::makeTexture();
-  glBindTexture(GL_TEXTURE_2D_ARRAY, t.specular.id());
-  glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGB16F, top.width, top.height, t.layers, 0, GL_RGB,
-               GL_FLOAT, nullptr);
+  // A 3D texture, not an array: linear filtering across its slices blends two roughness levels
+  // in one fetch (an array's layer is chosen, never filtered: two fetches and a mix).
+  glBindTexture(GL_TEXTURE_3D, t.specular.id());
+  glTexImage3D(GL_TEXTURE_3D, 0, GL_RGB16F, top.width, top.height, t.layers, 0, GL_RGB, GL_FLOAT,
+               nullptr);
   for (int i = 0; i < t.layers; ++i) {
     const EnvironmentImage level =
         resampleEnvironment(maps.specular[static_cast<std::size_t>(i)], top.width, top.height);
-    glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, i, top.width, top.height, 1, GL_RGB, GL_FLOAT,
+    glTexSubImage3D(GL_TEXTURE_3D, 0, 0, 0, i, top.width, top.height, 1, GL_RGB, GL_FLOAT,
                     level.rgb.data());
   }
-  setFiltering(GL_TEXTURE_2D_ARRAY);
+  setFiltering(GL_TEXTURE_3D);
   gl::checkError("uploading an environment");
   return t;
 }

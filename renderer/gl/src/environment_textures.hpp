@@ -12,7 +12,7 @@ namespace atelier {
 
 struct EnvironmentTextures {
   gl::Texture irradiance;  // RGB16F equirectangular, linear filtering, repeat in u
-  gl::Texture specular;    // RGB16F 2D array: layer i = roughness i / (layers - 1)
+  gl::Texture specular;    // RGB16F 3D: slice i = roughness i / (layers - 1), linear across slices
   int layers = 0;
 };
 
@@ -22,7 +22,7 @@ std::shared_ptr<const PrefilteredEnvironment> prefilteredFor(const EnvironmentIm
                                                              std::uint64_t key);
 
 // Uploads prefiltered maps; every specular level is resampled to level 0's size so that one
-// array texture holds them all. Leaves texture unit bindings changed on the active unit.
+// 3D texture holds them all. Leaves texture unit bindings changed on the active unit.
 EnvironmentTextures uploadEnvironment(const PrefilteredEnvironment& maps);
 
 // The BRDF table (kBrdfLutSize square) as an RG16F texture (clamped, linear). Same binding

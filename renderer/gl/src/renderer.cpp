@@ -197,7 +197,7 @@ struct Renderer::Impl {
     environments.emplace_front(key, uploadEnvironment(*prefilteredFor(image, key)));
     if (!brdfLut) brdfLut = uploadBrdfLut();
     glBindTexture(GL_TEXTURE_2D, 0);
-    glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    glBindTexture(GL_TEXTURE_3D, 0);
     glActiveTexture(static_cast<GLenum>(active));
     if (environments.size() > 4) environments.pop_back();
     return environments.front().second;
@@ -580,7 +580,7 @@ class Frame final : public StyleContext {
                                                           : r_.environmentFor(studio, studioKey);
     const std::pair<const char*, std::pair<GLenum, GLuint>> textures[] = {
         {"uIrradiance", {GL_TEXTURE_2D, env.irradiance.id()}},
-        {"uSpecularEnv", {GL_TEXTURE_2D_ARRAY, env.specular.id()}},
+        {"uSpecularEnv", {GL_TEXTURE_3D, env.specular.id()}},
         {"uBrdfLut", {GL_TEXTURE_2D, r_.brdfLut.id()}}};
     for (const auto& [name, target] : textures) {
       const int unit = units_.take();
