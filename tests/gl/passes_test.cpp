@@ -59,6 +59,7 @@ TEST(Passes, DepthNormalAndMaskOfASphere) {
   EXPECT_GT(right[0], 180) << "the right side faces +x";
   const std::uint8_t* top = &normal.data[(static_cast<std::size_t>(c - 30) * kSize + c) * 3];
   EXPECT_GT(top[1], 180) << "the top faces +y (rows run top first)";
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(normal.data[k], 0) << "no surface: black";
   // The mask is the beauty's alpha, pixel for pixel.
   const PassImage& mask = passOf(r, kPassMask);
   for (int y = 0; y < kSize; ++y)

@@ -62,8 +62,9 @@ PassImage normalPass(const PassBuffers& b) {
   for (int y = 0; y < b.height; ++y) {
     std::uint8_t* out = &p.data[static_cast<std::size_t>(y) * b.width * 3];
     const std::uint8_t* in = &b.normalCover[glIndex(b, 0, y)];
+    // aov.frag's clear leaves black where no surface: a plain copy, no test a pixel.
     for (int x = 0; x < b.width; ++x, in += 4, out += 3)
-      if (in[3]) out[0] = in[0], out[1] = in[1], out[2] = in[2];
+      out[0] = in[0], out[1] = in[1], out[2] = in[2];
   }
   p.text.emplace_back("atelier:encoding",
                       "view-space normal (+x right, +y up, +z towards the camera) as "
