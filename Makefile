@@ -147,6 +147,7 @@ bench: deps
 	KV=$(BUILD)/bench/results.kv RSS_NAME=default bench/server_rss.sh $(BUILD) | tee -a $(BUILD)/bench/rss.txt
 	KV=$(BUILD)/bench/results.kv bench/peers.sh $(BUILD) | tee $(BUILD)/bench/peers.txt
 	KV=$(BUILD)/bench/results.kv bench/batch_catalogue.sh $(BUILD) | tee $(BUILD)/bench/catalogue.txt
+	KV=$(BUILD)/bench/results.kv bench/passes_cost.sh $(BUILD) | tee $(BUILD)/bench/passes.txt
 	KV=$(BUILD)/bench/results.kv bench/batch_rss_curve.sh $(BUILD) | tee $(BUILD)/bench/batch_rss.txt
 	KV=$(BUILD)/bench/results.kv bench/turntable.sh $(BUILD) | tee $(BUILD)/bench/turntable.txt
 	bench/report.py $(BUILD)/bench

@@ -116,6 +116,10 @@ def pipeline_targets(kv):
                      f"{batch:.1f} vs {f3d:.2f} images/s: {batch / f3d:.1f}x", verdict(batch >= 20 * f3d)))
     if batch and proc:
         rows.append(("... against one `atelier render` process per image", f"{proc:.2f} images/s: {batch / proc:.1f}x", "-"))
+    passes = num(kv, "passes.median_cost_pct")
+    if passes is not None:
+        rows.append(("all five passes cost <= 30% on top of the beauty (catalogue, phong, median of pairs)",
+                     f"{passes:+.1f}%", verdict(passes <= 30)))
     start, middle, end = (num(kv, f"batch_rss.{k}_mb") for k in ("start", "middle", "end"))
     if start and middle and end:
         rows.append(("peak RSS of a 1,000-model batch stays flat", f"{start:.0f} / {middle:.0f} / {end:.0f} MB at "
