@@ -7,6 +7,7 @@
 
 #include "atelier/core/scene_json.hpp"
 
+#include "atelier/core/animation_summary.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/scene.hpp"
 #include "atelier/gl/gl_context.hpp"
@@ -72,21 +73,39 @@ void printScene(const Scene& s) {
     const nlohmann::json d = describeMaterial(m);
     std::string maps;
     for (const auto& name : d["maps"]) maps += (maps.empty() ? "" : ", ") + name.get<std::string>();
-    std::printf("  %s: %s, %s%s%s, maps: %s\n", m.name.empty() ? "(unnamed)" : m.name.c_str(),
+    // A file's names reach the terminal printable only (no escape sequences).
+    const std::string name = printableName(m.name);
+    std::printf("  %s: %s, %s%s%s, maps: %s\n", name.empty() ? "(unnamed)" : name.c_str(),
                 d["model"].get<std::string>().c_str(), d["alpha_mode"].get<std::string>().c_str(),
                 m.unlit ? ", unlit" : "", m.doubleSided ? "" : ", single-sided",
                 maps.empty() ? "none" : maps.c_str());
   }
   std::printf("textures:   %zu found, %zu missing\n", found, s.textureReports.size() - found);
   for (const TextureReport& t : s.textureReports)
-    std::printf("  %-7s %s%s%s\n", t.found ? "found" : "MISSING", t.reference.c_str(),
-                t.found && t.resolved != t.reference ? " -> " : "",
-                t.found && t.resolved != t.reference ? t.resolved.c_str() : "");
+    std::printf(
+        "  %-7s %s%s%s\n", t.found ? "found" : "MISSING", printableName(t.reference, 4096).c_str(),
+        t.found && t.resolved != t.reference ? " -> " : "",
+        t.found && t.resolved != t.reference ? printableName(t.resolved, 4096).c_str() : "");
+  const AnimationSummary& a = s.animation;
+  std::printf("animations: %zu%s", a.clips.size() + static_cast<std::size_t>(a.unlistedClips),
+              a.clips.empty() ? "" : " (rendered in the rest pose)");
+  std::printf("\n");
+  for (const AnimationClip& c : a.clips)
+    std::printf("  %s: %.3f s, %llu channels, %llu morph channels, %llu keys\n",
+                c.name.empty() ? "(unnamed)" : c.name.c_str(), c.durationSeconds,
+                static_cast<unsigned long long>(c.channels),
+                static_cast<unsigned long long>(c.morphChannels),
+                static_cast<unsigned long long>(c.keys));
+  std::printf("skins:      %llu meshes, %llu joints\nmorphs:     %llu targets\n",
+              static_cast<unsigned long long>(a.skinnedMeshes),
+              static_cast<unsigned long long>(a.joints),
+              static_cast<unsigned long long>(a.morphTargets));
   std::printf(
       "bounds:     min (%g, %g, %g) max (%g, %g, %g)\nsphere:     centre (%g, %g, %g) radius %g\n",
       b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z, b.center.x, b.center.y, b.center.z,
       b.radius);
-  for (const std::string& w : s.warnings) std::printf("warning:    %s\n", w.c_str());
+  for (const std::string& w : s.warnings)
+    std::printf("warning:    %s\n", printableName(w, 4096).c_str());
 }
 
 int run(const InfoOptions& o) {

@@ -25,6 +25,7 @@ add_library(atelier_core STATIC
   src/srgb.cpp
   src/premultiplied.cpp
   src/scene.cpp
+  src/animation_summary.cpp
   src/sphere_scene.cpp
   src/scene_json.cpp
   src/scene_blob.cpp

@@ -2,6 +2,7 @@
 # root (ConfinedIOSystem), its memory budget. The only library that links Assimp.
 add_library(atelier_import STATIC
   src/scene_import.cpp
+  src/animation_import.cpp
   src/normal_generation.cpp
   src/material_import.cpp
   src/gltf_extensions.cpp

@@ -5,6 +5,9 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "cli_fixture.hpp"
 #include "image_compare.hpp"
@@ -240,6 +243,78 @@ TEST_F(Cli, InfoDescribesModelAndDriver) {
   EXPECT_NE(r.out.find("renderer:"), std::string::npos);
   EXPECT_NE(r.out.find("Core Profile"), std::string::npos) << r.out;
   EXPECT_EQ(atelier({"info"}).exitCode, 2);
+}
+
+// The clips, skins and morph targets a file holds are listed (text and JSON): Assimp's own
+// samples, and a generated clip whose name carries a terminal escape (replaced, never printed).
+TEST_F(Cli, InfoListsAnimationsSkinsAndMorphTargets) {
+  const std::string models = "/usr/share/assimp/models/glTF2/";
+  ProcessResult r = atelier({"info", "--json", models + "simple_skin/simple_skin.gltf"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  nlohmann::json d = nlohmann::json::parse(r.out);
+  ASSERT_EQ(d["animations"].size(), 1u) << r.out;
+  EXPECT_NEAR(d["animations"][0]["duration_s"].get<double>(), 5.5, 1e-6);
+  EXPECT_EQ(d["animations"][0]["channels"], 1);
+  EXPECT_EQ(d["skins"]["meshes"], 1);
+  EXPECT_EQ(d["skins"]["joints"], 2);
+  EXPECT_EQ(d["morph_targets"], 0);
+  r = atelier({"info", "--json",
+               models + "glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  d = nlohmann::json::parse(r.out);
+  ASSERT_EQ(d["animations"].size(), 1u) << r.out;
+  EXPECT_EQ(d["animations"][0]["name"], "Square");
+  EXPECT_EQ(d["animations"][0]["morph_channels"], 1);
+  EXPECT_EQ(d["morph_targets"], 2);
+  r = atelier({"info", "--json", samplePath("knot.obj").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["animations"], nlohmann::json::array());
+
+  // One triangle and a one-second translation clip, its name with ESC [ 3 1 m in it.
+  std::vector<float> floats = {0, 0, 0, 1, 0, 0, 0, 1, 0,  // positions
+                               0, 1,                       // key times
+                               0, 0, 0, 1, 0, 0};          // translations
+  std::ofstream(dir / "clip.bin", std::ios::binary)
+      .write(reinterpret_cast<const char*>(floats.data()),
+             static_cast<std::streamsize>(floats.size() * sizeof(float)));
+  const nlohmann::json gltf = {
+      {"asset", {{"version", "2.0"}}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"nodes", {{{"mesh", 0}}}},
+      {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
+      {"buffers", {{{"uri", "clip.bin"}, {"byteLength", floats.size() * 4}}}},
+      {"bufferViews",
+       {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}},
+        {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 8}},
+        {{"buffer", 0}, {"byteOffset", 44}, {"byteLength", 24}}}},
+      {"accessors",
+       {{{"bufferView", 0},
+         {"componentType", 5126},
+         {"count", 3},
+         {"type", "VEC3"},
+         {"min", {0, 0, 0}},
+         {"max", {1, 1, 0}}},
+        {{"bufferView", 1},
+         {"componentType", 5126},
+         {"count", 2},
+         {"type", "SCALAR"},
+         {"min", {0}},
+         {"max", {1}}},
+        {{"bufferView", 2}, {"componentType", 5126}, {"count", 2}, {"type", "VEC3"}}}},
+      {"animations",
+       {{{"name", "walk\x1b[31m"},
+         {"samplers", {{{"input", 1}, {"output", 2}, {"interpolation", "LINEAR"}}}},
+         {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}}}}}}};
+  std::ofstream(dir / "clip.gltf") << gltf.dump();
+  r = atelier({"info", (dir / "clip.gltf").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << "no escape reaches the terminal";
+  EXPECT_NE(r.out.find("animations: 1 (rendered in the rest pose)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  walk?[31m: 1.000 s, 1 channels"), std::string::npos) << r.out;
+  r = atelier({"info", "--json", (dir / "clip.gltf").string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["animations"][0]["name"], "walk?[31m");
 }
 
 // spider.obj (assimp-testmodels) names its textures ".\\SpiderTex.jpg": all must resolve.

@@ -121,6 +121,10 @@ TEST_F(Http, HealthStylesModelsOpenapiMetrics) {
   EXPECT_EQ(crate["triangles"], 12);
   EXPECT_EQ(crate["textures"]["found"], 1);
   EXPECT_EQ(crate["textures"]["missing"], 0);
+  // The animation summary comes through the importer process's blob too.
+  EXPECT_EQ(crate["animations"], json::array());
+  EXPECT_EQ(crate["skins"]["joints"], 0);
+  EXPECT_EQ(crate["morph_targets"], 0);
 
   auto o = c.Get("/api/v1/openapi.json");
   ASSERT_TRUE(o);

@@ -2,6 +2,7 @@
 // string, truncated, altered or made up, gets past the reader unless it is a valid scene.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -72,6 +73,34 @@ void expectSameScene(const Scene& a, const Scene& b) {
     EXPECT_EQ(a.sources[i].sha256, b.sources[i].sha256);
   }
   EXPECT_EQ(a.contentKey, b.contentKey);
+  ASSERT_EQ(a.animation.clips.size(), b.animation.clips.size());
+  for (std::size_t i = 0; i < a.animation.clips.size(); ++i) {
+    const AnimationClip &ca = a.animation.clips[i], &cb = b.animation.clips[i];
+    EXPECT_EQ(ca.name, cb.name);
+    EXPECT_EQ(ca.durationSeconds, cb.durationSeconds);
+    EXPECT_EQ(ca.channels, cb.channels);
+    EXPECT_EQ(ca.morphChannels, cb.morphChannels);
+    EXPECT_EQ(ca.keys, cb.keys);
+  }
+  EXPECT_EQ(a.animation.unlistedClips, b.animation.unlistedClips);
+  EXPECT_EQ(a.animation.skinnedMeshes, b.animation.skinnedMeshes);
+  EXPECT_EQ(a.animation.joints, b.animation.joints);
+  EXPECT_EQ(a.animation.morphTargets, b.animation.morphTargets);
+}
+
+// Assimp's own animated samples (assimp-testmodels): a skin and a morph-target clip.
+const char* const kAnimatedSamples[] = {
+    "/usr/share/assimp/models/glTF2/simple_skin/simple_skin.gltf",
+    "/usr/share/assimp/models/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/"
+    "AnimatedMorphCube.gltf"};
+
+Error errorOf(std::string_view blob, const SceneBlobLimits& limits = {}) {
+  try {
+    deserializeScene(blob, limits);
+  } catch (const Error& e) {
+    return e;
+  }
+  return Error(ErrorCode::kInternal, "accepted");
 }
 
 TEST(SceneBlob, RoundTripKeepsEverySample) {
@@ -86,15 +115,66 @@ TEST(SceneBlob, RoundTripKeepsEverySample) {
           << blob;
     EXPECT_NE(back->id, scene->id) << "a deserialized scene is a new scene";
   }
+  for (const char* path : kAnimatedSamples) {
+    const auto scene = loadScene(path);
+    ASSERT_FALSE(scene->animation.empty()) << path;
+    const std::string blob = serializeScene(*scene);
+    expectSameScene(*scene, *deserializeScene(blob));
+    if (const char* dir = std::getenv("ATELIER_WRITE_BLOB_SEEDS"))
+      std::ofstream(
+          std::filesystem::path(dir) / (std::filesystem::path(path).filename().string() + ".blob"),
+          std::ios::binary)
+          << blob;
+  }
 }
 
-Error errorOf(std::string_view blob, const SceneBlobLimits& limits = {}) {
-  try {
-    deserializeScene(blob, limits);
-  } catch (const Error& e) {
-    return e;
-  }
-  return Error(ErrorCode::kInternal, "accepted");
+// The animation summary's bounds: a name with a control character, a duration that is not a
+// finite number of seconds in range, more clips than are listed.
+TEST(SceneBlob, AnimationSummariesOutOfBoundsAreRefused) {
+  const auto base = loadScene(test::samplePath("knot.obj"));
+  const auto refused = [&](const auto& change) {
+    Scene s = *base;
+    change(s);
+    return errorOf(serializeScene(s));
+  };
+  Scene ok = *base;
+  ok.animation.clips.push_back({"walk", 1.5, 3, 1, 40});
+  ok.animation.skinnedMeshes = 1;
+  ok.animation.joints = 12;
+  expectSameScene(ok, *deserializeScene(serializeScene(ok)));
+
+  EXPECT_EQ(refused([](Scene& s) {
+              s.animation.clips.push_back({"a\x1b[2Jb", 1, 0, 0, 0});
+            }).code(),
+            ErrorCode::kInvalidModel);
+  EXPECT_EQ(refused([](Scene& s) {
+              s.animation.clips.push_back({std::string(kMaxClipNameBytes + 1, 'x'), 1, 0, 0, 0});
+            }).code(),
+            ErrorCode::kInvalidModel);
+  for (double d : {-1.0, std::nan(""), kMaxClipSeconds * 2})
+    EXPECT_EQ(refused([d](Scene& s) {
+                s.animation.clips.push_back({"walk", d, 0, 0, 0});
+              }).code(),
+              ErrorCode::kInvalidModel)
+        << d;
+  EXPECT_EQ(refused([](Scene& s) {
+              s.animation.clips.assign(kMaxListedClips + 1, AnimationClip{"c", 1, 1, 0, 2});
+            }).code(),
+            ErrorCode::kInvalidModel);
+}
+
+// Names from files reach terminals: C0, DEL and C1 controls become '?', long names are cut.
+TEST(PrintableName, ReplacesControlsAndCuts) {
+  EXPECT_EQ(printableName("walk"), "walk");
+  EXPECT_EQ(printableName("a\x1b[2Jb\n\x7f"), "a?[2Jb??");
+  EXPECT_EQ(printableName("x\xc2\x9b"
+                          "31m"),
+            "x?31m")
+      << "U+009B, the 8-bit CSI";
+  EXPECT_EQ(printableName("caf\xc3\xa9"), "caf\xc3\xa9") << "UTF-8 letters stay";
+  EXPECT_EQ(printableName(std::string(300, 'n')).size(), kMaxClipNameBytes);
+  EXPECT_TRUE(isPrintableName("Square"));
+  EXPECT_FALSE(isPrintableName("tab\there"));
 }
 
 TEST(SceneBlob, EveryTruncationAndTrailingByteIsRefused) {

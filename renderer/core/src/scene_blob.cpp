@@ -14,8 +14,9 @@ namespace atelier {
 namespace {
 
 constexpr char kMagic[8] = {'A', 'T', 'S', 'C', 'E', 'N', 'E', '\n'};
-constexpr std::uint32_t kVersion = 3;  // 2: metallic-roughness materials, tangents, UV set 1;
-                                       // 3: source files and the content key
+constexpr std::uint32_t kVersion = 4;  // 2: metallic-roughness materials, tangents, UV set 1;
+                                       // 3: source files and the content key;
+                                       // 4: the animation summary
 constexpr std::size_t kMaxString = 1 << 16;
 
 static_assert(std::is_trivially_copyable_v<Vertex> && sizeof(Vertex) == 18 * sizeof(float),
@@ -196,6 +197,14 @@ std::string serializeScene(const Scene& s) {
     w.putString(f.sha256);
   }
   w.putString(s.contentKey);
+  const AnimationSummary& a = s.animation;
+  w.put<std::uint64_t>(a.clips.size());
+  for (const AnimationClip& c : a.clips) {
+    w.putString(c.name);
+    w.put(c.durationSeconds);
+    for (std::uint64_t n : {c.channels, c.morphChannels, c.keys}) w.put(n);
+  }
+  for (std::uint64_t n : {a.unlistedClips, a.skinnedMeshes, a.joints, a.morphTargets}) w.put(n);
   return w.take();
 }
 
@@ -326,6 +335,24 @@ std::shared_ptr<const Scene> deserializeScene(std::string_view blob,
     f.sha256 = r.getString();
   }
   s->contentKey = r.getString();
+  AnimationSummary& a = s->animation;
+  a.clips.resize(r.getCount(4 + 8 + 3 * 8, "animation clips"));
+  if (a.clips.size() > kMaxListedClips) corrupt("it lists more animation clips than allowed");
+  for (AnimationClip& c : a.clips) {
+    c.name = r.getString();
+    if (!isPrintableName(c.name)) corrupt("a clip's name is too long or not printable");
+    c.durationSeconds = r.get<double>();
+    if (!std::isfinite(c.durationSeconds) || c.durationSeconds < 0 ||
+        c.durationSeconds > kMaxClipSeconds)
+      corrupt("a clip's duration is out of range");
+    c.channels = r.get<std::uint64_t>();
+    c.morphChannels = r.get<std::uint64_t>();
+    c.keys = r.get<std::uint64_t>();
+  }
+  a.unlistedClips = r.get<std::uint64_t>();
+  a.skinnedMeshes = r.get<std::uint64_t>();
+  a.joints = r.get<std::uint64_t>();
+  a.morphTargets = r.get<std::uint64_t>();
   if (r.left() != 0) corrupt("bytes follow the scene");
   s->id = newSceneId();
   return s;

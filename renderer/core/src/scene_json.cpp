@@ -58,8 +58,19 @@ nlohmann::json describeScene(const Scene& s) {
                                              {"bytes", f.bytes},
                                              {"sha256", f.sha256}}
                             : nlohmann::json{{"path", f.path}, {"found", false}});
+  nlohmann::json clips = nlohmann::json::array();
+  for (const AnimationClip& c : s.animation.clips)
+    clips.push_back({{"name", c.name},
+                     {"duration_s", c.durationSeconds},
+                     {"channels", c.channels},
+                     {"morph_channels", c.morphChannels},
+                     {"keys", c.keys}});
   const Bounds& b = s.bounds;
   return {{"format", s.stats.format},
+          {"animations", clips},
+          {"unlisted_animations", s.animation.unlistedClips},
+          {"skins", {{"meshes", s.animation.skinnedMeshes}, {"joints", s.animation.joints}}},
+          {"morph_targets", s.animation.morphTargets},
           {"meshes", s.stats.meshes},
           {"instances", s.stats.instances},
           {"triangles", s.stats.triangles},

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "allocation_budget.hpp"
+#include "animation_import.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/file_extension.hpp"
 #include "atelier/core/scene.hpp"
@@ -491,6 +492,7 @@ std::shared_ptr<const Scene> loadScene(const fs::path& file, const ImportOptions
   scene->stats.format = lowerExtension(file);
   try {
     Importer(file, *ai, *scene, options, sources).run();
+    scene->animation = summarizeAnimations(*ai, &scene->warnings);
   } catch (const std::bad_alloc&) {
     memoryExceeded();
   }

@@ -113,9 +113,15 @@ class _ModelDescriptionRequired(TypedDict):
 
 class ModelDescription(_ModelDescriptionRequired, total=False):
     """GET /api/v1/models/{id} and an upload's answer (schema ModelDescription); files and
-    content_key from servers that send them."""
+    content_key from servers that send them, and the animation summary (animations: the clips
+    the file holds, each {name, duration_s, channels, morph_channels, keys}; skins: {meshes,
+    joints}; morph_targets) from servers that list it."""
     files: List[Dict[str, Any]]
     content_key: str
+    animations: List[Dict[str, Any]]
+    unlisted_animations: int
+    skins: Dict[str, int]
+    morph_targets: int
 
 
 class Styles(TypedDict):

@@ -11,6 +11,8 @@
 
 #include <glm/glm.hpp>
 
+#include "atelier/core/animation_summary.hpp"
+
 namespace atelier {
 
 struct Vertex {
@@ -145,6 +147,7 @@ struct Scene {
   std::vector<std::string> warnings;  // one line each: missing textures, skipped data
   Bounds bounds;
   SceneStats stats;
+  AnimationSummary animation;  // clips, skins and morph targets the file holds (not drawn)
   // The model file first, then every companion the import opened or probed (buffers, .mtl,
   // textures), and contentKeyOf(sources): the same bytes give the same key wherever the files
   // live and whatever their dates (source_files.hpp).

@@ -18,14 +18,15 @@ struct SceneBlobLimits {
   int maxTextureSide = 16384;
 };
 
-// The scene in the blob format (version 1). Never fails for a scene loadScene produced.
+// The scene in the blob format (scene_blob.cpp's kVersion). Never fails for a scene loadScene produced.
 std::string serializeScene(const Scene& scene);
 
 // The scene a blob holds, with a new Scene::id. Throws Error(kInvalidModel, "the importer's
 // result is corrupt: ...") for a wrong magic or version, a truncated or oversized blob,
 // trailing bytes, counts that exceed what is left, indices out of range (vertex, mesh,
 // material, texture), a texture whose bytes are not width x height x 4, non-finite vertex
-// positions or bounds, or more triangles than the limit.
+// positions or bounds, an animation summary out of its bounds (clip count, name, duration),
+// or more triangles than the limit.
 std::shared_ptr<const Scene> deserializeScene(std::string_view blob,
                                               const SceneBlobLimits& limits = {});
 

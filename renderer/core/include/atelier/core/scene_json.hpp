@@ -10,7 +10,10 @@ namespace atelier {
 // {"format", "meshes", "instances", "triangles", "skipped_primitives", "materials": [one
 // describeMaterial each], "textures": {"found", "missing", "list": [{"reference",
 // "found"}]}, "bounds": {"min", "max", "center", "radius"}, "warnings", "files": [{"path",
-// "found", "bytes", "sha256"}] (what the import read, relative to the model), "content_key"}.
+// "found", "bytes", "sha256"}] (what the import read, relative to the model), "content_key",
+// "animations": [{"name", "duration_s", "channels", "morph_channels", "keys"}] (the clips the
+// file holds; renders show the rest pose), "unlisted_animations" (clips past the listed
+// bound), "skins": {"meshes", "joints"}, "morph_targets"}.
 // Names and references are the file's bytes: dump with error_handler_t::replace. No paths of
 // this machine.
 nlohmann::json describeScene(const Scene& scene);
