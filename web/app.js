@@ -176,7 +176,14 @@ function job(preview) {
     model: $('model').value,
     style: preset ? preset.name : style.name,
     // Orbiting keeps the bounding-sphere framing: the box fit would zoom with every turn.
-    camera: { ...state.camera, fit: 'sphere', fov: Number($('fov').value), ortho: $('ortho').checked },
+    // Angles to 0.001 degree and the distance to 4 decimals: the job and the link (viewQuery)
+    // carry the same short numbers, so a link reproduces the image byte for byte.
+    camera: {
+      ...state.camera,
+      azimuth: Number(state.camera.azimuth.toFixed(3)), elevation: Number(state.camera.elevation.toFixed(3)),
+      distance: Number(state.camera.distance.toFixed(4)),
+      fit: 'sphere', fov: Number($('fov').value), ortho: $('ortho').checked,
+    },
     light: {
       azimuth: Number($('light_azimuth').value), elevation: Number($('light_elevation').value),
       intensity: Number($('light_intensity').value), ambient: Number($('ambient').value),
@@ -275,7 +282,7 @@ async function errorMessage(response) {
 function viewQuery() {
   const j = job(false);
   const q = new URLSearchParams({ model: j.model, style: j.style });
-  for (const k of ['azimuth', 'elevation', 'distance']) q.set(k, String(Math.round(j.camera[k] * 100) / 100));
+  for (const k of ['azimuth', 'elevation', 'distance']) q.set(k, String(j.camera[k]));
   // A fitted size is the viewer's screen, not part of the view: a link opens fitted to the
   // screen that opens it. A custom size is kept.
   const sizes = $('size-mode').value === 'fit' ? [] : ['width', 'height'];
@@ -656,7 +663,8 @@ async function showModelInfo() {
   }
   const facts = [
     ['Format', `${(info.format || '?').toUpperCase()}, ${(info.bytes / 1024).toFixed(info.bytes < 10240 ? 1 : 0)} KB`],
-    ['Triangles', Number(info.triangles).toLocaleString('en')],
+    ['Triangles', Number(info.triangles).toLocaleString('en') + (info.skipped_primitives > 0
+      ? ` (${Number(info.skipped_primitives).toLocaleString('en')} points, lines or degenerate faces skipped)` : '')],
     ['Meshes', `${info.meshes}${info.instances > info.meshes ? ` (${info.instances} placed)` : ''}`],
     ['Materials', String(info.materials.length)],
     ['Textures', `${info.textures.found} found, ${info.textures.missing} missing`],
@@ -671,6 +679,19 @@ async function showModelInfo() {
     if (warn) dd.className = 'warn';
     box.append(dt, dd);
   };
+  if (info.bounds) {
+    // The extent in the model's own units (what `atelier info` calls bounds).
+    const size = info.bounds.max.map((v, i) => v - info.bounds.min[i]);
+    facts.push(['Size', size.map((v) => Number(v.toPrecision(4)).toLocaleString('en')).join(' × ') + ' units']);
+  }
+  const clips = info.animations || [];
+  const clipCount = clips.length + (info.unlisted_animations || 0);
+  facts.push(['Animations', clipCount === 0 ? 'none' : `${clipCount} ${clipCount === 1 ? 'clip' : 'clips'} (shown in the rest pose): ` +
+    clips.slice(0, 6).map((c) => `${c.name || '(unnamed)'} ${Number(c.duration_s.toFixed(2))} s`).join(', ') +
+    (clipCount > 6 ? `, and ${clipCount - 6} more` : '')]);
+  if (info.skins && info.skins.meshes > 0)
+    facts.push(['Skins', `${info.skins.meshes} ${info.skins.meshes === 1 ? 'mesh' : 'meshes'}, ${info.skins.joints} joints`]);
+  if (info.morph_targets > 0) facts.push(['Morph targets', String(info.morph_targets)]);
   for (const [t, v] of facts) add(t, v);
   // Each material: its maps, alpha mode and whether it is unlit (what the styles will use).
   for (const m of info.materials.slice(0, 12)) {

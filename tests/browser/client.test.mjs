@@ -497,6 +497,15 @@ try {
     // The server renders the link's query as a GET with the same result (same names).
     const get = await linked.request.get(`${url}/api/v1/render${new URL(linked.url()).search}`);
     assert.equal(get.status(), 200);
+    // A link keeps every digit the render used: a distance of 0.909 reopens as 0.909 (it once
+    // came back as 0.91, another image), and the reopened page renders the same job.
+    const precise = await nextRender(linked, () => linked.goto(url + '/?model=gear.obj&azimuth=12.125&distance=0.909'));
+    assert.equal(precise.job.camera.distance, 0.909);
+    const kept = new URLSearchParams(new URL(linked.url()).search);
+    assert.equal(kept.get('distance'), '0.909', 'the link rounded the distance');
+    assert.equal(kept.get('azimuth'), '12.125', 'the link rounded the azimuth');
+    const reopened = await nextRender(linked, () => linked.goto(linked.url()));
+    assert.deepEqual(reopened.job.camera, precise.job.camera);
     await linked.close();
   });
 
@@ -580,6 +589,17 @@ try {
     const info = await (await fetch(url + '/api/v1/models/knot.obj')).json();
     assert.equal(facts[facts.indexOf('Triangles') + 1], info.triangles.toLocaleString('en'));
     assert.ok(facts.includes('Materials') && facts.includes('Textures'), JSON.stringify(facts));
+    // What `atelier info` reports is on the panel too: the size (bounds) and the animations.
+    const extent = info.bounds.max.map((v, i) => Number((v - info.bounds.min[i]).toPrecision(4)).toLocaleString('en'));
+    assert.equal(facts[facts.indexOf('Size') + 1], `${extent.join(' × ')} units`);
+    assert.equal(facts[facts.indexOf('Animations') + 1], 'none');
+    // An animated file (Assimp's simple_skin, uploaded): its clip, skin and joints.
+    await nextRender(page, () => page.setInputFiles('#upload', ['/usr/share/assimp/models/glTF2/simple_skin/simple_skin.gltf']),
+      (b) => b.model.endsWith('/simple_skin.gltf'));
+    await page.waitForFunction(() => /Skins/.test(document.getElementById('model-info').textContent));
+    const skin = await page.$$eval('#model-info dt, #model-info dd', (x) => x.map((e) => e.textContent));
+    assert.equal(skin[skin.indexOf('Animations') + 1], '1 clip (shown in the rest pose): (unnamed) 5.5 s');
+    assert.equal(skin[skin.indexOf('Skins') + 1], '1 mesh, 2 joints');
   });
 
   await test('uploads: several files at once, a dropped file, readable names, errors for people', async () => {
