@@ -628,7 +628,10 @@ function upload(files) {
     } else {
       let message = `The upload failed (HTTP ${xhr.status}).`;
       try { message = JSON.parse(xhr.responseText).error.message; } catch {}
-      showError(`Upload of ${files.map((f) => f.name).join(', ')}: ${message}`);
+      // The server's message often starts with the file it is about: say the name once.
+      const names = files.map((f) => f.name);
+      const about = names.find((n) => message.startsWith(`${n}: `));
+      showError(`Upload of ${names.join(', ')}: ${about ? message.slice(about.length + 2) : message}`);
     }
   };
   xhr.onerror = () => { bar.hidden = true; showError('The upload did not reach the server.'); };

@@ -617,6 +617,7 @@ try {
     await page.waitForSelector('#error:not([hidden])');
     const message = await page.textContent('#error');
     assert.match(message, /BoxTextured0\.bin/);
+    assert.equal(message.split('BoxTextured.gltf').length - 1, 1, `the file's name twice: ${message}`);
     for (const internal of ['uploads/', 'referenced file', 'importer', '/tmp', outputDir]) assert.ok(!message.includes(internal), `"${internal}" in: ${message}`);
     // Dropped on the image: an OBJ without its .mtl renders, and the panel says the .mtl is missing.
     const obj = readFileSync('/usr/share/assimp/models/OBJ/spider.obj').toString('base64');
