@@ -493,7 +493,9 @@ function setupViewport() {
     if (keys[e.key]) {
       e.preventDefault();
       keys[e.key]();
-      scheduleRender(false);
+      // Paced like a drag: previews while keys come, the full image once they stop (four
+      // presses once sent four full renders, and a held key queued them).
+      scheduleRender(true);
     }
   });
 }

@@ -298,6 +298,27 @@ try {
     assert.ok(zoomed.job.camera.distance > job.camera.distance, 'wheel did not zoom out');
   });
 
+  await test('keys are paced like a drag: previews while they come, one full image when they stop', async () => {
+    await page.focus('#viewport');
+    await page.waitForSelector('#spinner[hidden]', { state: 'attached' });
+    const seen = [];
+    const onRequest = (r) => {
+      if (pathOf(r) === '/api/v1/render' && /^view-[a-z0-9]+$/.test(r.headers()['x-atelier-stream'] || ''))
+        seen.push(jobOf(r));
+    };
+    page.on('request', onRequest);
+    const before = JSON.parse(await page.textContent('#json')).camera.azimuth;
+    const last = nextRender(page, async () => {
+      for (let i = 0; i < 4; ++i) { await page.keyboard.press('ArrowRight'); await page.waitForTimeout(40); }
+    }, (b) => b.camera.azimuth === ((before + 20 + 540) % 360) - 180);
+    await last;
+    await page.waitForTimeout(400);
+    page.off('request', onRequest);
+    const full = seen.filter((j) => j.samples !== 1).length, previews = seen.length - full;
+    assert.equal(full, 1, `${full} full renders for four key presses (previews: ${previews})`);
+    assert.ok(previews >= 1, 'no preview while the keys came');
+  });
+
   await test('a view seen before is shown from the browser cache: the same URL, nothing reaches the server', async () => {
     await page.focus('#viewport');
     const a = await nextRender(page, () => page.keyboard.press('ArrowRight'));
