@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "atelier/core/param_json.hpp"
+#include "atelier/core/style_schema.hpp"
 #include "atelier/core/styles.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
@@ -44,9 +45,11 @@ int run(bool json) {
     for (const std::string& group : groups) {
       std::printf("    %s:\n", group.c_str());
       for (const ParamSpec& p : s.params)
-        if (p.group == group)
+        if (p.group == group) {
           std::printf("      %-18s %-8s %s%s\n        %s\n", p.name.c_str(), paramTypeName(p.type),
                       describe(p).c_str(), p.advanced ? " (advanced)" : "", p.description.c_str());
+          if (!p.activeWhen.empty()) std::printf("        (%s)\n", activeWhenText(p).c_str());
+        }
     }
   }
   std::puts("\nPresets (atelier render --style PRESET):");

@@ -59,7 +59,7 @@ function buildParamControls(overrides = {}) {
     const value = document.createElement('div');
     value.className = 'value';
     const current = state.params[p.name];
-    const set = (v) => { state.params[p.name] = v; scheduleRender(false); };
+    const set = (v) => { state.params[p.name] = v; updateActiveControls(style.params); scheduleRender(false); };
     if (p.type === 'number' || p.type === 'integer') {
       const range = document.createElement('input');
       range.type = 'range';
@@ -108,11 +108,41 @@ function buildParamControls(overrides = {}) {
     help.id = `help-${p.name}`;
     help.textContent = p.description;
     row.append(help);
+    // When the parameter has no effect with the others' current choices (the schema's
+    // active_when), the row is greyed and says what would make it count.
+    const note = document.createElement('p');
+    note.className = 'inactive-note';
+    note.id = `inactive-${p.name}`;
+    note.hidden = true;
+    row.append(note);
     for (const control of value.querySelectorAll('input, select')) control.setAttribute('aria-describedby', help.id);
     groups(p).append(row);
   }
   // Each group's folded settings come after its basic ones.
   for (const more of box.querySelectorAll('fieldset.group > details')) more.parentElement.append(more);
+  updateActiveControls(style.params);
+}
+
+// Greys out each parameter whose active_when no alternative of satisfies now (a value still
+// goes to the server, which accepts it; it just changes nothing), with a note that says when
+// it would count: "No effect unless line mode is color".
+function updateActiveControls(params) {
+  const words = (name) => name.replaceAll('_', ' ');
+  for (const p of params) {
+    if (!p.active_when) continue;
+    const active = p.active_when.some((alt) => Object.entries(alt).every(([k, values]) => values.includes(state.params[k])));
+    const note = document.getElementById(`inactive-${p.name}`);
+    if (!note) continue;
+    const row = note.closest('.param');
+    row.classList.toggle('inactive', !active);
+    note.hidden = active;
+    // Screen readers hear the note with the description while it applies.
+    for (const control of row.querySelectorAll('.value input, .value select'))
+      control.setAttribute('aria-describedby', active ? `help-${p.name}` : `help-${p.name} ${note.id}`);
+    note.textContent = active ? '' : 'No effect unless ' + p.active_when.map((alt) => Object.entries(alt)
+      .map(([k, values]) => `${words(k)} is ${values.length > 1 ? values.slice(0, -1).join(', ') + ' or ' + values.at(-1) : values[0]}`)
+      .join(' and ')).join(', or ');
+  }
 }
 
 // One fieldset per group (in the schema's order), the advanced parameters folded in a

@@ -298,6 +298,27 @@ try {
     assert.ok(zoomed.job.camera.distance > job.camera.distance, 'wheel did not zoom out');
   });
 
+  await test('controls that do nothing with the current choices are greyed and say why', async () => {
+    await nextRender(page, () => page.selectOption('#style', 'cel'), (b) => b.style === 'cel');
+    const row = (name) => page.locator(`#param-${name}`).locator('xpath=ancestor::div[contains(@class,"param")][1]');
+    const state = async (name) => ({ inactive: (await row(name).getAttribute('class')).includes('inactive'),
+      note: (await page.textContent(`#inactive-${name}`)).trim() });
+    // Cel's defaults: G-buffer outlines drawn in a darker shade, so line_color does nothing.
+    assert.deepEqual(await state('line_color'), { inactive: true,
+      note: 'No effect unless outline is facing, or line mode is color and outline is band, depth or gbuffer' });
+    assert.deepEqual(await state('line_darken'), { inactive: false, note: '' });
+    assert.match(await page.getAttribute('#param-line_color', 'aria-describedby'), /inactive-line_color/);
+    await nextRender(page, () => page.selectOption('#param-line_mode', 'color'), (b) => b.params && b.params.line_mode === 'color');
+    assert.deepEqual(await state('line_color'), { inactive: false, note: '' });
+    assert.equal((await state('line_darken')).inactive, true);
+    // No outline: the line controls are all greyed.
+    await nextRender(page, () => page.selectOption('#param-outline', 'none'), (b) => b.params && b.params.outline === 'none');
+    for (const name of ['line_width', 'line_color', 'edge_threshold']) assert.equal((await state(name)).inactive, true, name);
+    await page.locator('#param-outline').scrollIntoViewIfNeeded();
+    await page.screenshot({ path: join(outputDir, 'inactive-controls.png') });
+    await nextRender(page, () => page.selectOption('#style', 'phong'), (b) => b.style === 'phong');
+  });
+
   await test('keys are paced like a drag: previews while they come, one full image when they stop', async () => {
     await page.focus('#viewport');
     await page.waitForSelector('#spinner[hidden]', { state: 'attached' });

@@ -2,11 +2,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <set>
 
 #include "atelier/core/bands.hpp"
 #include "atelier/core/error.hpp"
 #include "atelier/core/procedural.hpp"
+#include "atelier/core/style_schema.hpp"
 #include "atelier/core/styles.hpp"
 
 namespace atelier {
@@ -95,6 +97,48 @@ TEST(StyleSchema, EveryParameterHasAGroupAndEveryPresetATitle) {
     const std::string title = preset["title"];
     EXPECT_FALSE(title.empty()) << preset["name"];
     EXPECT_NE(title, preset["name"].get<std::string>()) << "a title is for people";
+  }
+}
+
+// active_when names enum parameters of the same style and their real choices (a typo would
+// grey a control out for ever), and never the parameter itself; it is published and worded.
+TEST(StyleSchema, ActiveWhenNamesRealChoicesOfTheSameStyle) {
+  std::size_t conditions = 0;
+  for (const StyleInfo& s : styleCatalogue())
+    for (const ParamSpec& p : s.params)
+      for (const auto& alternative : p.activeWhen) {
+        ASSERT_FALSE(alternative.empty()) << s.name << "." << p.name;
+        for (const auto& [name, values] : alternative) {
+          ++conditions;
+          EXPECT_NE(name, p.name) << s.name << "." << p.name;
+          const auto it = std::find_if(s.params.begin(), s.params.end(),
+                                       [&](const ParamSpec& q) { return q.name == name; });
+          ASSERT_NE(it, s.params.end()) << s.name << "." << p.name << " names " << name;
+          ASSERT_EQ(it->type, ParamType::kEnum) << s.name << "." << name;
+          EXPECT_FALSE(values.empty());
+          for (const std::string& v : values)
+            EXPECT_NE(std::find(it->choices.begin(), it->choices.end(), v), it->choices.end())
+                << s.name << "." << p.name << ": " << name << " has no choice " << v;
+        }
+      }
+  EXPECT_GT(conditions, 10u);
+  const nlohmann::json schema = nlohmann::json::parse(styleSchemaJson());
+  nlohmann::json lineColor;
+  for (const auto& style : schema["styles"])
+    if (style["name"] == "cel")
+      for (const auto& param : style["params"])
+        if (param["name"] == "line_color") lineColor = param;
+  EXPECT_EQ(lineColor["active_when"], nlohmann::json::parse(R"([{"outline": ["facing"]},
+                                      {"outline": ["band", "depth", "gbuffer"],
+                                       "line_mode": ["color"]}])"));
+  for (const StyleInfo& s : styleCatalogue()) {
+    for (const ParamSpec& p : s.params) {
+      if (s.name == "cel" && p.name == "line_color") {
+        EXPECT_EQ(activeWhenText(p),
+                  "used when outline is facing, or when line_mode is color and outline is band, "
+                  "depth or gbuffer");
+      }
+    }
   }
 }
 

@@ -82,6 +82,7 @@ json paramSpecToJson(const ParamSpec& s) {
   j["group"] = s.group;
   j["advanced"] = s.advanced;
   if (s.type == ParamType::kEnum) j["choices"] = s.choices;
+  if (!s.activeWhen.empty()) j["active_when"] = s.activeWhen;  // [{"line_mode": ["color"]}, ...]
   if (s.type == ParamType::kNumberList) {
     j["min_items"] = s.minItems;
     j["max_items"] = s.maxItems;

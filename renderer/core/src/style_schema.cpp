@@ -1,5 +1,7 @@
 #include "atelier/core/style_schema.hpp"
 
+#include <algorithm>
+
 #include "atelier/core/error.hpp"
 
 namespace atelier {
@@ -17,7 +19,8 @@ ParamSpec numberParam(std::string name, double def, double min, double max, std:
               0,
               0,
               "",
-              false};
+              false,
+              {}};
   return s;
 }
 
@@ -41,7 +44,8 @@ ParamSpec boolParam(std::string name, bool def, std::string description) {
           0,
           0,
           "",
-          false};
+          false,
+          {}};
 }
 
 ParamSpec colorParam(std::string name, glm::vec3 def, std::string description) {
@@ -56,7 +60,8 @@ ParamSpec colorParam(std::string name, glm::vec3 def, std::string description) {
           0,
           0,
           "",
-          false};
+          false,
+          {}};
 }
 
 ParamSpec enumParam(std::string name, std::string def, std::vector<std::string> choices,
@@ -72,7 +77,8 @@ ParamSpec enumParam(std::string name, std::string def, std::vector<std::string> 
           0,
           0,
           "",
-          false};
+          false,
+          {}};
 }
 
 ParamSpec listParam(std::string name, std::vector<double> def, double min, double max,
@@ -88,7 +94,8 @@ ParamSpec listParam(std::string name, std::vector<double> def, double min, doubl
           minItems,
           maxItems,
           "",
-          false};
+          false,
+          {}};
 }
 
 void groupParams(std::vector<ParamSpec>& params, const std::string& group,
@@ -105,6 +112,33 @@ void groupParams(std::vector<ParamSpec>& params, const std::string& group,
   };
   for (std::string_view name : basic) set(name, false);
   for (std::string_view name : advanced) set(name, true);
+}
+
+void activeWhen(std::vector<ParamSpec>& params, std::initializer_list<std::string_view> names,
+                std::vector<std::map<std::string, std::vector<std::string>>> alternatives) {
+  for (std::string_view name : names) {
+    const auto it = std::find_if(params.begin(), params.end(),
+                                 [&](const ParamSpec& p) { return p.name == name; });
+    if (it == params.end())
+      throw Error(ErrorCode::kInternal, "activeWhen: no parameter '" + std::string(name) + "'");
+    it->activeWhen = alternatives;
+  }
+}
+
+std::string activeWhenText(const ParamSpec& spec) {
+  std::string text;
+  for (const auto& alternative : spec.activeWhen) {
+    text += text.empty() ? "used when " : ", or when ";
+    bool first = true;
+    for (const auto& [param, values] : alternative) {
+      if (!first) text += " and ";
+      first = false;
+      text += param + " is ";
+      for (std::size_t i = 0; i < values.size(); ++i)
+        text += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + values[i];
+    }
+  }
+  return text;
 }
 
 void addLineParams(std::vector<ParamSpec>& params, double width, const std::string& mode,
@@ -130,6 +164,8 @@ void addLineParams(std::vector<ParamSpec>& params, double width, const std::stri
   params.push_back(numberParam("line_taper", 0, 0, 1, "",
                                "How much lines thin toward their ends, over four line widths "
                                "(0 = full width to the end; 1 = down to line_min_width)"));
+  activeWhen(params, {"line_color"}, {{{"line_mode", {"color"}}}});
+  activeWhen(params, {"line_darken"}, {{{"line_mode", {"darker"}}}});
   groupParams(
       params, "Lines", {"line_width", "line_mode", "line_color"},
       {"line_min_width", "line_darken", "line_crease_weight", "line_depth_weight", "line_taper"});

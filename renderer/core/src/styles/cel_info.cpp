@@ -1,6 +1,9 @@
 // The cel style's name, description and parameter schema (GL-free: atelier_core).
 #include "atelier/core/style_schema.hpp"
 
+#include <string>
+#include <vector>
+
 namespace atelier {
 
 StyleInfo celStyleInfo() {
@@ -55,6 +58,24 @@ StyleInfo celStyleInfo() {
   p.push_back(numberParam("facing_threshold", 0.25, -1, 1, "",
                           "facing outlines: faces with N.V below this are painted in line_color"));
   addLineParams(p, 2.5, "darker", {0.0f, 0.0f, 0.0f});
+  // What each choice uses (cel_style.cpp): edge outlines draw lines; facing paints back-turning
+  // faces in line_color and draws none; none draws nothing.
+  const std::vector<std::string> edgeOutlines = {"band", "depth", "gbuffer"};
+  activeWhen(p, {"band_edges"}, {{{"band_mode", {"floor", "threshold"}}}});
+  activeWhen(p, {"shade_color"}, {{{"shading", {"tint"}}}});
+  activeWhen(p, {"specular_scale"}, {{{"specular", {"phong", "phong_banded", "stylized"}}}});
+  activeWhen(p, {"specular_size", "specular_hardness"}, {{{"specular", {"stylized"}}}});
+  activeWhen(p, {"edge_method"}, {{{"outline", {"band", "depth"}}}});
+  activeWhen(p, {"edge_threshold"}, {{{"outline", edgeOutlines}}});
+  activeWhen(p, {"crease_angle"}, {{{"outline", {"gbuffer"}}}});
+  activeWhen(p, {"facing_threshold"}, {{{"outline", {"facing"}}}});
+  activeWhen(p,
+             {"line_width", "line_min_width", "line_mode", "line_crease_weight",
+              "line_depth_weight", "line_taper"},
+             {{{"outline", edgeOutlines}}});
+  activeWhen(p, {"line_darken"}, {{{"outline", edgeOutlines}, {"line_mode", {"darker"}}}});
+  activeWhen(p, {"line_color"},
+             {{{"outline", {"facing"}}}, {{"outline", edgeOutlines}, {"line_mode", {"color"}}}});
   groupParams(p, "Bands", {"bands", "band_edges", "band_feather"}, {"band_mode"});
   groupParams(p, "Colour", {"shading", "shade_color", "ambient"}, {"texture_blur"});
   groupParams(p, "Highlight", {"specular", "specular_scale"},

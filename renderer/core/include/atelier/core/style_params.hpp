@@ -35,6 +35,10 @@ struct ParamSpec {
   std::size_t minItems = 0, maxItems = 0;  // lists
   std::string group;      // what it acts on, for people: "Bands", "Lines", "Paper", ...
   bool advanced = false;  // fine-tuning most users leave alone (clients fold these away)
+  // When the parameter has an effect: empty = always; else when any one alternative holds,
+  // an alternative being enum parameters of the same style each at one of the listed choices
+  // (line_color: line_mode is color). A value is accepted either way; clients grey it out.
+  std::vector<std::map<std::string, std::vector<std::string>>> activeWhen;
 };
 
 // Validated parameters of one style: every declared parameter has a value.

@@ -2,6 +2,7 @@
 // Declaring a style's parameters, GL-free (atelier_core): the helpers, and each technique's
 // schema (styles/*_info.cpp), which the catalogue lists and the GL styles take as their info.
 #include <initializer_list>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,6 +29,15 @@ ParamSpec listParam(std::string name, std::vector<double> def, double min, doubl
 void groupParams(std::vector<ParamSpec>& params, const std::string& group,
                  std::initializer_list<std::string_view> basic,
                  std::initializer_list<std::string_view> advanced = {});
+
+// Sets ParamSpec::activeWhen of each named parameter. Throws Error(kInternal) for a name not
+// in `params`.
+void activeWhen(std::vector<ParamSpec>& params, std::initializer_list<std::string_view> names,
+                std::vector<std::map<std::string, std::vector<std::string>>> alternatives);
+
+// ParamSpec::activeWhen in words: "used when line_mode is color", "used when outline is
+// facing, or when outline is band, depth or gbuffer and line_mode is color"; "" when always.
+std::string activeWhenText(const ParamSpec& spec);
 
 // Declares the common line parameters (line_width, line_min_width, line_color, line_mode,
 // line_darken) into `params`; outline_pass.hpp's lineSettings reads them for a frame.
