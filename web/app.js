@@ -479,6 +479,8 @@ function zoom(factor) {
 
 function setupViewport() {
   const v = $('viewport');
+  const hideHint = () => { $('hint').hidden = true; };
+  for (const type of ['pointerdown', 'wheel', 'keydown']) v.addEventListener(type, hideHint, { once: true, passive: true });
   const pointers = new Map();
   let pinch = 0;
   v.addEventListener('pointerdown', (e) => {
@@ -855,7 +857,10 @@ async function main() {
   syncBackground();
   updateCameraReadout();
   showModelInfo();
-  render(false);
+  // A small preview first (the full image of a heavy model takes seconds on a CPU server),
+  // then the full image as soon as the preview is in.
+  send(true);
+  state.pending = { preview: false };
 }
 
 main().catch((e) => {

@@ -199,8 +199,18 @@ try {
 
   let first;
   await test('page loads, lists styles and models, renders, no console errors', async () => {
+    const early = [];
+    const onRequest = (r) => { if (pathOf(r) === '/api/v1/render') early.push(jobOf(r)); };
+    page.on('request', onRequest);
     first = await nextRender(page, () => page.goto(url + '/'));
+    page.off('request', onRequest);
     assert.equal(first.response.status(), 200);
+    // The first thing on screen is a small preview, then the full image (not an empty box).
+    assert.ok(early.length >= 2 && early[0].samples === 1 && early[0].width < first.job.width,
+      `the first request was not a preview: ${JSON.stringify(early.map((j) => [j.width, j.samples]))}`);
+    // How to move the camera, until the first move.
+    assert.ok(await page.isVisible('#hint'), 'no hint on first load');
+    assert.match(await page.textContent('#hint'), /drag to orbit/i);
     const styles = await page.$$eval('#style option', (o) => o.map((x) => x.value));
     const schema = await (await fetch(url + '/api/v1/styles')).json();
     for (const s of [...schema.styles, ...schema.presets]) assert.ok(styles.includes(s.name), `style ${s.name} missing`);
@@ -289,6 +299,7 @@ try {
 
   await test('keyboard and wheel change the camera', async () => {
     await page.focus('#viewport');
+    assert.equal(await page.isVisible('#hint'), false, 'the hint stayed after the first drag');
     const before = JSON.parse(await page.textContent('#json')).camera;
     const { job } = await nextRender(page, () => page.keyboard.press('ArrowRight'));
     assert.equal(job.camera.azimuth, before.azimuth + 5);
