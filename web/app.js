@@ -543,7 +543,9 @@ function compareNames() {
 function openCompare() {
   $('compare-box').hidden = false;
   renderCompare();
-  $('compare-box').scrollIntoView({ block: 'nearest' });
+  // Its top at the top of the window: the tiles fill in below (with 'nearest' the empty box
+  // was scrolled to and the tiles then grew below the fold).
+  $('compare-box').scrollIntoView({ block: 'start' });
 }
 
 function closeCompare() {
@@ -560,10 +562,14 @@ function compareTile(name) {
   fig = document.createElement('figure');
   fig.tabIndex = 0;
   fig.dataset.style = name;
+  // Titled as the style picker names it ("Comic (bold ink, two bands)"), not by its id.
+  const { style, preset } = styleInfo(name) || {};
+  const title = (preset || style || {}).title || name;
   const img = document.createElement('img');
-  img.alt = `${name} render`;
+  img.alt = `${title} render`;
   const cap = document.createElement('figcaption');
-  cap.textContent = name;
+  cap.textContent = title;
+  fig.dataset.title = title;
   fig.append(img, cap);
   const choose = () => {
     $('style').value = name;
@@ -587,6 +593,8 @@ async function renderCompare() {
   // Tiles of about 260 CSS pixels, sharp at this screen's pixel ratio, in the image's aspect.
   const tile = Math.round(Math.min(260 * (window.devicePixelRatio || 1), base.width));
   const height = Math.max(16, Math.round((tile * base.height) / base.width));
+  // The tiles take their size before their images arrive, so the box can be scrolled to.
+  $('compare-grid').style.setProperty('--tile-aspect', `${tile} / ${height}`);
   await Promise.all(names.map(async (name) => {
     const fig = compareTile(name);
     fig.setAttribute('aria-current', String(name === current));
@@ -604,12 +612,12 @@ async function renderCompare() {
         img.src = URL.createObjectURL(await r.blob());
         img.dataset.azimuth = String(base.camera.azimuth);
         img.dataset.model = base.model;
-        cap.textContent = name;
+        cap.textContent = fig.dataset.title;
       } else if (r.status !== 409) {
-        cap.textContent = `${name}: ${await errorMessage(r)}`;
+        cap.textContent = `${fig.dataset.title}: ${await errorMessage(r)}`;
       }
     } catch (e) {
-      if (e.name !== 'AbortError') fig.querySelector('figcaption').textContent = `${name}: ${e.message}`;
+      if (e.name !== 'AbortError') fig.querySelector('figcaption').textContent = `${fig.dataset.title}: ${e.message}`;
     }
   }));
 }
@@ -620,7 +628,10 @@ async function renderCompare() {
 async function turntable() {
   const fig = $('turntable'), img = $('turntable-image'), cap = $('turntable-caption');
   fig.hidden = false;
+  fig.scrollIntoView({ block: 'nearest' });
   cap.textContent = 'Rendering 24 frames...';
+  const model = $('model').value;
+  state.turntableModel = model;
   const body = job(false);
   body.width = Math.round(body.width / 2);
   body.height = Math.round(body.height / 2);
@@ -633,9 +644,27 @@ async function turntable() {
     return;
   }
   const blob = await r.blob();
+  if (state.turntableModel !== model || fig.hidden) return;  // closed, or another model since
   if (img.src.startsWith('blob:')) URL.revokeObjectURL(img.src);
   img.src = URL.createObjectURL(blob);
+  const link = $('turntable-download');
+  link.href = img.src;
+  link.download = `${modelName(model).replace(/\.[^.]*$/, '').replace(/[^a-z0-9]+/gi, '-')}-${body.style}-turntable.webp`;
+  link.removeAttribute('aria-disabled');
   cap.textContent = `24 frames, ${(blob.size / 1024).toFixed(0)} KB, ${((performance.now() - started) / 1000).toFixed(1)} s`;
+  fig.scrollIntoView({ block: 'nearest' });
+}
+
+// Hides the turntable and lets its animation go (its close button, and a change of model:
+// the turn of the previous model must not stay on screen).
+function closeTurntable() {
+  const fig = $('turntable'), img = $('turntable-image'), link = $('turntable-download');
+  fig.hidden = true;
+  state.turntableModel = null;
+  if (img.src.startsWith('blob:')) URL.revokeObjectURL(img.src);
+  img.removeAttribute('src');
+  link.removeAttribute('href');
+  link.setAttribute('aria-disabled', 'true');
 }
 
 // Uploads a model with its files (or a .zip of them) in one request; the server says what is
@@ -656,6 +685,7 @@ function upload(files) {
     if (xhr.status === 201) {
       const model = JSON.parse(xhr.responseText);
       state.modelInfo.set(model.id, model);
+      closeTurntable();
       await loadModels(model.id);
       showModelInfo();
       render(false);
@@ -833,7 +863,7 @@ async function main() {
   setupViewport();
   setupDrop();
   styleSel.addEventListener('change', () => { buildParamControls(); render(false); });
-  $('model').addEventListener('change', () => { showModelInfo(); render(false); });
+  $('model').addEventListener('change', () => { closeTurntable(); showModelInfo(); render(false); });
   // Typing a width or height chooses a custom size; "fit" follows the window.
   for (const id of ['width', 'height']) $(id).addEventListener('input', () => { $('size-mode').value = 'custom'; });
   for (const id of ['size-mode', 'width', 'height', 'background', 'transparent', 'samples', 'seed', 'light_azimuth',
@@ -848,6 +878,7 @@ async function main() {
   $('compare-close').addEventListener('click', closeCompare);
   document.addEventListener('keydown', (e) => { if (e.key === 'Escape' && !$('compare-box').hidden) closeCompare(); });
   $('spin').addEventListener('click', turntable);
+  $('turntable-close').addEventListener('click', closeTurntable);
   $('upload').addEventListener('change', (e) => { upload(e.target.files); e.target.value = ''; });
   $('copy-curl').addEventListener('click', (e) => copy($('curl').textContent, e.target));
   $('copy-json').addEventListener('click', (e) => copy($('json').textContent, e.target));

@@ -476,7 +476,14 @@ try {
       return imgs.length === n && imgs.every((i) => i.complete && i.naturalWidth > 0);
     }, chosen.length, { timeout: 120000 });
     const labels = await page.$$eval('#compare-grid figcaption', (c) => c.map((x) => x.textContent));
-    assert.deepEqual(labels, chosen);
+    // Each tile carries the title the style picker shows, not the style's id.
+    const schema = await (await fetch(url + '/api/v1/styles')).json();
+    const titleOf = (n) => [...schema.styles, ...schema.presets].find((s) => s.name === n).title;
+    assert.deepEqual(labels, chosen.map(titleOf));
+    // The side by side is on screen, not below the fold: all of it, or (taller than the
+    // window) from its top.
+    const r = await page.$eval('#compare-box', (e) => { const b = e.getBoundingClientRect(); return { top: b.top, bottom: b.bottom, h: innerHeight }; });
+    assert.ok(r.top >= 0 && (r.bottom <= r.h + 1 || r.top < 200), `the side by side is not in view: ${JSON.stringify(r)}`);
     // The window scrolled to the tiles: the controls stay beside them (the README's picture).
     await page.$eval('#compare-box', (e) => e.scrollIntoView({ block: 'end' }));
     await page.screenshot({ path: join(outputDir, 'compare.png') });
@@ -506,8 +513,23 @@ try {
     const post = await fetch(serverUrl + '/api/v1/turntable', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(sent) });
     assert.equal(post.status, 200);
     assert.ok(Buffer.from(await post.arrayBuffer()).equals(shown), 'the POST turntable of the same job differs from the GET one shown');
+    // On screen, with a download of the animation and a close button.
+    const box = await page.$eval('#turntable', (f) => { const r = f.getBoundingClientRect(); return { top: r.top, bottom: r.bottom, height: innerHeight }; });
+    assert.ok(box.top < box.height && box.bottom > 0, `the turntable is off screen: ${JSON.stringify(box)}`);
+    assert.equal(await page.getAttribute('#turntable-download', 'href'), await page.getAttribute('#turntable-image', 'src'));
+    assert.match(await page.getAttribute('#turntable-download', 'download'), /-turntable\.webp$/);
     await page.$eval('#turntable', (f) => f.scrollIntoView());
     await page.screenshot({ path: join(outputDir, 'turntable.png') });
+    await page.click('#turntable-close');
+    assert.equal(await page.isVisible('#turntable'), false);
+    // Another model: the previous model's turn does not stay on screen.
+    await page.click('#spin');
+    await page.waitForFunction(() => document.getElementById('turntable-image').src.startsWith('blob:'), null, { timeout: 120000 });
+    const current = await page.inputValue('#model');
+    const next = (await page.$$eval('#model option', (o) => o.map((x) => x.value))).find((m) => m !== current && !m.startsWith('uploads/'));
+    await nextRender(page, () => page.selectOption('#model', next), (b) => b.model === next);
+    assert.equal(await page.isVisible('#turntable'), false, 'the turntable of the previous model stayed');
+    await nextRender(page, () => page.selectOption('#model', current), (b) => b.model === current);
   });
 
   await test('transparent background shows the checkerboard; download link is the PNG', async () => {
