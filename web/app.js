@@ -405,9 +405,18 @@ async function send(preview) {
       signal: controller.signal,
     });
     if (generation !== state.generation) return;  // a newer request owns the view
+    state.retryDelay = 0;
     if (!response.ok) {
       $('error').textContent = await errorMessage(response);
       $('error').hidden = false;
+      // The image of another model must not stay under the error as if it were this one's.
+      if ($('render').dataset.model !== j.model) {
+        $('render').removeAttribute('src');
+        delete $('render').dataset.model;
+        $('timing').textContent = '';
+        state.shownCamera = null;
+      }
+      showReadout(state.shownCamera);
       return;
     }
     const blob = await response.blob();
@@ -416,7 +425,10 @@ async function send(preview) {
     state.objectUrl = URL.createObjectURL(blob);
     $('render').src = state.objectUrl;
     $('render').dataset.style = j.style;
+    $('render').dataset.model = j.model;
+    state.shownCamera = { ...j.camera };
     $('render').dataset.generation = String(generation);
+    if (!preview) showReadout(j.camera);  // what the image on screen shows
     if (!preview) {  // the download is always the full image, never a preview
       if (state.downloadUrl) URL.revokeObjectURL(state.downloadUrl);
       state.downloadUrl = URL.createObjectURL(blob);
@@ -438,8 +450,14 @@ async function send(preview) {
       (!preview && used < j.samples ? ` (${used} of ${j.samples} samples: the server's memory budget)` : '');
   } catch (e) {
     if (e.name !== 'AbortError' && generation === state.generation) {
-      $('error').textContent = `Request failed: ${e.message}`;
+      // No answer at all (the server restarting, the network gone): say so in words, keep
+      // trying with growing pauses, and keep the readout on the image still shown.
+      state.retryDelay = Math.min(10000, (state.retryDelay || 500) * 2);
+      $('error').textContent = `The server is not answering; retrying in ${Math.round(state.retryDelay / 1000)} s.`;
       $('error').hidden = false;
+      showReadout(state.shownCamera);
+      clearTimeout(state.retryTimer);
+      state.retryTimer = setTimeout(() => { if (generation === state.generation) render(preview); }, state.retryDelay);
     }
   } finally {
     if (generation === state.generation) $('spinner').hidden = true;
@@ -460,6 +478,13 @@ function scheduleRender(continuous) {
   if (continuous) render(true);
   // Discrete changes (a key, a typed value) render at once; a motion settles for 250 ms.
   state.settleTimer = setTimeout(() => render(false), continuous ? 250 : 0);
+}
+
+// The readout of the image on screen (after a failed render, not of the view asked for);
+// none when no image is shown.
+function showReadout(camera) {
+  if (!camera) { $('camera-readout').textContent = ''; return; }
+  $('camera-readout').textContent = `azimuth ${camera.azimuth.toFixed(0)}°, elevation ${camera.elevation.toFixed(0)}°, distance ${camera.distance.toFixed(2)}`;
 }
 
 function updateCameraReadout() {

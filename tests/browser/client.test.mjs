@@ -330,6 +330,38 @@ try {
     await nextRender(page, () => page.selectOption('#style', 'phong'), (b) => b.style === 'phong');
   });
 
+  await test('a server that does not answer: said in words, retried, the readout kept on the image shown', async () => {
+    const ctx = await newContext({ viewport: { width: 1280, height: 900 } });
+    const p = await ctx.newPage();
+    await nextRender(p, () => p.goto(url + '/?model=knot.obj&azimuth=10'));
+    const shown = await p.textContent('#camera-readout');
+    let refuse = true;
+    await p.route('**/api/v1/render?*', (route) => (refuse ? route.abort('connectionrefused') : route.continue()));
+    await p.focus('#viewport');
+    await p.keyboard.press('ArrowRight');
+    await p.waitForSelector('#error:not([hidden])');
+    assert.match(await p.textContent('#error'), /^The server is not answering; retrying in \d+ s\.$/);
+    await p.waitForTimeout(600);  // the full image's attempt failed too
+    assert.equal(await p.textContent('#camera-readout'), shown, 'the readout shows a view the image does not');
+    refuse = false;
+    const back = await nextRender(p, async () => {});
+    assert.equal(back.job.camera.azimuth, 15);
+    await p.waitForSelector('#error', { state: 'hidden' });
+    assert.match(await p.textContent('#camera-readout'), /^azimuth 15°/);
+    // A model the server cannot read: its error, and not the previous model's image under it.
+    await p.route('**/api/v1/render?*', (route) => (new URL(route.request().url()).searchParams.get('model') === 'gear.obj'
+      ? route.fulfill({ status: 422, contentType: 'application/json',
+        body: JSON.stringify({ error: { code: 'invalid_model', message: 'gear.obj: the file could not be read as OBJ' } }) })
+      : route.continue()));
+    await p.selectOption('#model', 'gear.obj');
+    await p.waitForFunction(() => /could not be read/.test(document.getElementById('error').textContent));
+    await p.waitForTimeout(300);
+    assert.equal(await p.getAttribute('#render', 'src'), null, "the previous model's image stayed under the error");
+    assert.equal(await p.textContent('#timing'), '');
+    assert.equal(await p.textContent('#camera-readout'), '');
+    await ctx.close();
+  });
+
   await test('keys are paced like a drag: previews while they come, one full image when they stop', async () => {
     await page.focus('#viewport');
     await page.waitForSelector('#spinner[hidden]', { state: 'attached' });
