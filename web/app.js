@@ -180,7 +180,11 @@ function outputSize() {
   if ($('size-mode').value !== 'fit') return { width: Number($('width').value), height: Number($('height').value) };
   const v = $('viewport');
   const stageWidth = v.parentElement.clientWidth - 2 * parseFloat(getComputedStyle(v.parentElement).paddingLeft || 0);
-  const room = window.innerHeight - Math.max(0, v.getBoundingClientRect().top + window.scrollY) - 110;
+  // On a phone the stage is pinned at the top (style.css): the picture gets its height, less
+  // the status line, wherever the page is scrolled. Elsewhere the window below the box.
+  const stage = v.parentElement, pinned = getComputedStyle(stage).position === 'sticky';
+  const room = pinned ? parseFloat(getComputedStyle(stage).maxHeight) - 56
+    : window.innerHeight - Math.max(0, v.getBoundingClientRect().top + window.scrollY) - 110;
   const boxWidth = Math.max(120, Math.min(stageWidth, Math.max(160, room) * 4 / 3));
   const boxHeight = Math.round(boxWidth * 3 / 4);
   const dpr = window.devicePixelRatio || 1;

@@ -782,6 +782,20 @@ try {
     await nextRender(phone, () => phone.goto(url + '/'));
     const overflow = await phone.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
     assert.ok(overflow <= 1, `page is ${overflow}px wider than the phone`);
+    // Tuning with the image in view: a control far down the page, scrolled to, is on screen
+    // below the pinned picture, and the whole picture is on screen too.
+    for (const control of ['#param-band_feather', '#param-line_width', '#seed']) {
+      await phone.$eval(control, (e) => e.scrollIntoView({ block: 'nearest' }));
+      const [img, c, h] = await phone.evaluate((sel) => [document.getElementById('viewport').getBoundingClientRect().toJSON(),
+        document.querySelector(sel).getBoundingClientRect().toJSON(), innerHeight], control);
+      assert.ok(img.top >= -1 && img.bottom <= h + 1, `${control}: the picture is off screen (${img.top}..${img.bottom} of ${h})`);
+      assert.ok(c.top >= img.bottom && c.bottom <= h + 1, `${control} is under the picture or off screen (${c.top}..${c.bottom})`);
+    }
+    await nextRender(phone, async () => {
+      await phone.fill('#param-band_feather', '0.2');
+      await phone.dispatchEvent('#param-band_feather', 'change');
+    }, (b) => b.params && b.params.band_feather === 0.2);
+    await phone.screenshot({ path: join(outputDir, 'phone-tuning.png') });
     await phone.screenshot({ path: join(outputDir, 'phone.png'), fullPage: true });
     await phone.close();
   });
