@@ -4,10 +4,11 @@
 'use strict';
 
 const $ = (id) => document.getElementById(id);
+const kDefaultCamera = { azimuth: 30, elevation: 20, distance: 1 };  // the view a page opens with
 const state = {
   schema: null,          // GET /api/v1/styles
   params: {},            // current values of the selected style's parameters
-  camera: { azimuth: 30, elevation: 20, distance: 1 },
+  camera: { ...kDefaultCamera },
   generation: 0,         // increases with every request; older responses are dropped
   // X-Atelier-Stream: the server drops this page's older renders still queued (behind a proxy
   // that keeps an aborted request going, the abort alone would not reach it).
@@ -496,6 +497,20 @@ function updateCameraReadout() {
   $('camera-readout').textContent = `azimuth ${c.azimuth.toFixed(0)}°, elevation ${c.elevation.toFixed(0)}°, distance ${c.distance.toFixed(2)}`;
 }
 
+// The CLI's named views (README: front 0/0, back 180/0, left -90/0, right 90/0, top and bottom
+// +-89 here, where the orbit stops; iso 45/35.26) at the framing distance; reset is the view a
+// page opens with.
+const kNamedViews = {
+  front: [0, 0], back: [180, 0], left: [-90, 0], right: [90, 0], top: [0, 89], bottom: [0, -89], iso: [45, 35.26],
+  reset: [kDefaultCamera.azimuth, kDefaultCamera.elevation],
+};
+
+function showNamedView(name) {
+  const [azimuth, elevation] = kNamedViews[name];
+  Object.assign(state.camera, { azimuth, elevation, distance: name === 'reset' ? kDefaultCamera.distance : 1 });
+  scheduleRender(false);
+}
+
 function orbit(dAzimuth, dElevation) {
   const c = state.camera;
   c.azimuth = ((c.azimuth + dAzimuth) % 360 + 540) % 360 - 180;
@@ -908,6 +923,7 @@ async function main() {
   document.addEventListener('keydown', (e) => { if (e.key === 'Escape' && !$('compare-box').hidden) closeCompare(); });
   $('spin').addEventListener('click', turntable);
   $('turntable-close').addEventListener('click', closeTurntable);
+  for (const b of document.querySelectorAll('#views button')) b.addEventListener('click', () => showNamedView(b.dataset.view));
   $('upload').addEventListener('change', (e) => { upload(e.target.files); e.target.value = ''; });
   $('copy-curl').addEventListener('click', (e) => copy($('curl').textContent, e.target));
   $('copy-json').addEventListener('click', (e) => copy($('json').textContent, e.target));

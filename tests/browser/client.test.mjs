@@ -383,6 +383,19 @@ try {
     assert.ok(previews >= 1, 'no preview while the keys came');
   });
 
+  await test('named views and a reset view', async () => {
+    const front = await nextRender(page, () => page.click('#views button[data-view="front"]'));
+    assert.deepEqual([front.job.camera.azimuth, front.job.camera.elevation, front.job.camera.distance], [0, 0, 1]);
+    const iso = await nextRender(page, () => page.click('#views button[data-view="iso"]'));
+    assert.deepEqual([iso.job.camera.azimuth, iso.job.camera.elevation], [45, 35.26]);
+    const top = await nextRender(page, () => page.click('#views button[data-view="top"]'));
+    assert.equal(top.job.camera.elevation, 89);
+    await page.focus('#viewport');
+    await nextRender(page, () => page.keyboard.press('ArrowLeft'));
+    const reset = await nextRender(page, () => page.click('#views button[data-view="reset"]'));
+    assert.deepEqual([reset.job.camera.azimuth, reset.job.camera.elevation, reset.job.camera.distance], [30, 20, 1]);
+  });
+
   await test('a view seen before is shown from the browser cache: the same URL, nothing reaches the server', async () => {
     await page.focus('#viewport');
     const a = await nextRender(page, () => page.keyboard.press('ArrowRight'));
