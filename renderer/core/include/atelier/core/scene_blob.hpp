@@ -18,7 +18,8 @@ struct SceneBlobLimits {
   int maxTextureSide = 16384;
 };
 
-// The scene in the blob format (scene_blob.cpp's kVersion). Never fails for a scene loadScene produced.
+// The scene in the blob format (scene_blob.cpp's kVersion). Never fails for a scene loadScene
+// produced.
 std::string serializeScene(const Scene& scene);
 
 // The scene a blob holds, with a new Scene::id. Throws Error(kInvalidModel, "the importer's
