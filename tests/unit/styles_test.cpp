@@ -111,8 +111,9 @@ TEST(StyleSchema, ActiveWhenNamesRealChoicesOfTheSameStyle) {
         for (const auto& [name, values] : alternative) {
           ++conditions;
           EXPECT_NE(name, p.name) << s.name << "." << p.name;
+          const std::string& named = name;  // a lambda cannot capture a structured binding
           const auto it = std::find_if(s.params.begin(), s.params.end(),
-                                       [&](const ParamSpec& q) { return q.name == name; });
+                                       [&](const ParamSpec& q) { return q.name == named; });
           ASSERT_NE(it, s.params.end()) << s.name << "." << p.name << " names " << name;
           ASSERT_EQ(it->type, ParamType::kEnum) << s.name << "." << name;
           EXPECT_FALSE(values.empty());

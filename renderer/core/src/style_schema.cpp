@@ -115,7 +115,7 @@ void groupParams(std::vector<ParamSpec>& params, const std::string& group,
 }
 
 void activeWhen(std::vector<ParamSpec>& params, std::initializer_list<std::string_view> names,
-                std::vector<std::map<std::string, std::vector<std::string>>> alternatives) {
+                const std::vector<std::map<std::string, std::vector<std::string>>>& alternatives) {
   for (std::string_view name : names) {
     const auto it = std::find_if(params.begin(), params.end(),
                                  [&](const ParamSpec& p) { return p.name == name; });

@@ -33,7 +33,7 @@ void groupParams(std::vector<ParamSpec>& params, const std::string& group,
 // Sets ParamSpec::activeWhen of each named parameter. Throws Error(kInternal) for a name not
 // in `params`.
 void activeWhen(std::vector<ParamSpec>& params, std::initializer_list<std::string_view> names,
-                std::vector<std::map<std::string, std::vector<std::string>>> alternatives);
+                const std::vector<std::map<std::string, std::vector<std::string>>>& alternatives);
 
 // ParamSpec::activeWhen in words: "used when line_mode is color", "used when outline is
 // facing, or when outline is band, depth or gbuffer and line_mode is color"; "" when always.
