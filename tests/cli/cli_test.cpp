@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_fixture.hpp"
+#include "gltf_writer.hpp"
 #include "image_compare.hpp"
 #include "run_process.hpp"
 #include "slow_import.hpp"
@@ -271,42 +272,10 @@ TEST_F(Cli, InfoListsAnimationsSkinsAndMorphTargets) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["animations"], nlohmann::json::array());
 
   // One triangle and a one-second translation clip, its name with ESC [ 3 1 m in it.
-  std::vector<float> floats = {0, 0, 0, 1, 0, 0, 0, 1, 0,  // positions
-                               0, 1,                       // key times
-                               0, 0, 0, 1, 0, 0};          // translations
-  std::ofstream(dir / "clip.bin", std::ios::binary)
-      .write(reinterpret_cast<const char*>(floats.data()),
-             static_cast<std::streamsize>(floats.size() * sizeof(float)));
-  const nlohmann::json gltf = {
-      {"asset", {{"version", "2.0"}}},
-      {"scene", 0},
-      {"scenes", {{{"nodes", {0}}}}},
-      {"nodes", {{{"mesh", 0}}}},
-      {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
-      {"buffers", {{{"uri", "clip.bin"}, {"byteLength", floats.size() * 4}}}},
-      {"bufferViews",
-       {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}},
-        {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 8}},
-        {{"buffer", 0}, {"byteOffset", 44}, {"byteLength", 24}}}},
-      {"accessors",
-       {{{"bufferView", 0},
-         {"componentType", 5126},
-         {"count", 3},
-         {"type", "VEC3"},
-         {"min", {0, 0, 0}},
-         {"max", {1, 1, 0}}},
-        {{"bufferView", 1},
-         {"componentType", 5126},
-         {"count", 2},
-         {"type", "SCALAR"},
-         {"min", {0}},
-         {"max", {1}}},
-        {{"bufferView", 2}, {"componentType", 5126}, {"count", 2}, {"type", "VEC3"}}}},
-      {"animations",
-       {{{"name", "walk\x1b[31m"},
-         {"samplers", {{{"input", 1}, {"output", 2}, {"interpolation", "LINEAR"}}}},
-         {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}}}}}}};
-  std::ofstream(dir / "clip.gltf") << gltf.dump();
+  GltfBuilder clip;
+  const int node = clip.addObject(makeQuad(), -1);
+  clip.addTranslationClip("walk\x1b[31m", node, {0, 1}, {glm::vec3(0), glm::vec3(1, 0, 0)});
+  clip.write(dir / "clip.gltf");
   r = atelier({"info", (dir / "clip.gltf").string()});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << "no escape reaches the terminal";

@@ -148,8 +148,9 @@ int GltfBuilder::addAccessor(const void* data, std::size_t bytes, std::size_t co
   const std::size_t offset = buffer_.size();
   const auto* p = static_cast<const std::uint8_t*>(data);
   buffer_.insert(buffer_.end(), p, p + bytes);
-  doc_["bufferViews"].push_back(
-      {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}, {"target", target}});
+  json view = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}};
+  if (target != 0) view["target"] = target;
+  doc_["bufferViews"].push_back(std::move(view));
   json accessor = {{"bufferView", doc_["bufferViews"].size() - 1},
                    {"componentType", componentType},
                    {"count", count},
@@ -205,6 +206,24 @@ int GltfBuilder::addNode(int mesh, const NodeTransform& t) {
 
 int GltfBuilder::addObject(const MeshData& mesh, int material, const NodeTransform& transform) {
   return addNode(addMesh(mesh, material), transform);
+}
+
+int GltfBuilder::addTranslationClip(const std::string& name, int node,
+                                    const std::vector<float>& times,
+                                    const std::vector<glm::vec3>& translations,
+                                    const std::string& interpolation) {
+  if (times.empty() || times.size() != translations.size())
+    throw std::invalid_argument("gltf_writer: a clip needs one translation per key time");
+  const int input =
+      addAccessor(times.data(), times.size() * sizeof(float), times.size(), "SCALAR", kFloat, 0,
+                  json::array({times.front()}), json::array({times.back()}));
+  const int output = addAccessor(translations.data(), translations.size() * sizeof(glm::vec3),
+                                 translations.size(), "VEC3", kFloat, 0);
+  doc_["animations"].push_back(
+      {{"name", name},
+       {"samplers", {{{"input", input}, {"output", output}, {"interpolation", interpolation}}}},
+       {"channels", {{{"sampler", 0}, {"target", {{"node", node}, {"path", "translation"}}}}}}});
+  return static_cast<int>(doc_["animations"].size()) - 1;
 }
 
 void GltfBuilder::useExtension(const std::string& name, bool required) {

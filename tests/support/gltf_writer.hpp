@@ -65,6 +65,12 @@ class GltfBuilder {
   // Shorthand: a mesh in `material` and a node for it.
   int addObject(const MeshData& mesh, int material, const NodeTransform& transform = {});
 
+  // A clip named `name` (the file's bytes, any) that moves `node` through `translations` at
+  // `times` (seconds, ascending) with `interpolation` ("LINEAR", "STEP"): returns its index.
+  int addTranslationClip(const std::string& name, int node, const std::vector<float>& times,
+                         const std::vector<glm::vec3>& translations,
+                         const std::string& interpolation = "LINEAR");
+
   void useExtension(const std::string& name, bool required = false);
 
   // The document as it will be written.
@@ -73,6 +79,7 @@ class GltfBuilder {
   std::filesystem::path write(const std::filesystem::path& file) const;
 
  private:
+  // target 0: a bufferView without a target (animation data).
   int addAccessor(const void* data, std::size_t bytes, std::size_t count, const char* type,
                   int componentType, int target, const nlohmann::json& min = {},
                   const nlohmann::json& max = {});
