@@ -98,17 +98,28 @@ ParamSpec listParam(std::string name, std::vector<double> def, double min, doubl
           {}};
 }
 
+namespace {
+
+// The parameter called `name`; Error(kInternal) naming `caller` when there is none: a typo in a
+// schema must fail at once, not leave a parameter ungrouped or always active.
+ParamSpec& paramNamed(std::vector<ParamSpec>& params, std::string_view name, const char* caller) {
+  const auto it = std::find_if(params.begin(), params.end(),
+                               [&](const ParamSpec& p) { return p.name == name; });
+  if (it == params.end())
+    throw Error(ErrorCode::kInternal,
+                std::string(caller) + ": no parameter '" + std::string(name) + "'");
+  return *it;
+}
+
+}  // namespace
+
 void groupParams(std::vector<ParamSpec>& params, const std::string& group,
                  std::initializer_list<std::string_view> basic,
                  std::initializer_list<std::string_view> advanced) {
   const auto set = [&](std::string_view name, bool isAdvanced) {
-    for (ParamSpec& p : params)
-      if (p.name == name) {
-        p.group = group;
-        p.advanced = isAdvanced;
-        return;
-      }
-    throw Error(ErrorCode::kInternal, "groupParams: no parameter '" + std::string(name) + "'");
+    ParamSpec& p = paramNamed(params, name, "groupParams");
+    p.group = group;
+    p.advanced = isAdvanced;
   };
   for (std::string_view name : basic) set(name, false);
   for (std::string_view name : advanced) set(name, true);
@@ -116,13 +127,8 @@ void groupParams(std::vector<ParamSpec>& params, const std::string& group,
 
 void activeWhen(std::vector<ParamSpec>& params, std::initializer_list<std::string_view> names,
                 const std::vector<std::map<std::string, std::vector<std::string>>>& alternatives) {
-  for (std::string_view name : names) {
-    const auto it = std::find_if(params.begin(), params.end(),
-                                 [&](const ParamSpec& p) { return p.name == name; });
-    if (it == params.end())
-      throw Error(ErrorCode::kInternal, "activeWhen: no parameter '" + std::string(name) + "'");
-    it->activeWhen = alternatives;
-  }
+  for (std::string_view name : names)
+    paramNamed(params, name, "activeWhen").activeWhen = alternatives;
 }
 
 std::string activeWhenText(const ParamSpec& spec) {
