@@ -89,8 +89,12 @@ PassImage maskPass(const PassBuffers& b) {
 PassImage idPass(RenderPass pass, const PassBuffers& b, int channel,
                  const std::map<int, nlohmann::json>& legend) {
   PassImage p = blank(pass, b, 1, 8);
-  p.palette.resize(256);
-  for (int v = 0; v < 256; ++v) p.palette[static_cast<std::size_t>(v)] = idColour(v);
+  static const std::vector<std::array<std::uint8_t, 3>> palette = [] {  // made once
+    std::vector<std::array<std::uint8_t, 3>> colours(256);
+    for (int v = 0; v < 256; ++v) colours[static_cast<std::size_t>(v)] = idColour(v);
+    return colours;
+  }();
+  p.palette = palette;
   for (int y = 0; y < b.height; ++y) {
     std::uint8_t* out = &p.data[static_cast<std::size_t>(y) * b.width];
     const std::uint8_t* in = &b.depthIds[glIndex(b, 0, y)] + 2 + channel;
