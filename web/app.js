@@ -438,7 +438,7 @@ async function send(preview) {
       if (state.downloadUrl) URL.revokeObjectURL(state.downloadUrl);
       state.downloadUrl = URL.createObjectURL(blob);
       $('download').href = state.downloadUrl;
-      $('download').download = `${modelName(j.model).replace(/\.[^.]*$/, '').replace(/[^a-z0-9]+/gi, '-')}-${j.style}.png`;
+      $('download').download = `${downloadStem(j.model, j.style)}.png`;
       $('download').removeAttribute('aria-disabled');
       renderCompare();  // the side by side follows the model, view and parameters
     }
@@ -485,6 +485,11 @@ function scheduleRender(continuous) {
   state.settleTimer = setTimeout(() => render(false), continuous ? 250 : 0);
 }
 
+// A download's file name without its extension: the model's name and the style, "knot-cel".
+function downloadStem(model, style) {
+  return `${modelName(model).replace(/\.[^.]*$/, '').replace(/[^a-z0-9]+/gi, '-')}-${style}`;
+}
+
 // The readout of the image on screen (after a failed render, not of the view asked for);
 // none when no image is shown.
 function showReadout(camera) {
@@ -492,9 +497,9 @@ function showReadout(camera) {
   $('camera-readout').textContent = `azimuth ${camera.azimuth.toFixed(0)}°, elevation ${camera.elevation.toFixed(0)}°, distance ${camera.distance.toFixed(2)}`;
 }
 
+// The readout of the view being asked for (live while dragging).
 function updateCameraReadout() {
-  const c = state.camera;
-  $('camera-readout').textContent = `azimuth ${c.azimuth.toFixed(0)}°, elevation ${c.elevation.toFixed(0)}°, distance ${c.distance.toFixed(2)}`;
+  showReadout(state.camera);
 }
 
 // The CLI's named views (README: front 0/0, back 180/0, left -90/0, right 90/0, top and bottom
@@ -693,7 +698,7 @@ async function turntable() {
   img.src = URL.createObjectURL(blob);
   const link = $('turntable-download');
   link.href = img.src;
-  link.download = `${modelName(model).replace(/\.[^.]*$/, '').replace(/[^a-z0-9]+/gi, '-')}-${body.style}-turntable.webp`;
+  link.download = `${downloadStem(model, body.style)}-turntable.webp`;
   link.removeAttribute('aria-disabled');
   cap.textContent = `24 frames, ${(blob.size / 1024).toFixed(0)} KB, ${((performance.now() - started) / 1000).toFixed(1)} s`;
   fig.scrollIntoView({ block: 'nearest' });
